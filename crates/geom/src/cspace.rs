@@ -1,0 +1,176 @@
+//! Configuration space: every object disc dilated by the gripper radius, the gripper a point.
+
+use crate::scene::{Scene, Side};
+use crate::ObjIdx;
+use nalgebra::{Point2, Vector2};
+
+/// Tolerance, in metres, below which a path is considered to graze rather than enter a
+/// C-space disc. Paths that run tangent to a disc or along its boundary touch it; they
+/// enter it only when they come closer than `radius - INTERIOR_TOL` to its centre.
+pub const INTERIOR_TOL: f64 = 1e-9;
+
+/// A closed disc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disc {
+    /// Centre.
+    pub c: Point2<f64>,
+    /// Radius.
+    pub r: f64,
+}
+
+impl Disc {
+    /// Whether point `p` is in the open interior, beyond the [`INTERIOR_TOL`] margin.
+    pub fn contains_strictly(&self, p: &Point2<f64>) -> bool {
+        let rr = self.r - INTERIOR_TOL;
+        rr > 0.0 && (p - self.c).norm_squared() < rr * rr
+    }
+
+    /// The parameter `t` in `[0, 1]` at which segment `a → b` first enters the disc's open
+    /// interior (beyond [`INTERIOR_TOL`]), if it does.
+    pub fn segment_entry(&self, a: &Point2<f64>, b: &Point2<f64>) -> Option<f64> {
+        let rr = self.r - INTERIOR_TOL;
+        if rr <= 0.0 {
+            return None;
+        }
+        let d: Vector2<f64> = b - a;
+        let f: Vector2<f64> = a - self.c;
+        let aa = d.norm_squared();
+        let cc = f.norm_squared() - rr * rr;
+        if cc < 0.0 {
+            return Some(0.0);
+        }
+        if aa == 0.0 {
+            return None;
+        }
+        let bb = f.dot(&d);
+        let disc = bb * bb - aa * cc;
+        if disc <= 0.0 {
+            return None;
+        }
+        let t = (-bb - disc.sqrt()) / aa;
+        (0.0..1.0).contains(&t).then_some(t)
+    }
+}
+
+/// The C-space of a scene: one disc per object (same indices as the scene) of radius
+/// `object radius + gripper radius`, inside the table rectangle `[0, width] × [0, depth]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CSpace {
+    discs: Vec<Disc>,
+    width: f64,
+    depth: f64,
+    open: [bool; 4],
+    target: ObjIdx,
+}
+
+impl CSpace {
+    /// Dilate every object of `scene` by the gripper radius.
+    pub fn new(scene: &Scene) -> CSpace {
+        let g = scene.gripper_radius();
+        let discs = scene.indices().map(|i| Disc { c: scene.centre(i), r: scene.object(i).radius + g }).collect();
+        let mut open = [false; 4];
+        for s in Side::ALL {
+            open[s.index()] = scene.is_open(s);
+        }
+        CSpace { discs, width: scene.width(), depth: scene.depth(), open, target: scene.target() }
+    }
+
+    /// Build from raw parts (used by tests and generators).
+    ///
+    /// # Panics
+    /// If `target` is out of range.
+    pub fn from_parts(discs: Vec<Disc>, width: f64, depth: f64, open: [bool; 4], target: ObjIdx) -> CSpace {
+        assert!(target.index() < discs.len(), "target out of range");
+        CSpace { discs, width, depth, open, target }
+    }
+
+    /// All discs, indexed like the scene's objects.
+    pub fn discs(&self) -> &[Disc] {
+        &self.discs
+    }
+
+    /// Disc of object `i`.
+    pub fn disc(&self, i: ObjIdx) -> Disc {
+        self.discs[i.index()]
+    }
+
+    /// Number of discs.
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    /// Whether there are no discs.
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+
+    /// Table width.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Table depth.
+    pub fn depth(&self) -> f64 {
+        self.depth
+    }
+
+    /// Whether `side` is open.
+    pub fn is_open(&self, side: Side) -> bool {
+        self.open[side.index()]
+    }
+
+    /// The open flags, indexed by [`Side::index`].
+    pub fn open_flags(&self) -> [bool; 4] {
+        self.open
+    }
+
+    /// The target.
+    pub fn target(&self) -> ObjIdx {
+        self.target
+    }
+
+    /// The end points of `side`, in counter-clockwise order around the table.
+    pub fn side_segment(&self, side: Side) -> (Point2<f64>, Point2<f64>) {
+        let (w, d) = (self.width, self.depth);
+        match side {
+            Side::Bottom => (Point2::new(0.0, 0.0), Point2::new(w, 0.0)),
+            Side::Right => (Point2::new(w, 0.0), Point2::new(w, d)),
+            Side::Top => (Point2::new(w, d), Point2::new(0.0, d)),
+            Side::Left => (Point2::new(0.0, d), Point2::new(0.0, 0.0)),
+        }
+    }
+
+    /// Kept discs (not in `removed`) whose interior segment `a → b` enters, in order of
+    /// first entry (ties by index).
+    pub fn segment_hits(&self, a: &Point2<f64>, b: &Point2<f64>, removed: &[bool]) -> Vec<(f64, ObjIdx)> {
+        let mut hits: Vec<(f64, ObjIdx)> = self
+            .discs
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !removed.get(*i).copied().unwrap_or(false))
+            .filter_map(|(i, d)| d.segment_entry(a, b).map(|t| (t, ObjIdx(i as u32))))
+            .collect();
+        hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        hits
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_entry_basics() {
+        let d = Disc { c: Point2::new(0.0, 0.0), r: 1.0 };
+        let t = d.segment_entry(&Point2::new(-2.0, 0.0), &Point2::new(2.0, 0.0)).unwrap();
+        assert!((t - 0.25).abs() < 1e-9);
+        // Tangent segment grazes: no entry.
+        assert!(d.segment_entry(&Point2::new(-2.0, 1.0), &Point2::new(2.0, 1.0)).is_none());
+        // Starting inside.
+        assert_eq!(d.segment_entry(&Point2::new(0.0, 0.0), &Point2::new(2.0, 0.0)), Some(0.0));
+        // Stopping before the disc.
+        assert!(d.segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.5, 0.0)).is_none());
+        // Ending exactly on the boundary is not an entry.
+        assert!(d.segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.0, 0.0)).is_none());
+    }
+}

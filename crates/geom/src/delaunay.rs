@@ -1,0 +1,139 @@
+//! The Delaunay graph of object centroids: two objects are adjacent when their Voronoi
+//! cells share an edge (Algorithm 2, GENGRAPH, of the paper), built in `O(N log N)` as the
+//! dual of the Delaunay triangulation computed by `spade`.
+
+use crate::ObjIdx;
+use nalgebra::Point2;
+use spade::{DelaunayTriangulation, HasPosition, Triangulation};
+
+#[derive(Debug, Clone, Copy)]
+struct Site {
+    pos: spade::Point2<f64>,
+    idx: u32,
+}
+
+impl HasPosition for Site {
+    type Scalar = f64;
+    fn position(&self) -> spade::Point2<f64> {
+        self.pos
+    }
+}
+
+/// Undirected adjacency of the Voronoi cells of a point set, as compressed sorted lists.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DelaunayGraph {
+    start: Vec<u32>,
+    adj: Vec<u32>,
+}
+
+impl DelaunayGraph {
+    /// Build the graph of `points` (indices are kept). Duplicate points share a cell: the
+    /// later duplicate gets no edges.
+    pub fn new(points: &[Point2<f64>]) -> DelaunayGraph {
+        let n = points.len();
+        let sites: Vec<Site> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Site { pos: spade::Point2::new(p.x, p.y), idx: i as u32 })
+            .collect();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        if n >= 2 {
+            match DelaunayTriangulation::<Site>::bulk_load(sites) {
+                Ok(t) => {
+                    edges.reserve(2 * t.num_undirected_edges());
+                    for e in t.undirected_edges() {
+                        let [a, b] = e.vertices();
+                        let (a, b) = (a.data().idx, b.data().idx);
+                        edges.push((a, b));
+                        edges.push((b, a));
+                    }
+                }
+                Err(_) => {
+                    // Only non-finite coordinates make spade refuse; validated scenes have none.
+                }
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let mut start = vec![0u32; n + 1];
+        for &(a, _) in &edges {
+            start[a as usize + 1] += 1;
+        }
+        for k in 0..n {
+            start[k + 1] += start[k];
+        }
+        let adj = edges.into_iter().map(|(_, b)| b).collect();
+        DelaunayGraph { start, adj }
+    }
+
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// Whether the graph has no vertices.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Number of undirected edges.
+    pub fn num_edges(&self) -> usize {
+        self.adj.len() / 2
+    }
+
+    /// Neighbours of `i`, ascending.
+    pub fn neighbours(&self, i: ObjIdx) -> impl Iterator<Item = ObjIdx> + '_ {
+        self.adj[self.start[i.index()] as usize..self.start[i.index() + 1] as usize].iter().map(|&j| ObjIdx(j))
+    }
+
+    /// Whether `a` and `b` are adjacent.
+    pub fn has_edge(&self, a: ObjIdx, b: ObjIdx) -> bool {
+        self.adj[self.start[a.index()] as usize..self.start[a.index() + 1] as usize].binary_search(&b.0).is_ok()
+    }
+
+    /// All undirected edges `(a, b)` with `a < b`, ascending.
+    pub fn edges(&self) -> impl Iterator<Item = (ObjIdx, ObjIdx)> + '_ {
+        (0..self.len() as u32).flat_map(move |a| {
+            self.neighbours(ObjIdx(a)).filter(move |b| b.0 > a).map(move |b| (ObjIdx(a), b))
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_with_centre() {
+        let pts = [
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(0.0, 1.0),
+            Point2::new(0.5, 0.5),
+        ];
+        let g = DelaunayGraph::new(&pts);
+        assert_eq!(g.num_edges(), 8);
+        for i in 0..4 {
+            assert!(g.has_edge(ObjIdx(4), ObjIdx(i)));
+        }
+        assert!(!g.has_edge(ObjIdx(0), ObjIdx(2)));
+    }
+
+    #[test]
+    fn collinear_points_form_a_chain() {
+        let pts: Vec<_> = (0..5).map(|i| Point2::new(i as f64 * 0.1, 0.2)).collect();
+        let g = DelaunayGraph::new(&pts);
+        assert_eq!(g.num_edges(), 4);
+        for i in 0..4 {
+            assert!(g.has_edge(ObjIdx(i), ObjIdx(i + 1)));
+        }
+    }
+
+    #[test]
+    fn single_point_has_no_edges() {
+        let g = DelaunayGraph::new(&[Point2::new(0.0, 0.0)]);
+        assert_eq!(g.len(), 1);
+        assert_eq!(g.num_edges(), 0);
+    }
+}

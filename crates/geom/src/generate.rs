@@ -1,0 +1,205 @@
+//! Seeded generator of dense scenes (the paper's Section V.B setting).
+//!
+//! Portable by construction: a ChaCha8 stream, uniform doubles built from its bits, and only
+//! `+ − × ÷ sqrt` (all correctly rounded in IEEE 754) — no `sin`, `cos` or other platform
+//! math — so the same seed gives the same bytes everywhere.
+
+use crate::cspace::CSpace;
+use crate::error::{Error, Result};
+use crate::reach::reachability;
+use crate::scene::{Gripper, Object, Scene, SceneDoc, Side, Table};
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+
+/// Parameters of [`generate`]; [`GenParams::paper`] gives the paper's setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenParams {
+    /// RNG seed.
+    pub seed: u64,
+    /// Number of obstacles (the target comes on top).
+    pub obstacles: usize,
+    /// Table width, metres.
+    pub width: f64,
+    /// Table depth, metres.
+    pub depth: f64,
+    /// Object diameters are uniform in this range, metres.
+    pub diameter: (f64, f64),
+    /// Gripper radius, metres.
+    pub gripper_radius: f64,
+    /// Physical gaps between a new object and its anchor are uniform in this range, metres.
+    pub gap: (f64, f64),
+}
+
+impl GenParams {
+    /// The paper's setting: diameters in [3.5, 5] cm, gripper radius 2 cm, a 0.5 m × 0.5 m
+    /// table open at the bottom.
+    pub fn paper(seed: u64, obstacles: usize) -> GenParams {
+        GenParams {
+            seed,
+            obstacles,
+            width: 0.5,
+            depth: 0.5,
+            diameter: (0.035, 0.05),
+            gripper_radius: 0.02,
+            gap: (0.001, 0.02),
+        }
+    }
+}
+
+struct Uniform(ChaCha8Rng);
+
+impl Uniform {
+    fn unit(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    /// A uniform direction by rejection in the unit disc.
+    fn direction(&mut self) -> (f64, f64) {
+        loop {
+            let (u, v) = (self.range(-1.0, 1.0), self.range(-1.0, 1.0));
+            let s = u * u + v * v;
+            if s > 1e-6 && s <= 1.0 {
+                let l = s.sqrt();
+                return (u / l, v / l);
+            }
+        }
+    }
+}
+
+/// Round to 10 µm so scene files stay short; validity is checked on the rounded values.
+fn q(v: f64) -> f64 {
+    (v * 1e5).round() / 1e5
+}
+
+const ATTEMPTS: usize = 64;
+const TRIES_PER_ANCHOR: usize = 30;
+
+/// Generate a dense random scene: objects grow outward from the target (a Bridson-style
+/// active list, each new object placed a small gap from an anchor), physically disjoint and
+/// fully on the table, until the target cannot be reached without relocation (checked with
+/// [`reachability`]); otherwise the attempt is redrawn.
+///
+/// # Errors
+/// [`Error::Generate`] for out-of-range parameters, a table too small for the obstacles, or
+/// when no enclosing layout was found in 64 attempts (e.g. too few obstacles).
+pub fn generate(p: &GenParams) -> Result<SceneDoc> {
+    let bad = |m: String| Err(Error::Generate(m));
+    if !(p.width.is_finite() && p.depth.is_finite() && p.width > 0.0 && p.depth > 0.0) {
+        return bad(format!("table size must be positive, got {} x {}", p.width, p.depth));
+    }
+    if !(p.diameter.0 > 0.0 && p.diameter.1 >= p.diameter.0) {
+        return bad(format!("diameter range must satisfy 0 < min <= max, got {:?}", p.diameter));
+    }
+    if !(p.gap.0 >= 0.0 && p.gap.1 >= p.gap.0) {
+        return bad(format!("gap range must satisfy 0 <= min <= max, got {:?}", p.gap));
+    }
+    if !(p.gripper_radius > 0.0) {
+        return bad(format!("gripper radius must be > 0, got {}", p.gripper_radius));
+    }
+    if p.obstacles == 0 {
+        return bad("at least one obstacle is needed to enclose the target".into());
+    }
+    if p.width < 2.0 * p.diameter.1 || p.depth < 2.0 * p.diameter.1 {
+        return bad(format!("table {} x {} is too small for objects of diameter up to {}", p.width, p.depth, p.diameter.1));
+    }
+    let mut rng = Uniform(ChaCha8Rng::seed_from_u64(p.seed));
+    let mut last_err = String::new();
+    for _ in 0..ATTEMPTS {
+        match attempt(p, &mut rng) {
+            Ok(doc) => return Ok(doc),
+            Err(m) => last_err = m,
+        }
+    }
+    bad(format!("{last_err} after {ATTEMPTS} attempts (seed {}, {} obstacles)", p.seed, p.obstacles))
+}
+
+fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, String> {
+    let n = p.obstacles + 1;
+    let (w, d) = (p.width, p.depth);
+    let rmax = p.diameter.1 / 2.0;
+    // Cell side ≥ the largest possible centre distance that can overlap (2 rmax).
+    let cell = 2.0 * rmax;
+    let (nx, ny) = ((w / cell).ceil() as usize + 1, (d / cell).ceil() as usize + 1);
+    if nx.saturating_mul(ny) > 400_000_000 {
+        return Err(format!("table {w} x {d} is too large for the generator's grid"));
+    }
+    let mut cells: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
+    let cell_of = |x: f64, y: f64| ((y / cell) as usize).min(ny - 1) * nx + ((x / cell) as usize).min(nx - 1);
+    let mut pos: Vec<[f64; 2]> = Vec::with_capacity(n);
+    let mut rad: Vec<f64> = Vec::with_capacity(n);
+
+    let r0 = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
+    let t = [q(rng.range(0.4 * w, 0.6 * w)), q(rng.range(0.4 * d, 0.6 * d))];
+    pos.push(t);
+    rad.push(r0);
+    cells[cell_of(t[0], t[1])].push(0);
+    let mut active: Vec<u32> = vec![0];
+    while pos.len() < n {
+        if active.is_empty() {
+            return Err(format!("table {w} x {d} is full after {} of {} obstacles", pos.len() - 1, p.obstacles));
+        }
+        let k = (rng.unit() * active.len() as f64) as usize % active.len();
+        let a = active[k] as usize;
+        let r = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
+        let mut placed = false;
+        for _ in 0..TRIES_PER_ANCHOR {
+            let (ux, uy) = rng.direction();
+            let dist = rad[a] + r + rng.range(p.gap.0, p.gap.1);
+            let c = [q(pos[a][0] + ux * dist), q(pos[a][1] + uy * dist)];
+            if c[0] - r < 0.0 || c[0] + r > w || c[1] - r < 0.0 || c[1] + r > d {
+                continue;
+            }
+            let (cx, cy) = ((c[0] / cell) as usize, (c[1] / cell) as usize);
+            let mut ok = true;
+            'scan: for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
+                    for &j in &cells[gy * nx + gx] {
+                        let o = pos[j as usize];
+                        let (dx, dy) = (o[0] - c[0], o[1] - c[1]);
+                        let s = rad[j as usize] + r + p.gap.0;
+                        if dx * dx + dy * dy < s * s {
+                            ok = false;
+                            break 'scan;
+                        }
+                    }
+                }
+            }
+            if ok {
+                let id = pos.len() as u32;
+                pos.push(c);
+                rad.push(r);
+                cells[cell_of(c[0], c[1])].push(id);
+                active.push(id);
+                placed = true;
+                break;
+            }
+        }
+        if !placed {
+            active.swap_remove(k);
+        }
+    }
+    let g = p.gripper_radius;
+    let mut objects = Vec::with_capacity(n);
+    for i in 0..n {
+        objects.push(Object {
+            id: if i == 0 { "target".to_string() } else { format!("o{i}") },
+            pos: pos[i],
+            radius: rad[i],
+            target: i == 0,
+        });
+    }
+    let doc = SceneDoc {
+        name: format!("gen-s{}-n{}", p.seed, p.obstacles),
+        table: Table { width: w, depth: d, open: vec![Side::Bottom] },
+        gripper: Gripper { radius: g, home: [q(w / 2.0), q(-(g + 0.01))] },
+        objects,
+    };
+    let scene = Scene::new(doc.clone()).map_err(|e| format!("generated an invalid scene ({e})"))?;
+    let cs = CSpace::new(&scene);
+    if reachability(&cs, &[]).is_reachable(scene.target()) {
+        return Err("could not enclose the target".into());
+    }
+    Ok(doc)
+}

@@ -1,0 +1,154 @@
+//! A uniform bucket grid over discs: the broad phase for pair and proximity queries.
+
+use nalgebra::Point2;
+
+/// Discs bucketed by centre into square cells of side ≥ twice the largest radius.
+///
+/// Queries report candidates in ascending index order per cell; callers do the exact test.
+#[derive(Debug, Clone)]
+pub struct SpatialGrid {
+    min: Point2<f64>,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    rmax: f64,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl SpatialGrid {
+    /// Build the grid over discs `(centres[i], radii[i])`.
+    pub fn new(centres: &[Point2<f64>], radii: &[f64]) -> SpatialGrid {
+        let n = centres.len();
+        let mut min = Point2::new(f64::INFINITY, f64::INFINITY);
+        let mut max = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for c in centres {
+            min = Point2::new(min.x.min(c.x), min.y.min(c.y));
+            max = Point2::new(max.x.max(c.x), max.y.max(c.y));
+        }
+        if n == 0 {
+            min = Point2::origin();
+            max = Point2::origin();
+        }
+        let rmax = radii.iter().copied().fold(0.0_f64, f64::max);
+        let span = (max.x - min.x).max(max.y - min.y).max(1e-9);
+        let mut cell = (2.0 * rmax).max(span / 4096.0).max(1e-9);
+        // Keep the cell count within a small multiple of n.
+        loop {
+            let nx = ((max.x - min.x) / cell).floor() as usize + 1;
+            let ny = ((max.y - min.y) / cell).floor() as usize + 1;
+            if nx.saturating_mul(ny) <= 4 * n + 16 {
+                break;
+            }
+            cell *= 1.5;
+        }
+        let nx = ((max.x - min.x) / cell).floor() as usize + 1;
+        let ny = ((max.y - min.y) / cell).floor() as usize + 1;
+        let mut g = SpatialGrid { min, cell, nx, ny, rmax, start: vec![0; nx * ny + 1], items: vec![0; n] };
+        for c in centres {
+            let k = g.cell_of(c);
+            g.start[k + 1] += 1;
+        }
+        for k in 0..nx * ny {
+            g.start[k + 1] += g.start[k];
+        }
+        let mut fill = g.start.clone();
+        for (i, c) in centres.iter().enumerate() {
+            let k = g.cell_of(c);
+            g.items[fill[k] as usize] = i as u32;
+            fill[k] += 1;
+        }
+        g
+    }
+
+    fn coord(&self, v: f64, lo: f64, n: usize) -> usize {
+        let k = ((v - lo) / self.cell).floor();
+        if k <= 0.0 {
+            0
+        } else {
+            (k as usize).min(n - 1)
+        }
+    }
+
+    fn cell_of(&self, c: &Point2<f64>) -> usize {
+        self.coord(c.y, self.min.y, self.ny) * self.nx + self.coord(c.x, self.min.x, self.nx)
+    }
+
+    /// Call `f(j)` for every disc whose centre lies in a cell meeting the box
+    /// `[lo - rmax, hi + rmax]`: a superset of the discs that can meet the box.
+    pub fn for_each_in_box(&self, lo: Point2<f64>, hi: Point2<f64>, mut f: impl FnMut(usize)) {
+        if self.items.is_empty() {
+            return;
+        }
+        let x0 = self.coord(lo.x - self.rmax, self.min.x, self.nx);
+        let x1 = self.coord(hi.x + self.rmax, self.min.x, self.nx);
+        let y0 = self.coord(lo.y - self.rmax, self.min.y, self.ny);
+        let y1 = self.coord(hi.y + self.rmax, self.min.y, self.ny);
+        for cy in y0..=y1 {
+            for cx in x0..=x1 {
+                let k = cy * self.nx + cx;
+                for &j in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
+                    f(j as usize);
+                }
+            }
+        }
+    }
+
+    /// Call `f(i, j)` (i < j) for every pair whose discs, each grown by `grow`, may overlap.
+    /// Each candidate pair is reported once; the exact test is the caller's.
+    pub fn for_each_overlapping_pair(
+        &self,
+        centres: &[Point2<f64>],
+        radii: &[f64],
+        grow: f64,
+        mut f: impl FnMut(usize, usize),
+    ) {
+        for (i, c) in centres.iter().enumerate() {
+            let r = radii[i] + 2.0 * grow;
+            let lo = Point2::new(c.x - r, c.y - r);
+            let hi = Point2::new(c.x + r, c.y + r);
+            self.for_each_in_box(lo, hi, |j| {
+                if j > i {
+                    let d2 = (centres[j] - c).norm_squared();
+                    let s = radii[i] + radii[j] + 2.0 * grow;
+                    if d2 < s * s {
+                        f(i, j);
+                    }
+                }
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_match_brute_force() {
+        let mut s = 12345_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 300;
+        let c: Vec<_> = (0..n).map(|_| Point2::new(next(), next() * 0.5)).collect();
+        let r: Vec<_> = (0..n).map(|_| 0.01 + 0.03 * next()).collect();
+        let g = SpatialGrid::new(&c, &r);
+        let mut got = vec![];
+        g.for_each_overlapping_pair(&c, &r, 0.0, |i, j| got.push((i, j)));
+        got.sort();
+        let mut want = vec![];
+        for i in 0..n {
+            for j in i + 1..n {
+                if (c[i] - c[j]).norm() < r[i] + r[j] {
+                    want.push((i, j));
+                }
+            }
+        }
+        assert_eq!(got, want);
+        assert!(!want.is_empty());
+    }
+}

@@ -1,0 +1,53 @@
+//! # declutter-geom
+//!
+//! The geometric foundation of declutter: the scene model and its validation, the
+//! configuration space (every object dilated by the gripper radius), the Delaunay graph of
+//! object centroids (the dual of their Voronoi diagram, built with `spade`), exact
+//! free-space reachability, a shortest collision-free router for the gripper point, and a
+//! seeded generator of dense scenes.
+//!
+//! All geometry is `f64` with `nalgebra` points. Lengths are metres.
+//!
+//! ```
+//! use declutter_geom::{CSpace, Scene, reachability};
+//! let scene = Scene::from_json(r#"{
+//!   "name": "tiny",
+//!   "table": { "width": 0.5, "depth": 0.5, "open": ["bottom"] },
+//!   "gripper": { "radius": 0.02, "home": [0.25, -0.05] },
+//!   "objects": [ { "id": "t", "pos": [0.25, 0.25], "radius": 0.02, "target": true } ]
+//! }"#).unwrap();
+//! let cs = CSpace::new(&scene);
+//! assert!(reachability(&cs, &[]).is_reachable(scene.target()));
+//! ```
+//!
+//! Cargo features: none.
+
+mod cspace;
+mod delaunay;
+mod error;
+mod generate;
+mod grid;
+mod reach;
+//mod route;
+mod scene;
+
+pub use cspace::{CSpace, Disc, INTERIOR_TOL};
+pub use delaunay::DelaunayGraph;
+pub use error::{Error, Result};
+pub use generate::{generate, GenParams};
+pub use grid::SpatialGrid;
+pub use reach::{reachability, FreeBoundary, Reachability};
+//pub use route::{route_to_disc, Route};
+pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
+
+/// Index of an object in its scene (and of its C-space disc), a typed `u32`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[repr(transparent)]
+pub struct ObjIdx(pub u32);
+
+impl ObjIdx {
+    /// As a `usize` for indexing.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}

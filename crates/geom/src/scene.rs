@@ -1,0 +1,356 @@
+//! The scene document (JSON) and its validation.
+//!
+//! Units are metres. The origin is the table's bottom-left corner (robot side), x to the
+//! right, y away from the robot.
+
+use crate::error::{Error, Result};
+use crate::grid::SpatialGrid;
+use crate::ObjIdx;
+use nalgebra::Point2;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// A side of the rectangular table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// `y = 0`, the robot side.
+    Bottom,
+    /// `x = width`.
+    Right,
+    /// `y = depth`, the far side.
+    Top,
+    /// `x = 0`.
+    Left,
+}
+
+impl Side {
+    /// All four sides, counter-clockwise from the bottom.
+    pub const ALL: [Side; 4] = [Side::Bottom, Side::Right, Side::Top, Side::Left];
+
+    /// Index in [`Side::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The lowercase name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Bottom => "bottom",
+            Side::Right => "right",
+            Side::Top => "top",
+            Side::Left => "left",
+        }
+    }
+}
+
+impl fmt::Display for Side {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The table: a `width` × `depth` rectangle whose `open` sides the gripper can pass.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Table {
+    /// Extent along x, metres.
+    pub width: f64,
+    /// Extent along y, metres.
+    pub depth: f64,
+    /// Sides the gripper can pass; all others are walls.
+    pub open: Vec<Side>,
+}
+
+/// The gripper: a disc of `radius` that starts and ends at `home`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Gripper {
+    /// Physical radius, metres; also the C-space dilation of every object.
+    pub radius: f64,
+    /// Start and end position, outside the table beyond an open side.
+    pub home: [f64; 2],
+}
+
+/// One object on the table (a disc).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    /// Unique, non-empty id.
+    pub id: String,
+    /// Centre, metres.
+    pub pos: [f64; 2],
+    /// Physical radius, metres.
+    pub radius: f64,
+    /// Exactly one object is the target.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub target: bool,
+}
+
+/// A scene document exactly as stored in JSON. Turn it into a [`Scene`] to use it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SceneDoc {
+    /// Free-form name.
+    pub name: String,
+    /// The table.
+    pub table: Table,
+    /// The gripper.
+    pub gripper: Gripper,
+    /// The objects, the target among them.
+    pub objects: Vec<Object>,
+}
+
+impl SceneDoc {
+    /// Pretty JSON with a trailing newline, the form `declutter gen` writes.
+    pub fn to_json_pretty(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("scene documents always serialize");
+        s.push('\n');
+        s
+    }
+}
+
+/// A validated scene: everything in it satisfies the rules of [`Scene::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    doc: SceneDoc,
+    target: ObjIdx,
+    open: [bool; 4],
+}
+
+fn finite(field: impl FnOnce() -> String, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { field: field(), value: v })
+    }
+}
+
+fn positive(field: impl Fn() -> String, v: f64) -> Result<()> {
+    finite(&field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::NonPositive { field: field(), value: v })
+    }
+}
+
+impl Scene {
+    /// Parse and validate a scene from JSON text.
+    ///
+    /// # Errors
+    /// [`Error::Json`] for malformed JSON, unknown fields or unknown sides, and every
+    /// validation error of [`Scene::new`].
+    pub fn from_json(text: &str) -> Result<Scene> {
+        let doc: SceneDoc = serde_json::from_str(text).map_err(|e| Error::Json(e.to_string()))?;
+        Scene::new(doc)
+    }
+
+    /// Read, parse and validate a scene file.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if unreadable, [`Error::Empty`] if empty, then as [`Scene::from_json`].
+    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Scene> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: shown.clone(), source })?;
+        if text.trim().is_empty() {
+            return Err(Error::Empty { path: shown });
+        }
+        Scene::from_json(&text)
+    }
+
+    /// Validate a document.
+    ///
+    /// Rules: finite numbers; table sizes, radii and gripper radius > 0; non-empty unique ids;
+    /// exactly one target; every object fully on the table; no two objects overlapping
+    /// physically (touching is allowed); at least one open side, none listed twice; `home`
+    /// outside the table, beyond an open side, and not inside any object's C-space disc.
+    ///
+    /// # Errors
+    /// The first rule broken, as a one-line [`Error`] naming the field or object.
+    pub fn new(doc: SceneDoc) -> Result<Scene> {
+        let t = &doc.table;
+        positive(|| "table.width".into(), t.width)?;
+        positive(|| "table.depth".into(), t.depth)?;
+        if t.open.is_empty() {
+            return Err(Error::NoOpenSide);
+        }
+        let mut open = [false; 4];
+        for s in &t.open {
+            if open[s.index()] {
+                return Err(Error::DuplicateSide(s.name().into()));
+            }
+            open[s.index()] = true;
+        }
+        let g = &doc.gripper;
+        positive(|| "gripper.radius".into(), g.radius)?;
+        finite(|| "gripper.home[0]".into(), g.home[0])?;
+        finite(|| "gripper.home[1]".into(), g.home[1])?;
+
+        let mut ids: BTreeMap<&str, usize> = BTreeMap::new();
+        let mut target: Option<usize> = None;
+        for (i, o) in doc.objects.iter().enumerate() {
+            if o.id.is_empty() {
+                return Err(Error::EmptyId { index: i });
+            }
+            if let Some(&first) = ids.get(o.id.as_str()) {
+                return Err(Error::DuplicateId { id: o.id.clone(), first, second: i });
+            }
+            ids.insert(&o.id, i);
+            let name = |f: &str| format!("objects[{i}].{f} (object '{}')", o.id);
+            finite(|| name("pos[0]"), o.pos[0])?;
+            finite(|| name("pos[1]"), o.pos[1])?;
+            positive(|| name("radius"), o.radius)?;
+            let [x, y] = o.pos;
+            if x - o.radius < 0.0 || x + o.radius > t.width || y - o.radius < 0.0 || y + o.radius > t.depth {
+                return Err(Error::OffTable {
+                    id: o.id.clone(),
+                    x,
+                    y,
+                    radius: o.radius,
+                    width: t.width,
+                    depth: t.depth,
+                });
+            }
+            if o.target {
+                if let Some(f) = target {
+                    return Err(Error::TwoTargets { first: doc.objects[f].id.clone(), second: o.id.clone() });
+                }
+                target = Some(i);
+            }
+        }
+        let target = target.ok_or(Error::NoTarget)?;
+
+        // Physical overlap, found with a grid so that validation stays O(N).
+        let centres: Vec<Point2<f64>> = doc.objects.iter().map(|o| Point2::new(o.pos[0], o.pos[1])).collect();
+        let radii: Vec<f64> = doc.objects.iter().map(|o| o.radius).collect();
+        let grid = SpatialGrid::new(&centres, &radii);
+        let mut worst: Option<(usize, usize)> = None;
+        grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
+            let d = (centres[i] - centres[j]).norm();
+            if d < radii[i] + radii[j] {
+                let key = (i.min(j), i.max(j));
+                if worst.is_none_or(|w| key < w) {
+                    worst = Some(key);
+                }
+            }
+        });
+        if let Some((i, j)) = worst {
+            return Err(Error::Overlap {
+                a: doc.objects[i].id.clone(),
+                b: doc.objects[j].id.clone(),
+                distance: (centres[i] - centres[j]).norm(),
+                sum: radii[i] + radii[j],
+            });
+        }
+
+        let [hx, hy] = g.home;
+        if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
+            return Err(Error::HomeInsideTable { x: hx, y: hy });
+        }
+        let beyond = [hy < 0.0, hx > t.width, hy > t.depth, hx < 0.0];
+        if !(0..4).any(|k| open[k] && beyond[k]) {
+            let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
+            return Err(Error::HomeNotBeyondOpenSide { x: hx, y: hy, open: names.join(", ") });
+        }
+        let home = Point2::new(hx, hy);
+        for o in &doc.objects {
+            let c = Point2::new(o.pos[0], o.pos[1]);
+            if (home - c).norm() < o.radius + g.radius {
+                return Err(Error::HomeInCollision { x: hx, y: hy, id: o.id.clone() });
+            }
+        }
+        Ok(Scene { target: ObjIdx(target as u32), open, doc })
+    }
+
+    /// The document this scene was built from.
+    pub fn doc(&self) -> &SceneDoc {
+        &self.doc
+    }
+
+    /// The scene's name.
+    pub fn name(&self) -> &str {
+        &self.doc.name
+    }
+
+    /// Number of objects, the target included.
+    pub fn len(&self) -> usize {
+        self.doc.objects.len()
+    }
+
+    /// Always false: a valid scene has at least its target.
+    pub fn is_empty(&self) -> bool {
+        self.doc.objects.is_empty()
+    }
+
+    /// The target object.
+    pub fn target(&self) -> ObjIdx {
+        self.target
+    }
+
+    /// Object by index.
+    ///
+    /// # Panics
+    /// If `i` is out of range for this scene.
+    pub fn object(&self, i: ObjIdx) -> &Object {
+        &self.doc.objects[i.index()]
+    }
+
+    /// The id string of object `i`.
+    pub fn id(&self, i: ObjIdx) -> &str {
+        &self.object(i).id
+    }
+
+    /// Look an object up by id (linear scan).
+    pub fn find(&self, id: &str) -> Option<ObjIdx> {
+        self.doc.objects.iter().position(|o| o.id == id).map(|i| ObjIdx(i as u32))
+    }
+
+    /// Centre of object `i`.
+    pub fn centre(&self, i: ObjIdx) -> Point2<f64> {
+        let p = self.object(i).pos;
+        Point2::new(p[0], p[1])
+    }
+
+    /// Table width (x extent).
+    pub fn width(&self) -> f64 {
+        self.doc.table.width
+    }
+
+    /// Table depth (y extent).
+    pub fn depth(&self) -> f64 {
+        self.doc.table.depth
+    }
+
+    /// Whether `side` is open.
+    pub fn is_open(&self, side: Side) -> bool {
+        self.open[side.index()]
+    }
+
+    /// The gripper's radius (the C-space dilation).
+    pub fn gripper_radius(&self) -> f64 {
+        self.doc.gripper.radius
+    }
+
+    /// The gripper's home.
+    pub fn home(&self) -> Point2<f64> {
+        Point2::new(self.doc.gripper.home[0], self.doc.gripper.home[1])
+    }
+
+    /// Indices of all objects.
+    pub fn indices(&self) -> impl Iterator<Item = ObjIdx> + '_ {
+        (0..self.len() as u32).map(ObjIdx)
+    }
+}
+
+/// The JSON Schema of the scene format, pretty-printed with a trailing newline
+/// (the content of `scenes/scene.schema.json`).
+pub fn scene_schema_json() -> String {
+    let schema = schemars::schema_for!(SceneDoc);
+    let mut s = serde_json::to_string_pretty(&schema).expect("schema serializes");
+    s.push('\n');
+    s
+}

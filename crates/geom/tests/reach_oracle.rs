@@ -1,0 +1,231 @@
+//! Exact reachability against a slow, obviously correct oracle: a fine pixel flood fill run
+//! twice, with every disc grown and shrunk by two pixels. Growing can only lose paths and
+//! shrinking can only add them, so `grown ⊆ exact ⊆ shrunk` must hold on every scene, and
+//! when the two bounds agree the exact answer must equal them.
+
+use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Side};
+use nalgebra::Point2;
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+
+const SEED: u64 = 0x5EED_0001;
+
+fn unit(r: &mut ChaCha8Rng) -> f64 {
+    (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Random C-space: physically disjoint discs on a table, dilated by a random gripper radius.
+fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
+    let w = 0.2 + 0.3 * unit(rng);
+    let d = 0.2 + 0.3 * unit(rng);
+    let g = 0.004 + 0.02 * unit(rng);
+    let n = 3 + (rng.next_u32() % 40) as usize;
+    let mut phys: Vec<(Point2<f64>, f64)> = Vec::new();
+    let mut tries = 0;
+    while phys.len() < n && tries < 5000 {
+        tries += 1;
+        let r = 0.008 + 0.02 * unit(rng);
+        let c = Point2::new(r + (w - 2.0 * r) * unit(rng), r + (d - 2.0 * r) * unit(rng));
+        if phys.iter().all(|(o, ro)| (o - c).norm() >= ro + r) {
+            phys.push((c, r));
+        }
+    }
+    let mut open = [false; 4];
+    while !open.iter().any(|&o| o) {
+        for o in open.iter_mut() {
+            *o = rng.next_u32() % 3 == 0;
+        }
+    }
+    let discs = phys.iter().map(|&(c, r)| Disc { c, r: r + g }).collect();
+    CSpace::from_parts(discs, w, d, open, ObjIdx(0))
+}
+
+/// Flood fill over pixel centres with every disc radius changed by `delta`. Returns, per
+/// disc, whether a reached pixel centre lies within `touch` of its (unchanged) circle and
+/// passes `accept`.
+fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64>, usize) -> bool) -> Vec<bool> {
+    let nx = (cs.width() / h).ceil() as usize;
+    let ny = (cs.depth() / h).ceil() as usize;
+    let at = |ix: usize, iy: usize| Point2::new(((ix as f64) + 0.5) * h, ((iy as f64) + 0.5) * h);
+    let mut blocked = vec![false; nx * ny];
+    for disc in cs.discs() {
+        let r = disc.r + delta;
+        let (x0, x1) = (((disc.c.x - r) / h).floor().max(0.0) as usize, (((disc.c.x + r) / h).ceil() as usize).min(nx));
+        let (y0, y1) = (((disc.c.y - r) / h).floor().max(0.0) as usize, (((disc.c.y + r) / h).ceil() as usize).min(ny));
+        for iy in y0..y1 {
+            for ix in x0..x1 {
+                if (at(ix, iy) - disc.c).norm() < r {
+                    blocked[iy * nx + ix] = true;
+                }
+            }
+        }
+    }
+    let mut seen = vec![false; nx * ny];
+    let mut stack = Vec::new();
+    let mut seed = |ix: usize, iy: usize, stack: &mut Vec<usize>| {
+        let k = iy * nx + ix;
+        if !blocked[k] && !seen[k] {
+            seen[k] = true;
+            stack.push(k);
+        }
+    };
+    for ix in 0..nx {
+        if cs.is_open(Side::Bottom) {
+            seed(ix, 0, &mut stack);
+        }
+        if cs.is_open(Side::Top) {
+            seed(ix, ny - 1, &mut stack);
+        }
+    }
+    for iy in 0..ny {
+        if cs.is_open(Side::Left) {
+            seed(0, iy, &mut stack);
+        }
+        if cs.is_open(Side::Right) {
+            seed(nx - 1, iy, &mut stack);
+        }
+    }
+    while let Some(k) = stack.pop() {
+        let (ix, iy) = (k % nx, k / nx);
+        let mut push = |j: usize| {
+            if !blocked[j] && !seen[j] {
+                seen[j] = true;
+                stack.push(j);
+            }
+        };
+        if ix > 0 {
+            push(k - 1);
+        }
+        if ix + 1 < nx {
+            push(k + 1);
+        }
+        if iy > 0 {
+            push(k - nx);
+        }
+        if iy + 1 < ny {
+            push(k + nx);
+        }
+    }
+    let mut touched = vec![false; cs.len()];
+    for (i, disc) in cs.discs().iter().enumerate() {
+        let r = disc.r + touch;
+        let (x0, x1) = (((disc.c.x - r) / h).floor().max(0.0) as usize, (((disc.c.x + r) / h).ceil() as usize).min(nx));
+        let (y0, y1) = (((disc.c.y - r) / h).floor().max(0.0) as usize, (((disc.c.y + r) / h).ceil() as usize).min(ny));
+        'px: for iy in y0..y1 {
+            for ix in x0..x1 {
+                let p = at(ix, iy);
+                if seen[iy * nx + ix] && (p - disc.c).norm() <= r && accept(p, i) {
+                    touched[i] = true;
+                    break 'px;
+                }
+            }
+        }
+    }
+    touched
+}
+
+#[test]
+fn exact_reachability_matches_pixel_oracle() {
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+    let h = 0.0004;
+    let (mut conclusive, mut scenes, mut unreachable_seen) = (0, 0, 0);
+    for case in 0..300 {
+        let cs = random_cspace(&mut rng);
+        scenes += 1;
+        let exact = reachability(&cs, &[]);
+        // Lower bound: grown world; the last straight step to the circle is checked exactly.
+        let lower = flood(&cs, h, 2.0 * h, 3.0 * h, |p, i| {
+            let c = cs.discs()[i];
+            let foot = c.c + (p - c.c).normalize() * c.r;
+            cs.discs().iter().enumerate().all(|(j, d)| j == i || d.segment_entry(&p, &foot).is_none())
+        });
+        // Upper bound: shrunk world, any reached pixel next to the circle.
+        let upper = flood(&cs, h, -2.0 * h, h, |_, _| true);
+        let mut agree = true;
+        for i in 0..cs.len() {
+            let e = exact.flags()[i];
+            assert!(!lower[i] || e, "case {case}: disc {i} reachable by the grown oracle but not exactly: {cs:?}");
+            assert!(!e || upper[i], "case {case}: disc {i} reachable exactly but not by the shrunk oracle: {cs:?}");
+            agree &= lower[i] == upper[i];
+            unreachable_seen += usize::from(!e);
+        }
+        conclusive += usize::from(agree);
+    }
+    // The bounds must be tight on most scenes, or this test would check little.
+    assert!(conclusive * 3 >= scenes * 2, "only {conclusive} of {scenes} scenes were conclusive");
+    assert!(unreachable_seen > 100, "scenes too sparse: only {unreachable_seen} unreachable discs");
+    eprintln!("{conclusive}/{scenes} conclusive, {unreachable_seen} unreachable discs");
+}
+
+#[test]
+fn removing_discs_only_adds_reachability() {
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED + 1);
+    for _ in 0..200 {
+        let cs = random_cspace(&mut rng);
+        let base = reachability(&cs, &[]);
+        let removed: Vec<bool> = (0..cs.len()).map(|_| rng.next_u32() % 4 == 0).collect();
+        let more = reachability(&cs, &removed);
+        for i in 0..cs.len() {
+            if removed[i] {
+                assert!(!more.flags()[i]);
+                continue;
+            } else {
+                assert!(!base.flags()[i] || more.flags()[i], "removing discs made disc {i} unreachable");
+            }
+        }
+        // Removing discs is the same as building the C-space without them.
+        let keep: Vec<usize> = (0..cs.len()).filter(|&i| !removed[i]).collect();
+        if keep.is_empty() {
+            continue;
+        }
+        let sub = CSpace::from_parts(
+            keep.iter().map(|&i| cs.discs()[i]).collect(),
+            cs.width(),
+            cs.depth(),
+            cs.open_flags(),
+            ObjIdx(0),
+        );
+        let sub_r = reachability(&sub, &[]);
+        for (k, &i) in keep.iter().enumerate() {
+            assert_eq!(sub_r.flags()[k], more.flags()[i]);
+        }
+    }
+}
+
+#[test]
+fn ring_encloses_target_until_a_ring_disc_is_removed() {
+    // Target at the centre of a ring of 8 overlapping discs, table open at the bottom.
+    let c = Point2::new(0.25, 0.25);
+    let mut discs = vec![Disc { c, r: 0.04 }];
+    for k in 0..8 {
+        let a = k as f64 * std::f64::consts::TAU / 8.0;
+        discs.push(Disc { c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.1, r: 0.045 });
+    }
+    let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
+    let r = reachability(&cs, &[]);
+    assert!(!r.is_reachable(ObjIdx(0)));
+    assert!((1..9).all(|i| r.is_reachable(ObjIdx(i))));
+    let mut removed = vec![false; 9];
+    removed[3] = true;
+    assert!(reachability(&cs, &removed).is_reachable(ObjIdx(0)));
+}
+
+#[test]
+fn island_inside_pocket_is_not_reachable() {
+    // A free pocket enclosed by a ring holds a floating island disc (a hole loop inside an
+    // enclosed component): neither the island nor the target may be reachable.
+    let c = Point2::new(0.25, 0.25);
+    let mut discs = vec![Disc { c: Point2::new(0.25, 0.30), r: 0.02 }, Disc { c: Point2::new(0.25, 0.20), r: 0.02 }];
+    for k in 0..12 {
+        let a = k as f64 * std::f64::consts::TAU / 12.0;
+        discs.push(Disc { c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.15, r: 0.045 });
+    }
+    // An island in the outer free space too.
+    discs.push(Disc { c: Point2::new(0.05, 0.05), r: 0.02 });
+    let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
+    let r = reachability(&cs, &[]);
+    assert!(!r.is_reachable(ObjIdx(0)));
+    assert!(!r.is_reachable(ObjIdx(1)));
+    assert!(r.is_reachable(ObjIdx(14)));
+    assert!((2..14).all(|i| r.is_reachable(ObjIdx(i))));
+}
