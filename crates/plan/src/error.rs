@@ -1,0 +1,22 @@
+//! The one error type of `declutter-plan`.
+
+/// Why a planner could not produce a plan.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The planner name is not known.
+    #[error("unknown planner '{0}' (expected min-rearrange, baseline or all)")]
+    UnknownPlanner(String),
+    /// No obstacle can be touched from an open side and the target cannot either.
+    #[error("no obstacle is reachable from an open side, so nothing can be relocated first")]
+    NoFrontier,
+    /// The router found no collision-free path to an object the plan must reach.
+    #[error("no collision-free path from home to object '{0}'")]
+    Unroutable(String),
+    /// The baseline's straight segment from home to the target crosses a wall.
+    #[error("the straight segment from home to the target crosses the {0} wall")]
+    CrossesWall(String),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;

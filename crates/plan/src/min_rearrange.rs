@@ -1,0 +1,146 @@
+//! MINREARRANGE (Algorithms 1 and 2 of the paper), in `O(N log N)`.
+//!
+//! The frontier `T` is the set of obstacles reachable with nothing removed (exact
+//! reachability). `G` is the Delaunay graph of all centroids, the dual of their Voronoi
+//! diagram. `P*` minimises `(hops, Euclidean length of the centroid polyline)`
+//! lexicographically over every `t ∈ T` and every path target → t in `G`. Where the paper
+//! runs one BFS per `t` (`O(N³)` overall), one Dijkstra from the target on the lexicographic
+//! cost stops at the first frontier vertex it settles, which is the optimum over all of
+//! `T` at once. Among equal-hop paths it finds the shortest, not just whichever a BFS
+//! happens to return, so its `P*` is never longer than the paper's.
+
+use crate::error::{Error, Result};
+use crate::plan::{path_hits, polyline_length, Plan};
+use crate::Planner;
+use declutter_geom::{reachability, route_to_disc, CSpace, DelaunayGraph, ObjIdx, Scene};
+use nalgebra::Point2;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// The minimum-relocation planner of the paper.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MinRearrange;
+
+#[derive(Clone, Copy, PartialEq)]
+struct Key {
+    hops: u32,
+    len: f64,
+    v: u32,
+}
+impl Eq for Key {}
+impl Ord for Key {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Reversed for a min-heap.
+        o.hops.cmp(&self.hops).then(o.len.total_cmp(&self.len)).then(o.v.cmp(&self.v))
+    }
+}
+impl PartialOrd for Key {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// The optimal chain `P*` from `source` to the nearest vertex flagged in `frontier`, as
+/// vertices source first, with its hop count and length; `None` if no frontier vertex is
+/// connected to `source`.
+///
+/// Minimises `(hops, Euclidean length)` lexicographically; exact ties go to the path whose
+/// end vertex has the lower index.
+pub fn min_hop_path(
+    graph: &DelaunayGraph,
+    points: &[Point2<f64>],
+    source: ObjIdx,
+    frontier: &[bool],
+) -> Option<(Vec<ObjIdx>, u32, f64)> {
+    let n = graph.len();
+    let mut best: Vec<(u32, f64)> = vec![(u32::MAX, f64::INFINITY); n];
+    let mut prev: Vec<u32> = vec![u32::MAX; n];
+    let mut done = vec![false; n];
+    let mut heap = BinaryHeap::new();
+    best[source.index()] = (0, 0.0);
+    heap.push(Key { hops: 0, len: 0.0, v: source.0 });
+    while let Some(Key { hops, len, v }) = heap.pop() {
+        let u = v as usize;
+        if done[u] {
+            continue;
+        }
+        done[u] = true;
+        if u != source.index() && frontier[u] {
+            let mut chain = vec![ObjIdx(v)];
+            let mut cur = u;
+            while prev[cur] != u32::MAX {
+                cur = prev[cur] as usize;
+                chain.push(ObjIdx(cur as u32));
+            }
+            chain.reverse();
+            return Some((chain, hops, len));
+        }
+        for w in graph.neighbours(ObjIdx(v)) {
+            let k = w.index();
+            if done[k] {
+                continue;
+            }
+            let cand = (hops + 1, len + (points[k] - points[u]).norm());
+            let cur = best[k];
+            if cand.0 < cur.0 || (cand.0 == cur.0 && cand.1 < cur.1) {
+                best[k] = cand;
+                prev[k] = v;
+                heap.push(Key { hops: cand.0, len: cand.1, v: w.0 });
+            }
+        }
+    }
+    None
+}
+
+impl Planner for MinRearrange {
+    fn name(&self) -> &'static str {
+        "min-rearrange"
+    }
+
+    /// Relocations are `P*` without the target, outermost first. The path is the router's
+    /// collision-free path from `home` to the first relocated obstacle, then the centroids
+    /// of the relocated obstacles outermost first, then the target's centroid (the paper's
+    /// experiment). If the target is reachable as it is, nothing is relocated and the path is
+    /// the router's path to the target.
+    ///
+    /// # Errors
+    /// [`Error::NoFrontier`] when no obstacle is reachable; [`Error::Unroutable`] if the
+    /// router cannot reach the first obstacle (which reachability says it can).
+    fn plan(&self, scene: &Scene) -> Result<Plan> {
+        let cs = CSpace::new(scene);
+        let target = scene.target();
+        let reach = reachability(&cs, &[]);
+        let home = scene.home();
+        let route = |goal: ObjIdx| route_to_disc(&cs, &[], home, goal).ok_or_else(|| Error::Unroutable(scene.id(goal).into()));
+        if reach.is_reachable(target) {
+            let r = route(target)?;
+            return Ok(finish(self.name(), &cs, Vec::new(), r.points, target));
+        }
+        let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
+        let graph = DelaunayGraph::new(&points);
+        let (chain, _, _) = min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
+        // chain = target, ..., t: relocate from t inward.
+        let relocations: Vec<ObjIdx> = chain[1..].iter().rev().copied().collect();
+        let first = relocations[0];
+        let mut path = route(first)?.points;
+        path.extend(relocations.iter().map(|&o| points[o.index()]));
+        path.push(points[target.index()]);
+        Ok(finish(self.name(), &cs, relocations, path, target))
+    }
+}
+
+fn finish(name: &'static str, cs: &CSpace, relocations: Vec<ObjIdx>, path: Vec<Point2<f64>>, target: ObjIdx) -> Plan {
+    let mut skip = vec![false; cs.len()];
+    skip[target.index()] = true;
+    for &o in &relocations {
+        skip[o.index()] = true;
+    }
+    Plan {
+        planner: name,
+        hops: relocations.len(),
+        predicted_collisions: path_hits(cs, &path, &skip),
+        path_length: polyline_length(&path),
+        path,
+        relocations,
+    }
+}

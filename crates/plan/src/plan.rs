@@ -1,0 +1,83 @@
+//! The planners' common output.
+
+use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
+use nalgebra::Point2;
+
+/// A rearrangement plan: which obstacles to relocate, in order, and the gripper's path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Name of the planner that made it (`min-rearrange`, `baseline`).
+    pub planner: &'static str,
+    /// Obstacles to relocate, first to last (outermost first).
+    pub relocations: Vec<ObjIdx>,
+    /// The gripper point's path as a polyline, starting at `home`.
+    pub path: Vec<Point2<f64>>,
+    /// Links in the chain of objects from the first relocated obstacle to the target
+    /// (equal to the number of relocations; 0 when the target is reachable as it is).
+    pub hops: usize,
+    /// Length of `path`, metres.
+    pub path_length: f64,
+    /// Obstacles neither relocated nor the target whose C-space disc interior the path
+    /// enters, in order of first entry.
+    pub predicted_collisions: Vec<ObjIdx>,
+}
+
+/// What [`Plan::check`] finds when it replays a plan geometrically.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Check {
+    /// Relocations (by position in the plan) that are not reachable when their turn comes,
+    /// with everything before them removed.
+    pub unreachable_steps: Vec<usize>,
+    /// Whether the target is reachable once every relocation is done.
+    pub target_reachable: bool,
+}
+
+impl Check {
+    /// A plan is feasible when every relocation and then the target can be touched in turn.
+    pub fn feasible(&self) -> bool {
+        self.unreachable_steps.is_empty() && self.target_reachable
+    }
+}
+
+impl Plan {
+    /// Replay the relocations with exact reachability: each must be touchable with the ones
+    /// before it removed, and the target at the end.
+    pub fn check(&self, scene: &Scene) -> Check {
+        let cs = CSpace::new(scene);
+        let mut removed = vec![false; cs.len()];
+        let mut unreachable_steps = Vec::new();
+        for (k, &o) in self.relocations.iter().enumerate() {
+            if !reachability(&cs, &removed).is_reachable(o) {
+                unreachable_steps.push(k);
+            }
+            removed[o.index()] = true;
+        }
+        let target_reachable = reachability(&cs, &removed).is_reachable(scene.target());
+        Check { unreachable_steps, target_reachable }
+    }
+
+    /// The ids of the relocated objects, in order.
+    pub fn relocation_ids<'s>(&self, scene: &'s Scene) -> Vec<&'s str> {
+        self.relocations.iter().map(|&i| scene.id(i)).collect()
+    }
+}
+
+/// Length of a polyline.
+pub fn polyline_length(path: &[Point2<f64>]) -> f64 {
+    path.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+}
+
+/// Discs not in `skip` whose interior `path` enters, in order of first entry along the path.
+pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &[bool]) -> Vec<ObjIdx> {
+    let mut seen = vec![false; cs.len()];
+    let mut out = Vec::new();
+    for w in path.windows(2) {
+        for (_, i) in cs.segment_hits(&w[0], &w[1], skip) {
+            if !seen[i.index()] {
+                seen[i.index()] = true;
+                out.push(i);
+            }
+        }
+    }
+    out
+}

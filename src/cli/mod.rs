@@ -1,0 +1,75 @@
+//! Subcommands, one file each.
+
+mod gen;
+mod output;
+mod plan;
+mod schema;
+mod validate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Plan the retrieval of a target from dense 2D clutter.
+#[derive(Debug, Parser)]
+#[command(name = "declutter", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Plan with one planner or all of them and print the plan.
+    Plan(plan::Args),
+    /// Generate a dense random scene (paper Section V.B).
+    Gen(gen::Args),
+    /// Validate a scene file and print a one-line summary.
+    Validate(validate::Args),
+    /// Print the JSON Schema of the scene format.
+    Schema,
+}
+
+/// An error caused by the user's input (exit code 2), as opposed to a failure (exit 1).
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Exit code for an error: 2 for bad input, 1 otherwise.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.downcast_ref::<declutter_geom::Error>().is_some() || e.downcast_ref::<InputError>().is_some() {
+        2
+    } else {
+        1
+    }
+}
+
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Plan(a) => plan::run(a),
+        Command::Gen(a) => gen::run(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Schema => schema::run(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}

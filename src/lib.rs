@@ -1,0 +1,13 @@
+//! # declutter
+//!
+//! Plan how a robot retrieves a target object from dense 2D clutter by relocating as few
+//! obstacles as possible. This facade re-exports the workspace crates:
+//!
+//! - [`geom`] (`declutter-geom`): scene model, C-space, Delaunay graph, exact reachability,
+//!   router, scene generator.
+//! - [`plan`] (`declutter-plan`): the planners and their common [`plan::Plan`].
+//!
+//! The `declutter` binary is the command-line front end (see the README).
+
+pub use declutter_geom as geom;
+pub use declutter_plan as plan;
