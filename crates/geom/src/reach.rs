@@ -11,7 +11,10 @@
 //! piece it hits, which bounds the same component.
 //!
 //! A kept disc is *reachable* when one of its arcs lies on a loop of a component that also
-//! has a piece on an open side. Vertices are identified symbolically (which two circles,
+//! has a piece on an open side, or when part of its circle beyond an open side's line is
+//! outside every other kept disc: beyond an open side nothing but discs blocks the gripper
+//! (every point there outside the discs connects straight outward to `home`), so an object
+//! whose C-space disc pokes out past an open edge can be touched from outside the table. Vertices are identified symbolically (which two circles,
 //! which of their two intersections), not by coordinates, so the linking is exact whenever
 //! no two boundaries are within rounding of tangency; scenes whose gaps are ≥ 1 µm away from
 //! tangency are handled exactly.
@@ -136,6 +139,8 @@ impl Reachability {
 #[derive(Debug, Clone)]
 pub struct FreeBoundary {
     pieces: Vec<Piece>,
+    /// Discs with a free arc beyond an open side (touchable from outside the table).
+    exterior: Vec<bool>,
     /// Loops as lists of piece indices.
     loops: Vec<Vec<u32>>,
     /// Component id of each loop.
@@ -164,6 +169,7 @@ impl FreeBoundary {
         });
 
         let mut pieces: Vec<Piece> = Vec::new();
+        let mut exterior = vec![false; n];
         // Circle arcs.
         for i in 0..n {
             if !kept[i] {
@@ -200,6 +206,7 @@ impl FreeBoundary {
             if all_blocked {
                 continue;
             }
+            let n_cc = iv.len();
             for side in Side::ALL {
                 let h = inside_distance(cs, side, &di.c);
                 if h >= di.r {
@@ -220,41 +227,22 @@ impl FreeBoundary {
                     hi_key: VKey::CircleSide(i as u32, s, !lo_high),
                 });
             }
-            if all_blocked || iv.iter().any(|b| b.hi - b.lo >= TAU) {
+            if all_blocked {
                 continue;
             }
-            if iv.is_empty() {
-                pieces.push(Piece { geom: PieceGeom::Arc { disc: i as u32, a0: 0.0, a1: TAU }, start: None, end: None });
-                continue;
-            }
-            let mut m = merge_sorted(iv);
-            // Wrap: intervals running past 2π swallow those at the start.
-            let mut first = 0;
-            while m.len() - first > 1 {
-                let last = m[m.len() - 1];
-                let f = m[first];
-                if last.hi - TAU >= f.lo {
-                    let l = m.last_mut().expect("non-empty");
-                    if f.hi + TAU > l.hi {
-                        l.hi = f.hi + TAU;
-                        l.hi_key = f.hi_key;
+            // The parts of the circle beyond an open side face the outside of the table,
+            // where nothing but other discs blocks the gripper: touchable if any is free.
+            let gaps_cc = circle_gaps(iv[..n_cc].to_vec());
+            for b in &iv[n_cc..] {
+                if let (Some(gaps), true) = (&gaps_cc, self_open_side(cs, b)) {
+                    if gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)) {
+                        exterior[i] = true;
                     }
-                    first += 1;
-                } else {
-                    break;
                 }
             }
-            let m = &m[first..];
-            let last = m[m.len() - 1];
-            if last.hi - TAU >= m[0].lo {
-                continue; // fully covered
-            }
-            for k in 0..m.len() {
-                let (g0, k0) = (m[k].hi, m[k].hi_key);
-                let (g1, k1) = if k + 1 < m.len() { (m[k + 1].lo, m[k + 1].lo_key) } else { (m[0].lo + TAU, m[0].lo_key) };
-                if g1 > g0 {
-                    pieces.push(Piece { geom: PieceGeom::Arc { disc: i as u32, a0: g0, a1: g1 }, start: Some(k1), end: Some(k0) });
-                }
+            let Some(gaps) = circle_gaps(iv) else { continue };
+            for (g0, g1, k0, k1) in gaps {
+                pieces.push(Piece { geom: PieceGeom::Arc { disc: i as u32, a0: g0, a1: g1 }, start: k1, end: k0 });
             }
         }
         // Table sides.
@@ -313,7 +301,7 @@ impl FreeBoundary {
             }
         }
 
-        let mut fb = FreeBoundary { pieces, loops: Vec::new(), component: Vec::new(), ncomp: 0, discs, open: cs.open_flags() };
+        let mut fb = FreeBoundary { pieces, exterior, loops: Vec::new(), component: Vec::new(), ncomp: 0, discs, open: cs.open_flags() };
         fb.link();
         fb.join_holes();
         fb
@@ -552,7 +540,7 @@ impl FreeBoundary {
                 entry[self.component[l] as usize] = true;
             }
         }
-        let mut touchable = vec![false; self.discs.len()];
+        let mut touchable = self.exterior.clone();
         for (l, lp) in self.loops.iter().enumerate() {
             if entry[self.component[l] as usize] {
                 for &k in lp {
@@ -564,6 +552,63 @@ impl FreeBoundary {
         }
         Reachability { touchable }
     }
+}
+
+/// The free CCW arcs `(a0, a1, key at a0, key at a1)` of a circle with the given blocked
+/// intervals; `None` when it is fully covered. With nothing blocked, one full-circle arc
+/// without end keys.
+fn circle_gaps(iv: Vec<Blocked>) -> Option<Vec<(f64, f64, Option<VKey>, Option<VKey>)>> {
+    if iv.iter().any(|b| b.hi - b.lo >= TAU) {
+        return None;
+    }
+    if iv.is_empty() {
+        return Some(vec![(0.0, TAU, None, None)]);
+    }
+    let mut m = merge_sorted(iv);
+    // Wrap: intervals running past 2π swallow those at the start.
+    let mut first = 0;
+    while m.len() - first > 1 {
+        let last = m[m.len() - 1];
+        let f = m[first];
+        if last.hi - TAU >= f.lo {
+            let l = m.last_mut().expect("non-empty");
+            if f.hi + TAU > l.hi {
+                l.hi = f.hi + TAU;
+                l.hi_key = f.hi_key;
+            }
+            first += 1;
+        } else {
+            break;
+        }
+    }
+    let m = &m[first..];
+    let last = m[m.len() - 1];
+    if last.hi - TAU >= m[0].lo {
+        return None;
+    }
+    let mut out = Vec::with_capacity(m.len());
+    for k in 0..m.len() {
+        let (g0, k0) = (m[k].hi, m[k].hi_key);
+        let (g1, k1) = if k + 1 < m.len() { (m[k + 1].lo, m[k + 1].lo_key) } else { (m[0].lo + TAU, m[0].lo_key) };
+        if g1 > g0 {
+            out.push((g0, g1, Some(k0), Some(k1)));
+        }
+    }
+    Some(out)
+}
+
+/// Whether a circle's blocked interval comes from an open side.
+fn self_open_side(cs: &CSpace, b: &Blocked) -> bool {
+    match b.lo_key {
+        VKey::CircleSide(_, s, _) => cs.is_open(Side::ALL[s as usize]),
+        _ => false,
+    }
+}
+
+/// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (angles may exceed 2π) share a stretch of
+/// positive length.
+fn arcs_overlap(a0: f64, a1: f64, b0: f64, b1: f64) -> bool {
+    [-2.0 * TAU, -TAU, 0.0, TAU, 2.0 * TAU].iter().any(|&sh| a0.max(b0 + sh) < a1.min(b1 + sh))
 }
 
 /// Whether angle `t` lies in the CCW interval `[a0, a1]` (`a0 ≥ 0`, `a1 − a0 ≤ 2π`).

@@ -40,18 +40,34 @@ fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
     CSpace::from_parts(discs, w, d, open, ObjIdx(0))
 }
 
-/// Flood fill over pixel centres with every disc radius changed by `delta`. Returns, per
-/// disc, whether a reached pixel centre lies within `touch` of its (unchanged) circle and
-/// passes `accept`.
+/// Flood fill over pixel centres with every disc radius changed by `delta`. The grid covers
+/// the table plus a margin beyond every side; beyond an open side the margin is free (only
+/// discs block), beyond a wall it is solid. The flood starts from the grid's outer frame.
+/// Returns, per disc, whether a reached pixel centre lies within `touch` of its (unchanged)
+/// circle and passes `accept`.
 fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64>, usize) -> bool) -> Vec<bool> {
-    let nx = (cs.width() / h).ceil() as usize;
-    let ny = (cs.depth() / h).ceil() as usize;
-    let at = |ix: usize, iy: usize| Point2::new(((ix as f64) + 0.5) * h, ((iy as f64) + 0.5) * h);
+    let margin = cs.discs().iter().map(|d| d.r).fold(0.0, f64::max) + 4.0 * h;
+    let (ox, oy) = (-margin, -margin);
+    let nx = ((cs.width() + 2.0 * margin) / h).ceil() as usize;
+    let ny = ((cs.depth() + 2.0 * margin) / h).ceil() as usize;
+    let at = |ix: usize, iy: usize| Point2::new(ox + ((ix as f64) + 0.5) * h, oy + ((iy as f64) + 0.5) * h);
+    let (w, d) = (cs.width(), cs.depth());
     let mut blocked = vec![false; nx * ny];
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let p = at(ix, iy);
+            let inside = p.x >= 0.0 && p.x <= w && p.y >= 0.0 && p.y <= d;
+            let beyond_open = (p.y < 0.0 && cs.is_open(Side::Bottom))
+                || (p.y > d && cs.is_open(Side::Top))
+                || (p.x < 0.0 && cs.is_open(Side::Left))
+                || (p.x > w && cs.is_open(Side::Right));
+            blocked[iy * nx + ix] = !inside && !beyond_open;
+        }
+    }
     for disc in cs.discs() {
         let r = disc.r + delta;
-        let (x0, x1) = (((disc.c.x - r) / h).floor().max(0.0) as usize, (((disc.c.x + r) / h).ceil() as usize).min(nx));
-        let (y0, y1) = (((disc.c.y - r) / h).floor().max(0.0) as usize, (((disc.c.y + r) / h).ceil() as usize).min(ny));
+        let (x0, x1) = ((((disc.c.x - r - ox) / h).floor().max(0.0)) as usize, (((disc.c.x + r - ox) / h).ceil() as usize).min(nx));
+        let (y0, y1) = ((((disc.c.y - r - oy) / h).floor().max(0.0)) as usize, (((disc.c.y + r - oy) / h).ceil() as usize).min(ny));
         for iy in y0..y1 {
             for ix in x0..x1 {
                 if (at(ix, iy) - disc.c).norm() < r {
@@ -62,27 +78,13 @@ fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64
     }
     let mut seen = vec![false; nx * ny];
     let mut stack = Vec::new();
-    let mut seed = |ix: usize, iy: usize, stack: &mut Vec<usize>| {
-        let k = iy * nx + ix;
-        if !blocked[k] && !seen[k] {
-            seen[k] = true;
-            stack.push(k);
-        }
-    };
-    for ix in 0..nx {
-        if cs.is_open(Side::Bottom) {
-            seed(ix, 0, &mut stack);
-        }
-        if cs.is_open(Side::Top) {
-            seed(ix, ny - 1, &mut stack);
-        }
-    }
     for iy in 0..ny {
-        if cs.is_open(Side::Left) {
-            seed(0, iy, &mut stack);
-        }
-        if cs.is_open(Side::Right) {
-            seed(nx - 1, iy, &mut stack);
+        for ix in 0..nx {
+            let k = iy * nx + ix;
+            if (ix == 0 || iy == 0 || ix == nx - 1 || iy == ny - 1) && !blocked[k] {
+                seen[k] = true;
+                stack.push(k);
+            }
         }
     }
     while let Some(k) = stack.pop() {
@@ -109,8 +111,8 @@ fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64
     let mut touched = vec![false; cs.len()];
     for (i, disc) in cs.discs().iter().enumerate() {
         let r = disc.r + touch;
-        let (x0, x1) = (((disc.c.x - r) / h).floor().max(0.0) as usize, (((disc.c.x + r) / h).ceil() as usize).min(nx));
-        let (y0, y1) = (((disc.c.y - r) / h).floor().max(0.0) as usize, (((disc.c.y + r) / h).ceil() as usize).min(ny));
+        let (x0, x1) = ((((disc.c.x - r - ox) / h).floor().max(0.0)) as usize, (((disc.c.x + r - ox) / h).ceil() as usize).min(nx));
+        let (y0, y1) = ((((disc.c.y - r - oy) / h).floor().max(0.0)) as usize, (((disc.c.y + r - oy) / h).ceil() as usize).min(ny));
         'px: for iy in y0..y1 {
             for ix in x0..x1 {
                 let p = at(ix, iy);
@@ -137,7 +139,13 @@ fn exact_reachability_matches_pixel_oracle() {
         let lower = flood(&cs, h, 2.0 * h, 3.0 * h, |p, i| {
             let c = cs.discs()[i];
             let foot = c.c + (p - c.c).normalize() * c.r;
-            cs.discs().iter().enumerate().all(|(j, d)| j == i || d.segment_entry(&p, &foot).is_none())
+            let (w, d) = (cs.width(), cs.depth());
+            let allowed = (foot.x >= 0.0 && foot.x <= w && foot.y >= 0.0 && foot.y <= d)
+                || (foot.y < 0.0 && cs.is_open(Side::Bottom))
+                || (foot.y > d && cs.is_open(Side::Top))
+                || (foot.x < 0.0 && cs.is_open(Side::Left))
+                || (foot.x > w && cs.is_open(Side::Right));
+            allowed && cs.discs().iter().enumerate().all(|(j, d)| j == i || d.segment_entry(&p, &foot).is_none())
         });
         // Upper bound: shrunk world, any reached pixel next to the circle.
         let upper = flood(&cs, h, -2.0 * h, h, |_, _| true);
