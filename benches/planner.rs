@@ -1,1 +1,75 @@
-fn main() {}
+//! Planner benchmarks: the paper's Table I sizes (N = 10..100) and large scenes (10³..10⁵).
+//!
+//! Run with `cargo bench --bench planner`. Scenes come from the seeded generator (paper
+//! setting: diameters 3.5–5 cm, gripper radius 2 cm, open at the bottom), on a table scaled
+//! so that the obstacles fit (0.5 m × 0.5 m up to N ≈ 60).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use declutter::geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, Scene};
+use declutter::plan::{min_hop_path, Baseline, MinRearrange, Planner};
+use nalgebra::Point2;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn scene(n: usize) -> Scene {
+    let mut p = GenParams::paper(n as u64, n);
+    let side = (0.078 * (n as f64).sqrt()).max(0.5);
+    (p.width, p.depth) = (side, side);
+    Scene::new(generate(&p).expect("generator")).expect("valid scene")
+}
+
+fn table_one(c: &mut Criterion) {
+    let mut g = c.benchmark_group("table1");
+    g.measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500));
+    for n in (10..=100).step_by(10) {
+        let s = scene(n);
+        let cs = CSpace::new(&s);
+        let pts: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
+        let frontier = reachability(&cs, &[]);
+        g.bench_with_input(BenchmarkId::new("core_delaunay_search", n), &n, |b, _| {
+            b.iter(|| {
+                let graph = DelaunayGraph::new(black_box(&pts));
+                min_hop_path(&graph, &pts, s.target(), frontier.flags())
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("frontier_plus_core", n), &n, |b, _| {
+            b.iter(|| {
+                let cs = CSpace::new(black_box(&s));
+                let t = reachability(&cs, &[]);
+                let graph = DelaunayGraph::new(&pts);
+                min_hop_path(&graph, &pts, s.target(), t.flags())
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
+            b.iter(|| MinRearrange.plan(black_box(&s)).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("baseline_plan", n), &n, |b, _| {
+            b.iter(|| Baseline.plan(black_box(&s)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn large(c: &mut Criterion) {
+    let mut g = c.benchmark_group("large");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_millis(500));
+    for n in [1_000usize, 10_000, 100_000] {
+        let s = scene(n);
+        g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
+            b.iter(|| MinRearrange.plan(black_box(&s)).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("frontier", n), &n, |b, _| {
+            b.iter(|| reachability(&CSpace::new(black_box(&s)), &[]))
+        });
+        g.bench_with_input(BenchmarkId::new("baseline_plan", n), &n, |b, _| {
+            b.iter(|| Baseline.plan(black_box(&s)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, table_one, large);
+criterion_main!(benches);

@@ -1,5 +1,7 @@
 //! End-to-end tests of the real `declutter` binary.
 
+#![allow(clippy::needless_range_loop)]
+
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -56,11 +58,25 @@ fn expect_bad(dir: &Path, tag: &str, text: &str, needle: &str) {
     for cmd in ["validate", "plan"] {
         let o = run(&[cmd, p.to_str().unwrap()]);
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{tag}/{cmd}: exit code; stderr: {err}");
-        assert!(err.contains(needle), "{tag}/{cmd}: expected '{needle}' in: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{tag}/{cmd}: not one line: {err}");
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{tag}/{cmd}: exit code; stderr: {err}"
+        );
+        assert!(
+            err.contains(needle),
+            "{tag}/{cmd}: expected '{needle}' in: {err}"
+        );
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{tag}/{cmd}: not one line: {err}"
+        );
         assert!(!err.contains("panicked"), "{tag}/{cmd}: panic: {err}");
-        assert!(stdout(&o).is_empty(), "{tag}/{cmd}: printed output on error");
+        assert!(
+            stdout(&o).is_empty(),
+            "{tag}/{cmd}: printed output on error"
+        );
     }
 }
 
@@ -80,32 +96,138 @@ fn bad_inputs_get_one_line_errors_and_exit_2() {
     expect_bad(&d, "empty", "  \n", "is empty");
     expect_bad(&d, "badjson", "{ \"name\": ", "invalid scene JSON");
     expect_bad(&d, "notjson", "hello", "invalid scene JSON");
-    expect_bad(&d, "unknown-field", &edit(|v| v["colour"] = json!("red")), "unknown field `colour`");
-    expect_bad(&d, "unknown-obj-field", &edit(|v| v["objects"][1]["mass"] = json!(1.0)), "unknown field `mass`");
-    expect_bad(&d, "no-target", &edit(|v| v["objects"][0]["target"] = json!(false)), "no object has");
-    expect_bad(&d, "two-targets", &edit(|v| v["objects"][1]["target"] = json!(true)), "'target' and 'o1' both");
-    expect_bad(&d, "dup-id", &edit(|v| v["objects"][2]["id"] = json!("o1")), "duplicate object id 'o1'");
-    expect_bad(&d, "empty-id", &edit(|v| v["objects"][2]["id"] = json!("")), "objects[2].id must not be empty");
-    expect_bad(&d, "huge-number", &edit(|v| v["objects"][1]["pos"] = json!([1.0, 1.0])).replace("[\n        1.0,", "[\n        1e999,"), "invalid scene JSON");
-    expect_bad(&d, "zero-radius", &edit(|v| v["objects"][1]["radius"] = json!(0.0)), "objects[1].radius (object 'o1') must be > 0");
-    expect_bad(&d, "neg-radius", &edit(|v| v["objects"][2]["radius"] = json!(-0.01)), "objects[2].radius (object 'o2') must be > 0");
-    expect_bad(&d, "gripper-radius", &edit(|v| v["gripper"]["radius"] = json!(0.0)), "gripper.radius must be > 0");
-    expect_bad(&d, "off-table", &edit(|v| v["objects"][2]["pos"] = json!([0.01, 0.3])), "object 'o2'");
-    expect_bad(&d, "off-table-far", &edit(|v| v["objects"][2]["pos"] = json!([0.3, 0.49])), "not fully on the");
-    expect_bad(&d, "overlap", &edit(|v| v["objects"][1]["pos"] = json!([0.25, 0.25])), "objects 'target' and 'o1' overlap");
-    expect_bad(&d, "no-open", &edit(|v| v["table"]["open"] = json!([])), "table.open is empty");
-    expect_bad(&d, "unknown-side", &edit(|v| v["table"]["open"] = json!(["front"])), "unknown variant `front`");
-    expect_bad(&d, "dup-side", &edit(|v| v["table"]["open"] = json!(["bottom", "bottom"])), "lists side 'bottom' twice");
-    expect_bad(&d, "home-inside", &edit(|v| v["gripper"]["home"] = json!([0.25, 0.1])), "is on or inside the table");
-    expect_bad(&d, "home-walled", &edit(|v| v["gripper"]["home"] = json!([0.25, 0.6])), "not beyond an open side");
-    expect_bad(&d, "home-collides", &edit(|v| {
-        v["objects"][2]["pos"] = json!([0.25, 0.03]);
-        v["gripper"]["home"] = json!([0.25, -0.01]);
-    }), "collides with object 'o2'");
-    expect_bad(&d, "table-width", &edit(|v| v["table"]["width"] = json!(-1.0)), "table.width must be > 0");
-    expect_bad(&d, "missing-field", &edit(|v| {
-        v["objects"][1].as_object_mut().unwrap().remove("radius");
-    }), "missing field `radius`");
+    expect_bad(
+        &d,
+        "unknown-field",
+        &edit(|v| v["colour"] = json!("red")),
+        "unknown field `colour`",
+    );
+    expect_bad(
+        &d,
+        "unknown-obj-field",
+        &edit(|v| v["objects"][1]["mass"] = json!(1.0)),
+        "unknown field `mass`",
+    );
+    expect_bad(
+        &d,
+        "no-target",
+        &edit(|v| v["objects"][0]["target"] = json!(false)),
+        "no object has",
+    );
+    expect_bad(
+        &d,
+        "two-targets",
+        &edit(|v| v["objects"][1]["target"] = json!(true)),
+        "'target' and 'o1' both",
+    );
+    expect_bad(
+        &d,
+        "dup-id",
+        &edit(|v| v["objects"][2]["id"] = json!("o1")),
+        "duplicate object id 'o1'",
+    );
+    expect_bad(
+        &d,
+        "empty-id",
+        &edit(|v| v["objects"][2]["id"] = json!("")),
+        "objects[2].id must not be empty",
+    );
+    expect_bad(
+        &d,
+        "huge-number",
+        &edit(|v| v["objects"][1]["pos"] = json!([1.0, 1.0]))
+            .replace("[\n        1.0,", "[\n        1e999,"),
+        "invalid scene JSON",
+    );
+    expect_bad(
+        &d,
+        "zero-radius",
+        &edit(|v| v["objects"][1]["radius"] = json!(0.0)),
+        "objects[1].radius (object 'o1') must be > 0",
+    );
+    expect_bad(
+        &d,
+        "neg-radius",
+        &edit(|v| v["objects"][2]["radius"] = json!(-0.01)),
+        "objects[2].radius (object 'o2') must be > 0",
+    );
+    expect_bad(
+        &d,
+        "gripper-radius",
+        &edit(|v| v["gripper"]["radius"] = json!(0.0)),
+        "gripper.radius must be > 0",
+    );
+    expect_bad(
+        &d,
+        "off-table",
+        &edit(|v| v["objects"][2]["pos"] = json!([0.01, 0.3])),
+        "object 'o2'",
+    );
+    expect_bad(
+        &d,
+        "off-table-far",
+        &edit(|v| v["objects"][2]["pos"] = json!([0.3, 0.49])),
+        "not fully on the",
+    );
+    expect_bad(
+        &d,
+        "overlap",
+        &edit(|v| v["objects"][1]["pos"] = json!([0.25, 0.25])),
+        "objects 'target' and 'o1' overlap",
+    );
+    expect_bad(
+        &d,
+        "no-open",
+        &edit(|v| v["table"]["open"] = json!([])),
+        "table.open is empty",
+    );
+    expect_bad(
+        &d,
+        "unknown-side",
+        &edit(|v| v["table"]["open"] = json!(["front"])),
+        "unknown variant `front`",
+    );
+    expect_bad(
+        &d,
+        "dup-side",
+        &edit(|v| v["table"]["open"] = json!(["bottom", "bottom"])),
+        "lists side 'bottom' twice",
+    );
+    expect_bad(
+        &d,
+        "home-inside",
+        &edit(|v| v["gripper"]["home"] = json!([0.25, 0.1])),
+        "is on or inside the table",
+    );
+    expect_bad(
+        &d,
+        "home-walled",
+        &edit(|v| v["gripper"]["home"] = json!([0.25, 0.6])),
+        "not beyond an open side",
+    );
+    expect_bad(
+        &d,
+        "home-collides",
+        &edit(|v| {
+            v["objects"][2]["pos"] = json!([0.25, 0.03]);
+            v["gripper"]["home"] = json!([0.25, -0.01]);
+        }),
+        "collides with object 'o2'",
+    );
+    expect_bad(
+        &d,
+        "table-width",
+        &edit(|v| v["table"]["width"] = json!(-1.0)),
+        "table.width must be > 0",
+    );
+    expect_bad(
+        &d,
+        "missing-field",
+        &edit(|v| {
+            v["objects"][1].as_object_mut().unwrap().remove("radius");
+        }),
+        "missing field `radius`",
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -123,12 +245,26 @@ fn usage_errors_exit_2() {
 
 #[test]
 fn plan_json_has_the_documented_keys() {
-    let o = run(&["plan", &scene("paper-fig2.json"), "--planner", "all", "--json"]);
+    let o = run(&[
+        "plan",
+        &scene("paper-fig2.json"),
+        "--planner",
+        "all",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let arr = v.as_array().expect("an array for all");
     assert_eq!(arr.len(), 2);
-    let keys = ["planner", "relocations", "path", "hops", "path_length", "predicted_collisions", "plan_time_us"];
+    let keys = [
+        "planner",
+        "relocations",
+        "path",
+        "hops",
+        "path_length",
+        "predicted_collisions",
+        "plan_time_us",
+    ];
     for p in arr {
         let obj = p.as_object().unwrap();
         let mut got: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
@@ -145,7 +281,13 @@ fn plan_json_has_the_documented_keys() {
     assert_eq!(arr[0]["relocations"].as_array().unwrap().len(), 2);
     assert_eq!(arr[1]["relocations"].as_array().unwrap().len(), 5);
     // A single planner prints an object.
-    let o = run(&["plan", &scene("paper-fig1-shelf.json"), "--planner", "baseline", "--json"]);
+    let o = run(&[
+        "plan",
+        &scene("paper-fig1-shelf.json"),
+        "--planner",
+        "baseline",
+        "--json",
+    ]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["relocations"], json!(["c2r0", "c2r1", "c2r2", "c2r3"]));
 }
@@ -156,7 +298,10 @@ fn plan_summary_is_readable() {
     assert!(o.status.success());
     let s = stdout(&o);
     assert!(s.contains("min-rearrange  relocate 2 [c0r4, c1r4]"), "{s}");
-    assert!(s.contains("baseline       relocate 4 [c2r0, c2r1, c2r2, c2r3]"), "{s}");
+    assert!(
+        s.contains("baseline       relocate 4 [c2r0, c2r1, c2r2, c2r3]"),
+        "{s}"
+    );
 }
 
 #[test]
@@ -165,7 +310,10 @@ fn validate_prints_one_line() {
     assert!(o.status.success());
     let s = stdout(&o);
     assert_eq!(s.lines().count(), 1);
-    assert!(s.starts_with("ok: paper-fig2 (29 objects, target 'target'"), "{s}");
+    assert!(
+        s.starts_with("ok: paper-fig2 (29 objects, target 'target'"),
+        "{s}"
+    );
 }
 
 #[test]
@@ -176,7 +324,10 @@ fn gen_is_deterministic_and_matches_committed_scenes() {
         assert!(a.status.success());
         assert_eq!(a.stdout, b.stdout);
         let committed = std::fs::read(root().join("scenes").join(file)).unwrap();
-        assert_eq!(a.stdout, committed, "{file} drifted: regenerate with declutter gen --seed {seed} --obstacles {n}");
+        assert_eq!(
+            a.stdout, committed,
+            "{file} drifted: regenerate with declutter gen --seed {seed} --obstacles {n}"
+        );
     }
 }
 
@@ -184,21 +335,52 @@ fn gen_is_deterministic_and_matches_committed_scenes() {
 fn gen_writes_atomically_and_reports_unwritable_paths() {
     let d = tmpdir("gen");
     let out = d.join("s.json");
-    let o = run(&["gen", "--seed", "3", "--obstacles", "12", "--out", out.to_str().unwrap()]);
+    let o = run(&[
+        "gen",
+        "--seed",
+        "3",
+        "--obstacles",
+        "12",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v = run(&["validate", out.to_str().unwrap()]);
     assert!(v.status.success());
-    let names: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "temporary file left behind: {names:?}");
     let bad = d.join("no/such/dir/s.json");
-    let o = run(&["gen", "--seed", "3", "--obstacles", "12", "--out", bad.to_str().unwrap()]);
+    let o = run(&[
+        "gen",
+        "--seed",
+        "3",
+        "--obstacles",
+        "12",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("cannot write"), "{}", stderr(&o));
     assert!(!bad.exists());
     // Impossible parameters: exit 2, clear message.
-    let o = run(&["gen", "--seed", "3", "--obstacles", "2000", "--out", out.to_str().unwrap()]);
+    let o = run(&[
+        "gen",
+        "--seed",
+        "3",
+        "--obstacles",
+        "2000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("cannot generate scene"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cannot generate scene"),
+        "{}",
+        stderr(&o)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -207,5 +389,9 @@ fn schema_command_matches_committed_schema() {
     let o = run(&["schema"]);
     assert!(o.status.success());
     let committed = std::fs::read_to_string(root().join("scenes/scene.schema.json")).unwrap();
-    assert_eq!(stdout(&o), committed, "regenerate with: cargo run -- schema > scenes/scene.schema.json");
+    assert_eq!(
+        stdout(&o),
+        committed,
+        "regenerate with: cargo run -- schema > scenes/scene.schema.json"
+    );
 }

@@ -33,7 +33,9 @@ fn parse_table(s: &str) -> std::result::Result<(f64, f64), String> {
     let w: f64 = parts[0].trim().parse().map_err(|_| bad())?;
     let d: f64 = parts[1].trim().parse().map_err(|_| bad())?;
     if !(w.is_finite() && d.is_finite() && w > 0.0 && d > 0.0) {
-        return Err(format!("table sides must be positive and finite, got '{s}'"));
+        return Err(format!(
+            "table sides must be positive and finite, got '{s}'"
+        ));
     }
     Ok((w, d))
 }
@@ -42,7 +44,11 @@ pub fn run(a: Args) -> Result<()> {
     let mut p = GenParams::paper(a.seed, a.obstacles);
     (p.width, p.depth) = a.table;
     if !(a.gripper_radius.is_finite() && a.gripper_radius > 0.0) {
-        return Err(InputError(format!("--gripper-radius must be > 0, got {}", a.gripper_radius)).into());
+        return Err(InputError(format!(
+            "--gripper-radius must be > 0, got {}",
+            a.gripper_radius
+        ))
+        .into());
     }
     p.gripper_radius = a.gripper_radius;
     let doc = generate(&p)?;

@@ -43,7 +43,9 @@ impl std::error::Error for InputError {}
 
 /// Exit code for an error: 2 for bad input, 1 otherwise.
 fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.downcast_ref::<declutter_geom::Error>().is_some() || e.downcast_ref::<InputError>().is_some() {
+    if e.downcast_ref::<declutter_geom::Error>().is_some()
+        || e.downcast_ref::<InputError>().is_some()
+    {
         2
     } else {
         1

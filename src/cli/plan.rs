@@ -39,7 +39,11 @@ fn to_json<'a>(scene: &'a Scene, plan: &'a Plan, us: u64) -> PlanJson<'a> {
         path: plan.path.iter().map(|p| [p.x, p.y]).collect(),
         hops: plan.hops,
         path_length: plan.path_length,
-        predicted_collisions: plan.predicted_collisions.iter().map(|&i| scene.id(i)).collect(),
+        predicted_collisions: plan
+            .predicted_collisions
+            .iter()
+            .map(|&i| scene.id(i))
+            .collect(),
         plan_time_us: us,
     }
 }
@@ -49,7 +53,9 @@ pub fn planners(name: &str) -> Result<Vec<PlannerKind>> {
     if name == "all" {
         return Ok(PlannerKind::ALL.to_vec());
     }
-    PlannerKind::parse(name).map(|k| vec![k]).map_err(|e| InputError(e.to_string()).into())
+    PlannerKind::parse(name)
+        .map(|k| vec![k])
+        .map_err(|e| InputError(e.to_string()).into())
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -58,13 +64,22 @@ pub fn run(a: Args) -> Result<()> {
     let mut results = Vec::new();
     for k in kinds {
         let t0 = Instant::now();
-        let plan = k.plan(&scene).with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
+        let plan = k
+            .plan(&scene)
+            .with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
         let us = t0.elapsed().as_micros() as u64;
         results.push((plan, us));
     }
     if a.json {
-        let js: Vec<PlanJson> = results.iter().map(|(p, us)| to_json(&scene, p, *us)).collect();
-        let text = if a.planner == "all" { serde_json::to_string_pretty(&js)? } else { serde_json::to_string_pretty(&js[0])? };
+        let js: Vec<PlanJson> = results
+            .iter()
+            .map(|(p, us)| to_json(&scene, p, *us))
+            .collect();
+        let text = if a.planner == "all" {
+            serde_json::to_string_pretty(&js)?
+        } else {
+            serde_json::to_string_pretty(&js[0])?
+        };
         println!("{text}");
         return Ok(());
     }
@@ -81,12 +96,20 @@ pub fn run(a: Args) -> Result<()> {
         let feas = if check.feasible() {
             "feasible".to_string()
         } else if let Some(&k) = check.unreachable_steps.first() {
-            format!("NOT feasible: '{}' is not reachable at step {}", scene.id(p.relocations[k]), k + 1)
+            format!(
+                "NOT feasible: '{}' is not reachable at step {}",
+                scene.id(p.relocations[k]),
+                k + 1
+            )
         } else {
             "NOT feasible: the target stays unreachable".to_string()
         };
         let ids = p.relocation_ids(&scene);
-        let coll: Vec<&str> = p.predicted_collisions.iter().map(|&i| scene.id(i)).collect();
+        let coll: Vec<&str> = p
+            .predicted_collisions
+            .iter()
+            .map(|&i| scene.id(i))
+            .collect();
         println!(
             "{:<14} relocate {} [{}]  hops {}  path {:.3} m  predicted collisions {} [{}]  {}  ({} us)",
             p.planner,

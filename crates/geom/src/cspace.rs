@@ -67,21 +67,45 @@ impl CSpace {
     /// Dilate every object of `scene` by the gripper radius.
     pub fn new(scene: &Scene) -> CSpace {
         let g = scene.gripper_radius();
-        let discs = scene.indices().map(|i| Disc { c: scene.centre(i), r: scene.object(i).radius + g }).collect();
+        let discs = scene
+            .indices()
+            .map(|i| Disc {
+                c: scene.centre(i),
+                r: scene.object(i).radius + g,
+            })
+            .collect();
         let mut open = [false; 4];
         for s in Side::ALL {
             open[s.index()] = scene.is_open(s);
         }
-        CSpace { discs, width: scene.width(), depth: scene.depth(), open, target: scene.target() }
+        CSpace {
+            discs,
+            width: scene.width(),
+            depth: scene.depth(),
+            open,
+            target: scene.target(),
+        }
     }
 
     /// Build from raw parts (used by tests and generators).
     ///
     /// # Panics
     /// If `target` is out of range.
-    pub fn from_parts(discs: Vec<Disc>, width: f64, depth: f64, open: [bool; 4], target: ObjIdx) -> CSpace {
+    pub fn from_parts(
+        discs: Vec<Disc>,
+        width: f64,
+        depth: f64,
+        open: [bool; 4],
+        target: ObjIdx,
+    ) -> CSpace {
         assert!(target.index() < discs.len(), "target out of range");
-        CSpace { discs, width, depth, open, target }
+        CSpace {
+            discs,
+            width,
+            depth,
+            open,
+            target,
+        }
     }
 
     /// All discs, indexed like the scene's objects.
@@ -142,7 +166,12 @@ impl CSpace {
 
     /// Kept discs (not in `removed`) whose interior segment `a → b` enters, in order of
     /// first entry (ties by index).
-    pub fn segment_hits(&self, a: &Point2<f64>, b: &Point2<f64>, removed: &[bool]) -> Vec<(f64, ObjIdx)> {
+    pub fn segment_hits(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &[bool],
+    ) -> Vec<(f64, ObjIdx)> {
         let mut hits: Vec<(f64, ObjIdx)> = self
             .discs
             .iter()
@@ -161,16 +190,30 @@ mod tests {
 
     #[test]
     fn segment_entry_basics() {
-        let d = Disc { c: Point2::new(0.0, 0.0), r: 1.0 };
-        let t = d.segment_entry(&Point2::new(-2.0, 0.0), &Point2::new(2.0, 0.0)).unwrap();
+        let d = Disc {
+            c: Point2::new(0.0, 0.0),
+            r: 1.0,
+        };
+        let t = d
+            .segment_entry(&Point2::new(-2.0, 0.0), &Point2::new(2.0, 0.0))
+            .unwrap();
         assert!((t - 0.25).abs() < 1e-9);
         // Tangent segment grazes: no entry.
-        assert!(d.segment_entry(&Point2::new(-2.0, 1.0), &Point2::new(2.0, 1.0)).is_none());
+        assert!(d
+            .segment_entry(&Point2::new(-2.0, 1.0), &Point2::new(2.0, 1.0))
+            .is_none());
         // Starting inside.
-        assert_eq!(d.segment_entry(&Point2::new(0.0, 0.0), &Point2::new(2.0, 0.0)), Some(0.0));
+        assert_eq!(
+            d.segment_entry(&Point2::new(0.0, 0.0), &Point2::new(2.0, 0.0)),
+            Some(0.0)
+        );
         // Stopping before the disc.
-        assert!(d.segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.5, 0.0)).is_none());
+        assert!(d
+            .segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.5, 0.0))
+            .is_none());
         // Ending exactly on the boundary is not an entry.
-        assert!(d.segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.0, 0.0)).is_none());
+        assert!(d
+            .segment_entry(&Point2::new(-3.0, 0.0), &Point2::new(-1.0, 0.0))
+            .is_none());
     }
 }

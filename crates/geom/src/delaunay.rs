@@ -34,7 +34,10 @@ impl DelaunayGraph {
         let sites: Vec<Site> = points
             .iter()
             .enumerate()
-            .map(|(i, p)| Site { pos: spade::Point2::new(p.x, p.y), idx: i as u32 })
+            .map(|(i, p)| Site {
+                pos: spade::Point2::new(p.x, p.y),
+                idx: i as u32,
+            })
             .collect();
         let mut edges: Vec<(u32, u32)> = Vec::new();
         if n >= 2 {
@@ -83,18 +86,24 @@ impl DelaunayGraph {
 
     /// Neighbours of `i`, ascending.
     pub fn neighbours(&self, i: ObjIdx) -> impl Iterator<Item = ObjIdx> + '_ {
-        self.adj[self.start[i.index()] as usize..self.start[i.index() + 1] as usize].iter().map(|&j| ObjIdx(j))
+        self.adj[self.start[i.index()] as usize..self.start[i.index() + 1] as usize]
+            .iter()
+            .map(|&j| ObjIdx(j))
     }
 
     /// Whether `a` and `b` are adjacent.
     pub fn has_edge(&self, a: ObjIdx, b: ObjIdx) -> bool {
-        self.adj[self.start[a.index()] as usize..self.start[a.index() + 1] as usize].binary_search(&b.0).is_ok()
+        self.adj[self.start[a.index()] as usize..self.start[a.index() + 1] as usize]
+            .binary_search(&b.0)
+            .is_ok()
     }
 
     /// All undirected edges `(a, b)` with `a < b`, ascending.
     pub fn edges(&self) -> impl Iterator<Item = (ObjIdx, ObjIdx)> + '_ {
         (0..self.len() as u32).flat_map(move |a| {
-            self.neighbours(ObjIdx(a)).filter(move |b| b.0 > a).map(move |b| (ObjIdx(a), b))
+            self.neighbours(ObjIdx(a))
+                .filter(move |b| b.0 > a)
+                .map(move |b| (ObjIdx(a), b))
         })
     }
 }

@@ -60,7 +60,9 @@ pub enum Error {
     #[error("no object has \"target\": true (exactly one is required)")]
     NoTarget,
     /// More than one object has `"target": true`.
-    #[error("objects '{first}' and '{second}' both have \"target\": true (exactly one is required)")]
+    #[error(
+        "objects '{first}' and '{second}' both have \"target\": true (exactly one is required)"
+    )]
     TwoTargets {
         /// Id of the first target.
         first: String,

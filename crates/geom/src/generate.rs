@@ -87,22 +87,37 @@ const TRIES_PER_ANCHOR: usize = 30;
 pub fn generate(p: &GenParams) -> Result<SceneDoc> {
     let bad = |m: String| Err(Error::Generate(m));
     if !(p.width.is_finite() && p.depth.is_finite() && p.width > 0.0 && p.depth > 0.0) {
-        return bad(format!("table size must be positive, got {} x {}", p.width, p.depth));
+        return bad(format!(
+            "table size must be positive, got {} x {}",
+            p.width, p.depth
+        ));
     }
     if !(p.diameter.0 > 0.0 && p.diameter.1 >= p.diameter.0) {
-        return bad(format!("diameter range must satisfy 0 < min <= max, got {:?}", p.diameter));
+        return bad(format!(
+            "diameter range must satisfy 0 < min <= max, got {:?}",
+            p.diameter
+        ));
     }
     if !(p.gap.0 >= 0.0 && p.gap.1 >= p.gap.0) {
-        return bad(format!("gap range must satisfy 0 <= min <= max, got {:?}", p.gap));
+        return bad(format!(
+            "gap range must satisfy 0 <= min <= max, got {:?}",
+            p.gap
+        ));
     }
-    if !(p.gripper_radius > 0.0) {
-        return bad(format!("gripper radius must be > 0, got {}", p.gripper_radius));
+    if p.gripper_radius.is_nan() || p.gripper_radius <= 0.0 {
+        return bad(format!(
+            "gripper radius must be > 0, got {}",
+            p.gripper_radius
+        ));
     }
     if p.obstacles == 0 {
         return bad("at least one obstacle is needed to enclose the target".into());
     }
     if p.width < 2.0 * p.diameter.1 || p.depth < 2.0 * p.diameter.1 {
-        return bad(format!("table {} x {} is too small for objects of diameter up to {}", p.width, p.depth, p.diameter.1));
+        return bad(format!(
+            "table {} x {} is too small for objects of diameter up to {}",
+            p.width, p.depth, p.diameter.1
+        ));
     }
     let mut rng = Uniform(ChaCha8Rng::seed_from_u64(p.seed));
     let mut last_err = String::new();
@@ -112,7 +127,10 @@ pub fn generate(p: &GenParams) -> Result<SceneDoc> {
             Err(m) => last_err = m,
         }
     }
-    bad(format!("{last_err} after {ATTEMPTS} attempts (seed {}, {} obstacles)", p.seed, p.obstacles))
+    bad(format!(
+        "{last_err} after {ATTEMPTS} attempts (seed {}, {} obstacles)",
+        p.seed, p.obstacles
+    ))
 }
 
 fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, String> {
@@ -121,24 +139,37 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     let rmax = p.diameter.1 / 2.0;
     // Cell side ≥ the largest possible centre distance that can overlap (2 rmax).
     let cell = 2.0 * rmax;
-    let (nx, ny) = ((w / cell).ceil() as usize + 1, (d / cell).ceil() as usize + 1);
+    let (nx, ny) = (
+        (w / cell).ceil() as usize + 1,
+        (d / cell).ceil() as usize + 1,
+    );
     if nx.saturating_mul(ny) > 400_000_000 {
-        return Err(format!("table {w} x {d} is too large for the generator's grid"));
+        return Err(format!(
+            "table {w} x {d} is too large for the generator's grid"
+        ));
     }
     let mut cells: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
-    let cell_of = |x: f64, y: f64| ((y / cell) as usize).min(ny - 1) * nx + ((x / cell) as usize).min(nx - 1);
+    let cell_of =
+        |x: f64, y: f64| ((y / cell) as usize).min(ny - 1) * nx + ((x / cell) as usize).min(nx - 1);
     let mut pos: Vec<[f64; 2]> = Vec::with_capacity(n);
     let mut rad: Vec<f64> = Vec::with_capacity(n);
 
     let r0 = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
-    let t = [q(rng.range(0.4 * w, 0.6 * w)), q(rng.range(0.4 * d, 0.6 * d))];
+    let t = [
+        q(rng.range(0.4 * w, 0.6 * w)),
+        q(rng.range(0.4 * d, 0.6 * d)),
+    ];
     pos.push(t);
     rad.push(r0);
     cells[cell_of(t[0], t[1])].push(0);
     let mut active: Vec<u32> = vec![0];
     while pos.len() < n {
         if active.is_empty() {
-            return Err(format!("table {w} x {d} is full after {} of {} obstacles", pos.len() - 1, p.obstacles));
+            return Err(format!(
+                "table {w} x {d} is full after {} of {} obstacles",
+                pos.len() - 1,
+                p.obstacles
+            ));
         }
         let k = (rng.unit() * active.len() as f64) as usize % active.len();
         let a = active[k] as usize;
@@ -184,7 +215,11 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     let mut objects = Vec::with_capacity(n);
     for i in 0..n {
         objects.push(Object {
-            id: if i == 0 { "target".to_string() } else { format!("o{i}") },
+            id: if i == 0 {
+                "target".to_string()
+            } else {
+                format!("o{i}")
+            },
             pos: pos[i],
             radius: rad[i],
             target: i == 0,
@@ -192,8 +227,15 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     }
     let doc = SceneDoc {
         name: format!("gen-s{}-n{}", p.seed, p.obstacles),
-        table: Table { width: w, depth: d, open: vec![Side::Bottom] },
-        gripper: Gripper { radius: g, home: [q(w / 2.0), q(-(g + 0.01))] },
+        table: Table {
+            width: w,
+            depth: d,
+            open: vec![Side::Bottom],
+        },
+        gripper: Gripper {
+            radius: g,
+            home: [q(w / 2.0), q(-(g + 0.01))],
+        },
         objects,
     };
     let scene = Scene::new(doc.clone()).map_err(|e| format!("generated an invalid scene ({e})"))?;

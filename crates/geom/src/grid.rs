@@ -44,7 +44,15 @@ impl SpatialGrid {
         }
         let nx = ((max.x - min.x) / cell).floor() as usize + 1;
         let ny = ((max.y - min.y) / cell).floor() as usize + 1;
-        let mut g = SpatialGrid { min, cell, nx, ny, rmax, start: vec![0; nx * ny + 1], items: vec![0; n] };
+        let mut g = SpatialGrid {
+            min,
+            cell,
+            nx,
+            ny,
+            rmax,
+            start: vec![0; nx * ny + 1],
+            items: vec![0; n],
+        };
         for c in centres {
             let k = g.cell_of(c);
             g.start[k + 1] += 1;

@@ -44,7 +44,11 @@ enum PieceGeom {
     /// The arc of circle `disc` covering CCW angles `[a0, a1]`, traversed clockwise.
     Arc { disc: u32, a0: f64, a1: f64 },
     /// A stretch of `side` from `p` to `q` (counter-clockwise around the table).
-    Side { side: Side, p: Point2<f64>, q: Point2<f64> },
+    Side {
+        side: Side,
+        p: Point2<f64>,
+        q: Point2<f64>,
+    },
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -126,7 +130,12 @@ impl Reachability {
 
     /// All reachable discs, in index order.
     pub fn reachable(&self) -> Vec<ObjIdx> {
-        self.touchable.iter().enumerate().filter(|(_, &t)| t).map(|(i, _)| ObjIdx(i as u32)).collect()
+        self.touchable
+            .iter()
+            .enumerate()
+            .filter(|(_, &t)| t)
+            .map(|(i, _)| ObjIdx(i as u32))
+            .collect()
     }
 
     /// The per-disc flags, indexed like the scene's objects.
@@ -155,7 +164,9 @@ impl FreeBoundary {
     /// away (`removed` may be shorter than the disc list; missing entries mean kept).
     pub fn new(cs: &CSpace, removed: &[bool]) -> FreeBoundary {
         let n = cs.len();
-        let kept: Vec<bool> = (0..n).map(|i| !removed.get(i).copied().unwrap_or(false)).collect();
+        let kept: Vec<bool> = (0..n)
+            .map(|i| !removed.get(i).copied().unwrap_or(false))
+            .collect();
         let discs = cs.discs().to_vec();
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.c).collect();
         let radii: Vec<f64> = discs.iter().map(|d| d.r).collect();
@@ -189,11 +200,16 @@ impl FreeBoundary {
                 if d + dj.r <= di.r || d >= di.r + dj.r {
                     continue;
                 }
-                let cosa = ((d * d + di.r * di.r - dj.r * dj.r) / (2.0 * d * di.r)).clamp(-1.0, 1.0);
+                let cosa =
+                    ((d * d + di.r * di.r - dj.r * dj.r) / (2.0 * d * di.r)).clamp(-1.0, 1.0);
                 let alpha = cosa.acos();
                 let theta = v.y.atan2(v.x);
                 // Seen from the lower index, θ+α is left of lo → hi; seen from the higher, right.
-                let (lo_i, hi_i) = if (i as u32) < j { (false, true) } else { (true, false) };
+                let (lo_i, hi_i) = if (i as u32) < j {
+                    (false, true)
+                } else {
+                    (true, false)
+                };
                 let (a, b) = ((i as u32).min(j), (i as u32).max(j));
                 let lo = norm_angle(theta - alpha);
                 iv.push(Blocked {
@@ -240,9 +256,19 @@ impl FreeBoundary {
                     }
                 }
             }
-            let Some(gaps) = circle_gaps(iv) else { continue };
+            let Some(gaps) = circle_gaps(iv) else {
+                continue;
+            };
             for (g0, g1, k0, k1) in gaps {
-                pieces.push(Piece { geom: PieceGeom::Arc { disc: i as u32, a0: g0, a1: g1 }, start: k1, end: k0 });
+                pieces.push(Piece {
+                    geom: PieceGeom::Arc {
+                        disc: i as u32,
+                        a0: g0,
+                        a1: g1,
+                    },
+                    start: k1,
+                    end: k0,
+                });
             }
         }
         // Table sides.
@@ -285,7 +311,15 @@ impl FreeBoundary {
                     let end_t = bl.lo.min(len);
                     let end_key = if bl.lo >= len { corner_b } else { bl.lo_key };
                     if end_t > cur_t {
-                        pieces.push(Piece { geom: PieceGeom::Side { side, p: at(cur_t), q: at(end_t) }, start: Some(cur_key), end: Some(end_key) });
+                        pieces.push(Piece {
+                            geom: PieceGeom::Side {
+                                side,
+                                p: at(cur_t),
+                                q: at(end_t),
+                            },
+                            start: Some(cur_key),
+                            end: Some(end_key),
+                        });
                     }
                 }
                 if bl.hi > cur_t {
@@ -297,11 +331,27 @@ impl FreeBoundary {
                 }
             }
             if cur_t < len {
-                pieces.push(Piece { geom: PieceGeom::Side { side, p: at(cur_t.max(0.0)), q: b }, start: Some(cur_key), end: Some(corner_b) });
+                pieces.push(Piece {
+                    geom: PieceGeom::Side {
+                        side,
+                        p: at(cur_t.max(0.0)),
+                        q: b,
+                    },
+                    start: Some(cur_key),
+                    end: Some(corner_b),
+                });
             }
         }
 
-        let mut fb = FreeBoundary { pieces, exterior, loops: Vec::new(), component: Vec::new(), ncomp: 0, discs, open: cs.open_flags() };
+        let mut fb = FreeBoundary {
+            pieces,
+            exterior,
+            loops: Vec::new(),
+            component: Vec::new(),
+            ncomp: 0,
+            discs,
+            open: cs.open_flags(),
+        };
         fb.link();
         fb.join_holes();
         fb
@@ -339,12 +389,12 @@ impl FreeBoundary {
         let mut next: Vec<Option<u32>> = vec![None; np];
         let mut has_pred = vec![false; np];
         let mut unmatched: Vec<u32> = Vec::new();
-        for k in 0..np {
+        for (k, nk) in next.iter_mut().enumerate() {
             match self.pieces[k].end {
-                None => next[k] = Some(k as u32),
+                None => *nk = Some(k as u32),
                 Some(e) => match by_start.get(&e) {
                     Some(&j) if !has_pred[j as usize] => {
-                        next[k] = Some(j);
+                        *nk = Some(j);
                         has_pred[j as usize] = true;
                     }
                     _ => unmatched.push(k as u32),
@@ -394,7 +444,9 @@ impl FreeBoundary {
                     let d = self.discs[disc as usize];
                     // Clockwise from a1 to a0.
                     let (t1, t2) = (a1, a0);
-                    a += 0.5 * (d.r * d.r * (t2 - t1) + d.c.x * d.r * (t2.sin() - t1.sin()) - d.c.y * d.r * (t2.cos() - t1.cos()));
+                    a += 0.5
+                        * (d.r * d.r * (t2 - t1) + d.c.x * d.r * (t2.sin() - t1.sin())
+                            - d.c.y * d.r * (t2.cos() - t1.cos()));
                 }
                 PieceGeom::Side { p, q, .. } => a += 0.5 * (p.x * q.y - q.x * p.y),
             }
@@ -441,7 +493,11 @@ impl FreeBoundary {
                 }
                 best
             }
-            PieceGeom::Side { side: Side::Left | Side::Right, p: a, q: b } => {
+            PieceGeom::Side {
+                side: Side::Left | Side::Right,
+                p: a,
+                q: b,
+            } => {
                 let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
                 (a.x < p.x && p.y >= lo && p.y <= hi).then_some(a.x)
             }
@@ -466,7 +522,9 @@ impl FreeBoundary {
                 loop_of[k as usize] = l as u32;
             }
         }
-        let holes: Vec<usize> = (0..nl).filter(|&l| self.signed_area(&self.loops[l]) < 0.0).collect();
+        let holes: Vec<usize> = (0..nl)
+            .filter(|&l| self.signed_area(&self.loops[l]) < 0.0)
+            .collect();
         if !holes.is_empty() {
             // Bucket pieces by y so that each ray looks at few pieces.
             let mut lo_y = f64::INFINITY;
@@ -491,8 +549,8 @@ impl FreeBoundary {
             let bucket = |y: f64| (((y - lo_y) / bh).floor().max(0.0) as usize).min(nb - 1);
             let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); nb];
             for (k, &(a, b)) in extents.iter().enumerate() {
-                for bk in bucket(a)..=bucket(b) {
-                    buckets[bk].push(k as u32);
+                for bucket_k in &mut buckets[bucket(a)..=bucket(b)] {
+                    bucket_k.push(k as u32);
                 }
             }
             for &h in &holes {
@@ -554,10 +612,13 @@ impl FreeBoundary {
     }
 }
 
+/// A free CCW arc `(a0, a1, key at a0, key at a1)` of a circle.
+type Gap = (f64, f64, Option<VKey>, Option<VKey>);
+
 /// The free CCW arcs `(a0, a1, key at a0, key at a1)` of a circle with the given blocked
 /// intervals; `None` when it is fully covered. With nothing blocked, one full-circle arc
 /// without end keys.
-fn circle_gaps(iv: Vec<Blocked>) -> Option<Vec<(f64, f64, Option<VKey>, Option<VKey>)>> {
+fn circle_gaps(iv: Vec<Blocked>) -> Option<Vec<Gap>> {
     if iv.iter().any(|b| b.hi - b.lo >= TAU) {
         return None;
     }
@@ -589,7 +650,11 @@ fn circle_gaps(iv: Vec<Blocked>) -> Option<Vec<(f64, f64, Option<VKey>, Option<V
     let mut out = Vec::with_capacity(m.len());
     for k in 0..m.len() {
         let (g0, k0) = (m[k].hi, m[k].hi_key);
-        let (g1, k1) = if k + 1 < m.len() { (m[k + 1].lo, m[k + 1].lo_key) } else { (m[0].lo + TAU, m[0].lo_key) };
+        let (g1, k1) = if k + 1 < m.len() {
+            (m[k + 1].lo, m[k + 1].lo_key)
+        } else {
+            (m[0].lo + TAU, m[0].lo_key)
+        };
         if g1 > g0 {
             out.push((g0, g1, Some(k0), Some(k1)));
         }
@@ -608,7 +673,9 @@ fn self_open_side(cs: &CSpace, b: &Blocked) -> bool {
 /// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (angles may exceed 2π) share a stretch of
 /// positive length.
 fn arcs_overlap(a0: f64, a1: f64, b0: f64, b1: f64) -> bool {
-    [-2.0 * TAU, -TAU, 0.0, TAU, 2.0 * TAU].iter().any(|&sh| a0.max(b0 + sh) < a1.min(b1 + sh))
+    [-2.0 * TAU, -TAU, 0.0, TAU, 2.0 * TAU]
+        .iter()
+        .any(|&sh| a0.max(b0 + sh) < a1.min(b1 + sh))
 }
 
 /// Whether angle `t` lies in the CCW interval `[a0, a1]` (`a0 ≥ 0`, `a1 − a0 ≤ 2π`).

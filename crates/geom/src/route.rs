@@ -3,6 +3,11 @@
 //!
 //! Obstacles are the open interiors of the kept C-space discs (inside and beyond the table)
 //! and the walls (the closed sides, as segments; a corner where two walls meet is sealed).
+//! Outside the table the gripper may go anywhere else (the arm can reach round a shelf, so
+//! every open side can be reached from `home`), but it must *touch* the goal on the table
+//! or beyond an open side: an object is never grasped through a wall, and the edge that
+//! arrives at the contact must lie there too. Paths round the outside of a sealed corner
+//! wrap a point 1 nm outside it.
 //! The shortest path among discs is made of straight segments tangent to discs and arcs
 //! along disc boundaries, so it is found exactly by Dijkstra on the *tangent graph*: nodes
 //! are the start, wall ends, the goal circle's free-arc ends, and tangent points (bitangents
@@ -61,6 +66,60 @@ struct World<'a> {
 }
 
 impl World<'_> {
+    /// Whether the gripper may touch an object at `p`: on the table or beyond an open side.
+    fn may_touch_at(&self, p: &Point2<f64>) -> bool {
+        let (w, d, e) = (self.cs.width(), self.cs.depth(), 1e-12);
+        let open = |s: Side| self.cs.is_open(s);
+        (p.x >= -e && p.x <= w + e && p.y >= -e && p.y <= d + e)
+            || (p.y <= e && open(Side::Bottom))
+            || (p.y >= d - e && open(Side::Top))
+            || (p.x <= e && open(Side::Left))
+            || (p.x >= w - e && open(Side::Right))
+    }
+
+    /// Whether all of segment `a → b` lies where the gripper may touch (exact: the segment's
+    /// pieces inside the table and beyond each open side must cover it).
+    fn segment_may_touch(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
+        let (w, d, e) = (self.cs.width(), self.cs.depth(), 1e-12);
+        let dv = b - a;
+        // Interval of t in [0, 1] where lo ≤ a + t·dv (one coordinate) ≤ hi.
+        let clip = |p0: f64, dp: f64, lo: f64, hi: f64| -> Option<(f64, f64)> {
+            if dp.abs() < 1e-300 {
+                return (p0 >= lo && p0 <= hi).then_some((0.0, 1.0));
+            }
+            let (t0, t1) = ((lo - p0) / dp, (hi - p0) / dp);
+            let (t0, t1) = (t0.min(t1).max(0.0), t0.max(t1).min(1.0));
+            (t0 <= t1).then_some((t0, t1))
+        };
+        let inf = f64::INFINITY;
+        let mut iv: Vec<(f64, f64)> = Vec::new();
+        if let (Some(x), Some(y)) = (clip(a.x, dv.x, -e, w + e), clip(a.y, dv.y, -e, d + e)) {
+            if x.0.max(y.0) <= x.1.min(y.1) {
+                iv.push((x.0.max(y.0), x.1.min(y.1)));
+            }
+        }
+        let halves = [
+            (Side::Bottom, clip(a.y, dv.y, -inf, e)),
+            (Side::Top, clip(a.y, dv.y, d - e, inf)),
+            (Side::Left, clip(a.x, dv.x, -inf, e)),
+            (Side::Right, clip(a.x, dv.x, w - e, inf)),
+        ];
+        for (s, h) in halves {
+            if let (true, Some(h)) = (self.cs.is_open(s), h) {
+                iv.push(h);
+            }
+        }
+        iv.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut reach = 0.0;
+        for (t0, t1) in iv {
+            if t0 > reach + 1e-12 {
+                return false;
+            }
+            reach = f64::max(reach, t1);
+        }
+        reach >= 1.0 - 1e-12
+    }
+
     fn segment_free(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
         let lo = Point2::new(a.x.min(b.x), a.y.min(b.y));
         let hi = Point2::new(a.x.max(b.x), a.y.max(b.y));
@@ -81,13 +140,16 @@ impl World<'_> {
             let (s1, s2) = (cross(e, a - p), cross(e, b - p));
             let (t1, t2) = (cross(d, p - a), cross(d, q - a));
             let eps = 1e-12 * (1.0 + len);
-            if ((s1 > eps && s2 < -eps) || (s1 < -eps && s2 > eps)) && ((t1 > eps && t2 < -eps) || (t1 < -eps && t2 > eps)) {
+            if ((s1 > eps && s2 < -eps) || (s1 < -eps && s2 > eps))
+                && ((t1 > eps && t2 < -eps) || (t1 < -eps && t2 > eps))
+            {
                 return false;
             }
         }
         // Nothing passes through a sealed corner into the table.
         let (w, dd) = (self.cs.width(), self.cs.depth());
-        let inside = |p: &Point2<f64>| p.x > 1e-12 && p.x < w - 1e-12 && p.y > 1e-12 && p.y < dd - 1e-12;
+        let inside =
+            |p: &Point2<f64>| p.x > 1e-12 && p.x < w - 1e-12 && p.y > 1e-12 && p.y < dd - 1e-12;
         for c in &self.sealed {
             let on = |p: &Point2<f64>| (p - c).norm() < 1e-12;
             let through = len > 0.0 && {
@@ -163,7 +225,11 @@ impl World<'_> {
 enum Step {
     Seg,
     /// Along local disc `disc` from angle `from` sweeping `sweep` (signed).
-    Arc { disc: u32, from: f64, sweep: f64 },
+    Arc {
+        disc: u32,
+        from: f64,
+        sweep: f64,
+    },
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -190,10 +256,20 @@ impl PartialOrd for Entry {
 /// Shortest collision-free path from `start` to contact with disc `goal`, with the discs
 /// flagged in `removed` taken away. `None` when the goal cannot be touched (or `start` is
 /// inside a kept disc).
-pub fn route_to_disc(cs: &CSpace, removed: &[bool], start: Point2<f64>, goal: ObjIdx) -> Option<Route> {
+pub fn route_to_disc(
+    cs: &CSpace,
+    removed: &[bool],
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
     let g = cs.disc(goal);
     let is_kept = |i: usize| !removed.get(i).copied().unwrap_or(false);
-    if cs.discs().iter().enumerate().any(|(i, d)| is_kept(i) && d.contains_strictly(&start)) {
+    if cs
+        .discs()
+        .iter()
+        .enumerate()
+        .any(|(i, d)| is_kept(i) && d.contains_strictly(&start))
+    {
         return None;
     }
     let straight = ((start - g.c).norm() - g.r).max(0.0);
@@ -221,7 +297,12 @@ pub fn route_to_disc(cs: &CSpace, removed: &[bool], start: Point2<f64>, goal: Ob
     }
 }
 
-fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, goal: ObjIdx) -> Option<Route> {
+fn route_within(
+    cs: &CSpace,
+    mut discs: Vec<(u32, Disc)>,
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
     let g = cs.disc(goal);
     // The goal is an obstacle too (a path may touch it only at its end): keep it last.
     discs.push((goal.0, g));
@@ -246,7 +327,23 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
     }
     wall_ends.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     wall_ends.dedup();
-    let world = World { cs, discs, grid, walls, sealed };
+    // A path round the outside of a sealed corner wraps a point just outside it, so it can
+    // never slip along a wall line into the table through the corner itself.
+    let centre = Point2::new(cs.width() / 2.0, cs.depth() / 2.0);
+    let nudge = 1e-9 * (1.0 + cs.width() + cs.depth());
+    for w in wall_ends.iter_mut() {
+        if sealed.iter().any(|c| c == w) {
+            let out = *w - centre;
+            *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
+        }
+    }
+    let world = World {
+        cs,
+        discs,
+        grid,
+        walls,
+        sealed,
+    };
     let discs = &world.discs;
 
     let mut nodes: Vec<Node> = vec![Node { p: start, on: None }];
@@ -257,7 +354,10 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
         (nodes.len() - 1) as u32
     };
     let inside_other = |p: &Point2<f64>, skip: &[usize]| {
-        discs.iter().enumerate().any(|(k, d)| !skip.contains(&k) && d.1.contains_strictly(p))
+        discs
+            .iter()
+            .enumerate()
+            .any(|(k, d)| !skip.contains(&k) && d.1.contains_strictly(p))
     };
     // Point nodes: wall ends outside every disc, and the ends of the goal's free arcs.
     for w in &wall_ends {
@@ -272,12 +372,21 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
         if d >= dj.1.r + g.r || d <= (dj.1.r - g.r).abs() {
             continue;
         }
-        let ca = ((d * d + dj.1.r * dj.1.r - g.r * g.r) / (2.0 * d * dj.1.r)).clamp(-1.0, 1.0).acos();
+        let ca = ((d * d + dj.1.r * dj.1.r - g.r * g.r) / (2.0 * d * dj.1.r))
+            .clamp(-1.0, 1.0)
+            .acos();
         let th = v.y.atan2(v.x);
         for a in [th - ca, th + ca] {
             let p = dj.1.c + unit(a) * dj.1.r;
-            if !inside_other(&p, &[j, gl]) {
-                let id = add_node(&mut nodes, &mut edges, Node { p, on: Some((j as u32, a.rem_euclid(TAU))) });
+            if !inside_other(&p, &[j, gl]) && world.may_touch_at(&p) {
+                let id = add_node(
+                    &mut nodes,
+                    &mut edges,
+                    Node {
+                        p,
+                        on: Some((j as u32, a.rem_euclid(TAU))),
+                    },
+                );
                 goal_nodes.push(id);
             }
         }
@@ -291,7 +400,11 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
             for sgn in [-1.0, 1.0] {
                 let x = g.c - nrm * h + e * (sgn * half);
                 let t = (x - p).dot(&e);
-                if t >= 0.0 && t <= (q - p).norm() && !inside_other(&x, &[gl]) {
+                if t >= 0.0
+                    && t <= (q - p).norm()
+                    && !inside_other(&x, &[gl])
+                    && world.may_touch_at(&x)
+                {
                     let id = add_node(&mut nodes, &mut edges, Node { p: x, on: None });
                     goal_nodes.push(id);
                 }
@@ -326,7 +439,14 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
             for ang in [th - al, th + al] {
                 let t = dj.1.c + unit(ang) * dj.1.r;
                 if world.segment_free(&pa, &t) {
-                    let id = add_node(&mut nodes, &mut edges, Node { p: t, on: Some((j as u32, ang.rem_euclid(TAU))) });
+                    let id = add_node(
+                        &mut nodes,
+                        &mut edges,
+                        Node {
+                            p: t,
+                            on: Some((j as u32, ang.rem_euclid(TAU))),
+                        },
+                    );
                     link(&mut edges, a as u32, id, (t - pa).norm());
                 }
             }
@@ -354,8 +474,22 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
                 let p1 = d1.c + unit(a1) * d1.r;
                 let p2 = d2.c + unit(a2) * d2.r;
                 if world.segment_free(&p1, &p2) {
-                    let n1 = add_node(&mut nodes, &mut edges, Node { p: p1, on: Some((j as u32, a1.rem_euclid(TAU))) });
-                    let n2 = add_node(&mut nodes, &mut edges, Node { p: p2, on: Some((k as u32, a2.rem_euclid(TAU))) });
+                    let n1 = add_node(
+                        &mut nodes,
+                        &mut edges,
+                        Node {
+                            p: p1,
+                            on: Some((j as u32, a1.rem_euclid(TAU))),
+                        },
+                    );
+                    let n2 = add_node(
+                        &mut nodes,
+                        &mut edges,
+                        Node {
+                            p: p2,
+                            on: Some((k as u32, a2.rem_euclid(TAU))),
+                        },
+                    );
                     link(&mut edges, n1, n2, (p2 - p1).norm());
                 }
             }
@@ -373,7 +507,14 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
         for ang in [th - al, th + al] {
             let t = dj.1.c + unit(ang) * dj.1.r;
             if (t - g.c).norm() > g.r && !inside_other(&t, &[j]) {
-                add_node(&mut nodes, &mut edges, Node { p: t, on: Some((j as u32, ang.rem_euclid(TAU))) });
+                add_node(
+                    &mut nodes,
+                    &mut edges,
+                    Node {
+                        p: t,
+                        on: Some((j as u32, ang.rem_euclid(TAU))),
+                    },
+                );
             }
         }
     }
@@ -400,12 +541,52 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
             }
             if world.arc_free(j, a0, s) {
                 let len = r * s;
-                edges[n0 as usize].push((n1, len, Step::Arc { disc: j as u32, from: a0, sweep: s }));
-                edges[n1 as usize].push((n0, len, Step::Arc { disc: j as u32, from: a0 + s, sweep: -s }));
+                edges[n0 as usize].push((
+                    n1,
+                    len,
+                    Step::Arc {
+                        disc: j as u32,
+                        from: a0,
+                        sweep: s,
+                    },
+                ));
+                edges[n1 as usize].push((
+                    n0,
+                    len,
+                    Step::Arc {
+                        disc: j as u32,
+                        from: a0 + s,
+                        sweep: -s,
+                    },
+                ));
             }
         }
     }
     // Dijkstra to the goal sink.
+    // The goal is touched from the table or from beyond an open side, never through a wall:
+    // the edge that arrives at a free-arc end of the goal must lie where touching is allowed
+    // (arcs are checked at their ends and three inner points).
+    let mut is_goal = vec![false; nodes.len()];
+    for &id in &goal_nodes {
+        is_goal[id as usize] = true;
+    }
+    for u in 0..nodes.len() {
+        let pu = nodes[u].p;
+        edges[u].retain(|&(v, _, st)| {
+            if !is_goal[v as usize] {
+                return true;
+            }
+            match st {
+                Step::Seg => world.segment_may_touch(&pu, &nodes[v as usize].p),
+                Step::Arc { disc, from, sweep } => {
+                    let d = discs[disc as usize].1;
+                    (0..=4).all(|k| {
+                        world.may_touch_at(&(d.c + unit(from + sweep * k as f64 / 4.0) * d.r))
+                    })
+                }
+            }
+        });
+    }
     let sink = nodes.len() as u32;
     let mut to_goal: Vec<Option<(f64, Point2<f64>)>> = vec![None; nodes.len()];
     for &id in &goal_nodes {
@@ -421,7 +602,7 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
             continue;
         }
         let foot = g.c + v * (g.r / d);
-        if world.segment_free(&n.p, &foot) {
+        if world.segment_may_touch(&n.p, &foot) && world.segment_free(&n.p, &foot) {
             to_goal[id] = Some((d - g.r, foot));
         }
     }
@@ -463,10 +644,19 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
     }
     chain.reverse();
     let mut points = vec![start];
-    let last_node = chain.last().map(|_| prev[sink as usize].expect("sink has a predecessor").0).unwrap_or(0);
-    let contact = to_goal[last_node as usize].expect("last node reaches the goal").1;
+    let last_node = chain
+        .last()
+        .map(|_| prev[sink as usize].expect("sink has a predecessor").0)
+        .unwrap_or(0);
+    let contact = to_goal[last_node as usize]
+        .expect("last node reaches the goal")
+        .1;
     for (v, st) in chain {
-        let target = if v == sink { contact } else { nodes[v as usize].p };
+        let target = if v == sink {
+            contact
+        } else {
+            nodes[v as usize].p
+        };
         match st {
             Step::Seg => points.push(target),
             Step::Arc { disc, from, sweep } => {
@@ -482,7 +672,11 @@ fn route_within(cs: &CSpace, mut discs: Vec<(u32, Disc)>, start: Point2<f64>, go
         }
     }
     points.dedup_by(|a, b| (*a - *b).norm() < 1e-15);
-    Some(Route { points, length: dist[sink as usize], contact })
+    Some(Route {
+        points,
+        length: dist[sink as usize],
+        contact,
+    })
 }
 
 #[cfg(test)]
@@ -495,7 +689,13 @@ mod tests {
 
     #[test]
     fn straight_when_nothing_blocks() {
-        let c = cs(vec![Disc { c: Point2::new(0.5, 0.5), r: 0.1 }], [true, false, false, false]);
+        let c = cs(
+            vec![Disc {
+                c: Point2::new(0.5, 0.5),
+                r: 0.1,
+            }],
+            [true, false, false, false],
+        );
         let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
         assert!((r.length - 0.5).abs() < 1e-12);
         assert_eq!(r.points.len(), 2);
@@ -506,7 +706,16 @@ mod tests {
     fn wraps_around_a_blocking_disc() {
         // Goal at (0.5, 0.8), blocker at (0.5, 0.4) straight in the way.
         let c = cs(
-            vec![Disc { c: Point2::new(0.5, 0.8), r: 0.05 }, Disc { c: Point2::new(0.5, 0.4), r: 0.1 }],
+            vec![
+                Disc {
+                    c: Point2::new(0.5, 0.8),
+                    r: 0.05,
+                },
+                Disc {
+                    c: Point2::new(0.5, 0.4),
+                    r: 0.1,
+                },
+            ],
             [true, false, false, false],
         );
         let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
@@ -514,8 +723,14 @@ mod tests {
         assert!(r.length > straight);
         assert!(r.length < straight + 0.05);
         for w in r.points.windows(2) {
-            assert!(c.discs()[1].segment_entry(&w[0], &w[1]).is_none(), "path cuts the blocker");
-            assert!(c.discs()[0].segment_entry(&w[0], &w[1]).is_none(), "path cuts the goal");
+            assert!(
+                c.discs()[1].segment_entry(&w[0], &w[1]).is_none(),
+                "path cuts the blocker"
+            );
+            assert!(
+                c.discs()[0].segment_entry(&w[0], &w[1]).is_none(),
+                "path cuts the goal"
+            );
         }
         // Removing the blocker gives the straight path back.
         let r2 = route_to_disc(&c, &[false, true], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
@@ -526,20 +741,40 @@ mod tests {
     fn walls_block_and_sealed_corners_hold() {
         // Home beyond the (open) left side; the bottom is a wall, so the path must enter from
         // the left rather than from below.
-        let c = cs(vec![Disc { c: Point2::new(0.5, 0.1), r: 0.05 }], [false, false, false, true]);
+        let c = cs(
+            vec![Disc {
+                c: Point2::new(0.5, 0.1),
+                r: 0.05,
+            }],
+            [false, false, false, true],
+        );
         let r = route_to_disc(&c, &[], Point2::new(-0.1, -0.1), ObjIdx(0)).unwrap();
         for w in r.points.windows(2) {
-            assert!(!(w[0].y < 0.0 && w[1].y > 0.0 && w[0].x > 0.0), "crossed the bottom wall");
+            assert!(
+                !(w[0].y < 0.0 && w[1].y > 0.0 && w[0].x > 0.0),
+                "crossed the bottom wall"
+            );
         }
-        assert!(r.points.iter().any(|p| (p - Point2::new(0.0, 0.0)).norm() < 1e-12), "wraps the wall end at (0,0)");
+        assert!(
+            r.points
+                .iter()
+                .any(|p| (p - Point2::new(0.0, 0.0)).norm() < 1e-12),
+            "wraps the wall end at (0,0)"
+        );
     }
 
     #[test]
     fn enclosed_goal_has_no_route() {
-        let mut discs = vec![Disc { c: Point2::new(0.5, 0.5), r: 0.04 }];
+        let mut discs = vec![Disc {
+            c: Point2::new(0.5, 0.5),
+            r: 0.04,
+        }];
         for k in 0..8 {
             let a = k as f64 * TAU / 8.0;
-            discs.push(Disc { c: Point2::new(0.5, 0.5) + unit(a) * 0.1, r: 0.045 });
+            discs.push(Disc {
+                c: Point2::new(0.5, 0.5) + unit(a) * 0.1,
+                r: 0.045,
+            });
         }
         let c = cs(discs, [true, false, false, false]);
         assert!(route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).is_none());

@@ -13,7 +13,9 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 /// A side of the rectangular table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Side {
     /// `y = 0`, the robot side.
@@ -124,7 +126,10 @@ fn finite(field: impl FnOnce() -> String, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(Error::NonFinite { field: field(), value: v })
+        Err(Error::NonFinite {
+            field: field(),
+            value: v,
+        })
     }
 }
 
@@ -133,7 +138,10 @@ fn positive(field: impl Fn() -> String, v: f64) -> Result<()> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(Error::NonPositive { field: field(), value: v })
+        Err(Error::NonPositive {
+            field: field(),
+            value: v,
+        })
     }
 }
 
@@ -155,7 +163,10 @@ impl Scene {
     pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Scene> {
         let path = path.as_ref();
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: shown.clone(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: shown.clone(),
+            source,
+        })?;
         if text.trim().is_empty() {
             return Err(Error::Empty { path: shown });
         }
@@ -197,7 +208,11 @@ impl Scene {
                 return Err(Error::EmptyId { index: i });
             }
             if let Some(&first) = ids.get(o.id.as_str()) {
-                return Err(Error::DuplicateId { id: o.id.clone(), first, second: i });
+                return Err(Error::DuplicateId {
+                    id: o.id.clone(),
+                    first,
+                    second: i,
+                });
             }
             ids.insert(&o.id, i);
             let name = |f: &str| format!("objects[{i}].{f} (object '{}')", o.id);
@@ -205,7 +220,11 @@ impl Scene {
             finite(|| name("pos[1]"), o.pos[1])?;
             positive(|| name("radius"), o.radius)?;
             let [x, y] = o.pos;
-            if x - o.radius < 0.0 || x + o.radius > t.width || y - o.radius < 0.0 || y + o.radius > t.depth {
+            if x - o.radius < 0.0
+                || x + o.radius > t.width
+                || y - o.radius < 0.0
+                || y + o.radius > t.depth
+            {
                 return Err(Error::OffTable {
                     id: o.id.clone(),
                     x,
@@ -217,7 +236,10 @@ impl Scene {
             }
             if o.target {
                 if let Some(f) = target {
-                    return Err(Error::TwoTargets { first: doc.objects[f].id.clone(), second: o.id.clone() });
+                    return Err(Error::TwoTargets {
+                        first: doc.objects[f].id.clone(),
+                        second: o.id.clone(),
+                    });
                 }
                 target = Some(i);
             }
@@ -225,7 +247,11 @@ impl Scene {
         let target = target.ok_or(Error::NoTarget)?;
 
         // Physical overlap, found with a grid so that validation stays O(N).
-        let centres: Vec<Point2<f64>> = doc.objects.iter().map(|o| Point2::new(o.pos[0], o.pos[1])).collect();
+        let centres: Vec<Point2<f64>> = doc
+            .objects
+            .iter()
+            .map(|o| Point2::new(o.pos[0], o.pos[1]))
+            .collect();
         let radii: Vec<f64> = doc.objects.iter().map(|o| o.radius).collect();
         let grid = SpatialGrid::new(&centres, &radii);
         let mut worst: Option<(usize, usize)> = None;
@@ -254,16 +280,28 @@ impl Scene {
         let beyond = [hy < 0.0, hx > t.width, hy > t.depth, hx < 0.0];
         if !(0..4).any(|k| open[k] && beyond[k]) {
             let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
-            return Err(Error::HomeNotBeyondOpenSide { x: hx, y: hy, open: names.join(", ") });
+            return Err(Error::HomeNotBeyondOpenSide {
+                x: hx,
+                y: hy,
+                open: names.join(", "),
+            });
         }
         let home = Point2::new(hx, hy);
         for o in &doc.objects {
             let c = Point2::new(o.pos[0], o.pos[1]);
             if (home - c).norm() < o.radius + g.radius {
-                return Err(Error::HomeInCollision { x: hx, y: hy, id: o.id.clone() });
+                return Err(Error::HomeInCollision {
+                    x: hx,
+                    y: hy,
+                    id: o.id.clone(),
+                });
             }
         }
-        Ok(Scene { target: ObjIdx(target as u32), open, doc })
+        Ok(Scene {
+            target: ObjIdx(target as u32),
+            open,
+            doc,
+        })
     }
 
     /// The document this scene was built from.
@@ -306,7 +344,11 @@ impl Scene {
 
     /// Look an object up by id (linear scan).
     pub fn find(&self, id: &str) -> Option<ObjIdx> {
-        self.doc.objects.iter().position(|o| o.id == id).map(|i| ObjIdx(i as u32))
+        self.doc
+            .objects
+            .iter()
+            .position(|o| o.id == id)
+            .map(|i| ObjIdx(i as u32))
     }
 
     /// Centre of object `i`.

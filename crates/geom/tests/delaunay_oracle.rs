@@ -2,6 +2,8 @@
 //! diagram are adjacent when a stretch of positive length of their bisector is closer to
 //! both than to every other site (a 1-D linear program per pair, `O(N³)`).
 
+#![allow(clippy::needless_range_loop)]
+
 use declutter_geom::{DelaunayGraph, ObjIdx};
 use nalgebra::{Point2, Vector2};
 use rand_chacha::ChaCha8Rng;
@@ -23,7 +25,9 @@ fn voronoi_adjacent(p: &[Point2<f64>], i: usize, j: usize) -> bool {
             continue;
         }
         let a = 2.0 * (pk - p[i]).dot(&dir);
-        let b = pk.coords.norm_squared() - p[i].coords.norm_squared() - 2.0 * (pk - p[i]).dot(&m.coords);
+        let b = pk.coords.norm_squared()
+            - p[i].coords.norm_squared()
+            - 2.0 * (pk - p[i]).dot(&m.coords);
         if a.abs() < 1e-300 {
             if b < 0.0 {
                 return false;
@@ -42,7 +46,9 @@ fn delaunay_graph_equals_voronoi_adjacency() {
     let mut rng = ChaCha8Rng::seed_from_u64(0xDE1A);
     for case in 0..150 {
         let n = 2 + (rng.next_u32() % 45) as usize;
-        let pts: Vec<Point2<f64>> = (0..n).map(|_| Point2::new(unit(&mut rng), unit(&mut rng) * 0.7)).collect();
+        let pts: Vec<Point2<f64>> = (0..n)
+            .map(|_| Point2::new(unit(&mut rng), unit(&mut rng) * 0.7))
+            .collect();
         let g = DelaunayGraph::new(&pts);
         for i in 0..n {
             for j in i + 1..n {

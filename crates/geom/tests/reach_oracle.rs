@@ -3,6 +3,8 @@
 //! shrinking can only add them, so `grown ⊆ exact ⊆ shrunk` must hold on every scene, and
 //! when the two bounds agree the exact answer must equal them.
 
+#![allow(clippy::needless_range_loop)]
+
 use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Side};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
@@ -45,12 +47,20 @@ fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
 /// discs block), beyond a wall it is solid. The flood starts from the grid's outer frame.
 /// Returns, per disc, whether a reached pixel centre lies within `touch` of its (unchanged)
 /// circle and passes `accept`.
-fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64>, usize) -> bool) -> Vec<bool> {
+fn flood(
+    cs: &CSpace,
+    h: f64,
+    delta: f64,
+    touch: f64,
+    accept: impl Fn(Point2<f64>, usize) -> bool,
+) -> Vec<bool> {
     let margin = cs.discs().iter().map(|d| d.r).fold(0.0, f64::max) + 4.0 * h;
     let (ox, oy) = (-margin, -margin);
     let nx = ((cs.width() + 2.0 * margin) / h).ceil() as usize;
     let ny = ((cs.depth() + 2.0 * margin) / h).ceil() as usize;
-    let at = |ix: usize, iy: usize| Point2::new(ox + ((ix as f64) + 0.5) * h, oy + ((iy as f64) + 0.5) * h);
+    let at = |ix: usize, iy: usize| {
+        Point2::new(ox + ((ix as f64) + 0.5) * h, oy + ((iy as f64) + 0.5) * h)
+    };
     let (w, d) = (cs.width(), cs.depth());
     let mut blocked = vec![false; nx * ny];
     for iy in 0..ny {
@@ -66,8 +76,14 @@ fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64
     }
     for disc in cs.discs() {
         let r = disc.r + delta;
-        let (x0, x1) = ((((disc.c.x - r - ox) / h).floor().max(0.0)) as usize, (((disc.c.x + r - ox) / h).ceil() as usize).min(nx));
-        let (y0, y1) = ((((disc.c.y - r - oy) / h).floor().max(0.0)) as usize, (((disc.c.y + r - oy) / h).ceil() as usize).min(ny));
+        let (x0, x1) = (
+            (((disc.c.x - r - ox) / h).floor().max(0.0)) as usize,
+            (((disc.c.x + r - ox) / h).ceil() as usize).min(nx),
+        );
+        let (y0, y1) = (
+            (((disc.c.y - r - oy) / h).floor().max(0.0)) as usize,
+            (((disc.c.y + r - oy) / h).ceil() as usize).min(ny),
+        );
         for iy in y0..y1 {
             for ix in x0..x1 {
                 if (at(ix, iy) - disc.c).norm() < r {
@@ -111,8 +127,14 @@ fn flood(cs: &CSpace, h: f64, delta: f64, touch: f64, accept: impl Fn(Point2<f64
     let mut touched = vec![false; cs.len()];
     for (i, disc) in cs.discs().iter().enumerate() {
         let r = disc.r + touch;
-        let (x0, x1) = ((((disc.c.x - r - ox) / h).floor().max(0.0)) as usize, (((disc.c.x + r - ox) / h).ceil() as usize).min(nx));
-        let (y0, y1) = ((((disc.c.y - r - oy) / h).floor().max(0.0)) as usize, (((disc.c.y + r - oy) / h).ceil() as usize).min(ny));
+        let (x0, x1) = (
+            (((disc.c.x - r - ox) / h).floor().max(0.0)) as usize,
+            (((disc.c.x + r - ox) / h).ceil() as usize).min(nx),
+        );
+        let (y0, y1) = (
+            (((disc.c.y - r - oy) / h).floor().max(0.0)) as usize,
+            (((disc.c.y + r - oy) / h).ceil() as usize).min(ny),
+        );
         'px: for iy in y0..y1 {
             for ix in x0..x1 {
                 let p = at(ix, iy);
@@ -145,23 +167,40 @@ fn exact_reachability_matches_pixel_oracle() {
                 || (foot.y > d && cs.is_open(Side::Top))
                 || (foot.x < 0.0 && cs.is_open(Side::Left))
                 || (foot.x > w && cs.is_open(Side::Right));
-            allowed && cs.discs().iter().enumerate().all(|(j, d)| j == i || d.segment_entry(&p, &foot).is_none())
+            allowed
+                && cs
+                    .discs()
+                    .iter()
+                    .enumerate()
+                    .all(|(j, d)| j == i || d.segment_entry(&p, &foot).is_none())
         });
         // Upper bound: shrunk world, any reached pixel next to the circle.
         let upper = flood(&cs, h, -2.0 * h, h, |_, _| true);
         let mut agree = true;
         for i in 0..cs.len() {
             let e = exact.flags()[i];
-            assert!(!lower[i] || e, "case {case}: disc {i} reachable by the grown oracle but not exactly: {cs:?}");
-            assert!(!e || upper[i], "case {case}: disc {i} reachable exactly but not by the shrunk oracle: {cs:?}");
+            assert!(
+                !lower[i] || e,
+                "case {case}: disc {i} reachable by the grown oracle but not exactly: {cs:?}"
+            );
+            assert!(
+                !e || upper[i],
+                "case {case}: disc {i} reachable exactly but not by the shrunk oracle: {cs:?}"
+            );
             agree &= lower[i] == upper[i];
             unreachable_seen += usize::from(!e);
         }
         conclusive += usize::from(agree);
     }
     // The bounds must be tight on most scenes, or this test would check little.
-    assert!(conclusive * 3 >= scenes * 2, "only {conclusive} of {scenes} scenes were conclusive");
-    assert!(unreachable_seen > 100, "scenes too sparse: only {unreachable_seen} unreachable discs");
+    assert!(
+        conclusive * 3 >= scenes * 2,
+        "only {conclusive} of {scenes} scenes were conclusive"
+    );
+    assert!(
+        unreachable_seen > 100,
+        "scenes too sparse: only {unreachable_seen} unreachable discs"
+    );
     eprintln!("{conclusive}/{scenes} conclusive, {unreachable_seen} unreachable discs");
 }
 
@@ -178,7 +217,10 @@ fn removing_discs_only_adds_reachability() {
                 assert!(!more.flags()[i]);
                 continue;
             } else {
-                assert!(!base.flags()[i] || more.flags()[i], "removing discs made disc {i} unreachable");
+                assert!(
+                    !base.flags()[i] || more.flags()[i],
+                    "removing discs made disc {i} unreachable"
+                );
             }
         }
         // Removing discs is the same as building the C-space without them.
@@ -207,7 +249,10 @@ fn ring_encloses_target_until_a_ring_disc_is_removed() {
     let mut discs = vec![Disc { c, r: 0.04 }];
     for k in 0..8 {
         let a = k as f64 * std::f64::consts::TAU / 8.0;
-        discs.push(Disc { c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.1, r: 0.045 });
+        discs.push(Disc {
+            c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.1,
+            r: 0.045,
+        });
     }
     let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
     let r = reachability(&cs, &[]);
@@ -223,13 +268,28 @@ fn island_inside_pocket_is_not_reachable() {
     // A free pocket enclosed by a ring holds a floating island disc (a hole loop inside an
     // enclosed component): neither the island nor the target may be reachable.
     let c = Point2::new(0.25, 0.25);
-    let mut discs = vec![Disc { c: Point2::new(0.25, 0.30), r: 0.02 }, Disc { c: Point2::new(0.25, 0.20), r: 0.02 }];
+    let mut discs = vec![
+        Disc {
+            c: Point2::new(0.25, 0.30),
+            r: 0.02,
+        },
+        Disc {
+            c: Point2::new(0.25, 0.20),
+            r: 0.02,
+        },
+    ];
     for k in 0..12 {
         let a = k as f64 * std::f64::consts::TAU / 12.0;
-        discs.push(Disc { c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.15, r: 0.045 });
+        discs.push(Disc {
+            c: c + nalgebra::Vector2::new(a.cos(), a.sin()) * 0.15,
+            r: 0.045,
+        });
     }
     // An island in the outer free space too.
-    discs.push(Disc { c: Point2::new(0.05, 0.05), r: 0.02 });
+    discs.push(Disc {
+        c: Point2::new(0.05, 0.05),
+        r: 0.02,
+    });
     let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
     let r = reachability(&cs, &[]);
     assert!(!r.is_reachable(ObjIdx(0)));

@@ -34,7 +34,11 @@ impl Planner for Baseline {
         }
         let mut skip = vec![false; cs.len()];
         skip[scene.target().index()] = true;
-        let relocations: Vec<_> = cs.segment_hits(&home, &contact, &skip).into_iter().map(|(_, i)| i).collect();
+        let relocations: Vec<_> = cs
+            .segment_hits(&home, &contact, &skip)
+            .into_iter()
+            .map(|(_, i)| i)
+            .collect();
         let path = vec![home, contact];
         Ok(Plan {
             planner: self.name(),

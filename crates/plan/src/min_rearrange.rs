@@ -31,7 +31,10 @@ impl Eq for Key {}
 impl Ord for Key {
     fn cmp(&self, o: &Self) -> Ordering {
         // Reversed for a min-heap.
-        o.hops.cmp(&self.hops).then(o.len.total_cmp(&self.len)).then(o.v.cmp(&self.v))
+        o.hops
+            .cmp(&self.hops)
+            .then(o.len.total_cmp(&self.len))
+            .then(o.v.cmp(&self.v))
     }
 }
 impl PartialOrd for Key {
@@ -58,7 +61,11 @@ pub fn min_hop_path(
     let mut done = vec![false; n];
     let mut heap = BinaryHeap::new();
     best[source.index()] = (0, 0.0);
-    heap.push(Key { hops: 0, len: 0.0, v: source.0 });
+    heap.push(Key {
+        hops: 0,
+        len: 0.0,
+        v: source.0,
+    });
     while let Some(Key { hops, len, v }) = heap.pop() {
         let u = v as usize;
         if done[u] {
@@ -85,7 +92,11 @@ pub fn min_hop_path(
             if cand.0 < cur.0 || (cand.0 == cur.0 && cand.1 < cur.1) {
                 best[k] = cand;
                 prev[k] = v;
-                heap.push(Key { hops: cand.0, len: cand.1, v: w.0 });
+                heap.push(Key {
+                    hops: cand.0,
+                    len: cand.1,
+                    v: w.0,
+                });
             }
         }
     }
@@ -111,14 +122,18 @@ impl Planner for MinRearrange {
         let target = scene.target();
         let reach = reachability(&cs, &[]);
         let home = scene.home();
-        let route = |goal: ObjIdx| route_to_disc(&cs, &[], home, goal).ok_or_else(|| Error::Unroutable(scene.id(goal).into()));
+        let route = |goal: ObjIdx| {
+            route_to_disc(&cs, &[], home, goal)
+                .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
+        };
         if reach.is_reachable(target) {
             let r = route(target)?;
             return Ok(finish(self.name(), &cs, Vec::new(), r.points, target));
         }
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let graph = DelaunayGraph::new(&points);
-        let (chain, _, _) = min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
+        let (chain, _, _) =
+            min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
         // chain = target, ..., t: relocate from t inward.
         let relocations: Vec<ObjIdx> = chain[1..].iter().rev().copied().collect();
         let first = relocations[0];
@@ -129,7 +144,13 @@ impl Planner for MinRearrange {
     }
 }
 
-fn finish(name: &'static str, cs: &CSpace, relocations: Vec<ObjIdx>, path: Vec<Point2<f64>>, target: ObjIdx) -> Plan {
+fn finish(
+    name: &'static str,
+    cs: &CSpace,
+    relocations: Vec<ObjIdx>,
+    path: Vec<Point2<f64>>,
+    target: ObjIdx,
+) -> Plan {
     let mut skip = vec![false; cs.len()];
     skip[target.index()] = true;
     for &o in &relocations {

@@ -53,7 +53,10 @@ impl Plan {
             removed[o.index()] = true;
         }
         let target_reachable = reachability(&cs, &removed).is_reachable(scene.target());
-        Check { unreachable_steps, target_reachable }
+        Check {
+            unreachable_steps,
+            target_reachable,
+        }
     }
 
     /// The ids of the relocated objects, in order.

@@ -1,5 +1,7 @@
 //! Seeded random property tests of both planners against slow, obviously correct oracles.
 
+#![allow(clippy::needless_range_loop)]
+
 use declutter_geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, ObjIdx, Scene};
 use declutter_plan::{min_hop_path, Baseline, MinRearrange, Plan, Planner};
 use nalgebra::Point2;
@@ -32,7 +34,10 @@ fn bfs(g: &DelaunayGraph, s: ObjIdx) -> (Vec<u32>, Vec<u32>) {
 }
 
 fn centroid_len(pts: &[Point2<f64>], chain: &[ObjIdx]) -> f64 {
-    chain.windows(2).map(|w| (pts[w[1].index()] - pts[w[0].index()]).norm()).sum()
+    chain
+        .windows(2)
+        .map(|w| (pts[w[1].index()] - pts[w[0].index()]).norm())
+        .sum()
 }
 
 struct Brute<'a> {
@@ -55,7 +60,11 @@ impl Brute<'_> {
         for v in nb {
             if !self.seen[v.index()] {
                 self.seen[v.index()] = true;
-                self.dfs(v, left - 1, len + (self.pts[v.index()] - self.pts[u.index()]).norm());
+                self.dfs(
+                    v,
+                    left - 1,
+                    len + (self.pts[v.index()] - self.pts[u.index()]).norm(),
+                );
                 self.seen[v.index()] = false;
             }
         }
@@ -64,8 +73,20 @@ impl Brute<'_> {
 
 /// The minimum length over every simple path with exactly `hops` edges from `s` to a
 /// frontier vertex (exhaustive DFS; small graphs only).
-fn brute_min_len(g: &DelaunayGraph, pts: &[Point2<f64>], s: ObjIdx, frontier: &[bool], hops: u32) -> f64 {
-    let mut b = Brute { g, pts, frontier, best: f64::INFINITY, seen: vec![false; g.len()] };
+fn brute_min_len(
+    g: &DelaunayGraph,
+    pts: &[Point2<f64>],
+    s: ObjIdx,
+    frontier: &[bool],
+    hops: u32,
+) -> f64 {
+    let mut b = Brute {
+        g,
+        pts,
+        frontier,
+        best: f64::INFINITY,
+        seen: vec![false; g.len()],
+    };
     b.seen[s.index()] = true;
     b.dfs(s, hops, 0.0);
     b.best
@@ -80,7 +101,10 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
         assert!(plan.relocations.is_empty());
         assert_eq!(plan.hops, 0);
         for w in plan.path.windows(2) {
-            assert!(cs.segment_hits(&w[0], &w[1], &[]).is_empty(), "route to a reachable target collides");
+            assert!(
+                cs.segment_hits(&w[0], &w[1], &[]).is_empty(),
+                "route to a reachable target collides"
+            );
         }
         return;
     }
@@ -90,11 +114,22 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
     let mut chain = vec![target];
     chain.extend(plan.relocations.iter().rev());
     for w in chain.windows(2) {
-        assert!(g.has_edge(w[0], w[1]), "{}: {:?} not a Delaunay edge", scene.name(), w);
+        assert!(
+            g.has_edge(w[0], w[1]),
+            "{}: {:?} not a Delaunay edge",
+            scene.name(),
+            w
+        );
     }
-    assert!(reach.is_reachable(plan.relocations[0]), "first relocation not in T");
     assert!(
-        plan.relocations.iter().skip(1).all(|&o| !reach.is_reachable(o)),
+        reach.is_reachable(plan.relocations[0]),
+        "first relocation not in T"
+    );
+    assert!(
+        plan.relocations
+            .iter()
+            .skip(1)
+            .all(|&o| !reach.is_reachable(o)),
         "a later relocation is in T: the chain could stop earlier"
     );
     // Hops equal plain BFS's minimum over T.
@@ -115,15 +150,25 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
             paper = paper.min(centroid_len(&pts, &c));
         }
     }
-    assert!(ours <= paper + 1e-12, "ours {ours} longer than the paper's {paper}");
+    assert!(
+        ours <= paper + 1e-12,
+        "ours {ours} longer than the paper's {paper}"
+    );
     if exhaustive {
         let best = brute_min_len(&g, &pts, target, reach.flags(), hmin);
-        assert!((ours - best).abs() < 1e-12, "ours {ours} vs exhaustive {best}");
+        assert!(
+            (ours - best).abs() < 1e-12,
+            "ours {ours} vs exhaustive {best}"
+        );
     }
     // The routed prefix (home → first obstacle) enters no disc.
     let first = plan.relocations[0];
     let c_first = pts[first.index()];
-    let k = plan.path.iter().position(|p| *p == c_first).expect("path visits the first centroid");
+    let k = plan
+        .path
+        .iter()
+        .position(|p| *p == c_first)
+        .expect("path visits the first centroid");
     for w in plan.path[..k].windows(2) {
         let hits = cs.segment_hits(&w[0], &w[1], &[]);
         assert!(hits.is_empty(), "router segment enters {hits:?}");
@@ -134,7 +179,10 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
     for &o in &plan.relocations {
         skip[o.index()] = true;
     }
-    assert_eq!(plan.predicted_collisions, declutter_plan::path_hits(&cs, &plan.path, &skip));
+    assert_eq!(
+        plan.predicted_collisions,
+        declutter_plan::path_hits(&cs, &plan.path, &skip)
+    );
 }
 
 fn check_baseline(scene: &Scene, plan: &Plan) {
@@ -147,11 +195,17 @@ fn check_baseline(scene: &Scene, plan: &Plan) {
     let mut removed = vec![false; cs.len()];
     removed[scene.target().index()] = true;
     let all = cs.segment_hits(&a, &b, &removed);
-    assert_eq!(all.iter().map(|h| h.1).collect::<Vec<_>>(), plan.relocations);
+    assert_eq!(
+        all.iter().map(|h| h.1).collect::<Vec<_>>(),
+        plan.relocations
+    );
     for &o in &plan.relocations {
         removed[o.index()] = true;
     }
-    assert!(cs.segment_hits(&a, &b, &removed).is_empty(), "baseline's set does not clear its segment");
+    assert!(
+        cs.segment_hits(&a, &b, &removed).is_empty(),
+        "baseline's set does not clear its segment"
+    );
     assert!(plan.predicted_collisions.is_empty());
 }
 
@@ -181,8 +235,14 @@ fn sparse_random_scenes_including_reachable_targets() {
         while placed.len() < n && tries < 4000 {
             tries += 1;
             let r = 0.015 + 0.02 * u(&mut rng);
-            let (x, y) = (r + (0.5 - 2.0 * r) * u(&mut rng), r + (0.5 - 2.0 * r) * u(&mut rng));
-            if placed.iter().all(|&(a, b, q)| ((a - x).powi(2) + (b - y).powi(2)).sqrt() >= q + r) {
+            let (x, y) = (
+                r + (0.5 - 2.0 * r) * u(&mut rng),
+                r + (0.5 - 2.0 * r) * u(&mut rng),
+            );
+            if placed
+                .iter()
+                .all(|&(a, b, q)| ((a - x).powi(2) + (b - y).powi(2)).sqrt() >= q + r)
+            {
                 objs.push(serde_json::json!({
                     "id": format!("o{}", placed.len()), "pos": [x, y], "radius": r, "target": placed.is_empty()
                 }));
@@ -196,7 +256,9 @@ fn sparse_random_scenes_including_reachable_targets() {
             "gripper": { "radius": g, "home": [0.25, -0.05] },
             "objects": objs,
         });
-        let Ok(scene) = Scene::from_json(&doc.to_string()) else { continue };
+        let Ok(scene) = Scene::from_json(&doc.to_string()) else {
+            continue;
+        };
         let mr = MinRearrange.plan(&scene).unwrap();
         reachable += usize::from(mr.relocations.is_empty());
         used += 1;
@@ -204,7 +266,10 @@ fn sparse_random_scenes_including_reachable_targets() {
         check_baseline(&scene, &Baseline.plan(&scene).unwrap());
     }
     assert!(used > 100, "only {used} valid scenes");
-    assert!(reachable * 5 > used && reachable * 5 < used * 4, "{reachable} of {used} targets reachable: test scenes too uniform");
+    assert!(
+        reachable * 5 > used && reachable * 5 < used * 4,
+        "{reachable} of {used} targets reachable: test scenes too uniform"
+    );
 }
 
 #[test]
