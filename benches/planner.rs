@@ -64,6 +64,15 @@ fn large(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("frontier", n), &n, |b, _| {
             b.iter(|| reachability(&CSpace::new(black_box(&s)), &[]))
         });
+        g.bench_with_input(BenchmarkId::new("frontier_plus_core", n), &n, |b, _| {
+            b.iter(|| {
+                let cs = CSpace::new(black_box(&s));
+                let t = reachability(&cs, &[]);
+                let pts: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
+                let graph = DelaunayGraph::new(&pts);
+                min_hop_path(&graph, &pts, s.target(), t.flags())
+            })
+        });
         g.bench_with_input(BenchmarkId::new("baseline_plan", n), &n, |b, _| {
             b.iter(|| Baseline.plan(black_box(&s)).unwrap())
         });

@@ -102,6 +102,54 @@ impl SpatialGrid {
         }
     }
 
+    /// Call `f(j)` for every disc whose centre lies in a cell within one cell of segment
+    /// `a → b` (a superset of the discs that can meet the segment), row by row, until `f`
+    /// returns `true`. Returns whether it did. Costs O(length / cell) cells, not the box.
+    pub fn any_near_segment(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        mut f: impl FnMut(usize) -> bool,
+    ) -> bool {
+        if self.items.is_empty() {
+            return false;
+        }
+        let reach = self.rmax;
+        let (ylo, yhi) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
+        let y0 = self.coord(ylo, self.min.y, self.ny);
+        let y1 = self.coord(yhi, self.min.y, self.ny);
+        let dy = b.y - a.y;
+        for cy in y0..=y1 {
+            // The segment's x extent over this row's band, widened by `reach`.
+            let band_lo = self.min.y + cy as f64 * self.cell - reach;
+            let band_hi = band_lo + self.cell + 2.0 * reach;
+            let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+            if dy.abs() > 1e-300 {
+                let (ta, tb) = ((band_lo - a.y) / dy, (band_hi - a.y) / dy);
+                t0 = t0.max(ta.min(tb));
+                t1 = t1.min(ta.max(tb));
+                if t0 > t1 {
+                    continue;
+                }
+            } else if a.y < band_lo || a.y > band_hi {
+                continue;
+            }
+            let (xa, xb) = (a.x + (b.x - a.x) * t0, a.x + (b.x - a.x) * t1);
+            let x0 = self.coord(xa.min(xb) - reach, self.min.x, self.nx);
+            let x1 = self.coord(xa.max(xb) + reach, self.min.x, self.nx);
+            // Edge cells absorb everything beyond the grid, so include the clamped rows too.
+            for cx in x0..=x1 {
+                let k = cy * self.nx + cx;
+                for &j in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
+                    if f(j as usize) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
     /// Call `f(i, j)` (i < j) for every pair whose discs, each grown by `grow`, may overlap.
     /// Each candidate pair is reported once; the exact test is the caller's.
     pub fn for_each_overlapping_pair(
@@ -158,5 +206,27 @@ mod tests {
         }
         assert_eq!(got, want);
         assert!(!want.is_empty());
+        // Segment queries report a superset of the discs a segment meets.
+        for k in 0..200 {
+            let a = Point2::new(next() * 1.2 - 0.1, next() * 0.7 - 0.1);
+            let b = if k % 3 == 0 {
+                Point2::new(a.x, next())
+            } else {
+                Point2::new(next(), next() * 0.5)
+            };
+            let mut seen = vec![false; n];
+            g.any_near_segment(a, b, |j| {
+                seen[j] = true;
+                false
+            });
+            for j in 0..n {
+                let d = b - a;
+                let t = ((c[j] - a).dot(&d) / d.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+                let dist = (a + d * t - c[j]).norm();
+                if dist < r[j] {
+                    assert!(seen[j], "segment query missed disc {j}");
+                }
+            }
+        }
     }
 }

@@ -37,7 +37,7 @@ pub use error::{Error, Result};
 pub use generate::{generate, GenParams};
 pub use grid::SpatialGrid;
 pub use reach::{reachability, FreeBoundary, Reachability};
-pub use route::{route_to_disc, Route};
+pub use route::{route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.

@@ -27,6 +27,7 @@
 
 use crate::cspace::{CSpace, Disc, INTERIOR_TOL};
 use crate::grid::SpatialGrid;
+use crate::reach::{reachability, Reachability};
 use crate::scene::Side;
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
@@ -121,14 +122,9 @@ impl World<'_> {
     }
 
     fn segment_free(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
-        let lo = Point2::new(a.x.min(b.x), a.y.min(b.y));
-        let hi = Point2::new(a.x.max(b.x), a.y.max(b.y));
-        let mut free = true;
-        self.grid.for_each_in_box(lo, hi, |k| {
-            if free && self.discs[k].1.segment_entry(a, b).is_some() {
-                free = false;
-            }
-        });
+        let free = !self
+            .grid
+            .any_near_segment(*a, *b, |k| self.discs[k].1.segment_entry(a, b).is_some());
         if !free {
             return false;
         }
@@ -221,22 +217,114 @@ impl World<'_> {
     }
 }
 
-#[derive(Debug, Clone, Copy)]
-enum Step {
-    Seg,
-    /// Along local disc `disc` from angle `from` sweeping `sweep` (signed).
-    Arc {
-        disc: u32,
-        from: f64,
-        sweep: f64,
-    },
+impl World<'_> {
+    /// An upper bound on how far (radians) the path can run round local disc `j` from angle
+    /// `a` in sense `o` before it would enter another disc or cross a wall. Used to skip
+    /// edges early; every arc is still checked exactly when its edge is popped.
+    fn free_sweep(&self, j: usize, a: f64, o: i8) -> f64 {
+        let dj = self.discs[j].1;
+        let ahead = |t: f64| {
+            if o > 0 {
+                (t - a).rem_euclid(TAU)
+            } else {
+                (a - t).rem_euclid(TAU)
+            }
+        };
+        let mut best = TAU;
+        let r = dj.r;
+        let (lo, hi) = (
+            Point2::new(dj.c.x - r, dj.c.y - r),
+            Point2::new(dj.c.x + r, dj.c.y + r),
+        );
+        self.grid.for_each_in_box(lo, hi, |k| {
+            if k == j {
+                return;
+            }
+            let dk = self.discs[k].1;
+            let v = dk.c - dj.c;
+            let d = v.norm();
+            let rr = dk.r - INTERIOR_TOL;
+            if d >= r + rr || d + r <= rr || d + rr <= r {
+                return;
+            }
+            let al = ((d * d + r * r - rr * rr) / (2.0 * d * r))
+                .clamp(-1.0, 1.0)
+                .acos();
+            let th = v.y.atan2(v.x);
+            // Entering the blocked interval [th − al, th + al] from outside.
+            best = best.min(ahead(if o > 0 { th - al } else { th + al }));
+        });
+        for (p, q) in &self.walls {
+            let e = (q - p).normalize();
+            let nrm = Vector2::new(-e.y, e.x);
+            let h = nrm.dot(&(dj.c - p));
+            if h.abs() >= r {
+                continue;
+            }
+            let half = (r * r - h * h).sqrt();
+            let foot = dj.c - nrm * h;
+            let len = (q - p).norm();
+            for sgn in [-1.0, 1.0] {
+                let x = foot + e * (sgn * half);
+                let t = (x - p).dot(&e);
+                if t >= -1e-12 && t <= len + 1e-12 {
+                    let v = x - dj.c;
+                    let s = ahead(v.y.atan2(v.x));
+                    if s > 1e-12 {
+                        best = best.min(s);
+                    }
+                }
+            }
+        }
+        best
+    }
 }
 
+/// Rotation sense around a disc: `1` counter-clockwise, `-1` clockwise, `0` degenerate.
+fn sense(radius_dir: Vector2<f64>, travel: Vector2<f64>) -> i8 {
+    let c = cross(radius_dir, travel);
+    let scale = radius_dir.norm() * travel.norm();
+    if c > 1e-12 * scale {
+        1
+    } else if c < -1e-12 * scale {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Tangent points on `d` seen from `p` (outside `d`), as angles.
+fn tangents_from(p: &Point2<f64>, d: &Disc) -> Option<[f64; 2]> {
+    let v = p - d.c;
+    let dist = v.norm();
+    if dist <= d.r {
+        return None;
+    }
+    let al = (d.r / dist).acos();
+    let th = v.y.atan2(v.x);
+    Some([th - al, th + al])
+}
+
+/// A search state: where the path is after an edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum State {
+    /// A point node (start, wall end, or a free-arc end of the goal).
+    Point(u32),
+    /// On disc `j` at angle `a`, going round it with `sense` (1 CCW, −1 CW).
+    Disc { j: u32, sense: i8, a: f64 },
+    /// Touching the goal.
+    Goal,
+}
+
+/// A lazily checked edge: an optional arc along the parent's disc, then a segment.
 #[derive(Debug, Clone, Copy)]
-struct Node {
-    p: Point2<f64>,
-    /// Local disc the node lies on, with its angle there.
-    on: Option<(u32, f64)>,
+struct Cand {
+    parent: u32,
+    to: State,
+    /// (disc, start angle, signed sweep) travelled before the segment.
+    arc: Option<(u32, f64, f64)>,
+    seg: (Point2<f64>, Point2<f64>),
+    g: f64,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -256,9 +344,31 @@ impl PartialOrd for Entry {
 /// Shortest collision-free path from `start` to contact with disc `goal`, with the discs
 /// flagged in `removed` taken away. `None` when the goal cannot be touched (or `start` is
 /// inside a kept disc).
+///
+/// Computes the reachability of `cs` with `removed` first; use [`route_to_disc_in`] when
+/// it is at hand.
 pub fn route_to_disc(
     cs: &CSpace,
     removed: &[bool],
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
+    route_to_disc_in(cs, removed, &reachability(cs, removed), start, goal)
+}
+
+/// [`route_to_disc`] with the reachability of `cs` under `removed` given.
+///
+/// Only discs that can meet the free space the path runs in are obstacles: the reachable
+/// ones and those poking out past a side of the table (a path round the outside may meet
+/// them). Any other disc lies behind reachable discs, so a segment that would enter it has
+/// entered one of those first; leaving it out changes nothing and keeps dense scenes fast.
+///
+/// `reach` must be the reachability of `cs` with exactly `removed` taken away, and `start`
+/// must lie outside the table (like `home`) or in the free space reachable from it.
+pub fn route_to_disc_in(
+    cs: &CSpace,
+    removed: &[bool],
+    reach: &Reachability,
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
@@ -272,13 +382,21 @@ pub fn route_to_disc(
     {
         return None;
     }
+    let (w, dd) = (cs.width(), cs.depth());
+    let relevant = |i: usize, d: &Disc| {
+        reach.is_reachable(ObjIdx(i as u32))
+            || d.c.x - d.r < 0.0
+            || d.c.x + d.r > w
+            || d.c.y - d.r < 0.0
+            || d.c.y + d.r > dd
+    };
     let straight = ((start - g.c).norm() - g.r).max(0.0);
     let mut bound = 1.5 * straight + 4.0 * g.r + 1e-3;
     loop {
         let mut discs: Vec<(u32, Disc)> = Vec::new();
         let mut all = true;
         for (i, d) in cs.discs().iter().enumerate() {
-            if i == goal.index() || !is_kept(i) {
+            if i == goal.index() || !is_kept(i) || !relevant(i, d) {
                 continue;
             }
             if (d.c - start).norm() + (d.c - g.c).norm() - 2.0 * d.r <= bound + g.r {
@@ -287,21 +405,25 @@ pub fn route_to_disc(
                 all = false;
             }
         }
-        let found = route_within(cs, discs, start, goal);
-        match found {
-            Some(r) if r.length <= bound || all => return Some(r),
-            Some(r) => bound = r.length.max(2.0 * bound),
+        // Any path of length ≤ bound stays in the ellipse, so it meets only the discs kept
+        // here; with every disc included, the search runs unbounded.
+        let limit = if all { f64::INFINITY } else { bound };
+        match route_within(cs, discs, start, goal, limit) {
+            Some(r) => return Some(r),
             None if all => return None,
             None => bound *= 2.0,
         }
     }
 }
 
+/// Lazy A* over tangent states (Euclidean distance to the goal circle as the heuristic):
+/// edges are generated without collision checks and checked only when popped.
 fn route_within(
     cs: &CSpace,
     mut discs: Vec<(u32, Disc)>,
     start: Point2<f64>,
     goal: ObjIdx,
+    limit: f64,
 ) -> Option<Route> {
     let g = cs.disc(goal);
     // The goal is an obstacle too (a path may touch it only at its end): keep it last.
@@ -345,52 +467,47 @@ fn route_within(
         sealed,
     };
     let discs = &world.discs;
-
-    let mut nodes: Vec<Node> = vec![Node { p: start, on: None }];
-    let mut edges: Vec<Vec<(u32, f64, Step)>> = vec![Vec::new()];
-    let add_node = |nodes: &mut Vec<Node>, edges: &mut Vec<Vec<(u32, f64, Step)>>, n: Node| {
-        nodes.push(n);
-        edges.push(Vec::new());
-        (nodes.len() - 1) as u32
-    };
     let inside_other = |p: &Point2<f64>, skip: &[usize]| {
-        discs
-            .iter()
-            .enumerate()
-            .any(|(k, d)| !skip.contains(&k) && d.1.contains_strictly(p))
+        let mut hit = false;
+        world.grid.for_each_in_box(*p, *p, |k| {
+            hit |= !skip.contains(&k) && discs[k].1.contains_strictly(p);
+        });
+        hit
     };
-    // Point nodes: wall ends outside every disc, and the ends of the goal's free arcs.
-    for w in &wall_ends {
-        if !inside_other(w, &[]) {
-            add_node(&mut nodes, &mut edges, Node { p: *w, on: None });
-        }
-    }
-    let mut goal_nodes: Vec<u32> = Vec::new();
-    for (j, dj) in discs.iter().enumerate().take(gl) {
-        let v = g.c - dj.1.c;
-        let d = v.norm();
-        if d >= dj.1.r + g.r || d <= (dj.1.r - g.r).abs() {
-            continue;
-        }
-        let ca = ((d * d + dj.1.r * dj.1.r - g.r * g.r) / (2.0 * d * dj.1.r))
-            .clamp(-1.0, 1.0)
-            .acos();
-        let th = v.y.atan2(v.x);
-        for a in [th - ca, th + ca] {
-            let p = dj.1.c + unit(a) * dj.1.r;
-            if !inside_other(&p, &[j, gl]) && world.may_touch_at(&p) {
-                let id = add_node(
-                    &mut nodes,
-                    &mut edges,
-                    Node {
-                        p,
-                        on: Some((j as u32, a.rem_euclid(TAU))),
-                    },
-                );
-                goal_nodes.push(id);
+
+    // Point nodes: the start, wall ends outside every disc, then the goal's free-arc ends
+    // (terminal: reaching one touches the goal).
+    let mut points: Vec<Point2<f64>> = vec![start];
+    points.extend(wall_ends.iter().filter(|w| !inside_other(w, &[])));
+    let first_terminal = points.len();
+    // Goal vertices that lie on another disc: (point index, disc, angle on that disc).
+    let mut on_disc: Vec<Vec<(u32, f64)>> = vec![Vec::new(); gl];
+    world.grid.for_each_in_box(
+        Point2::new(g.c.x - g.r, g.c.y - g.r),
+        Point2::new(g.c.x + g.r, g.c.y + g.r),
+        |j| {
+            if j == gl {
+                return;
             }
-        }
-    }
+            let dj = discs[j].1;
+            let v = g.c - dj.c;
+            let d = v.norm();
+            if d >= dj.r + g.r || d <= (dj.r - g.r).abs() {
+                return;
+            }
+            let ca = ((d * d + dj.r * dj.r - g.r * g.r) / (2.0 * d * dj.r))
+                .clamp(-1.0, 1.0)
+                .acos();
+            let th = v.y.atan2(v.x);
+            for a in [th - ca, th + ca] {
+                let p = dj.c + unit(a) * dj.r;
+                if !inside_other(&p, &[j, gl]) && world.may_touch_at(&p) {
+                    on_disc[j].push((points.len() as u32, a));
+                    points.push(p);
+                }
+            }
+        },
+    );
     for (p, q) in world.walls.clone() {
         let e = (q - p).normalize();
         let nrm = Vector2::new(-e.y, e.x);
@@ -405,276 +522,323 @@ fn route_within(
                     && !inside_other(&x, &[gl])
                     && world.may_touch_at(&x)
                 {
-                    let id = add_node(&mut nodes, &mut edges, Node { p: x, on: None });
-                    goal_nodes.push(id);
+                    points.push(x);
                 }
             }
         }
     }
-    let npoints = nodes.len();
-    let link = |edges: &mut Vec<Vec<(u32, f64, Step)>>, a: u32, b: u32, len: f64| {
-        edges[a as usize].push((b, len, Step::Seg));
-        edges[b as usize].push((a, len, Step::Seg));
-    };
-    // Point ↔ point.
-    for a in 0..npoints {
-        for b in a + 1..npoints {
-            let (pa, pb) = (nodes[a].p, nodes[b].p);
-            if world.segment_free(&pa, &pb) {
-                link(&mut edges, a as u32, b as u32, (pb - pa).norm());
-            }
-        }
-    }
-    // Point → tangent points on discs (the goal excluded: radial edges dominate).
-    for a in 0..npoints {
-        let pa = nodes[a].p;
-        for (j, dj) in discs.iter().enumerate().take(gl) {
-            let v = pa - dj.1.c;
-            let d = v.norm();
-            if d <= dj.1.r {
-                continue;
-            }
-            let al = (dj.1.r / d).acos();
-            let th = v.y.atan2(v.x);
-            for ang in [th - al, th + al] {
-                let t = dj.1.c + unit(ang) * dj.1.r;
-                if world.segment_free(&pa, &t) {
-                    let id = add_node(
-                        &mut nodes,
-                        &mut edges,
-                        Node {
-                            p: t,
-                            on: Some((j as u32, ang.rem_euclid(TAU))),
-                        },
-                    );
-                    link(&mut edges, a as u32, id, (t - pa).norm());
-                }
-            }
-        }
-    }
-    // Bitangents between non-goal discs.
-    for j in 0..gl {
-        for k in j + 1..gl {
-            let (d1, d2) = (discs[j].1, discs[k].1);
-            let v = d2.c - d1.c;
-            let d = v.norm();
-            let th = v.y.atan2(v.x);
-            let mut cands: Vec<(f64, f64)> = Vec::new();
-            if d > (d1.r - d2.r).abs() {
-                let al = ((d1.r - d2.r) / d).clamp(-1.0, 1.0).acos();
-                cands.push((th + al, th + al));
-                cands.push((th - al, th - al));
-            }
-            if d > d1.r + d2.r {
-                let al = ((d1.r + d2.r) / d).clamp(-1.0, 1.0).acos();
-                cands.push((th + al, th + al + PI));
-                cands.push((th - al, th - al + PI));
-            }
-            for (a1, a2) in cands {
-                let p1 = d1.c + unit(a1) * d1.r;
-                let p2 = d2.c + unit(a2) * d2.r;
-                if world.segment_free(&p1, &p2) {
-                    let n1 = add_node(
-                        &mut nodes,
-                        &mut edges,
-                        Node {
-                            p: p1,
-                            on: Some((j as u32, a1.rem_euclid(TAU))),
-                        },
-                    );
-                    let n2 = add_node(
-                        &mut nodes,
-                        &mut edges,
-                        Node {
-                            p: p2,
-                            on: Some((k as u32, a2.rem_euclid(TAU))),
-                        },
-                    );
-                    link(&mut edges, n1, n2, (p2 - p1).norm());
-                }
-            }
-        }
-    }
-    // Tangent points seen from the goal centre: where a final radial segment leaves a disc.
-    for (j, dj) in discs.iter().enumerate().take(gl) {
-        let v = g.c - dj.1.c;
-        let d = v.norm();
-        if d <= dj.1.r {
-            continue;
-        }
-        let al = (dj.1.r / d).acos();
-        let th = v.y.atan2(v.x);
-        for ang in [th - al, th + al] {
-            let t = dj.1.c + unit(ang) * dj.1.r;
-            if (t - g.c).norm() > g.r && !inside_other(&t, &[j]) {
-                add_node(
-                    &mut nodes,
-                    &mut edges,
-                    Node {
-                        p: t,
-                        on: Some((j as u32, ang.rem_euclid(TAU))),
-                    },
-                );
-            }
-        }
-    }
-    // Arcs between consecutive nodes on each disc.
-    let mut per_disc: Vec<Vec<(f64, u32)>> = vec![Vec::new(); gl];
-    for (id, n) in nodes.iter().enumerate() {
-        if let Some((j, a)) = n.on {
-            per_disc[j as usize].push((a, id as u32));
-        }
-    }
-    for (j, list) in per_disc.iter_mut().enumerate() {
-        list.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        let m = list.len();
-        if m < 2 {
-            continue;
-        }
-        let r = discs[j].1.r;
-        for k in 0..m {
-            let (a0, n0) = list[k];
-            let (a1, n1) = list[(k + 1) % m];
-            let s = if k + 1 < m { a1 - a0 } else { a1 + TAU - a0 };
-            if m == 2 && k == 1 && s <= 0.0 {
-                continue;
-            }
-            if world.arc_free(j, a0, s) {
-                let len = r * s;
-                edges[n0 as usize].push((
-                    n1,
-                    len,
-                    Step::Arc {
-                        disc: j as u32,
-                        from: a0,
-                        sweep: s,
-                    },
-                ));
-                edges[n1 as usize].push((
-                    n0,
-                    len,
-                    Step::Arc {
-                        disc: j as u32,
-                        from: a0 + s,
-                        sweep: -s,
-                    },
-                ));
-            }
-        }
-    }
-    // Dijkstra to the goal sink.
-    // The goal is touched from the table or from beyond an open side, never through a wall:
-    // the edge that arrives at a free-arc end of the goal must lie where touching is allowed
-    // (arcs are checked at their ends and three inner points).
-    let mut is_goal = vec![false; nodes.len()];
-    for &id in &goal_nodes {
-        is_goal[id as usize] = true;
-    }
-    for u in 0..nodes.len() {
-        let pu = nodes[u].p;
-        edges[u].retain(|&(v, _, st)| {
-            if !is_goal[v as usize] {
-                return true;
-            }
-            match st {
-                Step::Seg => world.segment_may_touch(&pu, &nodes[v as usize].p),
-                Step::Arc { disc, from, sweep } => {
-                    let d = discs[disc as usize].1;
-                    (0..=4).all(|k| {
-                        world.may_touch_at(&(d.c + unit(from + sweep * k as f64 / 4.0) * d.r))
-                    })
-                }
-            }
-        });
-    }
-    let sink = nodes.len() as u32;
-    let mut to_goal: Vec<Option<(f64, Point2<f64>)>> = vec![None; nodes.len()];
-    for &id in &goal_nodes {
-        to_goal[id as usize] = Some((0.0, nodes[id as usize].p));
-    }
-    for (id, n) in nodes.iter().enumerate() {
-        if to_goal[id].is_some() {
-            continue;
-        }
-        let v = n.p - g.c;
-        let d = v.norm();
-        if d <= g.r {
-            continue;
-        }
-        let foot = g.c + v * (g.r / d);
-        if world.segment_may_touch(&n.p, &foot) && world.segment_free(&n.p, &foot) {
-            to_goal[id] = Some((d - g.r, foot));
-        }
-    }
-    let mut dist = vec![f64::INFINITY; nodes.len() + 1];
-    let mut prev: Vec<Option<(u32, Step)>> = vec![None; nodes.len() + 1];
+    let terminal = |k: u32| k as usize >= first_terminal;
+    let h = |p: &Point2<f64>| ((p - g.c).norm() - g.r).max(0.0);
+
+    let mut cands: Vec<Cand> = Vec::new();
     let mut heap = BinaryHeap::new();
-    dist[0] = 0.0;
-    heap.push(Entry(0.0, 0));
-    while let Some(Entry(du, u)) = heap.pop() {
-        if du > dist[u as usize] {
+    // Settled states: (kind, disc or point, sense, angle bits).
+    let mut closed: std::collections::BTreeSet<(u8, u32, i8, u64)> =
+        std::collections::BTreeSet::new();
+    let mut settled: Vec<(State, Point2<f64>, f64)> = Vec::new();
+    let mut settled_from: Vec<u32> = Vec::new();
+
+    let push = |cands: &mut Vec<Cand>, heap: &mut BinaryHeap<Entry>, c: Cand| {
+        let end = c.seg.1;
+        let f = c.g
+            + if matches!(c.to, State::Goal) {
+                0.0
+            } else {
+                h(&end)
+            };
+        if f <= limit {
+            cands.push(c);
+            heap.push(Entry(f, (cands.len() - 1) as u32));
+        }
+    };
+    // Seed: the start point is settled first.
+    cands.push(Cand {
+        parent: u32::MAX,
+        to: State::Point(0),
+        arc: None,
+        seg: (start, start),
+        g: 0.0,
+    });
+    heap.push(Entry(h(&start), 0));
+
+    while let Some(Entry(_, ci)) = heap.pop() {
+        let c = cands[ci as usize];
+        let key = match c.to {
+            State::Point(k) => (0u8, k, 0i8, 0u64),
+            State::Disc { j, sense, a } => (1, j, sense, a.to_bits()),
+            State::Goal => (2, 0, 0, 0),
+        };
+        if closed.contains(&key) {
             continue;
         }
-        if u == sink {
-            break;
-        }
-        let mut relax = |v: u32, nd: f64, st: Step, heap: &mut BinaryHeap<Entry>| {
-            if nd < dist[v as usize] {
-                dist[v as usize] = nd;
-                prev[v as usize] = Some((u, st));
-                heap.push(Entry(nd, v));
+        // Lazy check of the edge that leads here.
+        if c.parent != u32::MAX {
+            let reaches_goal =
+                matches!(c.to, State::Goal) || matches!(c.to, State::Point(k) if terminal(k));
+            if let Some((j, a0, sw)) = c.arc {
+                let (from, len) = if sw >= 0.0 { (a0, sw) } else { (a0 + sw, -sw) };
+                if !world.arc_free(j as usize, from.rem_euclid(TAU), len) {
+                    continue;
+                }
+                if reaches_goal && c.seg.0 == c.seg.1 {
+                    let d = discs[j as usize].1;
+                    if !(0..=4)
+                        .all(|k| world.may_touch_at(&(d.c + unit(a0 + sw * k as f64 / 4.0) * d.r)))
+                    {
+                        continue;
+                    }
+                }
             }
-        };
-        if let Some((c, _)) = to_goal[u as usize] {
-            relax(sink, du + c, Step::Seg, &mut heap);
+            let (p, q) = c.seg;
+            if p != q && !world.segment_free(&p, &q) {
+                continue;
+            }
+            if reaches_goal && p != q && !world.segment_may_touch(&p, &q) {
+                continue;
+            }
         }
-        for &(v, w, st) in &edges[u as usize] {
-            relax(v, du + w, st, &mut heap);
+        closed.insert(key);
+        let here = c.seg.1;
+        let idx = settled.len() as u32;
+        settled.push((c.to, here, c.g));
+        settled_from.push(ci);
+        match c.to {
+            State::Goal => break,
+            State::Point(k) if terminal(k) => break,
+            _ => {}
+        }
+        // Expand.
+        match c.to {
+            State::Point(_) => {
+                for (k, dk) in discs.iter().enumerate().take(gl) {
+                    if let Some(angs) = tangents_from(&here, &dk.1) {
+                        for a in angs {
+                            let t = dk.1.c + unit(a) * dk.1.r;
+                            let s = sense(t - dk.1.c, t - here);
+                            if s != 0 {
+                                let to = State::Disc {
+                                    j: k as u32,
+                                    sense: s,
+                                    a,
+                                };
+                                push(
+                                    &mut cands,
+                                    &mut heap,
+                                    Cand {
+                                        parent: idx,
+                                        to,
+                                        arc: None,
+                                        seg: (here, t),
+                                        g: c.g + (t - here).norm(),
+                                    },
+                                );
+                            }
+                        }
+                    }
+                }
+                for (k, q) in points.iter().enumerate() {
+                    if *q != here {
+                        let to = State::Point(k as u32);
+                        push(
+                            &mut cands,
+                            &mut heap,
+                            Cand {
+                                parent: idx,
+                                to,
+                                arc: None,
+                                seg: (here, *q),
+                                g: c.g + (q - here).norm(),
+                            },
+                        );
+                    }
+                }
+                let v = here - g.c;
+                let d = v.norm();
+                if d > g.r {
+                    let foot = g.c + v * (g.r / d);
+                    push(
+                        &mut cands,
+                        &mut heap,
+                        Cand {
+                            parent: idx,
+                            to: State::Goal,
+                            arc: None,
+                            seg: (here, foot),
+                            g: c.g + d - g.r,
+                        },
+                    );
+                }
+            }
+            State::Disc { j, sense: o, a } => {
+                let dj = discs[j as usize].1;
+                let room = world.free_sweep(j as usize, a, o) + 1e-9;
+                let arc_to = |b: f64| {
+                    let s = if o > 0 {
+                        (b - a).rem_euclid(TAU)
+                    } else {
+                        (a - b).rem_euclid(TAU)
+                    };
+                    (s <= room).then_some((f64::from(o) * s, s * dj.r))
+                };
+                // Bitangents to other discs that leave j in the same sense.
+                for (k, dk) in discs.iter().enumerate().take(gl) {
+                    if k == j as usize {
+                        continue;
+                    }
+                    let dk = dk.1;
+                    let v = dk.c - dj.c;
+                    let d = v.norm();
+                    let th = v.y.atan2(v.x);
+                    let mut lines: [(f64, f64); 4] = [(f64::NAN, f64::NAN); 4];
+                    if d > (dj.r - dk.r).abs() {
+                        let al = ((dj.r - dk.r) / d).clamp(-1.0, 1.0).acos();
+                        lines[0] = (th + al, th + al);
+                        lines[1] = (th - al, th - al);
+                    }
+                    if d > dj.r + dk.r {
+                        let al = ((dj.r + dk.r) / d).clamp(-1.0, 1.0).acos();
+                        lines[2] = (th + al, th + al + PI);
+                        lines[3] = (th - al, th - al + PI);
+                    }
+                    for (a1, a2) in lines {
+                        if a1.is_nan() {
+                            continue;
+                        }
+                        let p1 = dj.c + unit(a1) * dj.r;
+                        let p2 = dk.c + unit(a2) * dk.r;
+                        let dir = p2 - p1;
+                        if sense(p1 - dj.c, dir) != o {
+                            continue;
+                        }
+                        let s2 = sense(p2 - dk.c, dir);
+                        if s2 == 0 {
+                            continue;
+                        }
+                        let Some((sw, al)) = arc_to(a1) else { continue };
+                        let to = State::Disc {
+                            j: k as u32,
+                            sense: s2,
+                            a: a2,
+                        };
+                        push(
+                            &mut cands,
+                            &mut heap,
+                            Cand {
+                                parent: idx,
+                                to,
+                                arc: Some((j, a, sw)),
+                                seg: (p1, p2),
+                                g: c.g + al + dir.norm(),
+                            },
+                        );
+                    }
+                }
+                // Tangents towards point nodes.
+                for (k, q) in points.iter().enumerate().skip(1) {
+                    if let Some(angs) = tangents_from(q, &dj) {
+                        for b in angs {
+                            let t = dj.c + unit(b) * dj.r;
+                            if sense(t - dj.c, q - t) != o {
+                                continue;
+                            }
+                            let Some((sw, al)) = arc_to(b) else { continue };
+                            let to = State::Point(k as u32);
+                            push(
+                                &mut cands,
+                                &mut heap,
+                                Cand {
+                                    parent: idx,
+                                    to,
+                                    arc: Some((j, a, sw)),
+                                    seg: (t, *q),
+                                    g: c.g + al + (q - t).norm(),
+                                },
+                            );
+                        }
+                    }
+                }
+                // Leave radially towards the goal.
+                if let Some(angs) = tangents_from(&g.c, &dj) {
+                    for b in angs {
+                        let t = dj.c + unit(b) * dj.r;
+                        let v = g.c - t;
+                        let d = v.norm();
+                        if d <= g.r || sense(t - dj.c, v) != o {
+                            continue;
+                        }
+                        let foot = t + v * ((d - g.r) / d);
+                        let Some((sw, al)) = arc_to(b) else { continue };
+                        push(
+                            &mut cands,
+                            &mut heap,
+                            Cand {
+                                parent: idx,
+                                to: State::Goal,
+                                arc: Some((j, a, sw)),
+                                seg: (t, foot),
+                                g: c.g + al + d - g.r,
+                            },
+                        );
+                    }
+                }
+                // Slide along j into a free-arc end of the goal.
+                for &(k, b) in &on_disc[j as usize] {
+                    let p = points[k as usize];
+                    let Some((sw, al)) = arc_to(b) else { continue };
+                    push(
+                        &mut cands,
+                        &mut heap,
+                        Cand {
+                            parent: idx,
+                            to: State::Point(k),
+                            arc: Some((j, a, sw)),
+                            seg: (p, p),
+                            g: c.g + al,
+                        },
+                    );
+                }
+            }
+            State::Goal => {}
         }
     }
-    if !dist[sink as usize].is_finite() {
+    let (last, _, total) = *settled.last()?;
+    let done = matches!(last, State::Goal) || matches!(last, State::Point(k) if terminal(k));
+    if !done {
         return None;
     }
-    // Rebuild.
-    let mut chain: Vec<(u32, Step)> = Vec::new();
-    let mut cur = sink;
-    while let Some((p, st)) = prev[cur as usize] {
-        chain.push((cur, st));
-        cur = p;
+    // Rebuild the chain of candidates from the start.
+    let mut chain: Vec<Cand> = Vec::new();
+    let mut si = settled.len() - 1;
+    loop {
+        let c = cands[settled_from[si] as usize];
+        if c.parent == u32::MAX {
+            break;
+        }
+        chain.push(c);
+        si = c.parent as usize;
     }
     chain.reverse();
-    let mut points = vec![start];
-    let last_node = chain
-        .last()
-        .map(|_| prev[sink as usize].expect("sink has a predecessor").0)
-        .unwrap_or(0);
-    let contact = to_goal[last_node as usize]
-        .expect("last node reaches the goal")
-        .1;
-    for (v, st) in chain {
-        let target = if v == sink {
-            contact
-        } else {
-            nodes[v as usize].p
-        };
-        match st {
-            Step::Seg => points.push(target),
-            Step::Arc { disc, from, sweep } => {
-                let d = discs[disc as usize].1;
+    let mut pts = vec![start];
+    for c in &chain {
+        if let Some((j, from, sweep)) = c.arc {
+            let d = discs[j as usize].1;
+            if sweep.abs() > 1e-12 {
                 let k = (sweep.abs() / ARC_STEP).ceil().max(1.0) as usize;
                 let step = sweep / k as f64;
                 let rr = d.r / (step.abs() / 2.0).cos();
                 for m in 0..k {
-                    points.push(d.c + unit(from + step * (m as f64 + 0.5)) * rr);
+                    pts.push(d.c + unit(from + step * (m as f64 + 0.5)) * rr);
                 }
-                points.push(target);
             }
+            pts.push(c.seg.0);
         }
+        pts.push(c.seg.1);
     }
-    points.dedup_by(|a, b| (*a - *b).norm() < 1e-15);
+    pts.dedup_by(|a, b| (*a - *b).norm() < 1e-15);
+    let contact = *pts.last().expect("non-empty");
     Some(Route {
-        points,
-        length: dist[sink as usize],
+        points: pts,
+        length: total,
         contact,
     })
 }

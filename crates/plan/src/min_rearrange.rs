@@ -12,7 +12,7 @@
 use crate::error::{Error, Result};
 use crate::plan::{path_hits, polyline_length, Plan};
 use crate::Planner;
-use declutter_geom::{reachability, route_to_disc, CSpace, DelaunayGraph, ObjIdx, Scene};
+use declutter_geom::{reachability, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -123,7 +123,7 @@ impl Planner for MinRearrange {
         let reach = reachability(&cs, &[]);
         let home = scene.home();
         let route = |goal: ObjIdx| {
-            route_to_disc(&cs, &[], home, goal)
+            route_to_disc_in(&cs, &[], &reach, home, goal)
                 .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
