@@ -39,33 +39,39 @@ impl DelaunayGraph {
                 idx: i as u32,
             })
             .collect();
-        let mut edges: Vec<(u32, u32)> = Vec::new();
+        let mut start = vec![0u32; n + 1];
+        let mut adj: Vec<u32> = Vec::new();
         if n >= 2 {
-            match DelaunayTriangulation::<Site>::bulk_load(sites) {
-                Ok(t) => {
-                    edges.reserve(2 * t.num_undirected_edges());
-                    for e in t.undirected_edges() {
+            // Only non-finite coordinates make spade refuse; validated scenes have none, and
+            // such input gets a graph without edges.
+            if let Ok(t) = DelaunayTriangulation::<Site>::bulk_load(sites) {
+                let pairs: Vec<(u32, u32)> = t
+                    .undirected_edges()
+                    .map(|e| {
                         let [a, b] = e.vertices();
-                        let (a, b) = (a.data().idx, b.data().idx);
-                        edges.push((a, b));
-                        edges.push((b, a));
-                    }
+                        (a.data().idx, b.data().idx)
+                    })
+                    .collect();
+                for &(a, b) in &pairs {
+                    start[a as usize + 1] += 1;
+                    start[b as usize + 1] += 1;
                 }
-                Err(_) => {
-                    // Only non-finite coordinates make spade refuse; validated scenes have none.
+                for k in 0..n {
+                    start[k + 1] += start[k];
+                }
+                adj = vec![0; start[n] as usize];
+                let mut fill = start.clone();
+                for &(a, b) in &pairs {
+                    adj[fill[a as usize] as usize] = b;
+                    fill[a as usize] += 1;
+                    adj[fill[b as usize] as usize] = a;
+                    fill[b as usize] += 1;
+                }
+                for k in 0..n {
+                    adj[start[k] as usize..start[k + 1] as usize].sort_unstable();
                 }
             }
         }
-        edges.sort_unstable();
-        edges.dedup();
-        let mut start = vec![0u32; n + 1];
-        for &(a, _) in &edges {
-            start[a as usize + 1] += 1;
-        }
-        for k in 0..n {
-            start[k + 1] += start[k];
-        }
-        let adj = edges.into_iter().map(|(_, b)| b).collect();
         DelaunayGraph { start, adj }
     }
 

@@ -77,10 +77,10 @@ fn norm_angle(a: f64) -> f64 {
     }
 }
 
-fn merge_sorted(mut iv: Vec<Blocked>) -> Vec<Blocked> {
+fn merge_sorted(iv: &mut [Blocked]) -> Vec<Blocked> {
     iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
     let mut out: Vec<Blocked> = Vec::with_capacity(iv.len());
-    for b in iv {
+    for &mut b in iv {
         match out.last_mut() {
             Some(last) if b.lo <= last.hi => {
                 if b.hi > last.hi {
@@ -171,54 +171,85 @@ impl FreeBoundary {
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.c).collect();
         let radii: Vec<f64> = discs.iter().map(|d| d.r).collect();
         let grid = SpatialGrid::new(&centres, &radii);
-        let mut nbrs: Vec<Vec<u32>> = vec![Vec::new(); n];
+        // Blocked intervals from circle–circle overlaps, both sides of each pair at once,
+        // bucketed per disc (CSR). `covered` marks discs inside another disc.
+        let mut covered = vec![false; n];
+        let mut pairs: Vec<(u32, Blocked)> = Vec::new();
         grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
-            if kept[i] && kept[j] {
-                nbrs[i].push(j as u32);
-                nbrs[j].push(i as u32);
+            if !(kept[i] && kept[j]) {
+                return;
             }
+            let (di, dj) = (discs[i], discs[j]);
+            let v = dj.c - di.c;
+            let d = v.norm();
+            if d + di.r <= dj.r {
+                covered[i] = true;
+                return;
+            }
+            if d + dj.r <= di.r {
+                covered[j] = true;
+                return;
+            }
+            if d >= di.r + dj.r {
+                return;
+            }
+            let theta = v.y.atan2(v.x);
+            let (a, b) = (i as u32, j as u32); // i < j
+            let ai = ((d * d + di.r * di.r - dj.r * dj.r) / (2.0 * d * di.r))
+                .clamp(-1.0, 1.0)
+                .acos();
+            let aj = ((d * d + dj.r * dj.r - di.r * di.r) / (2.0 * d * dj.r))
+                .clamp(-1.0, 1.0)
+                .acos();
+            // Seen from the lower index, θ+α is left of lo → hi; seen from the higher, right.
+            let lo = norm_angle(theta - ai);
+            pairs.push((
+                a,
+                Blocked {
+                    lo,
+                    hi: lo + 2.0 * ai,
+                    lo_key: VKey::CircleCircle(a, b, false),
+                    hi_key: VKey::CircleCircle(a, b, true),
+                },
+            ));
+            let lo = norm_angle(theta + PI - aj);
+            pairs.push((
+                b,
+                Blocked {
+                    lo,
+                    hi: lo + 2.0 * aj,
+                    lo_key: VKey::CircleCircle(a, b, true),
+                    hi_key: VKey::CircleCircle(a, b, false),
+                },
+            ));
         });
+        let mut cstart = vec![0usize; n + 1];
+        for (i, _) in &pairs {
+            cstart[*i as usize + 1] += 1;
+        }
+        for k in 0..n {
+            cstart[k + 1] += cstart[k];
+        }
+        let mut fill = cstart.clone();
+        let mut blocked_cc: Vec<Blocked> = pairs.iter().map(|p| p.1).collect();
+        for (i, bl) in &pairs {
+            blocked_cc[fill[*i as usize]] = *bl;
+            fill[*i as usize] += 1;
+        }
+        drop(pairs);
 
         let mut pieces: Vec<Piece> = Vec::new();
         let mut exterior = vec![false; n];
+        let mut iv: Vec<Blocked> = Vec::new();
         // Circle arcs.
         for i in 0..n {
-            if !kept[i] {
+            if !kept[i] || covered[i] {
                 continue;
             }
             let di = discs[i];
-            let mut iv: Vec<Blocked> = Vec::new();
+            iv.clear();
+            iv.extend_from_slice(&blocked_cc[cstart[i]..cstart[i + 1]]);
             let mut all_blocked = false;
-            for &j in &nbrs[i] {
-                let dj = discs[j as usize];
-                let v = dj.c - di.c;
-                let d = v.norm();
-                if d + di.r <= dj.r {
-                    all_blocked = true;
-                    break;
-                }
-                if d + dj.r <= di.r || d >= di.r + dj.r {
-                    continue;
-                }
-                let cosa =
-                    ((d * d + di.r * di.r - dj.r * dj.r) / (2.0 * d * di.r)).clamp(-1.0, 1.0);
-                let alpha = cosa.acos();
-                let theta = v.y.atan2(v.x);
-                // Seen from the lower index, θ+α is left of lo → hi; seen from the higher, right.
-                let (lo_i, hi_i) = if (i as u32) < j {
-                    (false, true)
-                } else {
-                    (true, false)
-                };
-                let (a, b) = ((i as u32).min(j), (i as u32).max(j));
-                let lo = norm_angle(theta - alpha);
-                iv.push(Blocked {
-                    lo,
-                    hi: lo + 2.0 * alpha,
-                    lo_key: VKey::CircleCircle(a, b, lo_i),
-                    hi_key: VKey::CircleCircle(a, b, hi_i),
-                });
-            }
             if all_blocked {
                 continue;
             }
@@ -248,7 +279,7 @@ impl FreeBoundary {
             }
             // The parts of the circle beyond an open side face the outside of the table,
             // where nothing but other discs blocks the gripper: touchable if any is free.
-            let gaps_cc = circle_gaps(iv[..n_cc].to_vec());
+            let gaps_cc = circle_gaps(&mut iv[..n_cc].to_vec());
             for b in &iv[n_cc..] {
                 if let (Some(gaps), true) = (&gaps_cc, self_open_side(cs, b)) {
                     if gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)) {
@@ -256,7 +287,7 @@ impl FreeBoundary {
                     }
                 }
             }
-            let Some(gaps) = circle_gaps(iv) else {
+            let Some(gaps) = circle_gaps(&mut iv) else {
                 continue;
             };
             for (g0, g1, k0, k1) in gaps {
@@ -300,7 +331,7 @@ impl FreeBoundary {
                     hi_key: VKey::CircleSide(k as u32, s, grows),
                 });
             });
-            let m = merge_sorted(iv);
+            let m = merge_sorted(&mut iv);
             let corner_a = VKey::Corner(s);
             let corner_b = VKey::Corner((s + 1) % 4);
             let mut cur_t = 0.0;
@@ -380,20 +411,27 @@ impl FreeBoundary {
     /// Link pieces into loops by their symbolic end vertices.
     fn link(&mut self) {
         let np = self.pieces.len();
-        let mut by_start: BTreeMap<VKey, u32> = BTreeMap::new();
-        for (k, p) in self.pieces.iter().enumerate() {
-            if let Some(s) = p.start {
-                by_start.insert(s, k as u32);
-            }
-        }
+        let mut by_start: Vec<(VKey, u32)> = self
+            .pieces
+            .iter()
+            .enumerate()
+            .filter_map(|(k, p)| p.start.map(|s| (s, k as u32)))
+            .collect();
+        by_start.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.cmp(&b.1)));
+        let find_start = |e: &VKey| {
+            by_start
+                .binary_search_by(|x| x.0.cmp(e))
+                .ok()
+                .map(|i| by_start[i].1)
+        };
         let mut next: Vec<Option<u32>> = vec![None; np];
         let mut has_pred = vec![false; np];
         let mut unmatched: Vec<u32> = Vec::new();
         for (k, nk) in next.iter_mut().enumerate() {
             match self.pieces[k].end {
                 None => *nk = Some(k as u32),
-                Some(e) => match by_start.get(&e) {
-                    Some(&j) if !has_pred[j as usize] => {
+                Some(e) => match find_start(&e) {
+                    Some(j) if !has_pred[j as usize] => {
                         *nk = Some(j);
                         has_pred[j as usize] = true;
                     }
@@ -618,7 +656,7 @@ type Gap = (f64, f64, Option<VKey>, Option<VKey>);
 /// The free CCW arcs `(a0, a1, key at a0, key at a1)` of a circle with the given blocked
 /// intervals; `None` when it is fully covered. With nothing blocked, one full-circle arc
 /// without end keys.
-fn circle_gaps(iv: Vec<Blocked>) -> Option<Vec<Gap>> {
+fn circle_gaps(iv: &mut [Blocked]) -> Option<Vec<Gap>> {
     if iv.iter().any(|b| b.hi - b.lo >= TAU) {
         return None;
     }
