@@ -6,8 +6,10 @@
 //! - [`geom`] (`declutter-geom`): scene model, C-space, Delaunay graph, exact reachability,
 //!   router, scene generator.
 //! - [`plan`] (`declutter-plan`): the planners and their common [`plan::Plan`].
+//! - [`sim`] (`declutter-sim`): the Rapier tabletop that executes plans.
 //!
 //! The `declutter` binary is the command-line front end (see the README).
 
 pub use declutter_geom as geom;
 pub use declutter_plan as plan;
+pub use declutter_sim as sim;

@@ -395,3 +395,94 @@ fn schema_command_matches_committed_schema() {
         "regenerate with: cargo run -- schema > scenes/scene.schema.json"
     );
 }
+
+#[test]
+fn run_prints_table_two_rows_and_is_deterministic_across_processes() {
+    let a = run(&[
+        "run",
+        &scene("gen-s1-n9.json"),
+        "--planner",
+        "all",
+        "--json",
+    ]);
+    assert!(a.status.success(), "{}", stderr(&a));
+    let b = run(&[
+        "run",
+        &scene("gen-s1-n9.json"),
+        "--planner",
+        "all",
+        "--json",
+    ]);
+    let (va, vb): (Value, Value) = (
+        serde_json::from_str(&stdout(&a)).unwrap(),
+        serde_json::from_str(&stdout(&b)).unwrap(),
+    );
+    let arr = va.as_array().unwrap();
+    assert_eq!(arr.len(), 2);
+    for (x, y) in arr.iter().zip(vb.as_array().unwrap()) {
+        assert_eq!(
+            x["metrics"], y["metrics"],
+            "metrics differ between processes"
+        );
+        assert_eq!(x["events"], y["events"]);
+        for k in [
+            "relocated",
+            "collisions",
+            "a_plus_b",
+            "task_time",
+            "success",
+            "digest",
+            "travel",
+        ] {
+            assert!(x["metrics"].get(k).is_some(), "missing metrics.{k}");
+        }
+        assert!(x["plan_time_us"].is_u64());
+        assert_eq!(x["metrics"]["success"], true);
+    }
+    let t = run(&["run", &scene("paper-fig1-shelf.json"), "--planner", "all"]);
+    let s = stdout(&t);
+    assert!(
+        s.contains("min-rearrange") && s.contains("baseline") && s.contains("A+B"),
+        "{s}"
+    );
+}
+
+#[test]
+fn run_rejects_bad_configs_with_exit_2() {
+    let d = tmpdir("cfg");
+    let bad = d.join("c.json");
+    std::fs::write(&bad, r#"{ "grasp_tim": 1 }"#).unwrap();
+    let o = run(&[
+        "run",
+        &scene("gen-s1-n9.json"),
+        "--config",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown field `grasp_tim`"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).trim_end().lines().count(), 1);
+    let toml = d.join("c.toml");
+    std::fs::write(&toml, "grasp_time = 1.0\nrelease_time = 1.0\n").unwrap();
+    let o = run(&[
+        "run",
+        &scene("gen-s1-n9.json"),
+        "--config",
+        toml.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["metrics"]["task_time"].as_f64().unwrap() < 50.0);
+    let o = run(&[
+        "run",
+        &scene("gen-s1-n9.json"),
+        "--config",
+        d.join("missing.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -3,6 +3,7 @@
 mod gen;
 mod output;
 mod plan;
+mod run;
 mod schema;
 mod validate;
 
@@ -21,6 +22,8 @@ struct Cli {
 enum Command {
     /// Plan with one planner or all of them and print the plan.
     Plan(plan::Args),
+    /// Execute plans in the Rapier tabletop and print Table II metrics.
+    Run(run::Args),
     /// Generate a dense random scene (paper Section V.B).
     Gen(gen::Args),
     /// Validate a scene file and print a one-line summary.
@@ -63,6 +66,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Plan(a) => plan::run(a),
+        Command::Run(a) => run::run(a),
         Command::Gen(a) => gen::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Schema => schema::run(),

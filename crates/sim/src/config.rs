@@ -1,0 +1,148 @@
+//! Every simulation parameter, with documented defaults.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Simulation parameters. All fields have defaults; a JSON or TOML file may override any
+/// subset (unknown fields are rejected).
+///
+/// The defaults are calibrated so that one relocation cycle (approach, grasp, carry out to the
+/// bin, release, return) on a paper-sized scene costs about 28 s, as each extra relocation adds
+/// ≈ 28 s to the baseline's total time in the paper's Table II.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// Physics time step, s (default 1/60).
+    pub dt: f64,
+    /// Coulomb friction coefficient between objects and the table (default 0.4).
+    pub table_friction: f64,
+    /// Gravity used by the table friction model, m/s² (default 9.81). The world itself is
+    /// top-down with zero gravity.
+    pub gravity: f64,
+    /// Friction coefficient between colliding objects and between objects and walls
+    /// (default 0.3).
+    pub contact_friction: f64,
+    /// Areal density of the objects, kg/m² (default 200: a 4.25 cm disc weighs ≈ 0.28 kg).
+    pub density: f64,
+    /// Gripper cruise speed, m/s (default 0.1).
+    pub gripper_speed: f64,
+    /// Gripper acceleration and deceleration limit, m/s² (default 0.2).
+    pub gripper_accel: f64,
+    /// Time the gripper dwells to grasp an object, s (default 11).
+    pub grasp_time: f64,
+    /// Time the gripper dwells to release an object into the bin, s (default 9).
+    pub release_time: f64,
+    /// Distance of the drop bin beyond `home`, away from the table, m (default 0.25).
+    pub bin_offset: f64,
+    /// A contact moves an object when it displaces it by more than this, m (default 0.002).
+    pub collision_threshold: f64,
+    /// A contact starts when the gap between two discs falls below this, m (default 0.0005).
+    pub contact_tolerance: f64,
+    /// A contact ends only when the gap grows beyond this, m (default 0.005), so a push that
+    /// chatters on and off counts once.
+    pub contact_release: f64,
+    /// An episode fails when simulated time exceeds this, s (default 900).
+    pub time_limit: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 1.0 / 60.0,
+            table_friction: 0.4,
+            gravity: 9.81,
+            contact_friction: 0.3,
+            density: 200.0,
+            gripper_speed: 0.1,
+            gripper_accel: 0.2,
+            grasp_time: 11.0,
+            release_time: 9.0,
+            bin_offset: 0.25,
+            collision_threshold: 0.002,
+            contact_tolerance: 0.0005,
+            contact_release: 0.005,
+            time_limit: 900.0,
+        }
+    }
+}
+
+impl SimConfig {
+    /// Parse a JSON override (any subset of the fields).
+    ///
+    /// # Errors
+    /// [`Error::Config`] for malformed JSON or unknown fields, [`Error::ConfigValue`] for
+    /// out-of-range values.
+    pub fn from_json(text: &str) -> Result<SimConfig> {
+        let c: SimConfig = serde_json::from_str(text).map_err(|e| Error::Config(e.to_string()))?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Parse a TOML override (any subset of the fields).
+    ///
+    /// # Errors
+    /// As [`SimConfig::from_json`].
+    pub fn from_toml(text: &str) -> Result<SimConfig> {
+        let c: SimConfig =
+            toml::from_str(text).map_err(|e| Error::Config(e.to_string().replace('\n', " ")))?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Check every value's range.
+    ///
+    /// # Errors
+    /// [`Error::ConfigValue`] naming the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        let pos: [(&'static str, f64); 11] = [
+            ("contact_release", self.contact_release),
+            ("dt", self.dt),
+            ("gravity", self.gravity),
+            ("density", self.density),
+            ("gripper_speed", self.gripper_speed),
+            ("gripper_accel", self.gripper_accel),
+            ("bin_offset", self.bin_offset),
+            ("collision_threshold", self.collision_threshold),
+            ("contact_tolerance", self.contact_tolerance),
+            ("time_limit", self.time_limit),
+            ("table_friction", self.table_friction),
+        ];
+        for (field, value) in pos {
+            if !value.is_finite() || value <= 0.0 {
+                return Err(Error::ConfigValue {
+                    field,
+                    problem: "must be a finite number > 0",
+                    value,
+                });
+            }
+        }
+        for (field, value) in [
+            ("grasp_time", self.grasp_time),
+            ("release_time", self.release_time),
+            ("contact_friction", self.contact_friction),
+        ] {
+            if !value.is_finite() || value < 0.0 {
+                return Err(Error::ConfigValue {
+                    field,
+                    problem: "must be a finite number >= 0",
+                    value,
+                });
+            }
+        }
+        if self.contact_release < self.contact_tolerance {
+            return Err(Error::ConfigValue {
+                field: "contact_release",
+                problem: "must be >= contact_tolerance",
+                value: self.contact_release,
+            });
+        }
+        if self.dt > 0.1 {
+            return Err(Error::ConfigValue {
+                field: "dt",
+                problem: "must be at most 0.1 s",
+                value: self.dt,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,32 @@
+//! # declutter-sim
+//!
+//! A Rapier 2D tabletop in which a kinematic gripper disc executes declutter plans, with
+//! collisions and task time measured as in the paper's Table II.
+//!
+//! - [`SimConfig`]: every parameter, with documented defaults (JSON/TOML overrides).
+//! - [`TableWorld`]: dynamic discs, walls, the gripper, Coulomb table friction.
+//! - [`run_episode`]: execute a [`declutter_plan::Plan`] and return an [`Episode`]
+//!   (metrics, events, a determinism digest).
+//!
+//! Rapier is built with `enhanced-determinism`, and the simulator is single-threaded, so
+//! the same scene, plan and config give bit-identical episodes on every run and platform.
+//! It does no file I/O. All conversions between declutter's f64 geometry and Rapier's f32
+//! glam types live in one module.
+//!
+//! Cargo features: none.
+
+mod config;
+mod convert;
+mod episode;
+mod error;
+mod executor;
+mod motion;
+mod world;
+
+pub use config::SimConfig;
+pub use convert::{from_rapier, to_rapier};
+pub use episode::{Episode, Event, EventKind, Fnv, Metrics};
+pub use error::{Error, Result};
+pub use executor::{approach_path, bin_position, run_episode, NoObserver, Observer};
+pub use motion::Mover;
+pub use world::TableWorld;

@@ -1,0 +1,236 @@
+//! The Rapier tabletop: dynamic discs, walls on the closed sides, a kinematic gripper disc,
+//! and Coulomb table friction.
+//!
+//! The table is seen from above, so Rapier's gravity is zero. Table friction is applied
+//! before every step as a velocity-level Coulomb model: each sliding object loses
+//! `μ·g·dt` of speed against its velocity (and stops instead of reversing), and its spin
+//! loses `(4/3)·μ·g·dt / R` (the torque `(2/3)·μ·m·g·R` of a uniformly loaded disc over its
+//! moment of inertia `m·R²/2`). Objects whose centre leaves the table fall off it and are
+//! removed from the physics.
+
+use crate::config::SimConfig;
+use crate::convert::{from_rapier, real, to_rapier};
+use declutter_geom::{ObjIdx, Scene, Side};
+use nalgebra::Point2;
+use rapier2d::prelude::*;
+
+/// The simulated tabletop.
+pub struct TableWorld {
+    pw: PhysicsWorld,
+    objects: Vec<Option<RigidBodyHandle>>,
+    radii: Vec<f64>,
+    gripper: RigidBodyHandle,
+    gripper_radius: f64,
+    width: f64,
+    depth: f64,
+    mu_g: f64,
+}
+
+/// Wall thickness, metres.
+const WALL: f64 = 0.05;
+
+impl TableWorld {
+    /// Build the world of `scene` with the gripper at `home`.
+    pub fn new(scene: &Scene, cfg: &SimConfig) -> TableWorld {
+        let mut pw = PhysicsWorld::new();
+        pw.gravity = Vector::ZERO;
+        pw.integration_parameters.dt = real(cfg.dt);
+        let (w, d) = (scene.width(), scene.depth());
+        for side in Side::ALL {
+            if scene.is_open(side) {
+                continue;
+            }
+            let (c, hx, hy) = match side {
+                Side::Bottom => (
+                    Point2::new(w / 2.0, -WALL / 2.0),
+                    w / 2.0 + WALL,
+                    WALL / 2.0,
+                ),
+                Side::Top => (
+                    Point2::new(w / 2.0, d + WALL / 2.0),
+                    w / 2.0 + WALL,
+                    WALL / 2.0,
+                ),
+                Side::Left => (
+                    Point2::new(-WALL / 2.0, d / 2.0),
+                    WALL / 2.0,
+                    d / 2.0 + WALL,
+                ),
+                Side::Right => (
+                    Point2::new(w + WALL / 2.0, d / 2.0),
+                    WALL / 2.0,
+                    d / 2.0 + WALL,
+                ),
+            };
+            let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();
+            let col = ColliderBuilder::cuboid(real(hx), real(hy))
+                .friction(real(cfg.contact_friction))
+                .restitution(0.0)
+                .build();
+            pw.insert(body, col);
+        }
+        let mut objects = Vec::with_capacity(scene.len());
+        let mut radii = Vec::with_capacity(scene.len());
+        for i in scene.indices() {
+            let o = scene.object(i);
+            let body = RigidBodyBuilder::dynamic()
+                .translation(to_rapier(scene.centre(i)))
+                .can_sleep(true)
+                .build();
+            let col = ColliderBuilder::ball(real(o.radius))
+                .density(real(cfg.density))
+                .friction(real(cfg.contact_friction))
+                .restitution(0.0)
+                .build();
+            let (h, _) = pw.insert(body, col);
+            objects.push(Some(h));
+            radii.push(o.radius);
+        }
+        let g = scene.gripper_radius();
+        let body = RigidBodyBuilder::kinematic_position_based()
+            .translation(to_rapier(scene.home()))
+            .build();
+        let col = ColliderBuilder::ball(real(g))
+            .friction(real(cfg.contact_friction))
+            .restitution(0.0)
+            .build();
+        let (gripper, _) = pw.insert(body, col);
+        TableWorld {
+            pw,
+            objects,
+            radii,
+            gripper,
+            gripper_radius: g,
+            width: w,
+            depth: d,
+            mu_g: cfg.table_friction * cfg.gravity,
+        }
+    }
+
+    /// Whether object `i` is still on the table (not in the bin, not fallen off).
+    pub fn alive(&self, i: ObjIdx) -> bool {
+        self.objects[i.index()].is_some()
+    }
+
+    /// Centre of object `i`, if it is still on the table.
+    pub fn position(&self, i: ObjIdx) -> Option<Point2<f64>> {
+        self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation()))
+    }
+
+    /// Centre and heading of object `i`, if still on the table.
+    pub fn pose(&self, i: ObjIdx) -> Option<(Point2<f64>, f64)> {
+        self.objects[i.index()].map(|h| {
+            let b = &self.pw.bodies[h];
+            (
+                from_rapier(b.translation()),
+                f64::from(b.rotation().angle()),
+            )
+        })
+    }
+
+    /// Physical radius of object `i`.
+    pub fn radius(&self, i: ObjIdx) -> f64 {
+        self.radii[i.index()]
+    }
+
+    /// Number of objects (alive or not).
+    pub fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// Whether there are no objects.
+    pub fn is_empty(&self) -> bool {
+        self.objects.is_empty()
+    }
+
+    /// The gripper's centre.
+    pub fn gripper(&self) -> Point2<f64> {
+        from_rapier(self.pw.bodies[self.gripper].translation())
+    }
+
+    /// The gripper's radius.
+    pub fn gripper_radius(&self) -> f64 {
+        self.gripper_radius
+    }
+
+    /// Command the gripper's position at the end of the next step.
+    pub fn move_gripper(&mut self, p: Point2<f64>) {
+        self.pw.bodies[self.gripper].set_next_kinematic_translation(to_rapier(p));
+    }
+
+    /// Grasp object `i`: it becomes kinematic and follows [`TableWorld::move_held`].
+    pub fn grasp(&mut self, i: ObjIdx) {
+        if let Some(h) = self.objects[i.index()] {
+            let b = &mut self.pw.bodies[h];
+            b.set_body_type(RigidBodyType::KinematicPositionBased, true);
+            b.set_linvel(Vector::ZERO, true);
+            b.set_angvel(0.0, true);
+        }
+    }
+
+    /// Command a held object's position at the end of the next step.
+    pub fn move_held(&mut self, i: ObjIdx, p: Point2<f64>) {
+        if let Some(h) = self.objects[i.index()] {
+            self.pw.bodies[h].set_next_kinematic_translation(to_rapier(p));
+        }
+    }
+
+    /// Set the linear velocity of object `i` (m/s), waking it; for experiments and tests.
+    pub fn set_velocity(&mut self, i: ObjIdx, v: nalgebra::Vector2<f64>) {
+        if let Some(h) = self.objects[i.index()] {
+            self.pw.bodies[h].set_linvel(Vector::new(real(v.x), real(v.y)), true);
+        }
+    }
+
+    /// Take object `i` out of the physics (dropped into the bin).
+    pub fn remove(&mut self, i: ObjIdx) {
+        if let Some(h) = self.objects[i.index()].take() {
+            self.pw.remove_body(h);
+        }
+    }
+
+    /// Apply table friction, step the physics once, and remove objects that fell off the
+    /// table. Returns the objects that fell off during this step.
+    pub fn step(&mut self) -> Vec<ObjIdx> {
+        let dt = f64::from(self.pw.integration_parameters.dt);
+        let dv = self.mu_g * dt;
+        for (k, h) in self.objects.iter().enumerate() {
+            let Some(h) = *h else { continue };
+            let b = &mut self.pw.bodies[h];
+            if !b.is_dynamic() || b.is_sleeping() {
+                continue;
+            }
+            let v = b.linvel();
+            let speed = f64::from(v.length());
+            let nv = if speed <= dv {
+                Vector::ZERO
+            } else {
+                v * real((speed - dv) / speed)
+            };
+            let w = f64::from(b.angvel());
+            let dw = 4.0 / 3.0 * dv / self.radii[k];
+            let nw = if w.abs() <= dw {
+                0.0
+            } else {
+                w - dw * w.signum()
+            };
+            b.set_linvel(nv, false);
+            b.set_angvel(real(nw), false);
+        }
+        self.pw.step();
+        let mut fell = Vec::new();
+        for k in 0..self.objects.len() {
+            let Some(h) = self.objects[k] else { continue };
+            let b = &self.pw.bodies[h];
+            if !b.is_dynamic() {
+                continue;
+            }
+            let p = from_rapier(b.translation());
+            if p.x < 0.0 || p.x > self.width || p.y < 0.0 || p.y > self.depth {
+                self.remove(ObjIdx(k as u32));
+                fell.push(ObjIdx(k as u32));
+            }
+        }
+        fell
+    }
+}

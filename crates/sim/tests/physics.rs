@@ -1,0 +1,156 @@
+//! Physics sanity: friction stopping distance, grasped objects stay attached, no tunnelling.
+
+use declutter_geom::{ObjIdx, Scene};
+use declutter_plan::{Planner, PlannerKind};
+use declutter_sim::{run_episode, Event, EventKind, NoObserver, Observer, SimConfig, TableWorld};
+use nalgebra::Vector2;
+
+fn scene(objects: &str, open: &str) -> Scene {
+    Scene::from_json(&format!(
+        r#"{{ "name": "t", "table": {{ "width": 1.0, "depth": 1.0, "open": [{open}] }},
+             "gripper": {{ "radius": 0.02, "home": [0.5, -0.05] }}, "objects": [{objects}] }}"#
+    ))
+    .unwrap()
+}
+
+#[test]
+fn a_pushed_object_stops_where_coulomb_friction_says() {
+    // v0²/(2 μ g) with μ = 0.4: 0.5 m/s → 31.9 mm. Tolerance: 3 % plus one step's travel
+    // (the velocity-level model removes μ·g·dt per step, so the discrete stop is within a
+    // step of the continuous one) plus f32 rounding.
+    let cfg = SimConfig::default();
+    for v0 in [0.2, 0.5, 1.0] {
+        let s = scene(
+            r#"{ "id": "t", "pos": [0.3, 0.5], "radius": 0.02, "target": true }"#,
+            r#""bottom""#,
+        );
+        let mut w = TableWorld::new(&s, &cfg);
+        w.set_velocity(ObjIdx(0), Vector2::new(v0, 0.0));
+        for _ in 0..600 {
+            w.step();
+        }
+        let moved = w.position(ObjIdx(0)).unwrap().x - 0.3;
+        let want = v0 * v0 / (2.0 * cfg.table_friction * cfg.gravity);
+        assert!(
+            (moved - want).abs() <= 0.03 * want + v0 * cfg.dt + 1e-4,
+            "v0 {v0}: moved {moved}, want {want}"
+        );
+    }
+}
+
+#[test]
+fn nothing_tunnels_through_walls() {
+    let cfg = SimConfig::default();
+    let s = scene(
+        r#"{ "id": "t", "pos": [0.5, 0.5], "radius": 0.02, "target": true }"#,
+        r#""bottom""#,
+    );
+    for v in [
+        Vector2::new(5.0, 0.0),
+        Vector2::new(-5.0, 0.0),
+        Vector2::new(0.0, 5.0),
+        Vector2::new(3.0, 3.0),
+    ] {
+        let mut w = TableWorld::new(&s, &cfg);
+        w.set_velocity(ObjIdx(0), v);
+        for _ in 0..300 {
+            w.step();
+            let p = w.position(ObjIdx(0)).expect("a wall keeps it on the table");
+            assert!(
+                p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0,
+                "escaped to {p:?}"
+            );
+        }
+    }
+    // Through the open bottom it falls off.
+    let mut w = TableWorld::new(&s, &cfg);
+    w.set_velocity(ObjIdx(0), Vector2::new(0.0, -5.0));
+    let mut fell = false;
+    for _ in 0..300 {
+        fell |= !w.step().is_empty();
+    }
+    assert!(fell && !w.alive(ObjIdx(0)));
+}
+
+/// Records the distance between the gripper and the held object while carrying.
+#[derive(Default)]
+struct Carry {
+    holding: bool,
+    gaps: Vec<f64>,
+    held_id: usize,
+}
+
+impl Observer for Carry {
+    fn on_step(&mut self, _t: f64, w: &TableWorld) {
+        if self.holding {
+            if let Some(p) = w.position(ObjIdx(self.held_id as u32)) {
+                self.gaps.push((p - w.gripper()).norm());
+            }
+        }
+    }
+    fn on_event(&mut self, e: &Event) {
+        match &e.kind {
+            EventKind::Grasp { .. } => self.holding = true,
+            EventKind::Release { .. } => self.holding = false,
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn a_grasped_object_stays_attached_through_the_carry() {
+    let s = scene(
+        r#"{ "id": "t", "pos": [0.5, 0.6], "radius": 0.025, "target": true },
+           { "id": "o", "pos": [0.5, 0.4], "radius": 0.025 }"#,
+        r#""bottom""#,
+    );
+    let plan = PlannerKind::Baseline.plan(&s).unwrap();
+    assert_eq!(plan.relocation_ids(&s), ["o"]);
+    let mut obs = Carry {
+        held_id: 1,
+        ..Carry::default()
+    };
+    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut obs);
+    assert!(ep.metrics.success, "{:?}", ep.metrics.failure);
+    assert_eq!(ep.metrics.relocated, 1);
+    assert!(obs.gaps.len() > 100, "carry too short: {}", obs.gaps.len());
+    let first = obs.gaps[0];
+    assert!((first - 0.045).abs() < 0.002, "grasped at {first}");
+    for g in &obs.gaps {
+        assert!(
+            (g - first).abs() < 1e-4,
+            "held object drifted: {g} vs {first}"
+        );
+    }
+}
+
+#[test]
+fn a_clear_path_costs_no_collisions_and_calibrated_time() {
+    let s = scene(
+        r#"{ "id": "t", "pos": [0.5, 0.3], "radius": 0.025, "target": true }"#,
+        r#""bottom""#,
+    );
+    let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
+    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut NoObserver);
+    let m = &ep.metrics;
+    assert!(m.success);
+    assert_eq!((m.relocated, m.collisions, m.pushed_off), (0, 0, 0));
+    // Approach 0.305 m (3.05 s + 0.5 s of ramps), grasp 11 s, carry 0.305 m back out and
+    // 0.25 m on to the bin in one move (5.55 s + 0.5 s), release 9 s: 29.6 s.
+    assert!(
+        (m.task_time - 29.6).abs() < 0.1,
+        "task time {}",
+        m.task_time
+    );
+    let kinds: Vec<&str> = ep
+        .events
+        .iter()
+        .map(|e| match e.kind {
+            EventKind::Grasp { .. } => "grasp",
+            EventKind::Release { .. } => "release",
+            EventKind::Success => "success",
+            _ => "other",
+        })
+        .collect();
+    assert_eq!(kinds, ["grasp", "release", "success"]);
+}

@@ -1,0 +1,111 @@
+//! `declutter run SCENE`: execute plans in the Rapier tabletop and print Table II metrics.
+
+use super::plan::planners;
+use super::InputError;
+use anyhow::{Context, Result};
+use declutter_geom::Scene;
+use declutter_plan::Planner;
+use declutter_sim::{run_episode, Episode, NoObserver, SimConfig};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scene JSON file.
+    scene: PathBuf,
+    /// `min-rearrange`, `baseline` or `all`.
+    #[arg(long, default_value = "min-rearrange")]
+    planner: String,
+    /// Simulation config overrides (JSON, or TOML if the name ends in .toml).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Print JSON (an array for `all`) instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Load `--config`: JSON or TOML by extension; defaults without one.
+pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
+    let Some(p) = path else {
+        return Ok(SimConfig::default());
+    };
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| InputError(format!("cannot read config file {}: {e}", p.display())))?;
+    let parsed = if p.extension().is_some_and(|e| e == "toml") {
+        SimConfig::from_toml(&text)
+    } else {
+        SimConfig::from_json(&text)
+    };
+    parsed.map_err(|e| InputError(format!("{}: {e}", p.display())).into())
+}
+
+#[derive(Serialize)]
+struct RunJson<'a> {
+    #[serde(flatten)]
+    episode: &'a Episode,
+    plan_time_us: u64,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let kinds = planners(&a.planner)?;
+    let scene = Scene::from_path(&a.scene)?;
+    let cfg = load_config(a.config.as_deref())?;
+    let mut out = Vec::new();
+    for k in kinds {
+        let t0 = Instant::now();
+        let plan = k
+            .plan(&scene)
+            .with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
+        let us = t0.elapsed().as_micros() as u64;
+        let ep = run_episode(&scene, &plan, &cfg, &mut NoObserver);
+        out.push((ep, us));
+    }
+    if a.json {
+        let js: Vec<RunJson> = out
+            .iter()
+            .map(|(e, us)| RunJson {
+                episode: e,
+                plan_time_us: *us,
+            })
+            .collect();
+        let text = if js.len() == 1 && a.planner != "all" {
+            serde_json::to_string_pretty(&js[0])?
+        } else {
+            serde_json::to_string_pretty(&js)?
+        };
+        println!("{text}");
+        return Ok(());
+    }
+    println!(
+        "scene '{}': {} obstacles + target '{}'",
+        scene.name(),
+        scene.len() - 1,
+        scene.id(scene.target())
+    );
+    println!(
+        "{:<14} {:>3} {:>3} {:>5} {:>10}  {:>8}  {:>9}  {:>8}  result",
+        "planner", "A", "B", "A+B", "time (s)", "travel", "disturbed", "plan"
+    );
+    for (e, us) in &out {
+        let m = &e.metrics;
+        let result = match &m.failure {
+            None => "success".to_string(),
+            Some(r) => format!("FAILED: {r}"),
+        };
+        println!(
+            "{:<14} {:>3} {:>3} {:>5} {:>10.1}  {:>6.2} m  {:>9}  {:>5} us  {}  digest {}",
+            m.planner,
+            m.relocated,
+            m.collisions,
+            m.a_plus_b,
+            m.task_time,
+            m.travel,
+            m.disturbed,
+            us,
+            result,
+            m.digest
+        );
+    }
+    Ok(())
+}
