@@ -1,5 +1,5 @@
 //! Golden regression table of simulated episodes: (scene, planner) → (A, B, task time,
-//! digest) for every scene in `scenes/` and 20 generated paper-sized seeds.
+//! success, digest) for every scene in `scenes/` and 20 generated paper-sized seeds.
 //!
 //! A change fails with a diff naming the rows that moved. After a deliberate change,
 //! regenerate the table with:
@@ -13,7 +13,7 @@ use declutter::plan::{Planner, PlannerKind};
 use declutter::sim::{run_episode, NoObserver, SimConfig};
 use std::path::PathBuf;
 
-const HEADER: &str = "scene\tplanner\tA\tB\ttask_time\tdigest";
+const HEADER: &str = "scene\tplanner\tA\tB\ttask_time\tsuccess\tdigest";
 
 fn rows() -> Vec<String> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -39,11 +39,12 @@ fn rows() -> Vec<String> {
             let plan = k.plan(s).unwrap();
             let m = run_episode(s, &plan, &cfg, &mut NoObserver).metrics;
             out.push(format!(
-                "{name}\t{}\t{}\t{}\t{:.4}\t{}",
+                "{name}\t{}\t{}\t{}\t{:.4}\t{}\t{}",
                 k.name(),
                 m.relocated,
                 m.collisions,
                 m.task_time,
+                m.success,
                 m.digest
             ));
         }

@@ -278,14 +278,41 @@ pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Ob
             ));
             break;
         }
-        // The object may have moved while the gripper came: touching it is required.
-        let Some(c) = run.world.position(o) else {
+        // The object may have been pushed while the gripper came: close in on its current
+        // pose (up to three straight corrective moves) until they touch.
+        let reach = g + run.world.radius(o);
+        let mut approach = approach;
+        let mut lost = false;
+        for _ in 0..3 {
+            let Some(c) = run.world.position(o) else {
+                lost = true;
+                break;
+            };
+            let gp = run.world.gripper();
+            if (c - gp).norm() - reach <= cfg.contact_tolerance {
+                break;
+            }
+            let v = gp - c;
+            let contact = c + v * (reach / v.norm().max(1e-12));
+            approach.push(contact);
+            if !run.travel_along(vec![gp, contact], obs) {
+                break;
+            }
+        }
+        if run.over_time() {
+            failure = Some(format!(
+                "time limit of {} s reached while approaching '{id}'",
+                cfg.time_limit
+            ));
+            break;
+        }
+        let Some(c) = run.world.position(o).filter(|_| !lost) else {
             failure = Some(format!(
                 "object '{id}' fell off the table during the approach"
             ));
             break;
         };
-        let gap = (c - run.world.gripper()).norm() - g - run.world.radius(o);
+        let gap = (c - run.world.gripper()).norm() - reach;
         if gap > 0.01 {
             failure = Some(format!(
                 "gripper cannot reach '{id}' (stopped {gap:.3} m short)"
