@@ -6,6 +6,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use declutter::geom::{generate, GenParams, Scene};
 use declutter::plan::{Planner, PlannerKind};
+use declutter::record::{RecordOptions, Recorder};
 use declutter::sim::{run_episode, NoObserver, SimConfig};
 use std::hint::black_box;
 use std::time::Duration;
@@ -35,5 +36,34 @@ fn episodes(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, episodes);
+/// The same N = 9 episode with and without an MCAP recording (30 Hz scene updates, zstd).
+fn recording_overhead(c: &mut Criterion) {
+    let mut g = c.benchmark_group("recording");
+    g.sample_size(20).measurement_time(Duration::from_secs(4));
+    let cfg = SimConfig::default();
+    let s = scene(9);
+    let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
+    let dir = std::env::temp_dir().join(format!("declutter-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bench.mcap");
+    g.bench_function("episode_plain/9", |b| {
+        b.iter(|| run_episode(black_box(&s), &plan, &cfg, &mut NoObserver))
+    });
+    g.bench_function("episode_recorded/9", |b| {
+        b.iter(|| {
+            let mut rec =
+                Recorder::create(&path, &s, &plan, &cfg, RecordOptions::default()).unwrap();
+            let ep = run_episode(black_box(&s), &plan, &cfg, &mut rec);
+            rec.finish(&ep).unwrap()
+        })
+    });
+    g.finish();
+    eprintln!(
+        "recording size: {} bytes",
+        std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, episodes, recording_overhead);
 criterion_main!(benches);

@@ -7,9 +7,11 @@
 //!   router, scene generator.
 //! - [`plan`] (`declutter-plan`): the planners and their common [`plan::Plan`].
 //! - [`sim`] (`declutter-sim`): the Rapier tabletop that executes plans.
+//! - [`record`] (`declutter-record`): MCAP recordings for Foxglove.
 //!
 //! The `declutter` binary is the command-line front end (see the README).
 
 pub use declutter_geom as geom;
 pub use declutter_plan as plan;
+pub use declutter_record as record;
 pub use declutter_sim as sim;

@@ -486,3 +486,79 @@ fn run_rejects_bad_configs_with_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn run_records_mcap_and_replay_summarises_it() {
+    let d = tmpdir("mcap");
+    let o = run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--planner",
+        "all",
+        "--mcap",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["gen-s2-n9-baseline.mcap", "gen-s2-n9-min-rearrange.mcap"]
+    );
+    let f = d.join("gen-s2-n9-baseline.mcap");
+    let r = run(&["replay", f.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let s = stdout(&r);
+    for needle in [
+        "planner: baseline",
+        "seed: 2",
+        "/scene",
+        "foxglove.SceneUpdate",
+        "/events",
+        "foxglove.Log",
+        "/metrics",
+        "final metrics: A = 2",
+    ] {
+        assert!(s.contains(needle), "missing '{needle}' in:\n{s}");
+    }
+    // A single planner writes the named file; recording twice gives the same bytes.
+    let one = d.join("one.mcap");
+    let two = d.join("two.mcap");
+    assert!(run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--mcap",
+        one.to_str().unwrap()
+    ])
+    .status
+    .success());
+    assert!(run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--mcap",
+        two.to_str().unwrap()
+    ])
+    .status
+    .success());
+    assert_eq!(std::fs::read(&one).unwrap(), std::fs::read(&two).unwrap());
+    // Unwritable path: exit 2, nothing written.
+    let bad = d.join("no/such/dir/x.mcap");
+    let o = run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--mcap",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot create"), "{}", stderr(&o));
+    // Not an MCAP file.
+    let junk = d.join("junk.mcap");
+    std::fs::write(&junk, b"not mcap").unwrap();
+    let o = run(&["replay", junk.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).trim_end().lines().count(), 1);
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -3,6 +3,7 @@
 mod gen;
 mod output;
 mod plan;
+mod replay;
 mod run;
 mod schema;
 mod validate;
@@ -24,6 +25,8 @@ enum Command {
     Plan(plan::Args),
     /// Execute plans in the Rapier tabletop and print Table II metrics.
     Run(run::Args),
+    /// Summarise an MCAP recording from the file alone.
+    Replay(replay::Args),
     /// Generate a dense random scene (paper Section V.B).
     Gen(gen::Args),
     /// Validate a scene file and print a one-line summary.
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(a) => plan::run(a),
         Command::Run(a) => run::run(a),
+        Command::Replay(a) => replay::run(a),
         Command::Gen(a) => gen::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Schema => schema::run(),

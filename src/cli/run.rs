@@ -5,6 +5,7 @@ use super::InputError;
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
 use declutter_plan::Planner;
+use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, Episode, NoObserver, SimConfig};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -23,6 +24,43 @@ pub struct Args {
     /// Print JSON (an array for `all`) instead of a table.
     #[arg(long)]
     json: bool,
+    /// Record each episode to MCAP: a file, or with `--planner all` a directory that gets
+    /// `<scene>-<planner>.mcap` per planner.
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+    /// Rate of `/scene` updates in the recording, Hz of simulated time.
+    #[arg(long, default_value_t = 30.0)]
+    scene_rate: f64,
+    /// Draw C-space rings in the recording.
+    #[arg(long)]
+    cspace_rings: bool,
+}
+
+/// Where the recording of `planner` goes.
+fn mcap_path(base: &Path, all: bool, scene: &Scene, planner: &str) -> PathBuf {
+    if all {
+        let stem: String = scene
+            .name()
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        base.join(format!("{stem}-{planner}.mcap"))
+    } else {
+        base.to_path_buf()
+    }
+}
+
+/// The generator seed in a scene name like `gen-s7-n28`, for the recording's metadata.
+fn seed_of(scene: &Scene) -> Option<u64> {
+    let n = scene.name();
+    let rest = n.split("-s").nth(1)?;
+    rest.split('-').next()?.parse().ok()
 }
 
 /// Load `--config`: JSON or TOML by extension; defaults without one.
@@ -51,14 +89,44 @@ pub fn run(a: Args) -> Result<()> {
     let kinds = planners(&a.planner)?;
     let scene = Scene::from_path(&a.scene)?;
     let cfg = load_config(a.config.as_deref())?;
+    let all = kinds.len() > 1;
+    if let Some(m) = &a.mcap {
+        if all {
+            std::fs::create_dir_all(m).map_err(|e| {
+                InputError(format!(
+                    "cannot create recording directory {}: {e}",
+                    m.display()
+                ))
+            })?;
+        }
+    }
+    if !(a.scene_rate.is_finite() && a.scene_rate > 0.0) {
+        return Err(InputError(format!("--scene-rate must be > 0, got {}", a.scene_rate)).into());
+    }
     let mut out = Vec::new();
+    let mut written = Vec::new();
     for k in kinds {
         let t0 = Instant::now();
         let plan = k
             .plan(&scene)
             .with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
         let us = t0.elapsed().as_micros() as u64;
-        let ep = run_episode(&scene, &plan, &cfg, &mut NoObserver);
+        let ep = match &a.mcap {
+            None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
+            Some(m) => {
+                let path = mcap_path(m, all, &scene, k.name());
+                let opts = RecordOptions {
+                    scene_rate_hz: a.scene_rate,
+                    cspace_rings: a.cspace_rings,
+                    seed: seed_of(&scene),
+                };
+                let mut rec = Recorder::create(&path, &scene, &plan, &cfg, opts)
+                    .map_err(|e| InputError(e.to_string()))?;
+                let ep = run_episode(&scene, &plan, &cfg, &mut rec);
+                written.push(rec.finish(&ep)?);
+                ep
+            }
+        };
         out.push((ep, us));
     }
     if a.json {
@@ -75,6 +143,9 @@ pub fn run(a: Args) -> Result<()> {
             serde_json::to_string_pretty(&js)?
         };
         println!("{text}");
+        for w in &written {
+            eprintln!("recorded {}", w.display());
+        }
         return Ok(());
     }
     println!(

@@ -1,0 +1,375 @@
+//! The MCAP recorder: an [`Observer`] of one episode that writes one file.
+
+use crate::error::{Error, Result};
+use crate::messages::{initial_roles, nanos, plan_update, scene_update, stamp, Role};
+use declutter_geom::Scene;
+use declutter_plan::Plan;
+use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
+use foxglove::messages::{log, Log, SceneUpdate};
+use foxglove::Encode;
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Attachment, WriteOptions};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Topic of the world state.
+pub const TOPIC_SCENE: &str = "/scene";
+/// Topic of the plan drawing.
+pub const TOPIC_PLAN: &str = "/plan";
+/// Topic of the event log.
+pub const TOPIC_EVENTS: &str = "/events";
+/// Topic of the running metrics.
+pub const TOPIC_METRICS: &str = "/metrics";
+
+/// JSON Schema of the `/metrics` messages (JSON encoded; plottable as `/metrics.A` etc.).
+pub const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"}},"required":["t","A","B","A_plus_B"]}"#;
+
+/// Options for a recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordOptions {
+    /// Rate of `/scene` updates in simulated time, Hz (default 30).
+    pub scene_rate_hz: f64,
+    /// Draw each object's C-space ring (default false).
+    pub cspace_rings: bool,
+    /// The scene's generator seed, if known, for the metadata.
+    pub seed: Option<u64>,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        RecordOptions {
+            scene_rate_hz: 30.0,
+            cspace_rings: false,
+            seed: None,
+        }
+    }
+}
+
+struct Channels {
+    scene: u16,
+    plan: u16,
+    events: u16,
+    metrics: u16,
+}
+
+/// Records one episode to an MCAP file: create it, pass it as the episode's observer, then
+/// [`Recorder::finish`]. The file is written to a temporary sibling and renamed into place
+/// by `finish`, so a failed run leaves no partial recording. After a failed write the
+/// recorder refuses further writes and `finish` reports the first error.
+pub struct Recorder<'a> {
+    scene: &'a Scene,
+    plan: &'a Plan,
+    cfg: &'a SimConfig,
+    opts: RecordOptions,
+    writer: Option<mcap::Writer<BufWriter<File>>>,
+    ch: Channels,
+    seq: [u32; 4],
+    next_frame: f64,
+    roles: Vec<Role>,
+    relocated: usize,
+    collisions: usize,
+    last_t: f64,
+    error: Option<String>,
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+fn io<'p>(action: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> Error + 'p {
+    move |source| Error::Io {
+        action,
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+impl<'a> Recorder<'a> {
+    /// Start a recording of `plan` executed on `scene` with `cfg`, to be written at `path`.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the temporary file beside `path` cannot be created (missing or
+    /// unwritable directory), [`Error::Mcap`] if the header cannot be written.
+    pub fn create(
+        path: &Path,
+        scene: &'a Scene,
+        plan: &'a Plan,
+        cfg: &'a SimConfig,
+        opts: RecordOptions,
+    ) -> Result<Recorder<'a>> {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "recording.mcap".into());
+        let tmp = dir.join(format!(".{name}.partial-{}", std::process::id()));
+        let file = File::create(&tmp).map_err(io("create", path))?;
+        let mut w = WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("")
+            .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))?;
+        let add = |w: &mut mcap::Writer<BufWriter<File>>,
+                   topic: &str,
+                   schema: Option<foxglove::Schema>,
+                   enc: &str|
+         -> Result<u16> {
+            let sid = match schema {
+                Some(s) => w.add_schema(&s.name, &s.encoding, &s.data)?,
+                None => 0,
+            };
+            Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
+        };
+        let scene_ch = add(
+            &mut w,
+            TOPIC_SCENE,
+            SceneUpdate::get_schema(),
+            &SceneUpdate::get_message_encoding(),
+        )?;
+        let plan_ch = add(
+            &mut w,
+            TOPIC_PLAN,
+            SceneUpdate::get_schema(),
+            &SceneUpdate::get_message_encoding(),
+        )?;
+        let events_ch = add(
+            &mut w,
+            TOPIC_EVENTS,
+            Log::get_schema(),
+            &Log::get_message_encoding(),
+        )?;
+        let msid = w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
+        let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
+        let mut r = Recorder {
+            scene,
+            plan,
+            cfg,
+            opts,
+            writer: Some(w),
+            ch: Channels {
+                scene: scene_ch,
+                plan: plan_ch,
+                events: events_ch,
+                metrics: metrics_ch,
+            },
+            seq: [0; 4],
+            next_frame: 0.0,
+            roles: initial_roles(scene, plan),
+            relocated: 0,
+            collisions: 0,
+            last_t: 0.0,
+            error: None,
+            tmp,
+            path: path.to_path_buf(),
+        };
+        let up = plan_update(0.0, scene, plan);
+        r.write_msg(1, 0.0, &up, TOPIC_PLAN);
+        r.write_metrics(0.0);
+        if let Some(e) = r.error.take() {
+            r.abort();
+            return Err(Error::Mcap(e));
+        }
+        Ok(r)
+    }
+
+    fn channel(&self, k: usize) -> u16 {
+        [self.ch.scene, self.ch.plan, self.ch.events, self.ch.metrics][k]
+    }
+
+    fn write_raw(&mut self, k: usize, t: f64, data: &[u8]) {
+        if self.error.is_some() {
+            return;
+        }
+        let header = MessageHeader {
+            channel_id: self.channel(k),
+            sequence: self.seq[k],
+            log_time: nanos(t),
+            publish_time: nanos(t),
+        };
+        self.seq[k] += 1;
+        if let Some(w) = self.writer.as_mut() {
+            if let Err(e) = w.write_to_known_channel(&header, data) {
+                self.error = Some(e.to_string());
+            }
+        }
+    }
+
+    fn write_msg<M: Encode>(&mut self, k: usize, t: f64, msg: &M, topic: &'static str) {
+        let mut buf = Vec::with_capacity(msg.encoded_len().unwrap_or(256));
+        match msg.encode(&mut buf) {
+            Ok(()) => self.write_raw(k, t, &buf),
+            Err(e) => {
+                if self.error.is_none() {
+                    self.error = Some(format!("cannot encode {topic}: {e}"));
+                }
+            }
+        }
+    }
+
+    fn write_metrics(&mut self, t: f64) {
+        let m = serde_json::json!({ "t": t, "A": self.relocated, "B": self.collisions, "A_plus_B": self.relocated + self.collisions });
+        let data = m.to_string();
+        self.write_raw(3, t, data.as_bytes());
+    }
+
+    fn abort(&mut self) {
+        self.writer = None;
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+
+    /// Write the final metrics, metadata (planner, scene, seed, version, config) and
+    /// attachments (the scene and plan JSON), close the file and move it into place.
+    ///
+    /// # Errors
+    /// The first error met while recording, or while finishing and renaming; the partial
+    /// file is removed.
+    pub fn finish(mut self, episode: &Episode) -> Result<PathBuf> {
+        let t = episode.metrics.task_time.max(self.last_t);
+        self.relocated = episode.metrics.relocated;
+        self.collisions = episode.metrics.collisions;
+        self.write_metrics(t);
+        if let Some(e) = self.error.take() {
+            self.abort();
+            return Err(Error::Poisoned(e));
+        }
+        let mut w = self.writer.take().expect("writer present until finish");
+        let res = (|| -> Result<()> {
+            let mut md = BTreeMap::new();
+            md.insert("planner".to_string(), self.plan.planner.to_string());
+            md.insert("scene".to_string(), self.scene.name().to_string());
+            md.insert(
+                "seed".to_string(),
+                self.opts
+                    .seed
+                    .map_or_else(|| "none".to_string(), |s| s.to_string()),
+            );
+            md.insert(
+                "declutter_version".to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            );
+            md.insert(
+                "config".to_string(),
+                serde_json::to_string(self.cfg).map_err(|e| Error::Mcap(e.to_string()))?,
+            );
+            md.insert(
+                "metrics".to_string(),
+                serde_json::to_string(&episode.metrics).map_err(|e| Error::Mcap(e.to_string()))?,
+            );
+            w.write_metadata(&Metadata {
+                name: "declutter".into(),
+                metadata: md,
+            })?;
+            let scene_json = self.scene.doc().to_json_pretty();
+            w.attach(&Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "scene.json".into(),
+                media_type: "application/json".into(),
+                data: scene_json.as_bytes().into(),
+            })?;
+            let plan_json = plan_json(self.scene, self.plan);
+            w.attach(&Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "plan.json".into(),
+                media_type: "application/json".into(),
+                data: plan_json.as_bytes().into(),
+            })?;
+            w.finish()?;
+            Ok(())
+        })();
+        drop(w);
+        if let Err(e) = res {
+            let _ = std::fs::remove_file(&self.tmp);
+            return Err(e);
+        }
+        if let Err(e) = std::fs::rename(&self.tmp, &self.path) {
+            let _ = std::fs::remove_file(&self.tmp);
+            return Err(io("write", &self.path)(e));
+        }
+        Ok(self.path.clone())
+    }
+}
+
+impl Drop for Recorder<'_> {
+    fn drop(&mut self) {
+        // Dropped without finish (e.g. the run failed): leave nothing behind.
+        if self.writer.is_some() {
+            self.abort();
+        }
+    }
+}
+
+/// The plan as JSON (the same keys as `declutter plan --json`, without the timing).
+pub fn plan_json(scene: &Scene, plan: &Plan) -> String {
+    let v = serde_json::json!({
+        "planner": plan.planner,
+        "relocations": plan.relocation_ids(scene),
+        "path": plan.path.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+        "hops": plan.hops,
+        "path_length": plan.path_length,
+        "predicted_collisions": plan.predicted_collisions.iter().map(|&i| scene.id(i)).collect::<Vec<_>>(),
+    });
+    serde_json::to_string_pretty(&v).expect("plan serializes")
+}
+
+impl Observer for Recorder<'_> {
+    fn on_step(&mut self, t: f64, world: &TableWorld) {
+        self.last_t = t;
+        if t + 1e-9 < self.next_frame || self.error.is_some() {
+            return;
+        }
+        self.next_frame += 1.0 / self.opts.scene_rate_hz;
+        let up = scene_update(t, self.scene, world, &self.roles, self.opts.cspace_rings);
+        self.write_msg(0, t, &up, TOPIC_SCENE);
+        self.write_metrics(t);
+    }
+
+    fn on_event(&mut self, e: &Event) {
+        let (level, text) = match &e.kind {
+            EventKind::Grasp { id } => (log::Level::Info, format!("grasp {id}")),
+            EventKind::Release { id } => {
+                if self.scene.find(id) != Some(self.scene.target()) {
+                    self.relocated += 1;
+                }
+                (log::Level::Info, format!("release {id} into the bin"))
+            }
+            EventKind::Collision { id, displacement } => {
+                self.collisions += 1;
+                if let Some(i) = self.scene.find(id) {
+                    if self.roles[i.index()] == Role::Kept {
+                        self.roles[i.index()] = Role::Disturbed;
+                    }
+                }
+                (
+                    log::Level::Warning,
+                    format!(
+                        "collision with {id}: displaced {:.1} mm",
+                        displacement * 1e3
+                    ),
+                )
+            }
+            EventKind::PushedOff { id } => {
+                (log::Level::Warning, format!("{id} pushed off the table"))
+            }
+            EventKind::Success => (
+                log::Level::Info,
+                "success: the target is in the bin".to_string(),
+            ),
+            EventKind::Failure { reason } => (log::Level::Error, format!("failure: {reason}")),
+        };
+        let msg = Log {
+            timestamp: Some(stamp(e.t)),
+            level: level as i32,
+            message: text,
+            name: "declutter".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.write_msg(2, e.t, &msg, TOPIC_EVENTS);
+        self.write_metrics(e.t);
+    }
+}

@@ -1,0 +1,223 @@
+//! Write → read back with the `mcap` crate → compare with the simulation.
+
+use declutter_geom::{generate, GenParams, ObjIdx, Scene};
+use declutter_plan::{Planner, PlannerKind};
+use declutter_record::{summarize, RecordOptions, Recorder};
+use declutter_sim::{run_episode, Event, Observer, SimConfig, TableWorld};
+use foxglove::messages::SceneUpdate;
+use foxglove::Decode;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+fn tmpdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("declutter-rec-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn paper_scene() -> Scene {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/gen-s1-n9.json");
+    Scene::from_path(p).unwrap()
+}
+
+/// Object positions per step, keyed by simulated nanoseconds.
+type Poses = BTreeMap<u64, Vec<Option<(f64, f64)>>>;
+
+/// Forwards to the recorder and keeps every step's object positions.
+struct Tee<'a, 'b> {
+    rec: &'b mut Recorder<'a>,
+    poses: Poses,
+}
+
+impl Observer for Tee<'_, '_> {
+    fn on_step(&mut self, t: f64, w: &TableWorld) {
+        let ps = (0..w.len())
+            .map(|k| w.position(ObjIdx(k as u32)).map(|p| (p.x, p.y)))
+            .collect();
+        self.poses.insert((t * 1e9).round() as u64, ps);
+        self.rec.on_step(t, w);
+    }
+    fn on_event(&mut self, e: &Event) {
+        self.rec.on_event(e);
+    }
+}
+
+fn record(
+    scene: &Scene,
+    kind: PlannerKind,
+    path: &std::path::Path,
+) -> (declutter_sim::Episode, Poses) {
+    let plan = kind.plan(scene).unwrap();
+    let cfg = SimConfig::default();
+    let mut rec = Recorder::create(path, scene, &plan, &cfg, RecordOptions::default()).unwrap();
+    let mut tee = Tee {
+        rec: &mut rec,
+        poses: BTreeMap::new(),
+    };
+    let ep = run_episode(scene, &plan, &cfg, &mut tee);
+    let poses = std::mem::take(&mut tee.poses);
+    rec.finish(&ep).unwrap();
+    (ep, poses)
+}
+
+#[test]
+fn round_trip_schemas_counts_and_poses() {
+    let d = tmpdir("rt");
+    let scene = paper_scene();
+    let path = d.join("ep.mcap");
+    let (ep, poses) = record(&scene, PlannerKind::MinRearrange, &path);
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(
+        bytes.len() < 1_000_000,
+        "paper-sized recording is {} bytes",
+        bytes.len()
+    );
+    let mut counts: BTreeMap<String, (String, String, usize)> = BTreeMap::new();
+    let mut compared = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let schema = m
+            .channel
+            .schema
+            .as_ref()
+            .map(|s| s.name.clone())
+            .unwrap_or_default();
+        let e = counts.entry(m.channel.topic.clone()).or_insert((
+            schema,
+            m.channel.message_encoding.clone(),
+            0,
+        ));
+        e.2 += 1;
+        if m.channel.topic == "/scene" {
+            let up = SceneUpdate::decode(&m.data[..]).unwrap();
+            let sim = poses
+                .get(&m.log_time)
+                .expect("a scene update at a simulated step time");
+            for i in scene.indices() {
+                let ent = up
+                    .entities
+                    .iter()
+                    .find(|e| e.id == format!("object/{}", scene.id(i)));
+                match (sim[i.index()], ent) {
+                    (Some((x, y)), Some(ent)) => {
+                        let p = ent.cylinders[0]
+                            .pose
+                            .as_ref()
+                            .unwrap()
+                            .position
+                            .as_ref()
+                            .unwrap();
+                        assert!(
+                            (p.x - x).abs() < 1e-12 && (p.y - y).abs() < 1e-12,
+                            "pose of {} differs",
+                            scene.id(i)
+                        );
+                        compared += 1;
+                    }
+                    (None, None) => {}
+                    (a, b) => panic!(
+                        "object {} present in sim {:?} vs recording {:?}",
+                        scene.id(i),
+                        a.is_some(),
+                        b.is_some()
+                    ),
+                }
+            }
+            assert!(up.entities.iter().any(|e| e.id == "gripper"));
+        }
+    }
+    assert!(compared > 1000, "compared only {compared} poses");
+    assert_eq!(counts["/scene"].0, "foxglove.SceneUpdate");
+    assert_eq!(counts["/scene"].1, "protobuf");
+    assert_eq!(
+        counts["/plan"],
+        ("foxglove.SceneUpdate".into(), "protobuf".into(), 1)
+    );
+    assert_eq!(counts["/events"].0, "foxglove.Log");
+    assert_eq!(counts["/events"].2, ep.events.len());
+    assert_eq!(counts["/metrics"].0, "declutter.Metrics");
+    assert_eq!(counts["/metrics"].1, "json");
+    // 30 Hz of simulated time, one frame at t = dt.
+    let frames = counts["/scene"].2 as f64;
+    let want = ep.metrics.task_time * 30.0;
+    assert!(
+        (frames - want).abs() <= 2.0,
+        "{frames} scene updates for {} s",
+        ep.metrics.task_time
+    );
+    let s = summarize(&path).unwrap();
+    assert_eq!(s.metadata["planner"], "min-rearrange");
+    assert_eq!(s.metadata["scene"], scene.name());
+    assert!(s.metadata.contains_key("config"));
+    assert_eq!(s.attachments, ["scene.json", "plan.json"]);
+    let fm = s.final_metrics.unwrap();
+    assert_eq!(fm["A"], ep.metrics.relocated);
+    assert_eq!(fm["B"], ep.metrics.collisions);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn recordings_are_byte_identical_and_match_the_golden_hash() {
+    let d = tmpdir("det");
+    let scene = paper_scene();
+    record(&scene, PlannerKind::Baseline, &d.join("a.mcap"));
+    record(&scene, PlannerKind::Baseline, &d.join("b.mcap"));
+    let (a, b) = (
+        std::fs::read(d.join("a.mcap")).unwrap(),
+        std::fs::read(d.join("b.mcap")).unwrap(),
+    );
+    assert_eq!(a, b, "two runs gave different bytes");
+    let hash: String = Sha256::digest(&a)
+        .iter()
+        .map(|x| format!("{x:02x}"))
+        .collect();
+    let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden-recording.sha256");
+    if std::env::var_os("DECLUTTER_BLESS").is_some() {
+        std::fs::write(&golden, format!("{hash}\n")).unwrap();
+    } else {
+        let want =
+            std::fs::read_to_string(&golden).expect("golden hash (bless with DECLUTTER_BLESS=1)");
+        assert_eq!(
+            hash,
+            want.trim(),
+            "recording of gen-s1-n9 / baseline changed; regenerate with DECLUTTER_BLESS=1 cargo test -p declutter-record --test roundtrip"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_dropped_recorder_leaves_no_file_and_bad_paths_are_errors() {
+    let d = tmpdir("drop");
+    let scene = Scene::new(generate(&GenParams::paper(3, 9)).unwrap()).unwrap();
+    let plan = PlannerKind::Baseline.plan(&scene).unwrap();
+    let cfg = SimConfig::default();
+    {
+        let _rec = Recorder::create(
+            &d.join("x.mcap"),
+            &scene,
+            &plan,
+            &cfg,
+            RecordOptions::default(),
+        )
+        .unwrap();
+    }
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        0,
+        "partial file left behind"
+    );
+    let err = Recorder::create(
+        &d.join("missing/x.mcap"),
+        &scene,
+        &plan,
+        &cfg,
+        RecordOptions::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(err.to_string().starts_with("cannot create"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -1,0 +1,46 @@
+//! `declutter replay FILE`: summarise a recording from the file alone.
+
+use super::InputError;
+use anyhow::Result;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// An MCAP recording written by `declutter run --mcap`.
+    file: PathBuf,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let s = declutter_record::summarize(&a.file).map_err(|e| InputError(e.to_string()))?;
+    println!(
+        "{}: {:.2} s of simulated time",
+        a.file.display(),
+        s.duration
+    );
+    for k in ["planner", "scene", "seed", "declutter_version"] {
+        if let Some(v) = s.metadata.get(k) {
+            println!("  {k}: {v}");
+        }
+    }
+    println!("  topics:");
+    for t in &s.topics {
+        println!(
+            "    {:<10} {:>6} messages  {} ({})",
+            t.topic, t.count, t.schema, t.encoding
+        );
+    }
+    println!("  attachments: {}", s.attachments.join(", "));
+    if let Some(m) = &s.final_metrics {
+        println!(
+            "  final metrics: A = {}, B = {}, A+B = {}, t = {:.2} s",
+            m["A"],
+            m["B"],
+            m["A_plus_B"],
+            m["t"].as_f64().unwrap_or(0.0)
+        );
+    }
+    if let Some(m) = s.metadata.get("metrics") {
+        println!("  episode: {m}");
+    }
+    Ok(())
+}
