@@ -119,6 +119,7 @@ pub fn run(a: Args) -> Result<()> {
                     scene_rate_hz: a.scene_rate,
                     cspace_rings: a.cspace_rings,
                     seed: seed_of(&scene),
+                    ..RecordOptions::default()
                 };
                 let mut rec = Recorder::create(&path, &scene, &plan, &cfg, opts)
                     .map_err(|e| InputError(e.to_string()))?;

@@ -6,10 +6,10 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/scene` | `foxglove.SceneUpdate` | table, walls, objects (flat cylinders coloured by role), gripper, optional C-space rings, at 30 Hz of simulated time |
+//! | `/scene` | `foxglove.SceneUpdate` | table, walls, objects (flat cylinders coloured by role), gripper, optional C-space rings, at 30 Hz of simulated time: a full keyframe once a second, otherwise only what changed |
 //! | `/plan` | `foxglove.SceneUpdate` | the planned path; for min-rearrange also the Delaunay graph and P* |
 //! | `/events` | `foxglove.Log` | grasp, release, collision (id, displacement), success or failure |
-//! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel |
+//! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel (at every event, before and after, and with every keyframe) |
 //!
 //! `log_time` is simulated time, so the same inputs give byte-identical files. A
 //! [`Recorder`] is a [`declutter_sim::Observer`]; the simulator never knows it is recorded.
@@ -22,7 +22,7 @@ mod recorder;
 mod summary;
 
 pub use error::{Error, Result};
-pub use messages::{initial_roles, plan_update, scene_update, Role, FRAME};
+pub use messages::{initial_roles, plan_update, scene_update, Published, Role, FRAME};
 pub use recorder::{
     plan_json, RecordOptions, Recorder, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS, TOPIC_PLAN,
     TOPIC_SCENE,

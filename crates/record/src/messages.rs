@@ -114,15 +114,10 @@ fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
-/// Everything drawn on `/scene` at time `t`: table, walls, every object on the table (flat
-/// cylinders coloured by role), the gripper, and optionally the C-space rings.
-pub fn scene_update(
-    t: f64,
-    scene: &Scene,
-    world: &TableWorld,
-    roles: &[Role],
-    cspace_rings: bool,
-) -> SceneUpdate {
+/// What was last published for each object: position, heading, role (`None` when gone).
+pub type Published = Vec<Option<(Point2<f64>, f64, Role)>>;
+
+fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     let (w, d) = (scene.width(), scene.depth());
     let mut table = entity(t, "table".into());
     table.cubes.push(CubePrimitive {
@@ -164,31 +159,77 @@ pub fn scene_update(
             }),
         });
     }
-    let mut entities = vec![table];
+    table
+}
+
+/// A `/scene` update at time `t`. A keyframe (`published` is reset) clears everything and
+/// draws the table, the walls, every object on the table (flat cylinders coloured by role),
+/// the gripper and optionally the C-space rings. Other updates carry only what changed since
+/// `published`: the gripper, objects that moved (by more than 1 µm or 1 µrad) or changed role,
+/// and deletions of objects that left the table. Entities persist in the viewer until replaced,
+/// so replaying the updates in order reproduces the world at every frame.
+pub fn scene_update(
+    t: f64,
+    scene: &Scene,
+    world: &TableWorld,
+    roles: &[Role],
+    cspace_rings: bool,
+    keyframe: bool,
+    published: &mut Published,
+) -> SceneUpdate {
+    let mut up = SceneUpdate::default();
+    if keyframe {
+        up.deletions.push(SceneEntityDeletion {
+            timestamp: Some(stamp(t)),
+            r#type: scene_entity_deletion::Type::All as i32,
+            id: String::new(),
+        });
+        up.entities.push(static_entity(t, scene));
+        published.iter_mut().for_each(|p| *p = None);
+    }
     let g = scene.gripper_radius();
     for i in scene.indices() {
-        let Some((p, a)) = world.pose(i) else {
-            continue;
-        };
-        let r = world.radius(i);
-        let mut e = entity(t, format!("object/{}", scene.id(i)));
-        e.cylinders
-            .push(disc(p, a, r, 0.02, roles[i.index()].color()));
-        if cspace_rings {
-            e.lines.push(line(
-                line_primitive::Type::LineLoop,
-                &ring(p, r + g),
-                0.001,
-                1.0,
-                Color {
-                    r: 0.3,
-                    g: 0.3,
-                    b: 0.8,
-                    a: 0.5,
-                },
-            ));
+        let k = i.index();
+        let id = format!("object/{}", scene.id(i));
+        match world.pose(i) {
+            None => {
+                if published[k].take().is_some() && !keyframe {
+                    up.deletions.push(SceneEntityDeletion {
+                        timestamp: Some(stamp(t)),
+                        r#type: scene_entity_deletion::Type::MatchingId as i32,
+                        id,
+                    });
+                }
+            }
+            Some((p, a)) => {
+                let role = roles[k];
+                let same = published[k].is_some_and(|(q, b, r)| {
+                    (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
+                });
+                if same {
+                    continue;
+                }
+                published[k] = Some((p, a, role));
+                let r = world.radius(i);
+                let mut e = entity(t, id);
+                e.cylinders.push(disc(p, a, r, 0.02, role.color()));
+                if cspace_rings {
+                    e.lines.push(line(
+                        line_primitive::Type::LineLoop,
+                        &ring(p, r + g),
+                        0.001,
+                        1.0,
+                        Color {
+                            r: 0.3,
+                            g: 0.3,
+                            b: 0.8,
+                            a: 0.5,
+                        },
+                    ));
+                }
+                up.entities.push(e);
+            }
         }
-        entities.push(e);
     }
     let mut grip = entity(t, "gripper".into());
     grip.cylinders.push(disc(
@@ -203,15 +244,8 @@ pub fn scene_update(
             a: 0.8,
         },
     ));
-    entities.push(grip);
-    SceneUpdate {
-        deletions: vec![SceneEntityDeletion {
-            timestamp: Some(stamp(t)),
-            r#type: scene_entity_deletion::Type::All as i32,
-            id: String::new(),
-        }],
-        entities,
-    }
+    up.entities.push(grip);
+    up
 }
 
 /// What `/plan` shows: the planned path as a line strip and, for min-rearrange, the

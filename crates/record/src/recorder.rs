@@ -1,7 +1,7 @@
 //! The MCAP recorder: an [`Observer`] of one episode that writes one file.
 
 use crate::error::{Error, Result};
-use crate::messages::{initial_roles, nanos, plan_update, scene_update, stamp, Role};
+use crate::messages::{initial_roles, nanos, plan_update, scene_update, stamp, Published, Role};
 use declutter_geom::Scene;
 use declutter_plan::Plan;
 use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
@@ -35,6 +35,9 @@ pub struct RecordOptions {
     pub cspace_rings: bool,
     /// The scene's generator seed, if known, for the metadata.
     pub seed: Option<u64>,
+    /// Every this many `/scene` updates, a full keyframe (default 30: once a second), so a
+    /// viewer that seeks shows the whole world within a second of simulated time.
+    pub keyframe_every: u32,
 }
 
 impl Default for RecordOptions {
@@ -43,6 +46,7 @@ impl Default for RecordOptions {
             scene_rate_hz: 30.0,
             cspace_rings: false,
             seed: None,
+            keyframe_every: 30,
         }
     }
 }
@@ -68,6 +72,9 @@ pub struct Recorder<'a> {
     seq: [u32; 4],
     next_frame: f64,
     roles: Vec<Role>,
+    published: Published,
+    frames: u32,
+    buf: Vec<u8>,
     relocated: usize,
     collisions: usize,
     last_t: f64,
@@ -109,6 +116,9 @@ impl<'a> Recorder<'a> {
         let file = File::create(&tmp).map_err(io("create", path))?;
         let mut w = WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
+            // Single-threaded compression: the bytes must not depend on the machine's cores.
+            .compression_threads(0)
             .profile("")
             .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))?;
@@ -158,6 +168,9 @@ impl<'a> Recorder<'a> {
             seq: [0; 4],
             next_frame: 0.0,
             roles: initial_roles(scene, plan),
+            published: vec![None; scene.len()],
+            frames: 0,
+            buf: Vec::with_capacity(4096),
             relocated: 0,
             collisions: 0,
             last_t: 0.0,
@@ -198,8 +211,11 @@ impl<'a> Recorder<'a> {
     }
 
     fn write_msg<M: Encode>(&mut self, k: usize, t: f64, msg: &M, topic: &'static str) {
-        let mut buf = Vec::with_capacity(msg.encoded_len().unwrap_or(256));
-        match msg.encode(&mut buf) {
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.clear();
+        buf.reserve(msg.encoded_len().unwrap_or(256));
+        let res = msg.encode(&mut buf);
+        match res {
             Ok(()) => self.write_raw(k, t, &buf),
             Err(e) => {
                 if self.error.is_none() {
@@ -207,11 +223,16 @@ impl<'a> Recorder<'a> {
                 }
             }
         }
+        self.buf = buf;
     }
 
     fn write_metrics(&mut self, t: f64) {
-        let m = serde_json::json!({ "t": t, "A": self.relocated, "B": self.collisions, "A_plus_B": self.relocated + self.collisions });
-        let data = m.to_string();
+        let (a, b) = (self.relocated, self.collisions);
+        let data = format!(
+            r#"{{"t":{},"A":{a},"B":{b},"A_plus_B":{}}}"#,
+            serde_json::Value::from(t),
+            a + b
+        );
         self.write_raw(3, t, data.as_bytes());
     }
 
@@ -323,12 +344,26 @@ impl Observer for Recorder<'_> {
             return;
         }
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
-        let up = scene_update(t, self.scene, world, &self.roles, self.opts.cspace_rings);
+        let keyframe = self.frames % self.opts.keyframe_every.max(1) == 0;
+        self.frames += 1;
+        let up = scene_update(
+            t,
+            self.scene,
+            world,
+            &self.roles,
+            self.opts.cspace_rings,
+            keyframe,
+            &mut self.published,
+        );
         self.write_msg(0, t, &up, TOPIC_SCENE);
-        self.write_metrics(t);
+        if keyframe {
+            self.write_metrics(t);
+        }
     }
 
     fn on_event(&mut self, e: &Event) {
+        // The values just before the event, then after it: the Plot shows clean steps.
+        self.write_metrics(e.t);
         let (level, text) = match &e.kind {
             EventKind::Grasp { id } => (log::Level::Info, format!("grasp {id}")),
             EventKind::Release { id } => {

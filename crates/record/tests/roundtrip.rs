@@ -76,8 +76,13 @@ fn round_trip_schemas_counts_and_poses() {
     );
     let mut counts: BTreeMap<String, (String, String, usize)> = BTreeMap::new();
     let mut compared = 0;
+    let mut scene_frames = 0usize;
+    let mut state: BTreeMap<String, foxglove::messages::SceneEntity> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
+        if m.channel.topic == "/scene" {
+            scene_frames += 1;
+        }
         let schema = m
             .channel
             .schema
@@ -91,15 +96,23 @@ fn round_trip_schemas_counts_and_poses() {
         ));
         e.2 += 1;
         if m.channel.topic == "/scene" {
+            // Replay the updates the way a viewer does: deletions, then entities by id.
             let up = SceneUpdate::decode(&m.data[..]).unwrap();
+            for del in &up.deletions {
+                if del.r#type == 1 {
+                    state.clear();
+                } else {
+                    state.remove(&del.id);
+                }
+            }
+            for e in &up.entities {
+                state.insert(e.id.clone(), e.clone());
+            }
             let sim = poses
                 .get(&m.log_time)
                 .expect("a scene update at a simulated step time");
             for i in scene.indices() {
-                let ent = up
-                    .entities
-                    .iter()
-                    .find(|e| e.id == format!("object/{}", scene.id(i)));
+                let ent = state.get(&format!("object/{}", scene.id(i)));
                 match (sim[i.index()], ent) {
                     (Some((x, y)), Some(ent)) => {
                         let p = ent.cylinders[0]
@@ -110,7 +123,7 @@ fn round_trip_schemas_counts_and_poses() {
                             .as_ref()
                             .unwrap();
                         assert!(
-                            (p.x - x).abs() < 1e-12 && (p.y - y).abs() < 1e-12,
+                            (p.x - x).abs() <= 1e-6 && (p.y - y).abs() <= 1e-6,
                             "pose of {} differs",
                             scene.id(i)
                         );
@@ -125,7 +138,7 @@ fn round_trip_schemas_counts_and_poses() {
                     ),
                 }
             }
-            assert!(up.entities.iter().any(|e| e.id == "gripper"));
+            assert!(state.contains_key("gripper") && state.contains_key("table"));
         }
     }
     assert!(compared > 1000, "compared only {compared} poses");
@@ -140,6 +153,7 @@ fn round_trip_schemas_counts_and_poses() {
     assert_eq!(counts["/metrics"].0, "declutter.Metrics");
     assert_eq!(counts["/metrics"].1, "json");
     // 30 Hz of simulated time, one frame at t = dt.
+    assert_eq!(scene_frames, counts["/scene"].2);
     let frames = counts["/scene"].2 as f64;
     let want = ep.metrics.task_time * 30.0;
     assert!(
