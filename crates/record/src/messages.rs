@@ -114,8 +114,23 @@ fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
-/// What was last published for each object: position, heading, role (`None` when gone).
-pub type Published = Vec<Option<(Point2<f64>, f64, Role)>>;
+/// What the viewer last received: per object position, heading and role (`None` when
+/// gone), and the gripper's position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Published {
+    objects: Vec<Option<(Point2<f64>, f64, Role)>>,
+    gripper: Option<Point2<f64>>,
+}
+
+impl Published {
+    /// Nothing published yet, for `n` objects.
+    pub fn new(n: usize) -> Published {
+        Published {
+            objects: vec![None; n],
+            gripper: None,
+        }
+    }
+}
 
 fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     let (w, d) = (scene.width(), scene.depth());
@@ -166,8 +181,9 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
 /// draws the table, the walls, every object on the table (flat cylinders coloured by role),
 /// the gripper and optionally the C-space rings. Other updates carry only what changed since
 /// `published`: the gripper, objects that moved (by more than 1 µm or 1 µrad) or changed role,
-/// and deletions of objects that left the table. Entities persist in the viewer until replaced,
-/// so replaying the updates in order reproduces the world at every frame.
+/// and deletions of objects that left the table; `None` when nothing changed (the gripper
+/// dwelling). Entities persist in the viewer until replaced, so replaying the updates in order
+/// reproduces the world at every frame.
 pub fn scene_update(
     t: f64,
     scene: &Scene,
@@ -176,7 +192,7 @@ pub fn scene_update(
     cspace_rings: bool,
     keyframe: bool,
     published: &mut Published,
-) -> SceneUpdate {
+) -> Option<SceneUpdate> {
     let mut up = SceneUpdate::default();
     if keyframe {
         up.deletions.push(SceneEntityDeletion {
@@ -185,33 +201,33 @@ pub fn scene_update(
             id: String::new(),
         });
         up.entities.push(static_entity(t, scene));
-        published.iter_mut().for_each(|p| *p = None);
+        *published = Published::new(published.objects.len());
     }
     let g = scene.gripper_radius();
     for i in scene.indices() {
         let k = i.index();
-        let id = format!("object/{}", scene.id(i));
+        let id = || format!("object/{}", scene.id(i));
         match world.pose(i) {
             None => {
-                if published[k].take().is_some() && !keyframe {
+                if published.objects[k].take().is_some() && !keyframe {
                     up.deletions.push(SceneEntityDeletion {
                         timestamp: Some(stamp(t)),
                         r#type: scene_entity_deletion::Type::MatchingId as i32,
-                        id,
+                        id: id(),
                     });
                 }
             }
             Some((p, a)) => {
                 let role = roles[k];
-                let same = published[k].is_some_and(|(q, b, r)| {
+                let same = published.objects[k].is_some_and(|(q, b, r)| {
                     (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
                 });
                 if same {
                     continue;
                 }
-                published[k] = Some((p, a, role));
+                published.objects[k] = Some((p, a, role));
                 let r = world.radius(i);
-                let mut e = entity(t, id);
+                let mut e = entity(t, id());
                 e.cylinders.push(disc(p, a, r, 0.02, role.color()));
                 if cspace_rings {
                     e.lines.push(line(
@@ -231,21 +247,25 @@ pub fn scene_update(
             }
         }
     }
-    let mut grip = entity(t, "gripper".into());
-    grip.cylinders.push(disc(
-        world.gripper(),
-        0.0,
-        g,
-        0.04,
-        Color {
-            r: 0.2,
-            g: 0.35,
-            b: 0.9,
-            a: 0.8,
-        },
-    ));
-    up.entities.push(grip);
-    up
+    let gp = world.gripper();
+    if keyframe || published.gripper.is_none_or(|q| (q - gp).norm() > 1e-6) {
+        published.gripper = Some(gp);
+        let mut grip = entity(t, "gripper".into());
+        grip.cylinders.push(disc(
+            gp,
+            0.0,
+            g,
+            0.04,
+            Color {
+                r: 0.2,
+                g: 0.35,
+                b: 0.9,
+                a: 0.8,
+            },
+        ));
+        up.entities.push(grip);
+    }
+    (!up.entities.is_empty() || !up.deletions.is_empty()).then_some(up)
 }
 
 /// What `/plan` shows: the planned path as a line strip and, for min-rearrange, the

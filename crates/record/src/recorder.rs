@@ -168,7 +168,7 @@ impl<'a> Recorder<'a> {
             seq: [0; 4],
             next_frame: 0.0,
             roles: initial_roles(scene, plan),
-            published: vec![None; scene.len()],
+            published: Published::new(scene.len()),
             frames: 0,
             buf: Vec::with_capacity(4096),
             relocated: 0,
@@ -346,7 +346,7 @@ impl Observer for Recorder<'_> {
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
         let keyframe = self.frames % self.opts.keyframe_every.max(1) == 0;
         self.frames += 1;
-        let up = scene_update(
+        if let Some(up) = scene_update(
             t,
             self.scene,
             world,
@@ -354,8 +354,9 @@ impl Observer for Recorder<'_> {
             self.opts.cspace_rings,
             keyframe,
             &mut self.published,
-        );
-        self.write_msg(0, t, &up, TOPIC_SCENE);
+        ) {
+            self.write_msg(0, t, &up, TOPIC_SCENE);
+        }
         if keyframe {
             self.write_metrics(t);
         }

@@ -23,7 +23,7 @@ fn paper_scene() -> Scene {
 }
 
 /// Object positions per step, keyed by simulated nanoseconds.
-type Poses = BTreeMap<u64, Vec<Option<(f64, f64)>>>;
+type Poses = BTreeMap<u64, (Vec<Option<(f64, f64)>>, (f64, f64))>;
 
 /// Forwards to the recorder and keeps every step's object positions.
 struct Tee<'a, 'b> {
@@ -67,7 +67,10 @@ fn round_trip_schemas_counts_and_poses() {
     let d = tmpdir("rt");
     let scene = paper_scene();
     let path = d.join("ep.mcap");
-    let (ep, poses) = record(&scene, PlannerKind::MinRearrange, &path);
+    let (ep, all) = record(&scene, PlannerKind::MinRearrange, &path);
+    let poses: BTreeMap<u64, Vec<Option<(f64, f64)>>> =
+        all.iter().map(|(k, v)| (*k, v.0.clone())).collect();
+    let grip: BTreeMap<u64, (f64, f64)> = all.iter().map(|(k, v)| (*k, v.1)).collect();
     let bytes = std::fs::read(&path).unwrap();
     assert!(
         bytes.len() < 1_000_000,
