@@ -36,7 +36,9 @@ impl Observer for Tee<'_, '_> {
         let ps = (0..w.len())
             .map(|k| w.position(ObjIdx(k as u32)).map(|p| (p.x, p.y)))
             .collect();
-        self.poses.insert((t * 1e9).round() as u64, ps);
+        let g = w.gripper();
+        self.poses
+            .insert((t * 1e9).round() as u64, (ps, (g.x, g.y)));
         self.rec.on_step(t, w);
     }
     fn on_event(&mut self, e: &Event) {
@@ -114,6 +116,16 @@ fn round_trip_schemas_counts_and_poses() {
             let sim = poses
                 .get(&m.log_time)
                 .expect("a scene update at a simulated step time");
+            let gp = state["gripper"].cylinders[0]
+                .pose
+                .unwrap()
+                .position
+                .unwrap();
+            let (gx, gy) = grip[&m.log_time];
+            assert!(
+                (gp.x - gx).abs() <= 1e-6 && (gp.y - gy).abs() <= 1e-6,
+                "gripper pose differs"
+            );
             for i in scene.indices() {
                 let ent = state.get(&format!("object/{}", scene.id(i)));
                 match (sim[i.index()], ent) {
@@ -155,14 +167,14 @@ fn round_trip_schemas_counts_and_poses() {
     assert_eq!(counts["/events"].2, ep.events.len());
     assert_eq!(counts["/metrics"].0, "declutter.Metrics");
     assert_eq!(counts["/metrics"].1, "json");
-    // 30 Hz of simulated time, one frame at t = dt.
+    // At most 30 Hz of simulated time, at least the 1 Hz keyframes: dwells publish nothing
+    // new between keyframes.
     assert_eq!(scene_frames, counts["/scene"].2);
     let frames = counts["/scene"].2 as f64;
-    let want = ep.metrics.task_time * 30.0;
+    let t = ep.metrics.task_time;
     assert!(
-        (frames - want).abs() <= 2.0,
-        "{frames} scene updates for {} s",
-        ep.metrics.task_time
+        frames <= t * 30.0 + 2.0 && frames >= t,
+        "{frames} scene updates for {t} s"
     );
     let s = summarize(&path).unwrap();
     assert_eq!(s.metadata["planner"], "min-rearrange");
