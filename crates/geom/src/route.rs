@@ -193,23 +193,10 @@ impl World<'_> {
             return false;
         }
         for (p, q) in &self.walls {
-            let e = (q - p).normalize();
-            let nrm = Vector2::new(-e.y, e.x);
-            let h = nrm.dot(&(dj.c - p));
-            if h.abs() >= r {
-                continue;
-            }
-            let half = (r * r - h * h).sqrt();
-            let foot = dj.c - nrm * h;
-            let len = (q - p).norm();
-            for sgn in [-1.0, 1.0] {
-                let x = foot + e * (sgn * half);
-                let t = (x - p).dot(&e);
-                if t >= -1e-12 && t <= len + 1e-12 {
-                    let v = x - dj.c;
-                    if within(v.y.atan2(v.x)) {
-                        return false;
-                    }
+            for x in wall_crossings(&dj, p, q, 1e-12).into_iter().flatten() {
+                let v = x - dj.c;
+                if within(v.y.atan2(v.x)) {
+                    return false;
                 }
             }
         }
@@ -255,29 +242,39 @@ impl World<'_> {
             best = best.min(ahead(if o > 0 { th - al } else { th + al }));
         });
         for (p, q) in &self.walls {
-            let e = (q - p).normalize();
-            let nrm = Vector2::new(-e.y, e.x);
-            let h = nrm.dot(&(dj.c - p));
-            if h.abs() >= r {
-                continue;
-            }
-            let half = (r * r - h * h).sqrt();
-            let foot = dj.c - nrm * h;
-            let len = (q - p).norm();
-            for sgn in [-1.0, 1.0] {
-                let x = foot + e * (sgn * half);
-                let t = (x - p).dot(&e);
-                if t >= -1e-12 && t <= len + 1e-12 {
-                    let v = x - dj.c;
-                    let s = ahead(v.y.atan2(v.x));
-                    if s > 1e-12 {
-                        best = best.min(s);
-                    }
+            for x in wall_crossings(&dj, p, q, 1e-12).into_iter().flatten() {
+                let v = x - dj.c;
+                let s = ahead(v.y.atan2(v.x));
+                if s > 1e-12 {
+                    best = best.min(s);
                 }
             }
         }
         best
     }
+}
+
+/// Where circle `d` meets the segment `p → q` (parameter within `[-slack, len + slack]`).
+fn wall_crossings(
+    d: &Disc,
+    p: &Point2<f64>,
+    q: &Point2<f64>,
+    slack: f64,
+) -> [Option<Point2<f64>>; 2] {
+    let e = (q - p).normalize();
+    let nrm = Vector2::new(-e.y, e.x);
+    let h = nrm.dot(&(d.c - p));
+    if h.abs() >= d.r {
+        return [None, None];
+    }
+    let half = (d.r * d.r - h * h).sqrt();
+    let foot = d.c - nrm * h;
+    let len = (q - p).norm();
+    [-1.0, 1.0].map(|sgn| {
+        let x = foot + e * (sgn * half);
+        let t = (x - p).dot(&e);
+        (t >= -slack && t <= len + slack).then_some(x)
+    })
 }
 
 /// Rotation sense around a disc: `1` counter-clockwise, `-1` clockwise, `0` degenerate.
@@ -508,22 +505,10 @@ fn route_within(
             }
         },
     );
-    for (p, q) in world.walls.clone() {
-        let e = (q - p).normalize();
-        let nrm = Vector2::new(-e.y, e.x);
-        let h = nrm.dot(&(g.c - p));
-        if h.abs() < g.r {
-            let half = (g.r * g.r - h * h).sqrt();
-            for sgn in [-1.0, 1.0] {
-                let x = g.c - nrm * h + e * (sgn * half);
-                let t = (x - p).dot(&e);
-                if t >= 0.0
-                    && t <= (q - p).norm()
-                    && !inside_other(&x, &[gl])
-                    && world.may_touch_at(&x)
-                {
-                    points.push(x);
-                }
+    for (p, q) in &world.walls {
+        for x in wall_crossings(&g, p, q, 0.0).into_iter().flatten() {
+            if !inside_other(&x, &[gl]) && world.may_touch_at(&x) {
+                points.push(x);
             }
         }
     }
