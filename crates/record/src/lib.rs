@@ -6,7 +6,7 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/scene` | `foxglove.SceneUpdate` | table, walls, objects (flat cylinders coloured by role), gripper, optional C-space rings, at 30 Hz of simulated time: a full keyframe once a second, otherwise only what changed |
+//! | `/scene` | `foxglove.SceneUpdate` | table, walls, objects (flat cylinders coloured by role), gripper, optional C-space rings, at 30 Hz of simulated time: a full keyframe every 2 s, otherwise only what changed |
 //! | `/plan` | `foxglove.SceneUpdate` | the planned path; for min-rearrange also the Delaunay graph and P* |
 //! | `/events` | `foxglove.Log` | grasp, release, collision (id, displacement), success or failure |
 //! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel (at every event, before and after, and with every keyframe) |

@@ -35,8 +35,10 @@ pub struct RecordOptions {
     pub cspace_rings: bool,
     /// The scene's generator seed, if known, for the metadata.
     pub seed: Option<u64>,
-    /// Every this many `/scene` updates, a full keyframe (default 30: once a second), so a
-    /// viewer that seeks shows the whole world within a second of simulated time.
+    /// Every this many `/scene` frames, a full keyframe (default 60: every 2 s of simulated
+    /// time at 30 Hz). Viewers backfill only the latest message when they seek, so after a
+    /// seek the whole world shows within 2 s. Smaller values make seeking snappier and
+    /// recording slower.
     pub keyframe_every: u32,
 }
 
@@ -46,7 +48,7 @@ impl Default for RecordOptions {
             scene_rate_hz: 30.0,
             cspace_rings: false,
             seed: None,
-            keyframe_every: 30,
+            keyframe_every: 60,
         }
     }
 }

@@ -167,13 +167,13 @@ fn round_trip_schemas_counts_and_poses() {
     assert_eq!(counts["/events"].2, ep.events.len());
     assert_eq!(counts["/metrics"].0, "declutter.Metrics");
     assert_eq!(counts["/metrics"].1, "json");
-    // At most 30 Hz of simulated time, at least the 1 Hz keyframes: dwells publish nothing
-    // new between keyframes.
+    // At most 30 Hz of simulated time, at least the keyframes (every 2 s); dwells publish
+    // nothing new between keyframes.
     assert_eq!(scene_frames, counts["/scene"].2);
     let frames = counts["/scene"].2 as f64;
     let t = ep.metrics.task_time;
     assert!(
-        frames <= t * 30.0 + 2.0 && frames >= t,
+        frames <= t * 30.0 + 2.0 && frames >= t / 2.0,
         "{frames} scene updates for {t} s"
     );
     let s = summarize(&path).unwrap();
