@@ -8,13 +8,43 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The scene and the planner choice, shared by `plan` and `run`.
 #[derive(Debug, clap::Args)]
-pub struct Args {
+pub struct Target {
     /// Scene JSON file.
-    scene: PathBuf,
+    pub scene: PathBuf,
     /// `min-rearrange`, `baseline` or `all`.
     #[arg(long, default_value = "min-rearrange")]
-    planner: String,
+    pub planner: String,
+}
+
+impl Target {
+    /// Parse `--planner` (usage errors first), then read and validate the scene.
+    pub fn load(&self) -> Result<(Vec<PlannerKind>, Scene)> {
+        let kinds = planners(&self.planner)?;
+        let scene = Scene::from_path(&self.scene)?;
+        Ok((kinds, scene))
+    }
+
+    /// Whether `--planner all` was asked for.
+    pub fn all(&self) -> bool {
+        self.planner == "all"
+    }
+
+    /// Plan `scene` with `k`, returning the plan and the wall-clock planning time in µs.
+    pub fn plan_timed(&self, k: PlannerKind, scene: &Scene) -> Result<(Plan, u64)> {
+        let t0 = Instant::now();
+        let plan = k
+            .plan(scene)
+            .with_context(|| format!("{} on {}", k.name(), self.scene.display()))?;
+        Ok((plan, t0.elapsed().as_micros() as u64))
+    }
+}
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    target: Target,
     /// Print JSON (an array for `all`) instead of a readable summary.
     #[arg(long)]
     json: bool,
@@ -59,23 +89,17 @@ pub fn planners(name: &str) -> Result<Vec<PlannerKind>> {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let kinds = planners(&a.planner)?;
-    let scene = Scene::from_path(&a.scene)?;
+    let (kinds, scene) = a.target.load()?;
     let mut results = Vec::new();
     for k in kinds {
-        let t0 = Instant::now();
-        let plan = k
-            .plan(&scene)
-            .with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
-        let us = t0.elapsed().as_micros() as u64;
-        results.push((plan, us));
+        results.push(a.target.plan_timed(k, &scene)?);
     }
     if a.json {
         let js: Vec<PlanJson> = results
             .iter()
             .map(|(p, us)| to_json(&scene, p, *us))
             .collect();
-        let text = if a.planner == "all" {
+        let text = if a.target.all() {
             serde_json::to_string_pretty(&js)?
         } else {
             serde_json::to_string_pretty(&js[0])?

@@ -1,23 +1,19 @@
 //! `declutter run SCENE`: execute plans in the Rapier tabletop and print Table II metrics.
 
-use super::plan::planners;
+use super::plan::Target;
 use super::InputError;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use declutter_geom::Scene;
 use declutter_plan::Planner;
 use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, Episode, NoObserver, SimConfig};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Scene JSON file.
-    scene: PathBuf,
-    /// `min-rearrange`, `baseline` or `all`.
-    #[arg(long, default_value = "min-rearrange")]
-    planner: String,
+    #[command(flatten)]
+    target: Target,
     /// Simulation config overrides (JSON, or TOML if the name ends in .toml).
     #[arg(long)]
     config: Option<PathBuf>,
@@ -86,8 +82,7 @@ struct RunJson<'a> {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let kinds = planners(&a.planner)?;
-    let scene = Scene::from_path(&a.scene)?;
+    let (kinds, scene) = a.target.load()?;
     let cfg = load_config(a.config.as_deref())?;
     let all = kinds.len() > 1;
     if let Some(m) = &a.mcap {
@@ -106,11 +101,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut out = Vec::new();
     let mut written = Vec::new();
     for k in kinds {
-        let t0 = Instant::now();
-        let plan = k
-            .plan(&scene)
-            .with_context(|| format!("{} on {}", k.name(), a.scene.display()))?;
-        let us = t0.elapsed().as_micros() as u64;
+        let (plan, us) = a.target.plan_timed(k, &scene)?;
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {
@@ -138,7 +129,7 @@ pub fn run(a: Args) -> Result<()> {
                 plan_time_us: *us,
             })
             .collect();
-        let text = if js.len() == 1 && a.planner != "all" {
+        let text = if js.len() == 1 && !a.target.all() {
             serde_json::to_string_pretty(&js[0])?
         } else {
             serde_json::to_string_pretty(&js)?

@@ -74,16 +74,18 @@ fn flood(
             blocked[iy * nx + ix] = !inside && !beyond_open;
         }
     }
+    // Pixel index ranges covering the box of a disc of radius `r` around `c`.
+    let pixels = |c: Point2<f64>, r: f64| {
+        (
+            (((c.x - r - ox) / h).floor().max(0.0)) as usize,
+            (((c.x + r - ox) / h).ceil() as usize).min(nx),
+            (((c.y - r - oy) / h).floor().max(0.0)) as usize,
+            (((c.y + r - oy) / h).ceil() as usize).min(ny),
+        )
+    };
     for disc in cs.discs() {
         let r = disc.r + delta;
-        let (x0, x1) = (
-            (((disc.c.x - r - ox) / h).floor().max(0.0)) as usize,
-            (((disc.c.x + r - ox) / h).ceil() as usize).min(nx),
-        );
-        let (y0, y1) = (
-            (((disc.c.y - r - oy) / h).floor().max(0.0)) as usize,
-            (((disc.c.y + r - oy) / h).ceil() as usize).min(ny),
-        );
+        let (x0, x1, y0, y1) = pixels(disc.c, r);
         for iy in y0..y1 {
             for ix in x0..x1 {
                 if (at(ix, iy) - disc.c).norm() < r {
@@ -127,14 +129,7 @@ fn flood(
     let mut touched = vec![false; cs.len()];
     for (i, disc) in cs.discs().iter().enumerate() {
         let r = disc.r + touch;
-        let (x0, x1) = (
-            (((disc.c.x - r - ox) / h).floor().max(0.0)) as usize,
-            (((disc.c.x + r - ox) / h).ceil() as usize).min(nx),
-        );
-        let (y0, y1) = (
-            (((disc.c.y - r - oy) / h).floor().max(0.0)) as usize,
-            (((disc.c.y + r - oy) / h).ceil() as usize).min(ny),
-        );
+        let (x0, x1, y0, y1) = pixels(disc.c, r);
         'px: for iy in y0..y1 {
             for ix in x0..x1 {
                 let p = at(ix, iy);

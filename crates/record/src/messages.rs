@@ -62,6 +62,15 @@ fn pose(p: Point2<f64>, z: f64, heading: f64) -> Pose {
     }
 }
 
+/// A deletion of every entity on the topic.
+fn delete_all(t: f64) -> SceneEntityDeletion {
+    SceneEntityDeletion {
+        timestamp: Some(stamp(t)),
+        r#type: scene_entity_deletion::Type::All as i32,
+        id: String::new(),
+    }
+}
+
 fn entity(t: f64, id: String) -> SceneEntity {
     SceneEntity {
         timestamp: Some(stamp(t)),
@@ -195,11 +204,7 @@ pub fn scene_update(
 ) -> Option<SceneUpdate> {
     let mut up = SceneUpdate::default();
     if keyframe {
-        up.deletions.push(SceneEntityDeletion {
-            timestamp: Some(stamp(t)),
-            r#type: scene_entity_deletion::Type::All as i32,
-            id: String::new(),
-        });
+        up.deletions.push(delete_all(t));
         up.entities.push(static_entity(t, scene));
         *published = Published::new(published.objects.len());
     }
@@ -320,11 +325,7 @@ pub fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
         ));
     }
     SceneUpdate {
-        deletions: vec![SceneEntityDeletion {
-            timestamp: Some(stamp(t)),
-            r#type: scene_entity_deletion::Type::All as i32,
-            id: String::new(),
-        }],
+        deletions: vec![delete_all(t)],
         entities: vec![e],
     }
 }
