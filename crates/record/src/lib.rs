@@ -22,7 +22,7 @@ mod recorder;
 mod summary;
 
 pub use error::{Error, Result};
-pub use messages::{initial_roles, plan_update, scene_update, Published, Role, FRAME};
+pub use messages::{initial_roles, plan_update, Role, SceneFrames, FRAME};
 pub use recorder::{
     plan_json, RecordOptions, Recorder, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS, TOPIC_PLAN,
     TOPIC_SCENE,

@@ -123,24 +123,6 @@ fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
-/// What the viewer last received: per object position, heading and role (`None` when
-/// gone), and the gripper's position.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Published {
-    objects: Vec<Option<(Point2<f64>, f64, Role)>>,
-    gripper: Option<Point2<f64>>,
-}
-
-impl Published {
-    /// Nothing published yet, for `n` objects.
-    pub fn new(n: usize) -> Published {
-        Published {
-            objects: vec![None; n],
-            gripper: None,
-        }
-    }
-}
-
 fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     let (w, d) = (scene.width(), scene.depth());
     let mut table = entity(t, "table".into());
@@ -186,91 +168,242 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     table
 }
 
-/// A `/scene` update at time `t`. A keyframe (`published` is reset) clears everything and
-/// draws the table, the walls, every object on the table (flat cylinders coloured by role),
-/// the gripper and optionally the C-space rings. Other updates carry only what changed since
-/// `published`: the gripper, objects that moved (by more than 1 µm or 1 µrad) or changed role,
-/// and deletions of objects that left the table; `None` when nothing changed (the gripper
-/// dwelling). Entities persist in the viewer until replaced, so replaying the updates in order
-/// reproduces the world at every frame.
-pub fn scene_update(
-    t: f64,
-    scene: &Scene,
-    world: &TableWorld,
-    roles: &[Role],
+/// One reusable drawing per published entity, with what the viewer last received.
+#[derive(Debug, Clone)]
+struct Slot {
+    entity: SceneEntity,
+    /// Position, heading and role last published; `None` when not on screen.
+    shown: Option<(Point2<f64>, f64, Role)>,
+}
+
+/// What goes into the pending update, in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Item {
+    Table,
+    Object(usize),
+    Gripper,
+}
+
+/// The `/scene` topic's frames. Every entity (table, each object, the gripper) is drawn once
+/// and kept; a frame only rewrites the poses, colours and timestamps that changed and encodes
+/// the kept entities straight into the output buffer, so a frame costs no allocation.
+///
+/// A keyframe clears everything and draws the table, the walls, every object on the table
+/// (flat cylinders coloured by role), the gripper and optionally the C-space rings. Other
+/// frames carry only what changed since the last one: the gripper, objects that moved (by
+/// more than 1 µm or 1 µrad) or changed role, and deletions of objects that left the table;
+/// nothing at all when nothing changed (the gripper dwelling). Entities persist in the viewer
+/// until replaced, so replaying the frames in order reproduces the world at every frame.
+#[derive(Debug, Clone)]
+pub struct SceneFrames {
     cspace_rings: bool,
-    keyframe: bool,
-    published: &mut Published,
-) -> Option<SceneUpdate> {
-    let mut up = SceneUpdate::default();
-    if keyframe {
-        up.deletions.push(delete_all(t));
-        up.entities.push(static_entity(t, scene));
-        *published = Published::new(published.objects.len());
-    }
-    let g = scene.gripper_radius();
-    for i in scene.indices() {
-        let k = i.index();
-        let id = || format!("object/{}", scene.id(i));
-        match world.pose(i) {
-            None => {
-                if published.objects[k].take().is_some() && !keyframe {
-                    up.deletions.push(SceneEntityDeletion {
-                        timestamp: Some(stamp(t)),
-                        r#type: scene_entity_deletion::Type::MatchingId as i32,
-                        id: id(),
-                    });
-                }
-            }
-            Some((p, a)) => {
-                let role = roles[k];
-                let same = published.objects[k].is_some_and(|(q, b, r)| {
-                    (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
-                });
-                if same {
-                    continue;
-                }
-                published.objects[k] = Some((p, a, role));
-                let r = world.radius(i);
-                let mut e = entity(t, id());
-                e.cylinders.push(disc(p, a, r, 0.02, role.color()));
-                if cspace_rings {
-                    e.lines.push(line(
-                        line_primitive::Type::LineLoop,
-                        &ring(p, r + g),
-                        0.001,
-                        1.0,
-                        Color {
-                            r: 0.3,
-                            g: 0.3,
-                            b: 0.8,
-                            a: 0.5,
-                        },
-                    ));
-                }
-                up.entities.push(e);
-            }
-        }
-    }
-    let gp = world.gripper();
-    if keyframe || published.gripper.is_none_or(|q| (q - gp).norm() > 1e-6) {
-        published.gripper = Some(gp);
-        let mut grip = entity(t, "gripper".into());
-        grip.cylinders.push(disc(
-            gp,
+    gripper_radius: f64,
+    table: SceneEntity,
+    objects: Vec<Option<Slot>>,
+    gripper: Slot,
+    // The pending frame.
+    t: f64,
+    clear: bool,
+    deleted: Vec<usize>,
+    items: Vec<Item>,
+}
+
+const GRIPPER_COLOR: Color = Color {
+    r: 0.2,
+    g: 0.35,
+    b: 0.9,
+    a: 0.8,
+};
+const RING_COLOR: Color = Color {
+    r: 0.3,
+    g: 0.3,
+    b: 0.8,
+    a: 0.5,
+};
+const OBJECT_HEIGHT: f64 = 0.02;
+const GRIPPER_HEIGHT: f64 = 0.04;
+
+fn set_pose(pose: &mut Option<Pose>, p: Point2<f64>, z: f64, heading: f64) {
+    let h = heading / 2.0;
+    let pose = pose.get_or_insert_with(Pose::default);
+    let pos = pose.position.get_or_insert_with(Vector3::default);
+    (pos.x, pos.y, pos.z) = (p.x, p.y, z);
+    let q = pose.orientation.get_or_insert_with(Quaternion::default);
+    (q.x, q.y, q.z, q.w) = (0.0, 0.0, h.sin(), h.cos());
+}
+
+fn set_stamp(e: &mut SceneEntity, t: f64) {
+    e.timestamp = Some(stamp(t));
+}
+
+impl SceneFrames {
+    /// Frames of `scene`, with C-space rings (each object's disc dilated by the gripper
+    /// radius) when `cspace_rings`.
+    pub fn new(scene: &Scene, cspace_rings: bool) -> SceneFrames {
+        let g = scene.gripper_radius();
+        let mut gripper = entity(0.0, "gripper".into());
+        gripper.cylinders.push(disc(
+            Point2::origin(),
             0.0,
             g,
-            0.04,
-            Color {
-                r: 0.2,
-                g: 0.35,
-                b: 0.9,
-                a: 0.8,
-            },
+            GRIPPER_HEIGHT,
+            GRIPPER_COLOR,
         ));
-        up.entities.push(grip);
+        SceneFrames {
+            cspace_rings,
+            gripper_radius: g,
+            table: static_entity(0.0, scene),
+            objects: vec![None; scene.len()],
+            gripper: Slot {
+                entity: gripper,
+                shown: None,
+            },
+            t: 0.0,
+            clear: false,
+            deleted: Vec::new(),
+            items: Vec::new(),
+        }
     }
-    (!up.entities.is_empty() || !up.deletions.is_empty()).then_some(up)
+
+    fn object_entity(&self, scene: &Scene, i: declutter_geom::ObjIdx, r: f64) -> SceneEntity {
+        let mut e = entity(0.0, format!("object/{}", scene.id(i)));
+        e.cylinders.push(disc(
+            Point2::origin(),
+            0.0,
+            r,
+            OBJECT_HEIGHT,
+            Role::Kept.color(),
+        ));
+        if self.cspace_rings {
+            // The ring's points are relative to the line's pose, so a move rewrites only the
+            // pose.
+            e.lines.push(line(
+                line_primitive::Type::LineLoop,
+                &ring(Point2::origin(), r + self.gripper_radius),
+                0.001,
+                1.0,
+                RING_COLOR,
+            ));
+        }
+        e
+    }
+
+    /// Prepare the frame at time `t` from `world`, with `roles` giving each object's colour;
+    /// a `keyframe` redraws everything. Returns whether the frame has anything to send
+    /// (read it with [`SceneFrames::encode`] or [`SceneFrames::message`]).
+    pub fn update(
+        &mut self,
+        t: f64,
+        scene: &Scene,
+        world: &TableWorld,
+        roles: &[Role],
+        keyframe: bool,
+    ) -> bool {
+        self.t = t;
+        self.clear = keyframe;
+        self.deleted.clear();
+        self.items.clear();
+        if keyframe {
+            set_stamp(&mut self.table, t);
+            self.items.push(Item::Table);
+            for s in self.objects.iter_mut().flatten() {
+                s.shown = None;
+            }
+            self.gripper.shown = None;
+        }
+        for i in scene.indices() {
+            let k = i.index();
+            match world.pose(i) {
+                None => {
+                    let was_shown = self.objects[k]
+                        .as_mut()
+                        .is_some_and(|s| s.shown.take().is_some());
+                    if was_shown && !keyframe {
+                        self.deleted.push(k);
+                    }
+                }
+                Some((p, a)) => {
+                    let role = roles[k];
+                    if self.objects[k].is_none() {
+                        self.objects[k] = Some(Slot {
+                            entity: self.object_entity(scene, i, world.radius(i)),
+                            shown: None,
+                        });
+                    }
+                    let slot = self.objects[k].as_mut().expect("slot just made");
+                    let same = slot.shown.is_some_and(|(q, b, r)| {
+                        (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
+                    });
+                    if same {
+                        continue;
+                    }
+                    slot.shown = Some((p, a, role));
+                    let e = &mut slot.entity;
+                    set_stamp(e, t);
+                    let c = &mut e.cylinders[0];
+                    set_pose(&mut c.pose, p, OBJECT_HEIGHT / 2.0, a);
+                    c.color = Some(role.color());
+                    if let Some(l) = e.lines.first_mut() {
+                        set_pose(&mut l.pose, p, 0.0, 0.0);
+                    }
+                    self.items.push(Item::Object(k));
+                }
+            }
+        }
+        let gp = world.gripper();
+        let g = &mut self.gripper;
+        if g.shown.is_none_or(|(q, _, _)| (q - gp).norm() > 1e-6) {
+            g.shown = Some((gp, 0.0, Role::Kept));
+            set_stamp(&mut g.entity, t);
+            set_pose(
+                &mut g.entity.cylinders[0].pose,
+                gp,
+                GRIPPER_HEIGHT / 2.0,
+                0.0,
+            );
+            self.items.push(Item::Gripper);
+        }
+        self.clear || !self.items.is_empty() || !self.deleted.is_empty()
+    }
+
+    fn item(&self, it: Item) -> &SceneEntity {
+        match it {
+            Item::Table => &self.table,
+            Item::Object(k) => &self.objects[k].as_ref().expect("drawn object").entity,
+            Item::Gripper => &self.gripper.entity,
+        }
+    }
+
+    fn deletions(&self) -> impl Iterator<Item = SceneEntityDeletion> + '_ {
+        let all = self.clear.then(|| delete_all(self.t));
+        let one = self.deleted.iter().map(|&k| SceneEntityDeletion {
+            timestamp: Some(stamp(self.t)),
+            r#type: scene_entity_deletion::Type::MatchingId as i32,
+            id: self.item(Item::Object(k)).id.clone(),
+        });
+        all.into_iter().chain(one)
+    }
+
+    /// Append the pending frame, protobuf-encoded as a `foxglove.SceneUpdate`, to `buf`: the
+    /// same bytes as encoding [`SceneFrames::message`], without building it.
+    pub fn encode(&self, buf: &mut Vec<u8>) {
+        use prost::encoding::message;
+        // A message's fields go out in tag order: deletions (1), then entities (2).
+        for d in self.deletions() {
+            message::encode(1, &d, buf);
+        }
+        for &it in &self.items {
+            message::encode(2, self.item(it), buf);
+        }
+    }
+
+    /// The pending frame as a message.
+    pub fn message(&self) -> SceneUpdate {
+        SceneUpdate {
+            deletions: self.deletions().collect(),
+            entities: self.items.iter().map(|&it| self.item(it).clone()).collect(),
+        }
+    }
 }
 
 /// What `/plan` shows: the planned path as a line strip and, for min-rearrange, the
@@ -338,4 +471,86 @@ pub fn initial_roles(scene: &Scene, plan: &Plan) -> Vec<Role> {
     }
     roles[scene.target().index()] = Role::Target;
     roles
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use declutter_geom::{generate, GenParams};
+    use declutter_plan::{Planner, PlannerKind};
+    use declutter_sim::{run_episode, Observer, SimConfig};
+    use prost::Message;
+
+    /// Checks every frame of an episode: the streamed encoding equals the built message's,
+    /// and every drawn object (cylinder and ring) sits where the world has it.
+    struct Check<'a> {
+        scene: &'a Scene,
+        roles: Vec<Role>,
+        frames: SceneFrames,
+        n: u32,
+        sent: u32,
+        deletions: u32,
+    }
+
+    impl Observer for Check<'_> {
+        fn on_step(&mut self, t: f64, world: &TableWorld) {
+            let keyframe = self.n % 50 == 0;
+            self.n += 1;
+            if !self
+                .frames
+                .update(t, self.scene, world, &self.roles, keyframe)
+            {
+                return;
+            }
+            self.sent += 1;
+            let mut buf = vec![7u8];
+            self.frames.encode(&mut buf);
+            let msg = self.frames.message();
+            assert_eq!(
+                &buf[1..],
+                msg.encode_to_vec().as_slice(),
+                "frame {}",
+                self.n
+            );
+            self.deletions += msg.deletions.len() as u32;
+            for e in &msg.entities {
+                let Some(id) = e.id.strip_prefix("object/") else {
+                    continue;
+                };
+                let i = self.scene.find(id).expect("drawn object exists");
+                let (p, _) = world.pose(i).expect("drawn object is on the table");
+                let c = e.cylinders[0].pose.unwrap().position.unwrap();
+                assert!((c.x - p.x).abs() < 1e-12 && (c.y - p.y).abs() < 1e-12);
+                if let Some(l) = e.lines.first() {
+                    let o = l.pose.unwrap().position.unwrap();
+                    assert!((o.x - p.x).abs() < 1e-12 && (o.y - p.y).abs() < 1e-12);
+                    let r = world.radius(i) + self.scene.gripper_radius();
+                    for q in &l.points {
+                        assert!(((q.x * q.x + q.y * q.y).sqrt() - r).abs() < 1e-9);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn streamed_frames_equal_built_messages() {
+        let scene = Scene::new(generate(&GenParams::paper(3, 9)).unwrap()).unwrap();
+        let plan = PlannerKind::Baseline.plan(&scene).unwrap();
+        for rings in [false, true] {
+            let mut c = Check {
+                scene: &scene,
+                roles: initial_roles(&scene, &plan),
+                frames: SceneFrames::new(&scene, rings),
+                n: 0,
+                sent: 0,
+                deletions: 0,
+            };
+            let ep = run_episode(&scene, &plan, &SimConfig::default(), &mut c);
+            assert!(ep.metrics.relocated > 0);
+            // Keyframes clear everything; relocated objects are deleted in between.
+            assert!(c.sent > 100, "{} frames sent", c.sent);
+            assert!(c.deletions as usize > ep.metrics.relocated);
+        }
+    }
 }

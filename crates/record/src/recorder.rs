@@ -1,7 +1,7 @@
 //! The MCAP recorder: an [`Observer`] of one episode that writes one file.
 
 use crate::error::{Error, Result};
-use crate::messages::{initial_roles, nanos, plan_update, scene_update, stamp, Published, Role};
+use crate::messages::{initial_roles, nanos, plan_update, stamp, Role, SceneFrames};
 use declutter_geom::Scene;
 use declutter_plan::Plan;
 use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
@@ -13,6 +13,8 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
 
 /// Topic of the world state.
 pub const TOPIC_SCENE: &str = "/scene";
@@ -64,26 +66,187 @@ struct Channels {
 /// [`Recorder::finish`]. The file is written to a temporary sibling and renamed into place
 /// by `finish`, so a failed run leaves no partial recording. After a failed write the
 /// recorder refuses further writes and `finish` reports the first error.
+///
+/// Messages are built and protobuf-encoded on the simulating thread; one writer thread per
+/// recording frames them into MCAP records and compresses the chunks, so compression runs
+/// beside the physics. The writer takes the messages in the order they were produced and
+/// compresses single-threaded, so the bytes do not depend on scheduling or on the machine.
 pub struct Recorder<'a> {
     scene: &'a Scene,
     plan: &'a Plan,
     cfg: &'a SimConfig,
     opts: RecordOptions,
-    writer: Option<mcap::Writer<BufWriter<File>>>,
-    ch: Channels,
-    seq: [u32; 4],
+    out: Outbox,
     next_frame: f64,
     roles: Vec<Role>,
-    published: Published,
+    frames_out: SceneFrames,
     frames: u32,
-    buf: Vec<u8>,
     relocated: usize,
     collisions: usize,
     last_t: f64,
-    error: Option<String>,
     tmp: PathBuf,
     path: PathBuf,
 }
+
+/// What the writer thread is asked to do.
+enum Cmd {
+    /// Write a batch of encoded messages.
+    Batch(Batch),
+    /// Write the metadata and attachments, then the summary, and close the file.
+    Finish {
+        metadata: Metadata,
+        attachments: Vec<Attachment<'static>>,
+    },
+}
+
+/// Messages encoded back to back: for each, its topic index (into [`Channels`]), its time
+/// and where its bytes end. Handing the writer thread batches rather than single messages
+/// keeps the two threads from waking each other for every message.
+#[derive(Default)]
+struct Batch {
+    data: Vec<u8>,
+    msgs: Vec<(usize, f64, usize)>,
+}
+
+/// A batch goes to the writer thread once it holds this many bytes...
+const BATCH_BYTES: usize = 64 * 1024;
+/// ... or this many messages.
+const BATCH_MESSAGES: usize = 256;
+
+/// The writer thread's end of a recording: the MCAP writer and the per-topic sequences.
+struct Sink {
+    writer: mcap::Writer<BufWriter<File>>,
+    ch: Channels,
+    seq: [u32; 4],
+}
+
+impl Sink {
+    fn write(&mut self, k: usize, t: f64, data: &[u8]) -> Result<()> {
+        let header = MessageHeader {
+            channel_id: [self.ch.scene, self.ch.plan, self.ch.events, self.ch.metrics][k],
+            sequence: self.seq[k],
+            log_time: nanos(t),
+            publish_time: nanos(t),
+        };
+        self.seq[k] += 1;
+        Ok(self.writer.write_to_known_channel(&header, data)?)
+    }
+
+    /// Serve commands until `Finish` (or until the recorder is dropped, which abandons the
+    /// file). After the first error, later messages are ignored and the error is returned.
+    fn run(mut self, rx: Receiver<Cmd>) -> Result<()> {
+        let mut first_error = None;
+        for cmd in rx {
+            match cmd {
+                Cmd::Batch(b) => {
+                    let mut start = 0;
+                    for &(k, t, end) in &b.msgs {
+                        if first_error.is_none() {
+                            first_error = self.write(k, t, &b.data[start..end]).err();
+                        }
+                        start = end;
+                    }
+                }
+                Cmd::Finish {
+                    metadata,
+                    attachments,
+                } => {
+                    if let Some(e) = first_error {
+                        return Err(e);
+                    }
+                    self.writer.write_metadata(&metadata)?;
+                    for a in &attachments {
+                        self.writer.attach(a)?;
+                    }
+                    self.writer.finish()?;
+                    return Ok(());
+                }
+            }
+        }
+        Err(Error::Mcap("the recording was abandoned".into()))
+    }
+}
+
+/// The simulating thread's end: the command queue and the writer thread.
+struct SinkHandle {
+    tx: SyncSender<Cmd>,
+    thread: JoinHandle<Result<()>>,
+}
+
+/// The simulating thread's outgoing messages: the batch being filled, the writer thread,
+/// and the first error met (after which nothing more is queued).
+struct Outbox {
+    sink: Option<SinkHandle>,
+    batch: Batch,
+    error: Option<String>,
+}
+
+impl Outbox {
+    /// Encode one message on topic `k` at time `t` into the batch with `encode`, which
+    /// appends the message's bytes; an error leaves the batch as it was and poisons the
+    /// recorder.
+    fn queue(
+        &mut self,
+        k: usize,
+        t: f64,
+        encode: impl FnOnce(&mut Vec<u8>) -> std::result::Result<(), String>,
+    ) {
+        if self.error.is_some() || self.sink.is_none() {
+            return;
+        }
+        let start = self.batch.data.len();
+        if let Err(e) = encode(&mut self.batch.data) {
+            self.batch.data.truncate(start);
+            self.error = Some(e);
+            return;
+        }
+        self.batch.msgs.push((k, t, self.batch.data.len()));
+        if self.batch.data.len() >= BATCH_BYTES || self.batch.msgs.len() >= BATCH_MESSAGES {
+            self.flush();
+        }
+    }
+
+    /// Hand the batch to the writer thread.
+    fn flush(&mut self) {
+        if self.batch.msgs.is_empty() {
+            return;
+        }
+        let b = std::mem::replace(
+            &mut self.batch,
+            Batch {
+                data: Vec::with_capacity(BATCH_BYTES + BATCH_BYTES / 4),
+                msgs: Vec::with_capacity(BATCH_MESSAGES),
+            },
+        );
+        if let Some(sink) = self.sink.as_ref() {
+            if sink.tx.send(Cmd::Batch(b)).is_err() {
+                // The writer thread only leaves early on a panic; `finish` reports it.
+                self.error = Some("the writer thread stopped".into());
+            }
+        }
+    }
+
+    /// Send what is batched, close the queue and wait for the writer thread; `finish` is the
+    /// last command (or `None` to abandon the file).
+    fn close(&mut self, finish: Option<Cmd>) -> Result<()> {
+        self.flush();
+        let Some(sink) = self.sink.take() else {
+            return Err(Error::Mcap("the recording was closed twice".into()));
+        };
+        if let Some(cmd) = finish {
+            // A failed send means the thread is gone; joining it tells why.
+            let _ = sink.tx.send(cmd);
+        }
+        drop(sink.tx);
+        match sink.thread.join() {
+            Ok(res) => res,
+            Err(_) => Err(Error::Mcap("the writer thread panicked".into())),
+        }
+    }
+}
+
+/// Batches queued for the writer thread before the simulation waits for it.
+const QUEUE: usize = 16;
 
 fn io<'p>(action: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> Error + 'p {
     move |source| Error::Io {
@@ -116,116 +279,110 @@ impl<'a> Recorder<'a> {
             .unwrap_or_else(|| "recording.mcap".into());
         let tmp = dir.join(format!(".{name}.partial-{}", std::process::id()));
         let file = File::create(&tmp).map_err(io("create", path))?;
-        let mut w = WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(1)
-            // Single-threaded compression: the bytes must not depend on the machine's cores.
-            .compression_threads(0)
-            .profile("")
-            .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::new(file))?;
-        let add = |w: &mut mcap::Writer<BufWriter<File>>,
-                   topic: &str,
-                   schema: Option<foxglove::Schema>,
-                   enc: &str|
-         -> Result<u16> {
-            let sid = match schema {
-                Some(s) => w.add_schema(&s.name, &s.encoding, &s.data)?,
-                None => 0,
+        let opened = (|| -> Result<Sink> {
+            let mut w = WriteOptions::new()
+                .compression(Some(mcap::Compression::Zstd))
+                .compression_level(1)
+                // Single-threaded compression: the bytes must not depend on the machine's cores.
+                .compression_threads(0)
+                .profile("")
+                .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
+                .create(BufWriter::new(file))?;
+            let add = |w: &mut mcap::Writer<BufWriter<File>>,
+                       topic: &str,
+                       schema: Option<foxglove::Schema>,
+                       enc: &str|
+             -> Result<u16> {
+                let sid = match schema {
+                    Some(s) => w.add_schema(&s.name, &s.encoding, &s.data)?,
+                    None => 0,
+                };
+                Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
             };
-            Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
+            let scene_ch = add(
+                &mut w,
+                TOPIC_SCENE,
+                SceneUpdate::get_schema(),
+                &SceneUpdate::get_message_encoding(),
+            )?;
+            let plan_ch = add(
+                &mut w,
+                TOPIC_PLAN,
+                SceneUpdate::get_schema(),
+                &SceneUpdate::get_message_encoding(),
+            )?;
+            let events_ch = add(
+                &mut w,
+                TOPIC_EVENTS,
+                Log::get_schema(),
+                &Log::get_message_encoding(),
+            )?;
+            let msid =
+                w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
+            let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
+            Ok(Sink {
+                writer: w,
+                ch: Channels {
+                    scene: scene_ch,
+                    plan: plan_ch,
+                    events: events_ch,
+                    metrics: metrics_ch,
+                },
+                seq: [0; 4],
+            })
+        })();
+        let sink = match opened {
+            Ok(sink) => sink,
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(e);
+            }
         };
-        let scene_ch = add(
-            &mut w,
-            TOPIC_SCENE,
-            SceneUpdate::get_schema(),
-            &SceneUpdate::get_message_encoding(),
-        )?;
-        let plan_ch = add(
-            &mut w,
-            TOPIC_PLAN,
-            SceneUpdate::get_schema(),
-            &SceneUpdate::get_message_encoding(),
-        )?;
-        let events_ch = add(
-            &mut w,
-            TOPIC_EVENTS,
-            Log::get_schema(),
-            &Log::get_message_encoding(),
-        )?;
-        let msid = w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
-        let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
+        let (tx, rx) = sync_channel(QUEUE);
+        let thread = std::thread::Builder::new()
+            .name("declutter-record".into())
+            .spawn(move || sink.run(rx))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                io("start a writer thread for", path)(e)
+            })?;
+        let rings = opts.cspace_rings;
         let mut r = Recorder {
             scene,
             plan,
             cfg,
             opts,
-            writer: Some(w),
-            ch: Channels {
-                scene: scene_ch,
-                plan: plan_ch,
-                events: events_ch,
-                metrics: metrics_ch,
+            out: Outbox {
+                sink: Some(SinkHandle { tx, thread }),
+                batch: Batch::default(),
+                error: None,
             },
-            seq: [0; 4],
             next_frame: 0.0,
             roles: initial_roles(scene, plan),
-            published: Published::new(scene.len()),
+            frames_out: SceneFrames::new(scene, rings),
             frames: 0,
-            buf: Vec::with_capacity(4096),
             relocated: 0,
             collisions: 0,
             last_t: 0.0,
-            error: None,
             tmp,
             path: path.to_path_buf(),
         };
         let up = plan_update(0.0, scene, plan);
         r.write_msg(1, 0.0, &up, TOPIC_PLAN);
         r.write_metrics(0.0);
-        if let Some(e) = r.error.take() {
+        if let Some(e) = r.out.error.take() {
             r.abort();
             return Err(Error::Mcap(e));
         }
         Ok(r)
     }
 
-    fn channel(&self, k: usize) -> u16 {
-        [self.ch.scene, self.ch.plan, self.ch.events, self.ch.metrics][k]
-    }
-
-    fn write_raw(&mut self, k: usize, t: f64, data: &[u8]) {
-        if self.error.is_some() {
-            return;
-        }
-        let header = MessageHeader {
-            channel_id: self.channel(k),
-            sequence: self.seq[k],
-            log_time: nanos(t),
-            publish_time: nanos(t),
-        };
-        self.seq[k] += 1;
-        if let Some(w) = self.writer.as_mut() {
-            if let Err(e) = w.write_to_known_channel(&header, data) {
-                self.error = Some(e.to_string());
-            }
-        }
-    }
-
     fn write_msg<M: Encode>(&mut self, k: usize, t: f64, msg: &M, topic: &'static str) {
-        let mut buf = std::mem::take(&mut self.buf);
-        buf.clear();
-        buf.reserve(msg.encoded_len().unwrap_or(256));
-        let res = msg.encode(&mut buf);
-        match res {
-            Ok(()) => self.write_raw(k, t, &buf),
-            Err(e) => {
-                if self.error.is_none() {
-                    self.error = Some(format!("cannot encode {topic}: {e}"));
-                }
-            }
-        }
-        self.buf = buf;
+        self.out.queue(k, t, |buf| {
+            buf.reserve(msg.encoded_len().unwrap_or(256));
+            msg.encode(buf)
+                .map_err(|e| format!("cannot encode {topic}: {e}"))
+        });
     }
 
     fn write_metrics(&mut self, t: f64) {
@@ -235,11 +392,17 @@ impl<'a> Recorder<'a> {
             serde_json::Value::from(t),
             a + b
         );
-        self.write_raw(3, t, data.as_bytes());
+        self.out.queue(3, t, |buf| {
+            buf.extend_from_slice(data.as_bytes());
+            Ok(())
+        });
     }
 
+    /// Stop the writer thread, dropping what it has not written, and remove the file.
     fn abort(&mut self) {
-        self.writer = None;
+        if self.out.sink.is_some() {
+            let _ = self.out.close(None);
+        }
         let _ = std::fs::remove_file(&self.tmp);
     }
 
@@ -254,11 +417,10 @@ impl<'a> Recorder<'a> {
         self.relocated = episode.metrics.relocated;
         self.collisions = episode.metrics.collisions;
         self.write_metrics(t);
-        if let Some(e) = self.error.take() {
+        if let Some(e) = self.out.error.take() {
             self.abort();
             return Err(Error::Poisoned(e));
         }
-        let mut w = self.writer.take().expect("writer present until finish");
         let res = (|| -> Result<()> {
             let mut md = BTreeMap::new();
             md.insert("planner".to_string(), self.plan.planner.to_string());
@@ -281,30 +443,25 @@ impl<'a> Recorder<'a> {
                 "metrics".to_string(),
                 serde_json::to_string(&episode.metrics).map_err(|e| Error::Mcap(e.to_string()))?,
             );
-            w.write_metadata(&Metadata {
-                name: "declutter".into(),
-                metadata: md,
-            })?;
-            let scene_json = self.scene.doc().to_json_pretty();
-            w.attach(&Attachment {
+            let attachment = |name: &str, json: String| Attachment {
                 log_time: 0,
                 create_time: 0,
-                name: "scene.json".into(),
+                name: name.into(),
                 media_type: "application/json".into(),
-                data: scene_json.as_bytes().into(),
-            })?;
-            let plan_json = plan_json(self.scene, self.plan);
-            w.attach(&Attachment {
-                log_time: 0,
-                create_time: 0,
-                name: "plan.json".into(),
-                media_type: "application/json".into(),
-                data: plan_json.as_bytes().into(),
-            })?;
-            w.finish()?;
-            Ok(())
+                data: json.into_bytes().into(),
+            };
+            let finish = Cmd::Finish {
+                metadata: Metadata {
+                    name: "declutter".into(),
+                    metadata: md,
+                },
+                attachments: vec![
+                    attachment("scene.json", self.scene.doc().to_json_pretty()),
+                    attachment("plan.json", plan_json(self.scene, self.plan)),
+                ],
+            };
+            self.out.close(Some(finish))
         })();
-        drop(w);
         if let Err(e) = res {
             let _ = std::fs::remove_file(&self.tmp);
             return Err(e);
@@ -320,7 +477,7 @@ impl<'a> Recorder<'a> {
 impl Drop for Recorder<'_> {
     fn drop(&mut self) {
         // Dropped without finish (e.g. the run failed): leave nothing behind.
-        if self.writer.is_some() {
+        if self.out.sink.is_some() {
             self.abort();
         }
     }
@@ -342,22 +499,21 @@ pub fn plan_json(scene: &Scene, plan: &Plan) -> String {
 impl Observer for Recorder<'_> {
     fn on_step(&mut self, t: f64, world: &TableWorld) {
         self.last_t = t;
-        if t + 1e-9 < self.next_frame || self.error.is_some() {
+        if t + 1e-9 < self.next_frame || self.out.error.is_some() {
             return;
         }
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
         let keyframe = self.frames % self.opts.keyframe_every.max(1) == 0;
         self.frames += 1;
-        if let Some(up) = scene_update(
-            t,
-            self.scene,
-            world,
-            &self.roles,
-            self.opts.cspace_rings,
-            keyframe,
-            &mut self.published,
-        ) {
-            self.write_msg(0, t, &up, TOPIC_SCENE);
+        if self
+            .frames_out
+            .update(t, self.scene, world, &self.roles, keyframe)
+        {
+            let frames = &self.frames_out;
+            self.out.queue(0, t, |buf| {
+                frames.encode(buf);
+                Ok(())
+            });
         }
         if keyframe {
             self.write_metrics(t);
