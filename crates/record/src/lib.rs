@@ -22,7 +22,9 @@ mod recorder;
 mod summary;
 
 pub use error::{Error, Result};
-pub use messages::{initial_roles, plan_update, Role, SceneFrames, FRAME};
+pub use messages::{
+    initial_roles, plan_update, FrameDiff, Moved, Role, SceneDrawer, SceneTracker, FRAME,
+};
 pub use recorder::{
     plan_json, RecordOptions, Recorder, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS, TOPIC_PLAN,
     TOPIC_SCENE,

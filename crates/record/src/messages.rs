@@ -168,25 +168,39 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     table
 }
 
-/// One reusable drawing per published entity, with what the viewer last received.
-#[derive(Debug, Clone)]
-struct Slot {
-    entity: SceneEntity,
-    /// Position, heading and role last published; `None` when not on screen.
-    shown: Option<(Point2<f64>, f64, Role)>,
+/// One object drawn anew in a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Moved {
+    /// The object's index.
+    pub index: u32,
+    /// Its centre.
+    pub p: Point2<f64>,
+    /// Its heading, rad.
+    pub heading: f64,
+    /// Its role (colour).
+    pub role: Role,
+    /// Its radius.
+    pub radius: f64,
 }
 
-/// What goes into the pending update, in order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Item {
-    Table,
-    Object(usize),
-    Gripper,
+/// What one `/scene` frame changes, found by [`SceneTracker::diff`] and drawn by
+/// [`SceneDrawer`]. The split lets the simulating thread find the changes (cheap) and a
+/// writer thread draw and encode them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameDiff {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Clear everything and draw the table and walls first.
+    pub keyframe: bool,
+    /// Objects that left the table since the last frame.
+    pub deleted: Vec<u32>,
+    /// Objects to draw (new, moved, or with a new role), by index.
+    pub moved: Vec<Moved>,
+    /// The gripper's centre, if it is to be drawn.
+    pub gripper: Option<Point2<f64>>,
 }
 
-/// The `/scene` topic's frames. Every entity (table, each object, the gripper) is drawn once
-/// and kept; a frame only rewrites the poses, colours and timestamps that changed and encodes
-/// the kept entities straight into the output buffer, so a frame costs no allocation.
+/// What the viewer has been sent, to find each frame's changes.
 ///
 /// A keyframe clears everything and draws the table, the walls, every object on the table
 /// (flat cylinders coloured by role), the gripper and optionally the C-space rings. Other
@@ -194,18 +208,89 @@ enum Item {
 /// more than 1 µm or 1 µrad) or changed role, and deletions of objects that left the table;
 /// nothing at all when nothing changed (the gripper dwelling). Entities persist in the viewer
 /// until replaced, so replaying the frames in order reproduces the world at every frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneTracker {
+    shown: Vec<Option<(Point2<f64>, f64, Role)>>,
+    gripper: Option<Point2<f64>>,
+}
+
+impl SceneTracker {
+    /// Nothing sent yet, for `n` objects.
+    pub fn new(n: usize) -> SceneTracker {
+        SceneTracker {
+            shown: vec![None; n],
+            gripper: None,
+        }
+    }
+
+    /// The frame at time `t` of `world`, with `roles` giving each object's colour; a
+    /// `keyframe` redraws everything. `None` when nothing changed.
+    pub fn diff(
+        &mut self,
+        t: f64,
+        scene: &Scene,
+        world: &TableWorld,
+        roles: &[Role],
+        keyframe: bool,
+    ) -> Option<FrameDiff> {
+        let mut d = FrameDiff {
+            t,
+            keyframe,
+            ..FrameDiff::default()
+        };
+        if keyframe {
+            self.shown.fill(None);
+            self.gripper = None;
+        }
+        for i in scene.indices() {
+            let k = i.index();
+            let shown = &mut self.shown[k];
+            match world.pose(i) {
+                None => {
+                    if shown.take().is_some() {
+                        d.deleted.push(k as u32);
+                    }
+                }
+                Some((p, a)) => {
+                    let role = roles[k];
+                    let same = shown.is_some_and(|(q, b, r)| {
+                        (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
+                    });
+                    if !same {
+                        *shown = Some((p, a, role));
+                        d.moved.push(Moved {
+                            index: k as u32,
+                            p,
+                            heading: a,
+                            role,
+                            radius: world.radius(i),
+                        });
+                    }
+                }
+            }
+        }
+        let gp = world.gripper();
+        if self.gripper.is_none_or(|q| (q - gp).norm() > 1e-6) {
+            self.gripper = Some(gp);
+            d.gripper = Some(gp);
+        }
+        let empty = !keyframe && d.deleted.is_empty() && d.moved.is_empty() && d.gripper.is_none();
+        (!empty).then_some(d)
+    }
+}
+
+/// Draws [`FrameDiff`]s as `foxglove.SceneUpdate`s. Every entity (table, each object, the
+/// gripper) is built once and kept; a frame rewrites only the poses, colours and timestamps
+/// that changed, and [`SceneDrawer::encode`] writes the kept entities straight into the
+/// output buffer, so a frame costs no allocation.
 #[derive(Debug, Clone)]
-pub struct SceneFrames {
+pub struct SceneDrawer {
     cspace_rings: bool,
     gripper_radius: f64,
+    ids: Vec<String>,
     table: SceneEntity,
-    objects: Vec<Option<Slot>>,
-    gripper: Slot,
-    // The pending frame.
-    t: f64,
-    clear: bool,
-    deleted: Vec<usize>,
-    items: Vec<Item>,
+    objects: Vec<Option<SceneEntity>>,
+    gripper: SceneEntity,
 }
 
 const GRIPPER_COLOR: Color = Color {
@@ -232,14 +317,10 @@ fn set_pose(pose: &mut Option<Pose>, p: Point2<f64>, z: f64, heading: f64) {
     (q.x, q.y, q.z, q.w) = (0.0, 0.0, h.sin(), h.cos());
 }
 
-fn set_stamp(e: &mut SceneEntity, t: f64) {
-    e.timestamp = Some(stamp(t));
-}
-
-impl SceneFrames {
-    /// Frames of `scene`, with C-space rings (each object's disc dilated by the gripper
+impl SceneDrawer {
+    /// A drawer for `scene`, with C-space rings (each object's disc dilated by the gripper
     /// radius) when `cspace_rings`.
-    pub fn new(scene: &Scene, cspace_rings: bool) -> SceneFrames {
+    pub fn new(scene: &Scene, cspace_rings: bool) -> SceneDrawer {
         let g = scene.gripper_radius();
         let mut gripper = entity(0.0, "gripper".into());
         gripper.cylinders.push(disc(
@@ -249,24 +330,21 @@ impl SceneFrames {
             GRIPPER_HEIGHT,
             GRIPPER_COLOR,
         ));
-        SceneFrames {
+        SceneDrawer {
             cspace_rings,
             gripper_radius: g,
+            ids: scene
+                .indices()
+                .map(|i| format!("object/{}", scene.id(i)))
+                .collect(),
             table: static_entity(0.0, scene),
             objects: vec![None; scene.len()],
-            gripper: Slot {
-                entity: gripper,
-                shown: None,
-            },
-            t: 0.0,
-            clear: false,
-            deleted: Vec::new(),
-            items: Vec::new(),
+            gripper,
         }
     }
 
-    fn object_entity(&self, scene: &Scene, i: declutter_geom::ObjIdx, r: f64) -> SceneEntity {
-        let mut e = entity(0.0, format!("object/{}", scene.id(i)));
+    fn object_entity(&self, k: usize, r: f64) -> SceneEntity {
+        let mut e = entity(0.0, self.ids[k].clone());
         e.cylinders.push(disc(
             Point2::origin(),
             0.0,
@@ -288,120 +366,78 @@ impl SceneFrames {
         e
     }
 
-    /// Prepare the frame at time `t` from `world`, with `roles` giving each object's colour;
-    /// a `keyframe` redraws everything. Returns whether the frame has anything to send
-    /// (read it with [`SceneFrames::encode`] or [`SceneFrames::message`]).
-    pub fn update(
-        &mut self,
-        t: f64,
-        scene: &Scene,
-        world: &TableWorld,
-        roles: &[Role],
-        keyframe: bool,
-    ) -> bool {
-        self.t = t;
-        self.clear = keyframe;
-        self.deleted.clear();
-        self.items.clear();
-        if keyframe {
-            set_stamp(&mut self.table, t);
-            self.items.push(Item::Table);
-            for s in self.objects.iter_mut().flatten() {
-                s.shown = None;
-            }
-            self.gripper.shown = None;
+    /// Bring the kept entities to frame `d`; then [`SceneDrawer::encode`] or
+    /// [`SceneDrawer::message`] give it.
+    pub fn draw(&mut self, d: &FrameDiff) {
+        let ts = Some(stamp(d.t));
+        if d.keyframe {
+            self.table.timestamp = ts;
         }
-        for i in scene.indices() {
-            let k = i.index();
-            match world.pose(i) {
-                None => {
-                    let was_shown = self.objects[k]
-                        .as_mut()
-                        .is_some_and(|s| s.shown.take().is_some());
-                    if was_shown && !keyframe {
-                        self.deleted.push(k);
-                    }
-                }
-                Some((p, a)) => {
-                    let role = roles[k];
-                    if self.objects[k].is_none() {
-                        self.objects[k] = Some(Slot {
-                            entity: self.object_entity(scene, i, world.radius(i)),
-                            shown: None,
-                        });
-                    }
-                    let slot = self.objects[k].as_mut().expect("slot just made");
-                    let same = slot.shown.is_some_and(|(q, b, r)| {
-                        (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
-                    });
-                    if same {
-                        continue;
-                    }
-                    slot.shown = Some((p, a, role));
-                    let e = &mut slot.entity;
-                    set_stamp(e, t);
-                    let c = &mut e.cylinders[0];
-                    set_pose(&mut c.pose, p, OBJECT_HEIGHT / 2.0, a);
-                    c.color = Some(role.color());
-                    if let Some(l) = e.lines.first_mut() {
-                        set_pose(&mut l.pose, p, 0.0, 0.0);
-                    }
-                    self.items.push(Item::Object(k));
-                }
+        for m in &d.moved {
+            let k = m.index as usize;
+            if self.objects[k].is_none() {
+                self.objects[k] = Some(self.object_entity(k, m.radius));
+            }
+            let e = self.objects[k].as_mut().expect("entity just made");
+            e.timestamp = ts;
+            let c = &mut e.cylinders[0];
+            set_pose(&mut c.pose, m.p, OBJECT_HEIGHT / 2.0, m.heading);
+            c.color = Some(m.role.color());
+            if let Some(l) = e.lines.first_mut() {
+                set_pose(&mut l.pose, m.p, 0.0, 0.0);
             }
         }
-        let gp = world.gripper();
-        let g = &mut self.gripper;
-        if g.shown.is_none_or(|(q, _, _)| (q - gp).norm() > 1e-6) {
-            g.shown = Some((gp, 0.0, Role::Kept));
-            set_stamp(&mut g.entity, t);
+        if let Some(gp) = d.gripper {
+            self.gripper.timestamp = ts;
             set_pose(
-                &mut g.entity.cylinders[0].pose,
+                &mut self.gripper.cylinders[0].pose,
                 gp,
                 GRIPPER_HEIGHT / 2.0,
                 0.0,
             );
-            self.items.push(Item::Gripper);
-        }
-        self.clear || !self.items.is_empty() || !self.deleted.is_empty()
-    }
-
-    fn item(&self, it: Item) -> &SceneEntity {
-        match it {
-            Item::Table => &self.table,
-            Item::Object(k) => &self.objects[k].as_ref().expect("drawn object").entity,
-            Item::Gripper => &self.gripper.entity,
         }
     }
 
-    fn deletions(&self) -> impl Iterator<Item = SceneEntityDeletion> + '_ {
-        let all = self.clear.then(|| delete_all(self.t));
-        let one = self.deleted.iter().map(|&k| SceneEntityDeletion {
-            timestamp: Some(stamp(self.t)),
+    fn entities<'d>(&'d self, d: &'d FrameDiff) -> impl Iterator<Item = &'d SceneEntity> + 'd {
+        let table = d.keyframe.then_some(&self.table);
+        let objects = d.moved.iter().map(|m| {
+            self.objects[m.index as usize]
+                .as_ref()
+                .expect("drawn before encoding")
+        });
+        let gripper = d.gripper.map(|_| &self.gripper);
+        table.into_iter().chain(objects).chain(gripper)
+    }
+
+    fn deletions<'d>(&'d self, d: &'d FrameDiff) -> impl Iterator<Item = SceneEntityDeletion> + 'd {
+        let all = d.keyframe.then(|| delete_all(d.t));
+        let one = d.deleted.iter().map(|&k| SceneEntityDeletion {
+            timestamp: Some(stamp(d.t)),
             r#type: scene_entity_deletion::Type::MatchingId as i32,
-            id: self.item(Item::Object(k)).id.clone(),
+            id: self.ids[k as usize].clone(),
         });
         all.into_iter().chain(one)
     }
 
-    /// Append the pending frame, protobuf-encoded as a `foxglove.SceneUpdate`, to `buf`: the
-    /// same bytes as encoding [`SceneFrames::message`], without building it.
-    pub fn encode(&self, buf: &mut Vec<u8>) {
+    /// Append frame `d` (already [drawn](SceneDrawer::draw)), protobuf-encoded as a
+    /// `foxglove.SceneUpdate`, to `buf`: the same bytes as encoding
+    /// [`SceneDrawer::message`], without building it.
+    pub fn encode(&self, d: &FrameDiff, buf: &mut Vec<u8>) {
         use prost::encoding::message;
         // A message's fields go out in tag order: deletions (1), then entities (2).
-        for d in self.deletions() {
-            message::encode(1, &d, buf);
+        for del in self.deletions(d) {
+            message::encode(1, &del, buf);
         }
-        for &it in &self.items {
-            message::encode(2, self.item(it), buf);
+        for e in self.entities(d) {
+            message::encode(2, e, buf);
         }
     }
 
-    /// The pending frame as a message.
-    pub fn message(&self) -> SceneUpdate {
+    /// Frame `d` (already [drawn](SceneDrawer::draw)) as a message.
+    pub fn message(&self, d: &FrameDiff) -> SceneUpdate {
         SceneUpdate {
-            deletions: self.deletions().collect(),
-            entities: self.items.iter().map(|&it| self.item(it).clone()).collect(),
+            deletions: self.deletions(d).collect(),
+            entities: self.entities(d).cloned().collect(),
         }
     }
 }
@@ -486,7 +522,8 @@ mod tests {
     struct Check<'a> {
         scene: &'a Scene,
         roles: Vec<Role>,
-        frames: SceneFrames,
+        tracker: SceneTracker,
+        drawer: SceneDrawer,
         n: u32,
         sent: u32,
         deletions: u32,
@@ -496,16 +533,17 @@ mod tests {
         fn on_step(&mut self, t: f64, world: &TableWorld) {
             let keyframe = self.n % 50 == 0;
             self.n += 1;
-            if !self
-                .frames
-                .update(t, self.scene, world, &self.roles, keyframe)
-            {
+            let Some(d) = self
+                .tracker
+                .diff(t, self.scene, world, &self.roles, keyframe)
+            else {
                 return;
-            }
+            };
             self.sent += 1;
+            self.drawer.draw(&d);
             let mut buf = vec![7u8];
-            self.frames.encode(&mut buf);
-            let msg = self.frames.message();
+            self.drawer.encode(&d, &mut buf);
+            let msg = self.drawer.message(&d);
             assert_eq!(
                 &buf[1..],
                 msg.encode_to_vec().as_slice(),
@@ -541,7 +579,8 @@ mod tests {
             let mut c = Check {
                 scene: &scene,
                 roles: initial_roles(&scene, &plan),
-                frames: SceneFrames::new(&scene, rings),
+                tracker: SceneTracker::new(scene.len()),
+                drawer: SceneDrawer::new(&scene, rings),
                 n: 0,
                 sent: 0,
                 deletions: 0,

@@ -1,7 +1,9 @@
 //! The MCAP recorder: an [`Observer`] of one episode that writes one file.
 
 use crate::error::{Error, Result};
-use crate::messages::{initial_roles, nanos, plan_update, stamp, Role, SceneFrames};
+use crate::messages::{
+    initial_roles, nanos, plan_update, stamp, FrameDiff, Role, SceneDrawer, SceneTracker,
+};
 use declutter_geom::Scene;
 use declutter_plan::Plan;
 use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
@@ -79,7 +81,7 @@ pub struct Recorder<'a> {
     out: Outbox,
     next_frame: f64,
     roles: Vec<Role>,
-    frames_out: SceneFrames,
+    tracker: SceneTracker,
     frames: u32,
     relocated: usize,
     collisions: usize,
@@ -99,25 +101,37 @@ enum Cmd {
     },
 }
 
-/// Messages encoded back to back: for each, its topic index (into [`Channels`]), its time
-/// and where its bytes end. Handing the writer thread batches rather than single messages
-/// keeps the two threads from waking each other for every message.
+/// One queued message.
+enum Queued {
+    /// Already encoded for topic `k` (an index into [`Channels`]) at time `t`; its bytes end
+    /// at `end` in the batch's data.
+    Encoded { k: usize, t: f64, end: usize },
+    /// A `/scene` frame, drawn and encoded by the writer thread.
+    Scene(FrameDiff),
+}
+
+/// Messages in production order, encoded ones back to back in `data`. Handing the writer
+/// thread batches rather than single messages keeps the two threads from waking each other
+/// for every message.
 #[derive(Default)]
 struct Batch {
     data: Vec<u8>,
-    msgs: Vec<(usize, f64, usize)>,
+    msgs: Vec<Queued>,
 }
 
 /// A batch goes to the writer thread once it holds this many bytes...
-const BATCH_BYTES: usize = 64 * 1024;
+const BATCH_BYTES: usize = 16 * 1024;
 /// ... or this many messages.
-const BATCH_MESSAGES: usize = 256;
+const BATCH_MESSAGES: usize = 32;
 
-/// The writer thread's end of a recording: the MCAP writer and the per-topic sequences.
+/// The writer thread's end of a recording: the MCAP writer, the per-topic sequences, and
+/// the `/scene` drawer with its encoding buffer.
 struct Sink {
     writer: mcap::Writer<BufWriter<File>>,
     ch: Channels,
     seq: [u32; 4],
+    drawer: SceneDrawer,
+    buf: Vec<u8>,
 }
 
 impl Sink {
@@ -132,6 +146,16 @@ impl Sink {
         Ok(self.writer.write_to_known_channel(&header, data)?)
     }
 
+    fn write_scene(&mut self, d: &FrameDiff) -> Result<()> {
+        self.drawer.draw(d);
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.clear();
+        self.drawer.encode(d, &mut buf);
+        let res = self.write(0, d.t, &buf);
+        self.buf = buf;
+        res
+    }
+
     /// Serve commands until `Finish` (or until the recorder is dropped, which abandons the
     /// file). After the first error, later messages are ignored and the error is returned.
     fn run(mut self, rx: Receiver<Cmd>) -> Result<()> {
@@ -140,11 +164,18 @@ impl Sink {
             match cmd {
                 Cmd::Batch(b) => {
                     let mut start = 0;
-                    for &(k, t, end) in &b.msgs {
-                        if first_error.is_none() {
-                            first_error = self.write(k, t, &b.data[start..end]).err();
+                    for m in &b.msgs {
+                        if first_error.is_some() {
+                            break;
                         }
-                        start = end;
+                        first_error = match m {
+                            &Queued::Encoded { k, t, end } => {
+                                let r = self.write(k, t, &b.data[start..end]);
+                                start = end;
+                                r.err()
+                            }
+                            Queued::Scene(d) => self.write_scene(d).err(),
+                        };
                     }
                 }
                 Cmd::Finish {
@@ -200,7 +231,24 @@ impl Outbox {
             self.error = Some(e);
             return;
         }
-        self.batch.msgs.push((k, t, self.batch.data.len()));
+        self.batch.msgs.push(Queued::Encoded {
+            k,
+            t,
+            end: self.batch.data.len(),
+        });
+        self.flush_if_full();
+    }
+
+    /// Queue a `/scene` frame.
+    fn queue_scene(&mut self, d: FrameDiff) {
+        if self.error.is_some() || self.sink.is_none() {
+            return;
+        }
+        self.batch.msgs.push(Queued::Scene(d));
+        self.flush_if_full();
+    }
+
+    fn flush_if_full(&mut self) {
         if self.batch.data.len() >= BATCH_BYTES || self.batch.msgs.len() >= BATCH_MESSAGES {
             self.flush();
         }
@@ -246,7 +294,7 @@ impl Outbox {
 }
 
 /// Batches queued for the writer thread before the simulation waits for it.
-const QUEUE: usize = 16;
+const QUEUE: usize = 64;
 
 fn io<'p>(action: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> Error + 'p {
     move |source| Error::Io {
@@ -329,6 +377,8 @@ impl<'a> Recorder<'a> {
                     metrics: metrics_ch,
                 },
                 seq: [0; 4],
+                drawer: SceneDrawer::new(scene, opts.cspace_rings),
+                buf: Vec::with_capacity(4096),
             })
         })();
         let sink = match opened {
@@ -346,7 +396,6 @@ impl<'a> Recorder<'a> {
                 let _ = std::fs::remove_file(&tmp);
                 io("start a writer thread for", path)(e)
             })?;
-        let rings = opts.cspace_rings;
         let mut r = Recorder {
             scene,
             plan,
@@ -359,7 +408,7 @@ impl<'a> Recorder<'a> {
             },
             next_frame: 0.0,
             roles: initial_roles(scene, plan),
-            frames_out: SceneFrames::new(scene, rings),
+            tracker: SceneTracker::new(scene.len()),
             frames: 0,
             relocated: 0,
             collisions: 0,
@@ -505,15 +554,11 @@ impl Observer for Recorder<'_> {
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
         let keyframe = self.frames % self.opts.keyframe_every.max(1) == 0;
         self.frames += 1;
-        if self
-            .frames_out
-            .update(t, self.scene, world, &self.roles, keyframe)
+        if let Some(d) = self
+            .tracker
+            .diff(t, self.scene, world, &self.roles, keyframe)
         {
-            let frames = &self.frames_out;
-            self.out.queue(0, t, |buf| {
-                frames.encode(buf);
-                Ok(())
-            });
+            self.out.queue_scene(d);
         }
         if keyframe {
             self.write_metrics(t);
