@@ -14,6 +14,11 @@
 //! `log_time` is simulated time, so the same inputs give byte-identical files. A
 //! [`Recorder`] is a [`declutter_sim::Observer`]; the simulator never knows it is recorded.
 //!
+//! The simulating thread only finds what changed each frame ([`SceneTracker`]); one writer
+//! thread per recording draws the frames into kept entities ([`SceneDrawer`]), encodes them,
+//! and does the MCAP framing and zstd compression, taking the messages in production order,
+//! so the bytes do not depend on scheduling.
+//!
 //! Cargo features: none.
 
 mod error;

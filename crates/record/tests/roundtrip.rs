@@ -248,5 +248,41 @@ fn a_dropped_recorder_leaves_no_file_and_bad_paths_are_errors() {
     .err()
     .unwrap();
     assert!(err.to_string().starts_with("cannot create"), "{err}");
+
+    // Dropped after a whole episode (the writer thread has written chunks): still nothing.
+    {
+        let mut rec = Recorder::create(
+            &d.join("y.mcap"),
+            &scene,
+            &plan,
+            &cfg,
+            RecordOptions::default(),
+        )
+        .unwrap();
+        let ep = run_episode(&scene, &plan, &cfg, &mut rec);
+        assert!(ep.metrics.steps > 1000);
+    }
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        0,
+        "partial file left"
+    );
+
+    // The directory vanishes before `finish`: a clear error naming the path, no file.
+    let gone = d.join("gone");
+    std::fs::create_dir_all(&gone).unwrap();
+    let target = gone.join("z.mcap");
+    let mut rec = Recorder::create(&target, &scene, &plan, &cfg, RecordOptions::default()).unwrap();
+    let ep = run_episode(&scene, &plan, &cfg, &mut rec);
+    std::fs::remove_dir_all(&gone).unwrap();
+    let err = rec
+        .finish(&ep)
+        .err()
+        .expect("finish into a removed directory fails");
+    assert!(
+        err.to_string().contains("z.mcap") && !err.to_string().contains('\n'),
+        "{err}"
+    );
+    assert!(!target.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
