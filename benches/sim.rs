@@ -38,11 +38,12 @@ fn episodes(c: &mut Criterion) {
 
 /// The same N = 9 episode with and without an MCAP recording (30 Hz scene updates, zstd).
 ///
-/// `extra_over_plain/9` is the recording's cost measured in pairs: each iteration runs the
-/// episode plain and recorded back to back (alternating which goes first) and each sample
-/// reports the recorded total minus the plain total. On a shared machine whose speed drifts
-/// between the two separate benches, this difference over `episode_plain/9` is the overhead
-/// to quote.
+/// `episode_recorded_inline/9` writes on the calling thread (no writer thread): the
+/// recorder's whole CPU cost. `recorded_paired/9` measures the overhead in pairs: each iteration runs the episode
+/// plain and recorded back to back (alternating which goes first); criterion reports the
+/// recorded time, and the bench prints the median and quartiles over samples of
+/// recorded / plain − 1. On a shared machine whose speed drifts between the two separate
+/// benches, that paired figure is the overhead to quote.
 fn recording_overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("recording");
     g.sample_size(20).measurement_time(Duration::from_secs(4));
@@ -53,14 +54,25 @@ fn recording_overhead(c: &mut Criterion) {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bench.mcap");
     let plain = || run_episode(black_box(&s), &plan, &cfg, &mut NoObserver);
-    let recorded = || {
-        let mut rec = Recorder::create(&path, &s, &plan, &cfg, RecordOptions::default()).unwrap();
+    let record = |opts: RecordOptions| {
+        let mut rec = Recorder::create(&path, &s, &plan, &cfg, opts).unwrap();
         let ep = run_episode(black_box(&s), &plan, &cfg, &mut rec);
         rec.finish(&ep).unwrap()
     };
+    let recorded = || record(RecordOptions::default());
     g.bench_function("episode_plain/9", |b| b.iter(plain));
     g.bench_function("episode_recorded/9", |b| b.iter(recorded));
-    g.bench_function("extra_over_plain/9", |b| {
+    // Everything on the calling thread: the recorder's whole CPU cost.
+    g.bench_function("episode_recorded_inline/9", |b| {
+        b.iter(|| {
+            record(RecordOptions {
+                writer_thread: false,
+                ..RecordOptions::default()
+            })
+        })
+    });
+    let ratios = std::cell::RefCell::new(Vec::new());
+    g.bench_function("recorded_paired/9", |b| {
         b.iter_custom(|iters| {
             let (mut tp, mut tr) = (Duration::ZERO, Duration::ZERO);
             let time = |f: &dyn Fn(), acc: &mut Duration| {
@@ -77,10 +89,25 @@ fn recording_overhead(c: &mut Criterion) {
                     time(&|| drop(plain()), &mut tp);
                 }
             }
-            tr.saturating_sub(tp)
+            ratios
+                .borrow_mut()
+                .push(tr.as_secs_f64() / tp.as_secs_f64() - 1.0);
+            tr
         })
     });
     g.finish();
+    let mut r = ratios.into_inner();
+    if !r.is_empty() {
+        r.sort_by(f64::total_cmp);
+        let q = |f: f64| r[((r.len() - 1) as f64 * f).round() as usize] * 100.0;
+        eprintln!(
+            "recording overhead, paired over {} samples: median {:.1} % (quartiles {:.1} %, {:.1} %)",
+            r.len(),
+            q(0.5),
+            q(0.25),
+            q(0.75)
+        );
+    }
     eprintln!(
         "recording size: {} bytes",
         std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0)

@@ -44,6 +44,10 @@ pub struct RecordOptions {
     /// seek the whole world shows within 2 s. Smaller values make seeking snappier and
     /// recording slower.
     pub keyframe_every: u32,
+    /// Draw, encode, frame and compress on a writer thread beside the simulation (default
+    /// true). `false` does it all on the calling thread: for sweeps that already keep every
+    /// core busy. The bytes are the same either way.
+    pub writer_thread: bool,
 }
 
 impl Default for RecordOptions {
@@ -53,6 +57,7 @@ impl Default for RecordOptions {
             cspace_rings: false,
             seed: None,
             keyframe_every: 60,
+            writer_thread: true,
         }
     }
 }
@@ -132,6 +137,7 @@ struct Sink {
     seq: [u32; 4],
     drawer: SceneDrawer,
     buf: Vec<u8>,
+    first_error: Option<Error>,
 }
 
 impl Sink {
@@ -156,52 +162,77 @@ impl Sink {
         res
     }
 
-    /// Serve commands until `Finish` (or until the recorder is dropped, which abandons the
-    /// file). After the first error, later messages are ignored and the error is returned.
-    fn run(mut self, rx: Receiver<Cmd>) -> Result<()> {
-        let mut first_error = None;
-        for cmd in rx {
-            match cmd {
-                Cmd::Batch(b) => {
-                    let mut start = 0;
-                    for m in &b.msgs {
-                        if first_error.is_some() {
-                            break;
+    /// Carry out one command. After the first error, later messages are ignored and
+    /// `Finish` returns the error. Returns `Some` once finished.
+    fn handle(&mut self, cmd: Cmd) -> Option<Result<()>> {
+        match cmd {
+            Cmd::Batch(b) => {
+                let mut start = 0;
+                for m in &b.msgs {
+                    if self.first_error.is_some() {
+                        break;
+                    }
+                    self.first_error = match m {
+                        &Queued::Encoded { k, t, end } => {
+                            let r = self.write(k, t, &b.data[start..end]);
+                            start = end;
+                            r.err()
                         }
-                        first_error = match m {
-                            &Queued::Encoded { k, t, end } => {
-                                let r = self.write(k, t, &b.data[start..end]);
-                                start = end;
-                                r.err()
-                            }
-                            Queued::Scene(d) => self.write_scene(d).err(),
-                        };
-                    }
+                        Queued::Scene(d) => self.write_scene(d).err(),
+                    };
                 }
-                Cmd::Finish {
-                    metadata,
-                    attachments,
-                } => {
-                    if let Some(e) = first_error {
-                        return Err(e);
-                    }
-                    self.writer.write_metadata(&metadata)?;
-                    for a in &attachments {
-                        self.writer.attach(a)?;
-                    }
-                    self.writer.finish()?;
-                    return Ok(());
-                }
+                None
+            }
+            Cmd::Finish {
+                metadata,
+                attachments,
+            } => Some(match self.first_error.take() {
+                Some(e) => Err(e),
+                None => self.close(&metadata, &attachments),
+            }),
+        }
+    }
+
+    fn close(&mut self, metadata: &Metadata, attachments: &[Attachment<'static>]) -> Result<()> {
+        self.writer.write_metadata(metadata)?;
+        for a in attachments {
+            self.writer.attach(a)?;
+        }
+        self.writer.finish()?;
+        Ok(())
+    }
+
+    /// Serve commands until `Finish` (or until the recorder is dropped, which abandons the
+    /// file).
+    fn run(mut self, rx: Receiver<Cmd>) -> Result<()> {
+        for cmd in rx {
+            if let Some(res) = self.handle(cmd) {
+                return res;
             }
         }
         Err(Error::Mcap("the recording was abandoned".into()))
     }
 }
 
-/// The simulating thread's end: the command queue and the writer thread.
-struct SinkHandle {
-    tx: SyncSender<Cmd>,
-    thread: JoinHandle<Result<()>>,
+/// Where the simulating thread's batches go.
+enum SinkHandle {
+    /// To a writer thread, through a bounded queue.
+    Thread {
+        tx: SyncSender<Cmd>,
+        thread: JoinHandle<Result<()>>,
+    },
+    /// Written on the simulating thread itself.
+    Inline(Box<Sink>),
+}
+
+impl SinkHandle {
+    /// Hand over one command; `Some` once the recording is closed.
+    fn send(&mut self, cmd: Cmd) -> std::result::Result<Option<Result<()>>, ()> {
+        match self {
+            SinkHandle::Thread { tx, .. } => tx.send(cmd).map(|()| None).map_err(|_| ()),
+            SinkHandle::Inline(sink) => Ok(sink.handle(cmd)),
+        }
+    }
 }
 
 /// The simulating thread's outgoing messages: the batch being filled, the writer thread,
@@ -266,8 +297,8 @@ impl Outbox {
                 msgs: Vec::with_capacity(BATCH_MESSAGES),
             },
         );
-        if let Some(sink) = self.sink.as_ref() {
-            if sink.tx.send(Cmd::Batch(b)).is_err() {
+        if let Some(sink) = self.sink.as_mut() {
+            if sink.send(Cmd::Batch(b)).is_err() {
                 // The writer thread only leaves early on a panic; `finish` reports it.
                 self.error = Some("the writer thread stopped".into());
             }
@@ -278,17 +309,23 @@ impl Outbox {
     /// last command (or `None` to abandon the file).
     fn close(&mut self, finish: Option<Cmd>) -> Result<()> {
         self.flush();
-        let Some(sink) = self.sink.take() else {
-            return Err(Error::Mcap("the recording was closed twice".into()));
-        };
-        if let Some(cmd) = finish {
-            // A failed send means the thread is gone; joining it tells why.
-            let _ = sink.tx.send(cmd);
-        }
-        drop(sink.tx);
-        match sink.thread.join() {
-            Ok(res) => res,
-            Err(_) => Err(Error::Mcap("the writer thread panicked".into())),
+        match self.sink.take() {
+            None => Err(Error::Mcap("the recording was closed twice".into())),
+            Some(SinkHandle::Inline(mut sink)) => match finish.map(|cmd| sink.handle(cmd)) {
+                Some(Some(res)) => res,
+                _ => Err(Error::Mcap("the recording was abandoned".into())),
+            },
+            Some(SinkHandle::Thread { tx, thread }) => {
+                if let Some(cmd) = finish {
+                    // A failed send means the thread is gone; joining it tells why.
+                    let _ = tx.send(cmd);
+                }
+                drop(tx);
+                match thread.join() {
+                    Ok(res) => res,
+                    Err(_) => Err(Error::Mcap("the writer thread panicked".into())),
+                }
+            }
         }
     }
 }
@@ -379,6 +416,7 @@ impl<'a> Recorder<'a> {
                 seq: [0; 4],
                 drawer: SceneDrawer::new(scene, opts.cspace_rings),
                 buf: Vec::with_capacity(4096),
+                first_error: None,
             })
         })();
         let sink = match opened {
@@ -388,21 +426,26 @@ impl<'a> Recorder<'a> {
                 return Err(e);
             }
         };
-        let (tx, rx) = sync_channel(QUEUE);
-        let thread = std::thread::Builder::new()
-            .name("declutter-record".into())
-            .spawn(move || sink.run(rx))
-            .map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                io("start a writer thread for", path)(e)
-            })?;
+        let sink = if opts.writer_thread {
+            let (tx, rx) = sync_channel(QUEUE);
+            let thread = std::thread::Builder::new()
+                .name("declutter-record".into())
+                .spawn(move || sink.run(rx))
+                .map_err(|e| {
+                    let _ = std::fs::remove_file(&tmp);
+                    io("start a writer thread for", path)(e)
+                })?;
+            SinkHandle::Thread { tx, thread }
+        } else {
+            SinkHandle::Inline(Box::new(sink))
+        };
         let mut r = Recorder {
             scene,
             plan,
             cfg,
             opts,
             out: Outbox {
-                sink: Some(SinkHandle { tx, thread }),
+                sink: Some(sink),
                 batch: Batch::default(),
                 error: None,
             },

@@ -51,9 +51,18 @@ fn record(
     kind: PlannerKind,
     path: &std::path::Path,
 ) -> (declutter_sim::Episode, Poses) {
+    record_with(scene, kind, path, RecordOptions::default())
+}
+
+fn record_with(
+    scene: &Scene,
+    kind: PlannerKind,
+    path: &std::path::Path,
+    opts: RecordOptions,
+) -> (declutter_sim::Episode, Poses) {
     let plan = kind.plan(scene).unwrap();
     let cfg = SimConfig::default();
-    let mut rec = Recorder::create(path, scene, &plan, &cfg, RecordOptions::default()).unwrap();
+    let mut rec = Recorder::create(path, scene, &plan, &cfg, opts).unwrap();
     let mut tee = Tee {
         rec: &mut rec,
         poses: BTreeMap::new(),
@@ -193,11 +202,18 @@ fn recordings_are_byte_identical_and_match_the_golden_hash() {
     let scene = paper_scene();
     record(&scene, PlannerKind::Baseline, &d.join("a.mcap"));
     record(&scene, PlannerKind::Baseline, &d.join("b.mcap"));
-    let (a, b) = (
+    let inline = RecordOptions {
+        writer_thread: false,
+        ..RecordOptions::default()
+    };
+    record_with(&scene, PlannerKind::Baseline, &d.join("c.mcap"), inline);
+    let (a, b, c) = (
         std::fs::read(d.join("a.mcap")).unwrap(),
         std::fs::read(d.join("b.mcap")).unwrap(),
+        std::fs::read(d.join("c.mcap")).unwrap(),
     );
     assert_eq!(a, b, "two runs gave different bytes");
+    assert_eq!(a, c, "writing on the calling thread gave different bytes");
     let hash: String = Sha256::digest(&a)
         .iter()
         .map(|x| format!("{x:02x}"))
@@ -277,8 +293,7 @@ fn a_dropped_recorder_leaves_no_file_and_bad_paths_are_errors() {
     std::fs::remove_dir_all(&gone).unwrap();
     let err = rec
         .finish(&ep)
-        .err()
-        .expect("finish into a removed directory fails");
+        .expect_err("finish into a removed directory fails");
     assert!(
         err.to_string().contains("z.mcap") && !err.to_string().contains('\n'),
         "{err}"
