@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Read declutter recordings with the official Python MCAP reader (an independent client).
+
+Usage: python3 tests/clients/check_mcap.py FILE.mcap [FILE.mcap ...]
+
+Needs `pip install mcap==1.6.0 mcap-protobuf-support==0.6.0`. For every file it validates
+every CRC (stream read), checks the channels, schemas and encodings, decodes every message
+with the schemas stored in the file (protobuf FileDescriptorSets, JSON), checks the summary's
+message counts against what was read, that log times never go backwards per topic, and that
+the metadata and attachments are there. Exits 1 with one line per problem.
+"""
+
+import json
+import sys
+
+from mcap.decoder import DecoderFactory as _Base
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
+from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
+
+EXPECTED = {
+    "/scene": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
+    "/plan": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
+    "/events": ("protobuf", "foxglove.Log", "protobuf"),
+    "/metrics": ("json", "declutter.Metrics", "jsonschema"),
+}
+METADATA_KEYS = {"planner", "scene", "seed", "declutter_version", "config", "metrics"}
+
+
+class JsonDecoderFactory(_Base):
+    def decoder_for(self, message_encoding, schema):
+        if message_encoding == "json":
+            return lambda data: json.loads(data)
+        return None
+
+
+def check(path):
+    problems = []
+    with open(path, "rb") as f:
+        records = sum(1 for _ in StreamReader(f, validate_crcs=True).records)
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[ProtobufDecoderFactory(), JsonDecoderFactory()])
+        summary = reader.get_summary()
+        if summary is None or summary.statistics is None:
+            return [f"{path}: no summary or statistics"]
+        topics = {}
+        for ch in summary.channels.values():
+            schema = summary.schemas.get(ch.schema_id)
+            topics[ch.topic] = (ch.message_encoding, schema.name if schema else None,
+                                schema.encoding if schema else None)
+        if topics != EXPECTED:
+            problems.append(f"{path}: channels {topics} != {EXPECTED}")
+        counts, last_time, scene_entities = {}, {}, 0
+        final_metrics = None
+        for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
+            topic = channel.topic
+            counts[channel.id] = counts.get(channel.id, 0) + 1
+            if message.log_time < last_time.get(topic, 0):
+                problems.append(f"{path}: {topic} log_time goes backwards at {message.log_time}")
+            last_time[topic] = message.log_time
+            if topic == "/scene":
+                scene_entities += len(decoded.entities)
+                for e in decoded.entities:
+                    if e.frame_id != "table":
+                        problems.append(f"{path}: entity {e.id} in frame {e.frame_id!r}")
+            elif topic == "/metrics":
+                final_metrics = decoded
+        if counts != dict(summary.statistics.channel_message_counts):
+            problems.append(f"{path}: counts read {counts} != summary "
+                            f"{dict(summary.statistics.channel_message_counts)}")
+        if scene_entities == 0:
+            problems.append(f"{path}: /scene draws nothing")
+        if not final_metrics or not {"t", "A", "B", "A_plus_B"} <= final_metrics.keys():
+            problems.append(f"{path}: last /metrics message {final_metrics!r}")
+        metadata = list(reader.iter_metadata())
+        if [m.name for m in metadata] != ["declutter"] or set(metadata[0].metadata) != METADATA_KEYS:
+            problems.append(f"{path}: metadata {[(m.name, sorted(m.metadata)) for m in metadata]}")
+        else:
+            recorded = json.loads(metadata[0].metadata["metrics"])
+            if final_metrics and (recorded["relocated"], recorded["collisions"]) != (
+                final_metrics["A"], final_metrics["B"]):
+                problems.append(f"{path}: final /metrics {final_metrics} != metadata {recorded}")
+        names = sorted(a.name for a in reader.iter_attachments())
+        if names != ["plan.json", "scene.json"]:
+            problems.append(f"{path}: attachments {names}")
+        if not problems:
+            n = sum(counts.values())
+            print(f"{path}: ok ({records} records, {n} messages, {scene_entities} scene entities)")
+    return problems
+
+
+def main():
+    if len(sys.argv) < 2:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    problems = []
+    for path in sys.argv[1:]:
+        try:
+            problems += check(path)
+        except Exception as e:  # a reader error is a finding, not a crash
+            problems.append(f"{path}: {type(e).__name__}: {e}")
+    for p in problems:
+        print(p, file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
