@@ -64,7 +64,12 @@ struct World<'a> {
     walls: Vec<(Point2<f64>, Point2<f64>)>,
     /// Corners where two walls meet (no passage through them).
     sealed: Vec<Point2<f64>>,
+    /// The largest disc radius.
+    grid_reach: f64,
 }
+
+/// How far from each end (in largest disc radii) [`World::blocked_near_ends`] looks.
+const NEAR_END: f64 = 4.0;
 
 impl World<'_> {
     /// Whether the gripper may touch an object at `p`: on the table or beyond an open side.
@@ -157,6 +162,25 @@ impl World<'_> {
             }
         }
         true
+    }
+
+    /// Whether segment `a → b` enters a disc within `NEAR_END` of either end: a quick,
+    /// exact rejection (a segment with a blocked piece is blocked) for the many bitangents
+    /// in dense clutter that run straight into a neighbour. A `false` proves nothing; the
+    /// whole segment is still checked when its edge is popped.
+    fn blocked_near_ends(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
+        let d = b - a;
+        let len = d.norm();
+        let near = NEAR_END * self.grid_reach;
+        if len <= 2.0 * near {
+            return false;
+        }
+        let step = d * (near / len);
+        let hits = |p: Point2<f64>, q: Point2<f64>| {
+            self.grid
+                .any_near_segment(p, q, |k| self.discs[k].1.segment_entry(&p, &q).is_some())
+        };
+        hits(*a, a + step) || hits(b - step, *b)
     }
 
     /// Whether the CCW arc of local disc `j` from angle `a0` sweeping `s ≥ 0` stays out of
@@ -456,12 +480,14 @@ fn route_within(
             *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
         }
     }
+    let grid_reach = discs.iter().map(|d| d.1.r).fold(0.0, f64::max);
     let world = World {
         cs,
         discs,
         grid,
         walls,
         sealed,
+        grid_reach,
     };
     let discs = &world.discs;
     let inside_other = |p: &Point2<f64>, skip: &[usize]| {
@@ -689,6 +715,8 @@ fn route_within(
                         if a1.is_nan() {
                             continue;
                         }
+                        // The cheap test first: the departure must lie on j's free arc.
+                        let Some((sw, al)) = arc_to(a1) else { continue };
                         let p1 = dj.c + unit(a1) * dj.r;
                         let p2 = dk.c + unit(a2) * dk.r;
                         let dir = p2 - p1;
@@ -696,10 +724,9 @@ fn route_within(
                             continue;
                         }
                         let s2 = sense(p2 - dk.c, dir);
-                        if s2 == 0 {
+                        if s2 == 0 || world.blocked_near_ends(&p1, &p2) {
                             continue;
                         }
-                        let Some((sw, al)) = arc_to(a1) else { continue };
                         let to = State::Disc {
                             j: k as u32,
                             sense: s2,
