@@ -1,5 +1,6 @@
 //! Configuration space: every object disc dilated by the gripper radius, the gripper a point.
 
+use crate::grid::SpatialGrid;
 use crate::scene::{Scene, Side};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
@@ -182,11 +183,81 @@ impl CSpace {
         hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         hits
     }
+
+    /// The discs bucketed for many segment queries (a whole path against a large scene).
+    pub fn index(&self) -> DiscIndex<'_> {
+        let centres: Vec<Point2<f64>> = self.discs.iter().map(|d| d.c).collect();
+        let radii: Vec<f64> = self.discs.iter().map(|d| d.r).collect();
+        DiscIndex {
+            cs: self,
+            grid: SpatialGrid::new(&centres, &radii),
+        }
+    }
+}
+
+/// A [`CSpace`]'s discs in a [`SpatialGrid`]: [`CSpace::segment_hits`] in time proportional
+/// to the segment's length rather than to the number of discs.
+#[derive(Debug, Clone)]
+pub struct DiscIndex<'a> {
+    cs: &'a CSpace,
+    grid: SpatialGrid,
+}
+
+impl DiscIndex<'_> {
+    /// The same as [`CSpace::segment_hits`].
+    pub fn segment_hits(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &[bool],
+    ) -> Vec<(f64, ObjIdx)> {
+        let mut hits = Vec::new();
+        self.grid.any_near_segment(*a, *b, |i| {
+            if !removed.get(i).copied().unwrap_or(false) {
+                if let Some(t) = self.cs.discs[i].segment_entry(a, b) {
+                    hits.push((t, ObjIdx(i as u32)));
+                }
+            }
+            false
+        });
+        hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        hits
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn indexed_segment_hits_equal_the_brute_force_ones() {
+        use crate::{generate, GenParams, Scene};
+        let mut checked = 0;
+        for seed in 0..40u64 {
+            let n = [9usize, 40, 200, 1000][seed as usize % 4];
+            let mut p = GenParams::paper(seed, n);
+            let side = (0.078 * (n as f64).sqrt()).max(0.5);
+            (p.width, p.depth) = (side, side);
+            let cs = CSpace::new(&Scene::new(generate(&p).unwrap()).unwrap());
+            let idx = cs.index();
+            let removed: Vec<bool> = (0..cs.len()).map(|i| i % 5 == 0).collect();
+            let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+            let mut next = || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64 * (side + 0.4) - 0.2
+            };
+            for _ in 0..50 {
+                let (a, b) = (Point2::new(next(), next()), Point2::new(next(), next()));
+                for rm in [&[][..], &removed[..]] {
+                    assert_eq!(idx.segment_hits(&a, &b, rm), cs.segment_hits(&a, &b, rm));
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 4000);
+    }
 
     #[test]
     fn segment_entry_basics() {

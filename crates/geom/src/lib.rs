@@ -31,7 +31,7 @@ mod reach;
 mod route;
 mod scene;
 
-pub use cspace::{CSpace, Disc, INTERIOR_TOL};
+pub use cspace::{CSpace, Disc, DiscIndex, INTERIOR_TOL};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams};

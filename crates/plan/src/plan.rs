@@ -74,8 +74,9 @@ pub fn polyline_length(path: &[Point2<f64>]) -> f64 {
 pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &[bool]) -> Vec<ObjIdx> {
     let mut seen = vec![false; cs.len()];
     let mut out = Vec::new();
+    let index = cs.index();
     for w in path.windows(2) {
-        for (_, i) in cs.segment_hits(&w[0], &w[1], skip) {
+        for (_, i) in index.segment_hits(&w[0], &w[1], skip) {
             if !seen[i.index()] {
                 seen[i.index()] = true;
                 out.push(i);
