@@ -211,9 +211,26 @@ impl Run<'_> {
 
     /// Move along `path`; `false` if the time limit ran out.
     fn travel_along(&mut self, path: Vec<Point2<f64>>, obs: &mut dyn Observer) -> bool {
+        self.tow_along(path, None, obs)
+    }
+
+    /// Move along `path` towing the held object along `trail`: when the gripper has
+    /// travelled `s` along `path`, the object is at arc length `s` of `trail`, which starts
+    /// at the object and runs through the gripper's start onto `path`. So the object goes
+    /// exactly where the gripper went (the wrist turns the grasp into each new direction)
+    /// instead of swinging wide at every corner at a fixed offset.
+    fn tow_along(
+        &mut self,
+        path: Vec<Point2<f64>>,
+        trail: Option<&Mover>,
+        obs: &mut dyn Observer,
+    ) -> bool {
         let mut m = Mover::new(path, self.cfg.gripper_speed, self.cfg.gripper_accel);
         while !m.done() {
             let p = m.advance(self.cfg.dt);
+            if let (Some(trail), Some((h, _))) = (trail, self.held) {
+                self.held = Some((h, trail.position_at(m.travelled()) - p));
+            }
             self.step(p, obs);
             if self.over_time() {
                 return false;
@@ -336,7 +353,12 @@ pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Ob
         let mut out: Vec<Point2<f64>> = vec![run.world.gripper()];
         out.extend(approach.iter().rev().skip(1));
         out.push(bin);
-        if !run.travel_along(out, obs) || !run.dwell(cfg.release_time, obs) {
+        let trail = Mover::new(
+            std::iter::once(c).chain(out.iter().copied()).collect(),
+            cfg.gripper_speed,
+            cfg.gripper_accel,
+        );
+        if !run.tow_along(out, Some(&trail), obs) || !run.dwell(cfg.release_time, obs) {
             failure = Some(format!(
                 "time limit of {} s reached while carrying '{id}'",
                 cfg.time_limit

@@ -59,9 +59,19 @@ impl Mover {
         self.position()
     }
 
+    /// The arc length travelled so far.
+    pub fn travelled(&self) -> f64 {
+        self.s
+    }
+
     /// Position at the current arc length.
     pub fn position(&self) -> Point2<f64> {
-        let k = self.cum.partition_point(|&c| c <= self.s);
+        self.position_at(self.s)
+    }
+
+    /// Position at arc length `s` (clamped to the polyline).
+    pub fn position_at(&self, s: f64) -> Point2<f64> {
+        let k = self.cum.partition_point(|&c| c <= s);
         if k == 0 {
             return self.pts[0];
         }
@@ -73,7 +83,7 @@ impl Mover {
         if seg <= 0.0 {
             return b;
         }
-        a + (b - a) * ((self.s - self.cum[k - 1]) / seg)
+        a + (b - a) * ((s - self.cum[k - 1]) / seg)
     }
 }
 

@@ -1,4 +1,5 @@
-//! Physics sanity: friction stopping distance, grasped objects stay attached, no tunnelling.
+//! Physics sanity: friction stopping distance, grasped objects stay attached and are towed
+//! along the gripper's path, no tunnelling.
 
 use declutter_geom::{ObjIdx, Scene};
 use declutter_plan::{Planner, PlannerKind};
@@ -153,4 +154,97 @@ fn a_clear_path_costs_no_collisions_and_calibrated_time() {
         })
         .collect();
     assert_eq!(kinds, ["grasp", "release", "success"]);
+}
+
+/// One carry: the gripper's and the held object's positions at every step.
+type Carried = (Vec<nalgebra::Point2<f64>>, Vec<nalgebra::Point2<f64>>);
+
+/// Records every carry.
+struct Tow {
+    ids: Vec<String>,
+    held: Option<ObjIdx>,
+    carries: Vec<Carried>,
+}
+
+impl Observer for Tow {
+    fn on_step(&mut self, _t: f64, w: &TableWorld) {
+        if let (Some(h), Some(c)) = (self.held, self.carries.last_mut()) {
+            if let Some(p) = w.position(h) {
+                c.0.push(w.gripper());
+                c.1.push(p);
+            }
+        }
+    }
+    fn on_event(&mut self, e: &Event) {
+        match &e.kind {
+            EventKind::Grasp { id } => {
+                let k = self.ids.iter().position(|x| x == id).expect("known id");
+                self.held = Some(ObjIdx(k as u32));
+                self.carries.push((Vec::new(), Vec::new()));
+            }
+            EventKind::Release { .. } => self.held = None,
+            _ => {}
+        }
+    }
+}
+
+fn dist_to_polyline(p: nalgebra::Point2<f64>, pts: &[nalgebra::Point2<f64>]) -> f64 {
+    pts.windows(2)
+        .map(|w| {
+            let d = w[1] - w[0];
+            let t = if d.norm_squared() > 0.0 {
+                ((p - w[0]).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (w[0] + d * t - p).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_carried_object_is_towed_along_the_grippers_own_path() {
+    // The shelf of Fig. 1: min-rearrange's path bends round obstacles, so the way out has
+    // corners where a fixed grasp offset would swing the object wide.
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/paper-fig1-shelf.json"),
+    )
+    .unwrap();
+    let s = Scene::from_json(&text).unwrap();
+    let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
+    let mut obs = Tow {
+        ids: s.indices().map(|i| s.id(i).to_string()).collect(),
+        held: None,
+        carries: Vec::new(),
+    };
+    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut obs);
+    assert!(ep.metrics.success, "{:?}", ep.metrics.failure);
+    let carries = obs.carries;
+    assert_eq!(carries.len(), plan.relocations.len() + 1);
+    let mut bent = 0;
+    for (grip, obj) in &carries {
+        assert!(grip.len() > 100);
+        let first_gap = (obj[0] - grip[0]).norm();
+        let mut trail = vec![obj[0]];
+        for (k, (g, p)) in grip.iter().zip(obj).enumerate() {
+            trail.push(*g);
+            let off = dist_to_polyline(*p, &trail);
+            assert!(
+                off < 5e-4,
+                "carry step {k}: object {off} m off the gripper's path"
+            );
+            let gap = (p - g).norm();
+            assert!(
+                gap <= first_gap + 1e-4,
+                "object stretched away: {gap} > {first_gap}"
+            );
+            if gap < first_gap - 1e-3 {
+                bent += 1;
+            }
+        }
+    }
+    assert!(
+        bent > 0,
+        "no carry went round a corner; the test proves nothing"
+    );
 }
