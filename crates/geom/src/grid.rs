@@ -82,6 +82,11 @@ impl SpatialGrid {
         self.coord(c.y, self.min.y, self.ny) * self.nx + self.coord(c.x, self.min.x, self.nx)
     }
 
+    /// The largest radius of the discs in the grid.
+    pub fn rmax(&self) -> f64 {
+        self.rmax
+    }
+
     /// Call `f(j)` for every disc whose centre lies in a cell meeting the box
     /// `[lo - rmax, hi + rmax]`: a superset of the discs that can meet the box.
     pub fn for_each_in_box(&self, lo: Point2<f64>, hi: Point2<f64>, mut f: impl FnMut(usize)) {

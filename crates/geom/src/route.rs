@@ -64,8 +64,6 @@ struct World<'a> {
     walls: Vec<(Point2<f64>, Point2<f64>)>,
     /// Corners where two walls meet (no passage through them).
     sealed: Vec<Point2<f64>>,
-    /// The largest disc radius.
-    grid_reach: f64,
 }
 
 /// How far from each end (in largest disc radii) [`World::blocked_near_ends`] looks.
@@ -171,7 +169,7 @@ impl World<'_> {
     fn blocked_near_ends(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
         let d = b - a;
         let len = d.norm();
-        let near = NEAR_END * self.grid_reach;
+        let near = NEAR_END * self.grid.rmax();
         if len <= 2.0 * near {
             return false;
         }
@@ -480,14 +478,12 @@ fn route_within(
             *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
         }
     }
-    let grid_reach = discs.iter().map(|d| d.1.r).fold(0.0, f64::max);
     let world = World {
         cs,
         discs,
         grid,
         walls,
         sealed,
-        grid_reach,
     };
     let discs = &world.discs;
     let inside_other = |p: &Point2<f64>, skip: &[usize]| {

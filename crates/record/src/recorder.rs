@@ -62,13 +62,6 @@ impl Default for RecordOptions {
     }
 }
 
-struct Channels {
-    scene: u16,
-    plan: u16,
-    events: u16,
-    metrics: u16,
-}
-
 /// Records one episode to an MCAP file: create it, pass it as the episode's observer, then
 /// [`Recorder::finish`]. The file is written to a temporary sibling and renamed into place
 /// by `finish`, so a failed run leaves no partial recording. After a failed write the
@@ -108,7 +101,7 @@ enum Cmd {
 
 /// One queued message.
 enum Queued {
-    /// Already encoded for topic `k` (an index into [`Channels`]) at time `t`; its bytes end
+    /// Already encoded for topic `k` (an index into [`Sink::channels`]) at time `t`; its bytes end
     /// at `end` in the batch's data.
     Encoded { k: usize, t: f64, end: usize },
     /// A `/scene` frame, drawn and encoded by the writer thread.
@@ -133,7 +126,8 @@ const BATCH_MESSAGES: usize = 32;
 /// the `/scene` drawer with its encoding buffer.
 struct Sink {
     writer: mcap::Writer<BufWriter<File>>,
-    ch: Channels,
+    /// Channel ids of `/scene`, `/plan`, `/events`, `/metrics`, indexed by topic.
+    channels: [u16; 4],
     seq: [u32; 4],
     drawer: SceneDrawer,
     buf: Vec<u8>,
@@ -143,7 +137,7 @@ struct Sink {
 impl Sink {
     fn write(&mut self, k: usize, t: f64, data: &[u8]) -> Result<()> {
         let header = MessageHeader {
-            channel_id: [self.ch.scene, self.ch.plan, self.ch.events, self.ch.metrics][k],
+            channel_id: self.channels[k],
             sequence: self.seq[k],
             log_time: nanos(t),
             publish_time: nanos(t),
@@ -407,12 +401,7 @@ impl<'a> Recorder<'a> {
             let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
             Ok(Sink {
                 writer: w,
-                ch: Channels {
-                    scene: scene_ch,
-                    plan: plan_ch,
-                    events: events_ch,
-                    metrics: metrics_ch,
-                },
+                channels: [scene_ch, plan_ch, events_ch, metrics_ch],
                 seq: [0; 4],
                 drawer: SceneDrawer::new(scene, opts.cspace_rings),
                 buf: Vec::with_capacity(4096),
