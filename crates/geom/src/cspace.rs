@@ -2,13 +2,9 @@
 
 use crate::grid::SpatialGrid;
 use crate::scene::{Scene, Side};
+use crate::tol::{CROSS_REL, INTERIOR_TOL};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
-
-/// Tolerance, in metres, below which a path is considered to graze rather than enter a
-/// C-space disc. Paths that run tangent to a disc or along its boundary touch it; they
-/// enter it only when they come closer than `radius - INTERIOR_TOL` to its centre.
-pub const INTERIOR_TOL: f64 = 1e-9;
 
 /// A closed disc.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +47,14 @@ impl Disc {
         let t = (-bb - disc.sqrt()) / aa;
         (0.0..1.0).contains(&t).then_some(t)
     }
+}
+
+/// The half-angle of the arc of a circle of radius `r` that lies inside a circle of radius
+/// `other` whose centre is `d > 0` away (law of cosines, clamped to a valid cosine).
+pub(crate) fn lens_half_angle(d: f64, r: f64, other: f64) -> f64 {
+    ((d * d + r * r - other * other) / (2.0 * d * r))
+        .clamp(-1.0, 1.0)
+        .acos()
 }
 
 /// The C-space of a scene: one disc per object (same indices as the scene) of radius
@@ -156,13 +160,26 @@ impl CSpace {
 
     /// The end points of `side`, in counter-clockwise order around the table.
     pub fn side_segment(&self, side: Side) -> (Point2<f64>, Point2<f64>) {
-        let (w, d) = (self.width, self.depth);
-        match side {
-            Side::Bottom => (Point2::new(0.0, 0.0), Point2::new(w, 0.0)),
-            Side::Right => (Point2::new(w, 0.0), Point2::new(w, d)),
-            Side::Top => (Point2::new(w, d), Point2::new(0.0, d)),
-            Side::Left => (Point2::new(0.0, d), Point2::new(0.0, 0.0)),
-        }
+        side.segment(self.width, self.depth)
+    }
+
+    /// The first wall (closed side, in [`Side::ALL`] order) that segment `a → b` crosses
+    /// properly, if any. Touching a wall, ending on it or running along its line is not a
+    /// crossing: both segments must have their ends strictly on opposite sides of the
+    /// other's line, beyond [`CROSS_REL`]` · (1 + |b − a|)`.
+    pub fn crosses_wall(&self, a: &Point2<f64>, b: &Point2<f64>) -> Option<Side> {
+        let cross = |u: Vector2<f64>, v: Vector2<f64>| u.x * v.y - u.y * v.x;
+        let d = b - a;
+        let eps = CROSS_REL * (1.0 + d.norm());
+        let opposite = |s1: f64, s2: f64| (s1 > eps && s2 < -eps) || (s1 < -eps && s2 > eps);
+        Side::ALL.into_iter().find(|&s| {
+            if self.is_open(s) {
+                return false;
+            }
+            let (p, q) = self.side_segment(s);
+            let e = q - p;
+            opposite(cross(e, a - p), cross(e, b - p)) && opposite(cross(d, p - a), cross(d, q - a))
+        })
     }
 
     /// Kept discs (not in `removed`) whose interior segment `a → b` enters, in order of

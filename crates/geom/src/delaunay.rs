@@ -2,6 +2,7 @@
 //! cells share an edge (Algorithm 2, GENGRAPH, of the paper), built in `O(N log N)` as the
 //! dual of the Delaunay triangulation computed by `spade`.
 
+use crate::csr::Csr;
 use crate::ObjIdx;
 use nalgebra::Point2;
 use spade::{DelaunayTriangulation, HasPosition, Triangulation};
@@ -22,8 +23,8 @@ impl HasPosition for Site {
 /// Undirected adjacency of the Voronoi cells of a point set, as compressed sorted lists.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DelaunayGraph {
-    start: Vec<u32>,
-    adj: Vec<u32>,
+    /// Neighbours per vertex, ascending.
+    adj: Csr<u32>,
 }
 
 impl DelaunayGraph {
@@ -39,45 +40,29 @@ impl DelaunayGraph {
                 idx: i as u32,
             })
             .collect();
-        let mut start = vec![0u32; n + 1];
-        let mut adj: Vec<u32> = Vec::new();
+        let mut entries: Vec<(u32, u32)> = Vec::new();
         if n >= 2 {
             // Only non-finite coordinates make spade refuse; validated scenes have none, and
             // such input gets a graph without edges.
             if let Ok(t) = DelaunayTriangulation::<Site>::bulk_load(sites) {
-                let pairs: Vec<(u32, u32)> = t
-                    .undirected_edges()
-                    .map(|e| {
-                        let [a, b] = e.vertices();
-                        (a.data().idx, b.data().idx)
-                    })
-                    .collect();
-                for &(a, b) in &pairs {
-                    start[a as usize + 1] += 1;
-                    start[b as usize + 1] += 1;
-                }
-                for k in 0..n {
-                    start[k + 1] += start[k];
-                }
-                adj = vec![0; start[n] as usize];
-                let mut fill = start.clone();
-                for &(a, b) in &pairs {
-                    adj[fill[a as usize] as usize] = b;
-                    fill[a as usize] += 1;
-                    adj[fill[b as usize] as usize] = a;
-                    fill[b as usize] += 1;
-                }
-                for k in 0..n {
-                    adj[start[k] as usize..start[k + 1] as usize].sort_unstable();
+                for e in t.undirected_edges() {
+                    let [a, b] = e.vertices();
+                    let (a, b) = (a.data().idx, b.data().idx);
+                    entries.push((a, b));
+                    entries.push((b, a));
                 }
             }
         }
-        DelaunayGraph { start, adj }
+        let mut adj = Csr::new(n, &entries);
+        for k in 0..n {
+            adj.bucket_mut(k).sort_unstable();
+        }
+        DelaunayGraph { adj }
     }
 
     /// Number of vertices.
     pub fn len(&self) -> usize {
-        self.start.len() - 1
+        self.adj.buckets()
     }
 
     /// Whether the graph has no vertices.
@@ -87,21 +72,17 @@ impl DelaunayGraph {
 
     /// Number of undirected edges.
     pub fn num_edges(&self) -> usize {
-        self.adj.len() / 2
+        self.adj.num_items() / 2
     }
 
     /// Neighbours of `i`, ascending.
     pub fn neighbours(&self, i: ObjIdx) -> impl Iterator<Item = ObjIdx> + '_ {
-        self.adj[self.start[i.index()] as usize..self.start[i.index() + 1] as usize]
-            .iter()
-            .map(|&j| ObjIdx(j))
+        self.adj.bucket(i.index()).iter().map(|&j| ObjIdx(j))
     }
 
     /// Whether `a` and `b` are adjacent.
     pub fn has_edge(&self, a: ObjIdx, b: ObjIdx) -> bool {
-        self.adj[self.start[a.index()] as usize..self.start[a.index() + 1] as usize]
-            .binary_search(&b.0)
-            .is_ok()
+        self.adj.bucket(a.index()).binary_search(&b.0).is_ok()
     }
 
     /// All undirected edges `(a, b)` with `a < b`, ascending.

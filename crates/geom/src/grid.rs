@@ -1,5 +1,7 @@
 //! A uniform bucket grid over discs: the broad phase for pair and proximity queries.
 
+use crate::csr::Csr;
+use crate::tol::{MIN_EXTENT, ZERO_DIR};
 use nalgebra::Point2;
 
 /// Discs bucketed by centre into square cells of side ≥ twice the largest radius.
@@ -12,8 +14,8 @@ pub struct SpatialGrid {
     nx: usize,
     ny: usize,
     rmax: f64,
-    start: Vec<u32>,
-    items: Vec<u32>,
+    /// Disc indices per cell (row-major), ascending within a cell.
+    cells: Csr<u32>,
 }
 
 impl SpatialGrid {
@@ -31,8 +33,8 @@ impl SpatialGrid {
             max = Point2::origin();
         }
         let rmax = radii.iter().copied().fold(0.0_f64, f64::max);
-        let span = (max.x - min.x).max(max.y - min.y).max(1e-9);
-        let mut cell = (2.0 * rmax).max(span / 4096.0).max(1e-9);
+        let span = (max.x - min.x).max(max.y - min.y).max(MIN_EXTENT);
+        let mut cell = (2.0 * rmax).max(span / 4096.0).max(MIN_EXTENT);
         // Keep the cell count within a small multiple of n.
         loop {
             let nx = ((max.x - min.x) / cell).floor() as usize + 1;
@@ -50,22 +52,14 @@ impl SpatialGrid {
             nx,
             ny,
             rmax,
-            start: vec![0; nx * ny + 1],
-            items: vec![0; n],
+            cells: Csr::new(0, &[]),
         };
-        for c in centres {
-            let k = g.cell_of(c);
-            g.start[k + 1] += 1;
-        }
-        for k in 0..nx * ny {
-            g.start[k + 1] += g.start[k];
-        }
-        let mut fill = g.start.clone();
-        for (i, c) in centres.iter().enumerate() {
-            let k = g.cell_of(c);
-            g.items[fill[k] as usize] = i as u32;
-            fill[k] += 1;
-        }
+        let entries: Vec<(u32, u32)> = centres
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (g.cell_of(c) as u32, i as u32))
+            .collect();
+        g.cells = Csr::new(nx * ny, &entries);
         g
     }
 
@@ -90,7 +84,7 @@ impl SpatialGrid {
     /// Call `f(j)` for every disc whose centre lies in a cell meeting the box
     /// `[lo - rmax, hi + rmax]`: a superset of the discs that can meet the box.
     pub fn for_each_in_box(&self, lo: Point2<f64>, hi: Point2<f64>, mut f: impl FnMut(usize)) {
-        if self.items.is_empty() {
+        if self.cells.has_no_items() {
             return;
         }
         let x0 = self.coord(lo.x - self.rmax, self.min.x, self.nx);
@@ -100,7 +94,7 @@ impl SpatialGrid {
         for cy in y0..=y1 {
             for cx in x0..=x1 {
                 let k = cy * self.nx + cx;
-                for &j in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
+                for &j in self.cells.bucket(k) {
                     f(j as usize);
                 }
             }
@@ -116,7 +110,7 @@ impl SpatialGrid {
         b: Point2<f64>,
         mut f: impl FnMut(usize) -> bool,
     ) -> bool {
-        if self.items.is_empty() {
+        if self.cells.has_no_items() {
             return false;
         }
         let reach = self.rmax;
@@ -129,7 +123,7 @@ impl SpatialGrid {
             let band_lo = self.min.y + cy as f64 * self.cell - reach;
             let band_hi = band_lo + self.cell + 2.0 * reach;
             let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-            if dy.abs() > 1e-300 {
+            if dy.abs() > ZERO_DIR {
                 let (ta, tb) = ((band_lo - a.y) / dy, (band_hi - a.y) / dy);
                 t0 = t0.max(ta.min(tb));
                 t1 = t1.min(ta.max(tb));
@@ -145,7 +139,7 @@ impl SpatialGrid {
             // Edge cells absorb everything beyond the grid, so include the clamped rows too.
             for cx in x0..=x1 {
                 let k = cy * self.nx + cx;
-                for &j in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
+                for &j in self.cells.bucket(k) {
                     if f(j as usize) {
                         return true;
                     }
@@ -226,7 +220,7 @@ mod tests {
             });
             for j in 0..n {
                 let d = b - a;
-                let t = ((c[j] - a).dot(&d) / d.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+                let t = ((c[j] - a).dot(&d) / d.norm_squared().max(ZERO_DIR)).clamp(0.0, 1.0);
                 let dist = (a + d * t - c[j]).norm();
                 if dist < r[j] {
                     assert!(seen[j], "segment query missed disc {j}");

@@ -23,6 +23,7 @@
 //! Cargo features: none.
 
 mod cspace;
+mod csr;
 mod delaunay;
 mod error;
 mod generate;
@@ -30,8 +31,9 @@ mod grid;
 mod reach;
 mod route;
 mod scene;
+pub mod tol;
 
-pub use cspace::{CSpace, Disc, DiscIndex, INTERIOR_TOL};
+pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams};
@@ -39,6 +41,7 @@ pub use grid::SpatialGrid;
 pub use reach::{reachability, FreeBoundary, Reachability};
 pub use route::{route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
+pub use tol::INTERIOR_TOL;
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -6,10 +6,11 @@
 use crate::error::{Error, Result};
 use crate::grid::SpatialGrid;
 use crate::ObjIdx;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::f64::consts::PI;
 use std::fmt;
 
 /// A side of the rectangular table.
@@ -35,6 +36,97 @@ impl Side {
     /// Index in [`Side::ALL`].
     pub fn index(self) -> usize {
         self as usize
+    }
+
+    /// The next side counter-clockwise (bottom → right → top → left → bottom).
+    pub fn next(self) -> Side {
+        Side::ALL[(self.index() + 1) % 4]
+    }
+
+    /// The unit normal pointing away from the table.
+    pub fn outward_normal(self) -> Vector2<f64> {
+        match self {
+            Side::Bottom => Vector2::new(0.0, -1.0),
+            Side::Right => Vector2::new(1.0, 0.0),
+            Side::Top => Vector2::new(0.0, 1.0),
+            Side::Left => Vector2::new(-1.0, 0.0),
+        }
+    }
+
+    /// The angle of [`Side::outward_normal`], in `[0, 2π)`.
+    pub fn outward_angle(self) -> f64 {
+        match self {
+            Side::Bottom => 1.5 * PI,
+            Side::Right => 0.0,
+            Side::Top => 0.5 * PI,
+            Side::Left => PI,
+        }
+    }
+
+    /// The side's end points on a `width` × `depth` table, in counter-clockwise order.
+    pub fn segment(self, width: f64, depth: f64) -> (Point2<f64>, Point2<f64>) {
+        let (w, d) = (width, depth);
+        match self {
+            Side::Bottom => (Point2::new(0.0, 0.0), Point2::new(w, 0.0)),
+            Side::Right => (Point2::new(w, 0.0), Point2::new(w, d)),
+            Side::Top => (Point2::new(w, d), Point2::new(0.0, d)),
+            Side::Left => (Point2::new(0.0, d), Point2::new(0.0, 0.0)),
+        }
+    }
+
+    /// Signed distance of `p` from the side's line on a `width` × `depth` table, positive
+    /// on the table's side.
+    pub fn inside_distance(self, p: &Point2<f64>, width: f64, depth: f64) -> f64 {
+        match self {
+            Side::Bottom => p.y,
+            Side::Right => width - p.x,
+            Side::Top => depth - p.y,
+            Side::Left => p.x,
+        }
+    }
+
+    /// Whether `p` lies strictly beyond the side's line (outside the table across it).
+    pub fn is_beyond(self, p: &Point2<f64>, width: f64, depth: f64) -> bool {
+        match self {
+            Side::Bottom => p.y < 0.0,
+            Side::Right => p.x > width,
+            Side::Top => p.y > depth,
+            Side::Left => p.x < 0.0,
+        }
+    }
+
+    /// Whether `p` lies on the side's line or beyond it, within `slack`.
+    pub fn reaches(self, p: &Point2<f64>, width: f64, depth: f64, slack: f64) -> bool {
+        match self {
+            Side::Bottom => p.y <= slack,
+            Side::Right => p.x >= width - slack,
+            Side::Top => p.y >= depth - slack,
+            Side::Left => p.x <= slack,
+        }
+    }
+
+    /// The wall along this side, `thickness` thick outside the table and running
+    /// `thickness` past both corners: its centre and half extents.
+    pub fn wall_box(self, width: f64, depth: f64, thickness: f64) -> (Point2<f64>, Vector2<f64>) {
+        let (w, d, t) = (width, depth, thickness);
+        match self {
+            Side::Bottom => (
+                Point2::new(w / 2.0, -t / 2.0),
+                Vector2::new(w / 2.0 + t, t / 2.0),
+            ),
+            Side::Top => (
+                Point2::new(w / 2.0, d + t / 2.0),
+                Vector2::new(w / 2.0 + t, t / 2.0),
+            ),
+            Side::Left => (
+                Point2::new(-t / 2.0, d / 2.0),
+                Vector2::new(t / 2.0, d / 2.0 + t),
+            ),
+            Side::Right => (
+                Point2::new(w + t / 2.0, d / 2.0),
+                Vector2::new(t / 2.0, d / 2.0 + t),
+            ),
+        }
     }
 
     /// The lowercase name used in scene files.
@@ -277,8 +369,11 @@ impl Scene {
         if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
             return Err(Error::HomeInsideTable { x: hx, y: hy });
         }
-        let beyond = [hy < 0.0, hx > t.width, hy > t.depth, hx < 0.0];
-        if !(0..4).any(|k| open[k] && beyond[k]) {
+        let home = Point2::new(hx, hy);
+        if !Side::ALL
+            .iter()
+            .any(|&s| open[s.index()] && s.is_beyond(&home, t.width, t.depth))
+        {
             let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
             return Err(Error::HomeNotBeyondOpenSide {
                 x: hx,
@@ -286,7 +381,6 @@ impl Scene {
                 open: names.join(", "),
             });
         }
-        let home = Point2::new(hx, hy);
         for o in &doc.objects {
             let c = Point2::new(o.pos[0], o.pos[1]);
             if (home - c).norm() < o.radius + g.radius {

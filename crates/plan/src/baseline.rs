@@ -4,8 +4,7 @@
 use crate::error::{Error, Result};
 use crate::plan::{polyline_length, Plan};
 use crate::Planner;
-use declutter_geom::{CSpace, Scene, Side};
-use nalgebra::Point2;
+use declutter_geom::{CSpace, Scene};
 
 /// The straight-line baseline.
 #[derive(Debug, Clone, Copy, Default)]
@@ -29,7 +28,7 @@ impl Planner for Baseline {
         let v = t.c - home;
         let d = v.norm();
         let contact = home + v * ((d - t.r).max(0.0) / d);
-        if let Some(side) = crosses_wall(&cs, &home, &contact) {
+        if let Some(side) = cs.crosses_wall(&home, &contact) {
             return Err(Error::CrossesWall(side.name().into()));
         }
         let mut skip = vec![false; cs.len()];
@@ -49,19 +48,4 @@ impl Planner for Baseline {
             predicted_collisions: Vec::new(),
         })
     }
-}
-
-/// The first wall (closed side) that segment `a → b` crosses properly, if any.
-pub(crate) fn crosses_wall(cs: &CSpace, a: &Point2<f64>, b: &Point2<f64>) -> Option<Side> {
-    let cross = |u: nalgebra::Vector2<f64>, v: nalgebra::Vector2<f64>| u.x * v.y - u.y * v.x;
-    Side::ALL.into_iter().find(|&s| {
-        if cs.is_open(s) {
-            return false;
-        }
-        let (p, q) = cs.side_segment(s);
-        let (d, e) = (b - a, q - p);
-        let (s1, s2) = (cross(e, a - p), cross(e, b - p));
-        let (t1, t2) = (cross(d, p - a), cross(d, q - a));
-        s1 * s2 < 0.0 && t1 * t2 < 0.0
-    })
 }

@@ -1,0 +1,234 @@
+//! The free-space router: a shortest collision-free path for the gripper point from a start
+//! point (normally `home`) to contact with one C-space disc.
+//!
+//! Obstacles are the open interiors of the kept C-space discs (inside and beyond the table)
+//! and the walls (the closed sides, as segments; a corner where two walls meet is sealed).
+//! Outside the table the gripper may go anywhere else (the arm can reach round a shelf, so
+//! every open side can be reached from `home`), but it must *touch* the goal on the table
+//! or beyond an open side: an object is never grasped through a wall, and the edge that
+//! arrives at the contact must lie there too. Paths round the outside of a sealed corner
+//! wrap a point 1 nm outside it.
+//! The shortest path among discs is made of straight segments tangent to discs and arcs
+//! along disc boundaries, so it is found exactly by Dijkstra on the *tangent graph*: nodes
+//! are the start, wall ends, the goal circle's free-arc ends, and tangent points (bitangents
+//! between discs, tangents from point nodes, and tangents from the goal's centre, which give
+//! the final segments that meet the goal radially); edges are collision-free tangent
+//! segments, free arcs between consecutive nodes on a disc, and radial segments onto the goal.
+//!
+//! Only obstacles that can meet a path of length ≤ `U` matter (they lie in an ellipse with
+//! foci at the start and the goal centre); `U` starts at 1.5× the straight distance and grows
+//! until the path found is no longer than `U`, which makes the answer exact and keeps the
+//! work local in large scenes.
+//!
+//! The returned polyline replaces each arc by its circumscribed polygon (tangent to the
+//! circle at both ends and at every ≤ 5° step), so it never cuts into the disc it wraps;
+//! it may come within `r·(1/cos 2.5° − 1) ≈ 0.001·r` of a neighbouring disc that nearly
+//! touches that arc. `length` is the exact length of the geodesic (arcs as arcs).
+
+use crate::cspace::{CSpace, Disc};
+use crate::reach::{reachability, Reachability};
+use crate::tol::ROUTE_BOUND_SLACK;
+use crate::ObjIdx;
+use nalgebra::Point2;
+
+mod geometry;
+mod search;
+mod world;
+
+use search::Search;
+use world::World;
+
+/// A collision-free path from the start point to contact with the goal disc.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Route {
+    /// Polyline from the start to the contact point (arcs as circumscribed polygons).
+    pub points: Vec<Point2<f64>>,
+    /// Exact length of the shortest path (arcs measured as arcs).
+    pub length: f64,
+    /// Where the path touches the goal disc.
+    pub contact: Point2<f64>,
+}
+
+/// Shortest collision-free path from `start` to contact with disc `goal`, with the discs
+/// flagged in `removed` taken away. `None` when the goal cannot be touched (or `start` is
+/// inside a kept disc).
+///
+/// Computes the reachability of `cs` with `removed` first; use [`route_to_disc_in`] when
+/// it is at hand.
+pub fn route_to_disc(
+    cs: &CSpace,
+    removed: &[bool],
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
+    route_to_disc_in(cs, removed, &reachability(cs, removed), start, goal)
+}
+
+/// [`route_to_disc`] with the reachability of `cs` under `removed` given.
+///
+/// Only discs that can meet the free space the path runs in are obstacles: the reachable
+/// ones and those poking out past a side of the table (a path round the outside may meet
+/// them). Any other disc lies behind reachable discs, so a segment that would enter it has
+/// entered one of those first; leaving it out changes nothing and keeps dense scenes fast.
+///
+/// `reach` must be the reachability of `cs` with exactly `removed` taken away, and `start`
+/// must lie outside the table (like `home`) or in the free space reachable from it.
+pub fn route_to_disc_in(
+    cs: &CSpace,
+    removed: &[bool],
+    reach: &Reachability,
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
+    let goal_disc = cs.disc(goal);
+    let is_kept = |i: usize| !removed.get(i).copied().unwrap_or(false);
+    if cs
+        .discs()
+        .iter()
+        .enumerate()
+        .any(|(i, d)| is_kept(i) && d.contains_strictly(&start))
+    {
+        return None;
+    }
+    let (w, dd) = (cs.width(), cs.depth());
+    let relevant = |i: usize, d: &Disc| {
+        reach.is_reachable(ObjIdx(i as u32))
+            || d.c.x - d.r < 0.0
+            || d.c.x + d.r > w
+            || d.c.y - d.r < 0.0
+            || d.c.y + d.r > dd
+    };
+    let straight = ((start - goal_disc.c).norm() - goal_disc.r).max(0.0);
+    let mut bound = 1.5 * straight + 4.0 * goal_disc.r + ROUTE_BOUND_SLACK;
+    loop {
+        let mut discs: Vec<(u32, Disc)> = Vec::new();
+        let mut all = true;
+        for (i, d) in cs.discs().iter().enumerate() {
+            if i == goal.index() || !is_kept(i) || !relevant(i, d) {
+                continue;
+            }
+            if (d.c - start).norm() + (d.c - goal_disc.c).norm() - 2.0 * d.r <= bound + goal_disc.r
+            {
+                discs.push((i as u32, *d));
+            } else {
+                all = false;
+            }
+        }
+        // Any path of length ≤ bound stays in the ellipse, so it meets only the discs kept
+        // here; with every disc included, the search runs unbounded.
+        let limit = if all { f64::INFINITY } else { bound };
+        let world = World::new(cs, discs, (goal.0, goal_disc));
+        match Search::new(&world, start, limit).run() {
+            Some(r) => return Some(r),
+            None if all => return None,
+            None => bound *= 2.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::route::geometry::unit;
+    use std::f64::consts::TAU;
+
+    fn cs(discs: Vec<Disc>, open: [bool; 4]) -> CSpace {
+        CSpace::from_parts(discs, 1.0, 1.0, open, ObjIdx(0))
+    }
+
+    #[test]
+    fn straight_when_nothing_blocks() {
+        let c = cs(
+            vec![Disc {
+                c: Point2::new(0.5, 0.5),
+                r: 0.1,
+            }],
+            [true, false, false, false],
+        );
+        let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        assert!((r.length - 0.5).abs() < 1e-12);
+        assert_eq!(r.points.len(), 2);
+        assert!((r.contact - Point2::new(0.5, 0.4)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn wraps_around_a_blocking_disc() {
+        // Goal at (0.5, 0.8), blocker at (0.5, 0.4) straight in the way.
+        let c = cs(
+            vec![
+                Disc {
+                    c: Point2::new(0.5, 0.8),
+                    r: 0.05,
+                },
+                Disc {
+                    c: Point2::new(0.5, 0.4),
+                    r: 0.1,
+                },
+            ],
+            [true, false, false, false],
+        );
+        let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        let straight = 0.9 - 0.05;
+        assert!(r.length > straight);
+        assert!(r.length < straight + 0.05);
+        for w in r.points.windows(2) {
+            assert!(
+                c.discs()[1].segment_entry(&w[0], &w[1]).is_none(),
+                "path cuts the blocker"
+            );
+            assert!(
+                c.discs()[0].segment_entry(&w[0], &w[1]).is_none(),
+                "path cuts the goal"
+            );
+        }
+        // Removing the blocker gives the straight path back.
+        let r2 = route_to_disc(&c, &[false, true], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        assert!((r2.length - straight).abs() < 1e-12);
+    }
+
+    #[test]
+    fn walls_block_and_sealed_corners_hold() {
+        // Home beyond the (open) left side; the bottom is a wall, so the path must enter from
+        // the left rather than from below.
+        let c = cs(
+            vec![Disc {
+                c: Point2::new(0.5, 0.1),
+                r: 0.05,
+            }],
+            [false, false, false, true],
+        );
+        let r = route_to_disc(&c, &[], Point2::new(-0.1, -0.1), ObjIdx(0)).unwrap();
+        for w in r.points.windows(2) {
+            assert!(
+                !(w[0].y < 0.0 && w[1].y > 0.0 && w[0].x > 0.0),
+                "crossed the bottom wall"
+            );
+        }
+        assert!(
+            r.points
+                .iter()
+                .any(|p| (p - Point2::new(0.0, 0.0)).norm() < 1e-12),
+            "wraps the wall end at (0,0)"
+        );
+    }
+
+    #[test]
+    fn enclosed_goal_has_no_route() {
+        let mut discs = vec![Disc {
+            c: Point2::new(0.5, 0.5),
+            r: 0.04,
+        }];
+        for k in 0..8 {
+            let a = k as f64 * TAU / 8.0;
+            discs.push(Disc {
+                c: Point2::new(0.5, 0.5) + unit(a) * 0.1,
+                r: 0.045,
+            });
+        }
+        let c = cs(discs, [true, false, false, false]);
+        assert!(route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).is_none());
+        let mut removed = vec![false; 9];
+        removed[6] = true; // the ring disc straight below the target
+        assert!(route_to_disc(&c, &removed, Point2::new(0.5, -0.1), ObjIdx(0)).is_some());
+    }
+}

@@ -1,0 +1,551 @@
+//! The search itself: lazy A* over tangent states, as a type whose stages are named.
+//!
+//! [`Search::new`] builds the point nodes (the start, the wall ends, the goal's free-arc
+//! ends); [`Search::run`] pops edges, checks each only when it is popped
+//! ([`Search::edge_is_free`]), settles its state and expands from it — from a point
+//! ([`Search::expand_from_point`]) or from a disc ([`Search::expand_from_disc`]: bitangents,
+//! tangents to point nodes, radial segments onto the goal, slides into goal vertices);
+//! [`Search::rebuild`] turns the settled chain into a [`Route`] with arcs as polygons.
+
+use super::geometry::{tangents_from, unit, wall_crossings, Sense};
+use super::world::World;
+use super::Route;
+use crate::cspace::lens_half_angle;
+use crate::tol::{ANGLE_EPS, SAME_POINT, SWEEP_SLACK};
+use nalgebra::Point2;
+use std::cmp::Ordering;
+use std::collections::{BTreeSet, BinaryHeap};
+use std::f64::consts::{PI, TAU};
+
+/// Largest angle of one side of an arc's circumscribed polygon (5°).
+const ARC_STEP: f64 = PI / 36.0;
+
+/// A search state: where the path is after an edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum State {
+    /// A point node (start, wall end, or a free-arc end of the goal).
+    Point(u32),
+    /// On local disc `disc` at angle `angle`, going round it in `sense`.
+    Disc { disc: u32, sense: Sense, angle: f64 },
+    /// Touching the goal.
+    Goal,
+}
+
+/// A state as a key of the closed set (the angle by its bits: states are found again only
+/// when computed the same way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum StateKey {
+    Point(u32),
+    Disc(u32, Sense, u64),
+    Goal,
+}
+
+impl State {
+    fn key(self) -> StateKey {
+        match self {
+            State::Point(k) => StateKey::Point(k),
+            State::Disc { disc, sense, angle } => StateKey::Disc(disc, sense, angle.to_bits()),
+            State::Goal => StateKey::Goal,
+        }
+    }
+}
+
+/// An arc along a disc: local disc, start angle, signed sweep (positive CCW).
+#[derive(Debug, Clone, Copy)]
+struct Arc {
+    disc: u32,
+    from: f64,
+    sweep: f64,
+}
+
+/// A lazily checked edge: an optional arc along the parent's disc, then a segment.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    /// The settled state it leaves from (an index into `settled`); `None` for the seed.
+    parent: Option<u32>,
+    to: State,
+    arc: Option<Arc>,
+    seg: (Point2<f64>, Point2<f64>),
+    /// Path length from the start to the end of this edge.
+    cost: f64,
+}
+
+/// A heap entry: (estimated total, edge index); the smallest estimate pops first, ties by
+/// the earlier edge.
+#[derive(Clone, Copy, PartialEq)]
+struct Entry(f64, u32);
+impl Eq for Entry {}
+impl Ord for Entry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// One shortest-path search in a [`World`], paths no longer than `limit`.
+pub(super) struct Search<'w> {
+    world: &'w World<'w>,
+    start: Point2<f64>,
+    limit: f64,
+    /// Point nodes: the start, free wall ends, then the goal's free-arc ends.
+    points: Vec<Point2<f64>>,
+    /// Index of the first goal vertex in `points` (reaching one touches the goal).
+    first_terminal: usize,
+    /// Per local disc: goal vertices on it, as (point index, angle on that disc).
+    on_disc: Vec<Vec<(u32, f64)>>,
+    edges: Vec<Edge>,
+    heap: BinaryHeap<Entry>,
+    closed: BTreeSet<StateKey>,
+    /// Edges that settled a state, in order; an edge's parent indexes this list.
+    settled: Vec<u32>,
+}
+
+impl<'w> Search<'w> {
+    /// The point nodes of `world` for a path from `start`, and the seed.
+    pub(super) fn new(world: &'w World<'w>, start: Point2<f64>, limit: f64) -> Self {
+        let mut points: Vec<Point2<f64>> = vec![start];
+        points.extend(
+            world
+                .wall_ends
+                .iter()
+                .filter(|w| !world.inside_other(w, &[])),
+        );
+        let mut search = Search {
+            world,
+            start,
+            limit,
+            first_terminal: points.len(),
+            points,
+            on_disc: vec![Vec::new(); world.goal_local()],
+            edges: Vec::new(),
+            heap: BinaryHeap::new(),
+            closed: BTreeSet::new(),
+            settled: Vec::new(),
+        };
+        search.add_goal_vertices();
+        search.seed();
+        search
+    }
+
+    /// The goal's free-arc ends: where it meets another disc or a wall, outside every
+    /// other disc and where the gripper may touch.
+    fn add_goal_vertices(&mut self) {
+        let world = self.world;
+        let (goal, gl) = (world.goal(), world.goal_local());
+        let mut found: Vec<(usize, u32, f64, Point2<f64>)> = Vec::new();
+        let mut next = self.points.len() as u32;
+        world.grid.for_each_in_box(
+            Point2::new(goal.c.x - goal.r, goal.c.y - goal.r),
+            Point2::new(goal.c.x + goal.r, goal.c.y + goal.r),
+            |j| {
+                if j == gl {
+                    return;
+                }
+                let dj = world.discs[j].1;
+                let v = goal.c - dj.c;
+                let d = v.norm();
+                if d >= dj.r + goal.r || d <= (dj.r - goal.r).abs() {
+                    return;
+                }
+                let ca = lens_half_angle(d, dj.r, goal.r);
+                let th = v.y.atan2(v.x);
+                for a in [th - ca, th + ca] {
+                    let p = dj.c + unit(a) * dj.r;
+                    if !world.inside_other(&p, &[j, gl]) && world.may_touch_at(&p) {
+                        found.push((j, next, a, p));
+                        next += 1;
+                    }
+                }
+            },
+        );
+        for (j, k, a, p) in found {
+            self.on_disc[j].push((k, a));
+            self.points.push(p);
+        }
+        for (p, q) in world.walls() {
+            for x in wall_crossings(&goal, p, q, 0.0).into_iter().flatten() {
+                if !world.inside_other(&x, &[gl]) && world.may_touch_at(&x) {
+                    self.points.push(x);
+                }
+            }
+        }
+    }
+
+    /// The start point, settled first.
+    fn seed(&mut self) {
+        self.edges.push(Edge {
+            parent: None,
+            to: State::Point(0),
+            arc: None,
+            seg: (self.start, self.start),
+            cost: 0.0,
+        });
+        self.heap.push(Entry(self.to_goal(&self.start), 0));
+    }
+
+    /// The heuristic: straight distance from `p` to the goal circle.
+    fn to_goal(&self, p: &Point2<f64>) -> f64 {
+        let goal = self.world.goal();
+        ((p - goal.c).norm() - goal.r).max(0.0)
+    }
+
+    /// Whether reaching `s` touches the goal.
+    fn is_terminal(&self, s: State) -> bool {
+        match s {
+            State::Goal => true,
+            State::Point(k) => k as usize >= self.first_terminal,
+            State::Disc { .. } => false,
+        }
+    }
+
+    /// Queue `e` if its estimate is within the limit.
+    fn push(&mut self, e: Edge) {
+        let f = e.cost
+            + if matches!(e.to, State::Goal) {
+                0.0
+            } else {
+                self.to_goal(&e.seg.1)
+            };
+        if f <= self.limit {
+            self.edges.push(e);
+            self.heap.push(Entry(f, (self.edges.len() - 1) as u32));
+        }
+    }
+
+    /// Run to the goal: the [`Route`], or `None` when no path within the limit touches it.
+    pub(super) fn run(mut self) -> Option<Route> {
+        while let Some(Entry(_, ei)) = self.heap.pop() {
+            let e = self.edges[ei as usize];
+            let key = e.to.key();
+            if self.closed.contains(&key) || !self.edge_is_free(&e) {
+                continue;
+            }
+            self.closed.insert(key);
+            let idx = self.settled.len() as u32;
+            self.settled.push(ei);
+            if self.is_terminal(e.to) {
+                return Some(self.rebuild());
+            }
+            match e.to {
+                State::Point(_) => self.expand_from_point(idx, e.seg.1, e.cost),
+                State::Disc { disc, sense, angle } => {
+                    self.expand_from_disc(idx, disc, sense, angle, e.cost)
+                }
+                State::Goal => {}
+            }
+        }
+        None
+    }
+
+    /// The lazy check of the edge that leads to a state: its arc is free (and, sliding
+    /// into a goal vertex, lies where the gripper may touch), its segment is free (and,
+    /// arriving at the goal, lies where the gripper may touch).
+    fn edge_is_free(&self, e: &Edge) -> bool {
+        if e.parent.is_none() {
+            return true;
+        }
+        let world = self.world;
+        let reaches_goal = self.is_terminal(e.to);
+        let (p, q) = e.seg;
+        if let Some(Arc { disc, from, sweep }) = e.arc {
+            let (lo, len) = if sweep >= 0.0 {
+                (from, sweep)
+            } else {
+                (from + sweep, -sweep)
+            };
+            if !world.arc_free(disc as usize, lo.rem_euclid(TAU), len) {
+                return false;
+            }
+            if reaches_goal && p == q {
+                let d = world.discs[disc as usize].1;
+                let on_arc = |k: i32| d.c + unit(from + sweep * f64::from(k) / 4.0) * d.r;
+                if !(0..=4).all(|k| world.may_touch_at(&on_arc(k))) {
+                    return false;
+                }
+            }
+        }
+        if p != q && !world.segment_free(&p, &q) {
+            return false;
+        }
+        !(reaches_goal && p != q && !world.segment_may_touch(&p, &q))
+    }
+
+    /// From a point: tangents to every disc, segments to every other point node, and the
+    /// radial segment onto the goal.
+    fn expand_from_point(&mut self, parent: u32, here: Point2<f64>, cost: f64) {
+        let world = self.world;
+        for (k, dk) in world.discs.iter().enumerate().take(world.goal_local()) {
+            let Some(angles) = tangents_from(&here, &dk.1) else {
+                continue;
+            };
+            for a in angles {
+                let t = dk.1.c + unit(a) * dk.1.r;
+                if let Some(sense) = Sense::of(t - dk.1.c, t - here) {
+                    self.push(Edge {
+                        parent: Some(parent),
+                        to: State::Disc {
+                            disc: k as u32,
+                            sense,
+                            angle: a,
+                        },
+                        arc: None,
+                        seg: (here, t),
+                        cost: cost + (t - here).norm(),
+                    });
+                }
+            }
+        }
+        for k in 0..self.points.len() {
+            let q = self.points[k];
+            if q != here {
+                self.push(Edge {
+                    parent: Some(parent),
+                    to: State::Point(k as u32),
+                    arc: None,
+                    seg: (here, q),
+                    cost: cost + (q - here).norm(),
+                });
+            }
+        }
+        let goal = world.goal();
+        let v = here - goal.c;
+        let d = v.norm();
+        if d > goal.r {
+            let foot = goal.c + v * (goal.r / d);
+            self.push(Edge {
+                parent: Some(parent),
+                to: State::Goal,
+                arc: None,
+                seg: (here, foot),
+                cost: cost + d - goal.r,
+            });
+        }
+    }
+
+    /// From a disc: every edge starts with an arc round it in the sense it was reached.
+    fn expand_from_disc(&mut self, parent: u32, disc: u32, sense: Sense, angle: f64, cost: f64) {
+        let from = Leave {
+            parent,
+            disc,
+            sense,
+            angle,
+            cost,
+            room: self.world.free_sweep(disc as usize, angle, sense) + SWEEP_SLACK,
+        };
+        self.bitangents(&from);
+        self.tangents_to_points(&from);
+        self.radial_to_goal(&from);
+        self.slides_to_goal_vertices(&from);
+    }
+
+    /// Bitangents to other discs that leave the current disc in its sense.
+    fn bitangents(&mut self, from: &Leave) {
+        let world = self.world;
+        let dj = world.discs[from.disc as usize].1;
+        for (k, dk) in world.discs.iter().enumerate().take(world.goal_local()) {
+            if k == from.disc as usize {
+                continue;
+            }
+            let dk = dk.1;
+            let v = dk.c - dj.c;
+            let d = v.norm();
+            let th = v.y.atan2(v.x);
+            let mut lines: [Option<(f64, f64)>; 4] = [None; 4];
+            if d > (dj.r - dk.r).abs() {
+                let al = ((dj.r - dk.r) / d).clamp(-1.0, 1.0).acos();
+                lines[0] = Some((th + al, th + al));
+                lines[1] = Some((th - al, th - al));
+            }
+            if d > dj.r + dk.r {
+                let al = ((dj.r + dk.r) / d).clamp(-1.0, 1.0).acos();
+                lines[2] = Some((th + al, th + al + PI));
+                lines[3] = Some((th - al, th - al + PI));
+            }
+            for (a1, a2) in lines.into_iter().flatten() {
+                // The cheap test first: the departure must lie on the free arc.
+                let Some(arc) = from.arc_to(a1, dj.r) else {
+                    continue;
+                };
+                let p1 = dj.c + unit(a1) * dj.r;
+                let p2 = dk.c + unit(a2) * dk.r;
+                let dir = p2 - p1;
+                if Sense::of(p1 - dj.c, dir) != Some(from.sense) {
+                    continue;
+                }
+                let Some(arrive) = Sense::of(p2 - dk.c, dir) else {
+                    continue;
+                };
+                if world.blocked_near_ends(&p1, &p2) {
+                    continue;
+                }
+                self.push(from.edge(
+                    arc,
+                    State::Disc {
+                        disc: k as u32,
+                        sense: arrive,
+                        angle: a2,
+                    },
+                    (p1, p2),
+                    dir.norm(),
+                ));
+            }
+        }
+    }
+
+    /// Tangents from the current disc towards point nodes (not the start).
+    fn tangents_to_points(&mut self, from: &Leave) {
+        let dj = self.world.discs[from.disc as usize].1;
+        for k in 1..self.points.len() {
+            let q = self.points[k];
+            let Some(angles) = tangents_from(&q, &dj) else {
+                continue;
+            };
+            for b in angles {
+                let t = dj.c + unit(b) * dj.r;
+                if Sense::of(t - dj.c, q - t) != Some(from.sense) {
+                    continue;
+                }
+                let Some(arc) = from.arc_to(b, dj.r) else {
+                    continue;
+                };
+                self.push(from.edge(arc, State::Point(k as u32), (t, q), (q - t).norm()));
+            }
+        }
+    }
+
+    /// Leave the current disc along a tangent from the goal's centre, which meets the goal
+    /// radially.
+    fn radial_to_goal(&mut self, from: &Leave) {
+        let goal = self.world.goal();
+        let dj = self.world.discs[from.disc as usize].1;
+        let Some(angles) = tangents_from(&goal.c, &dj) else {
+            return;
+        };
+        for b in angles {
+            let t = dj.c + unit(b) * dj.r;
+            let v = goal.c - t;
+            let d = v.norm();
+            if d <= goal.r || Sense::of(t - dj.c, v) != Some(from.sense) {
+                continue;
+            }
+            let foot = t + v * ((d - goal.r) / d);
+            let Some(arc) = from.arc_to(b, dj.r) else {
+                continue;
+            };
+            // `cost + arc + d − r` in the order the length is summed everywhere.
+            self.push(from.edge(arc, State::Goal, (t, foot), d).minus(goal.r));
+        }
+    }
+
+    /// Slide along the current disc into a free-arc end of the goal that lies on it.
+    fn slides_to_goal_vertices(&mut self, from: &Leave) {
+        let r = self.world.discs[from.disc as usize].1.r;
+        for i in 0..self.on_disc[from.disc as usize].len() {
+            let (k, b) = self.on_disc[from.disc as usize][i];
+            let p = self.points[k as usize];
+            let Some(arc) = from.arc_to(b, r) else {
+                continue;
+            };
+            self.push(from.edge(arc, State::Point(k), (p, p), 0.0));
+        }
+    }
+
+    /// The settled chain from the start to the last settled state, as a [`Route`].
+    fn rebuild(&self) -> Route {
+        let last = self.edges[*self.settled.last().expect("the goal was settled") as usize];
+        let mut chain: Vec<Edge> = Vec::new();
+        let mut e = last;
+        while let Some(parent) = e.parent {
+            chain.push(e);
+            e = self.edges[self.settled[parent as usize] as usize];
+        }
+        chain.reverse();
+        let mut pts = vec![self.start];
+        for e in &chain {
+            if let Some(arc) = e.arc {
+                self.arc_polygon(&arc, &mut pts);
+                pts.push(e.seg.0);
+            }
+            pts.push(e.seg.1);
+        }
+        pts.dedup_by(|a, b| (*a - *b).norm() < SAME_POINT);
+        let contact = *pts.last().expect("non-empty");
+        Route {
+            points: pts,
+            length: last.cost,
+            contact,
+        }
+    }
+
+    /// The circumscribed polygon of `arc` (tangent to the circle at every ≤ 5° step), its
+    /// vertices appended to `pts`; nothing for an arc of zero sweep.
+    fn arc_polygon(&self, arc: &Arc, pts: &mut Vec<Point2<f64>>) {
+        let d = self.world.discs[arc.disc as usize].1;
+        if arc.sweep.abs() <= ANGLE_EPS {
+            return;
+        }
+        let k = (arc.sweep.abs() / ARC_STEP).ceil().max(1.0) as usize;
+        let step = arc.sweep / k as f64;
+        let rr = d.r / (step.abs() / 2.0).cos();
+        for m in 0..k {
+            pts.push(d.c + unit(arc.from + step * (m as f64 + 0.5)) * rr);
+        }
+    }
+}
+
+/// Where an expansion from a disc starts: the settled state and how far round the disc
+/// the path may run before something blocks it.
+struct Leave {
+    parent: u32,
+    disc: u32,
+    sense: Sense,
+    angle: f64,
+    cost: f64,
+    /// Upper bound on the free sweep, radians.
+    room: f64,
+}
+
+impl Leave {
+    /// The arc from the current angle to `b` in the current sense, if within `room`: the
+    /// arc and its length on a circle of radius `r`.
+    fn arc_to(&self, b: f64, r: f64) -> Option<(Arc, f64)> {
+        let s = self.sense.ahead(self.angle, b);
+        (s <= self.room).then_some((
+            Arc {
+                disc: self.disc,
+                from: self.angle,
+                sweep: self.sense.sign() * s,
+            },
+            s * r,
+        ))
+    }
+
+    /// An edge: the arc, then segment `seg` of length `len`.
+    fn edge(
+        &self,
+        (arc, arc_len): (Arc, f64),
+        to: State,
+        seg: (Point2<f64>, Point2<f64>),
+        len: f64,
+    ) -> Edge {
+        Edge {
+            parent: Some(self.parent),
+            to,
+            arc: Some(arc),
+            seg,
+            cost: self.cost + arc_len + len,
+        }
+    }
+}
+
+impl Edge {
+    /// The same edge `r` shorter (a segment that stops on a circle of radius `r`).
+    fn minus(mut self, r: f64) -> Edge {
+        self.cost -= r;
+        self
+    }
+}

@@ -1,0 +1,51 @@
+//! The numeric tolerances of the geometry, in one place (as spade keeps its own in `math.rs`).
+//!
+//! Every comparison that is not exact names one of these. Lengths are metres; the relative
+//! ones are multiplied by the scale stated on each.
+
+/// Below this a path grazes rather than enters a C-space disc: paths that run tangent to a
+/// disc or along its boundary touch it; they enter it only when they come closer than
+/// `radius - INTERIOR_TOL` to its centre.
+pub const INTERIOR_TOL: f64 = 1e-9;
+
+/// A point this close (m) to a line, boundary or another point is on it: the table's
+/// rectangle and open half-planes, a wall's extension along its line, a sealed corner.
+pub const ON_BOUNDARY: f64 = 1e-12;
+
+/// Angles (rad) and segment parameters closer than this to an interval's end are at the
+/// end: an arc must run strictly inside `(a0 + ANGLE_EPS, a0 + sweep − ANGLE_EPS)` to
+/// count as crossing something; shorter arcs are drawn as points.
+pub const ANGLE_EPS: f64 = 1e-12;
+
+/// Relative tolerance of a cross product: `|u × v| ≤ CROSS_REL · |u| |v|` (times the scale
+/// given where it is used) counts as parallel, so neither side of a line.
+pub const CROSS_REL: f64 = 1e-12;
+
+/// Margin (as a fraction of the segment) kept from both ends of a segment when asking
+/// whether it passes *through* a point, so that touching it at an end does not count.
+pub const THROUGH_MARGIN: f64 = 1e-9;
+
+/// Slack (rad) added to the upper bound on a free sweep round a disc, so that an arc that
+/// ends exactly where the bound does is still generated (it is checked exactly later).
+pub const SWEEP_SLACK: f64 = 1e-9;
+
+/// How far outside a sealed corner the router's wall-end node sits, relative to
+/// `1 + width + depth`: paths round the corner wrap it and never slip into the table.
+pub const CORNER_NUDGE: f64 = 1e-9;
+
+/// A direction component below this is zero (a segment parallel to an axis).
+pub const ZERO_DIR: f64 = 1e-300;
+
+/// Consecutive polyline points closer than this (m) are the same point.
+pub const SAME_POINT: f64 = 1e-15;
+
+/// Slack (m) added to the router's first bound on the path length, so that a bound of
+/// zero (start on the goal) still admits the path.
+pub const ROUTE_BOUND_SLACK: f64 = 1e-3;
+
+/// Smallest extent (m) of a spatial grid and of its cells, and of a reachability ray
+/// bucket: a scene whose objects all share one point still gets a valid grid.
+pub const MIN_EXTENT: f64 = 1e-9;
+
+/// Smallest height (m) of a hole-joining ray bucket in the reachability boundary.
+pub const MIN_BUCKET: f64 = 1e-12;
