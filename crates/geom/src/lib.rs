@@ -32,13 +32,14 @@ mod reach;
 mod route;
 mod scene;
 pub mod tol;
+mod union_find;
 
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams};
 pub use grid::SpatialGrid;
-pub use reach::{reachability, FreeBoundary, Reachability};
+pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
 pub use tol::INTERIOR_TOL;

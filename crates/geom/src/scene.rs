@@ -275,122 +275,11 @@ impl Scene {
     /// # Errors
     /// The first rule broken, as a one-line [`Error`] naming the field or object.
     pub fn new(doc: SceneDoc) -> Result<Scene> {
-        let t = &doc.table;
-        positive(|| "table.width".into(), t.width)?;
-        positive(|| "table.depth".into(), t.depth)?;
-        if t.open.is_empty() {
-            return Err(Error::NoOpenSide);
-        }
-        let mut open = [false; 4];
-        for s in &t.open {
-            if open[s.index()] {
-                return Err(Error::DuplicateSide(s.name().into()));
-            }
-            open[s.index()] = true;
-        }
-        let g = &doc.gripper;
-        positive(|| "gripper.radius".into(), g.radius)?;
-        finite(|| "gripper.home[0]".into(), g.home[0])?;
-        finite(|| "gripper.home[1]".into(), g.home[1])?;
-
-        let mut ids: BTreeMap<&str, usize> = BTreeMap::new();
-        let mut target: Option<usize> = None;
-        for (i, o) in doc.objects.iter().enumerate() {
-            if o.id.is_empty() {
-                return Err(Error::EmptyId { index: i });
-            }
-            if let Some(&first) = ids.get(o.id.as_str()) {
-                return Err(Error::DuplicateId {
-                    id: o.id.clone(),
-                    first,
-                    second: i,
-                });
-            }
-            ids.insert(&o.id, i);
-            let name = |f: &str| format!("objects[{i}].{f} (object '{}')", o.id);
-            finite(|| name("pos[0]"), o.pos[0])?;
-            finite(|| name("pos[1]"), o.pos[1])?;
-            positive(|| name("radius"), o.radius)?;
-            let [x, y] = o.pos;
-            if x - o.radius < 0.0
-                || x + o.radius > t.width
-                || y - o.radius < 0.0
-                || y + o.radius > t.depth
-            {
-                return Err(Error::OffTable {
-                    id: o.id.clone(),
-                    x,
-                    y,
-                    radius: o.radius,
-                    width: t.width,
-                    depth: t.depth,
-                });
-            }
-            if o.target {
-                if let Some(f) = target {
-                    return Err(Error::TwoTargets {
-                        first: doc.objects[f].id.clone(),
-                        second: o.id.clone(),
-                    });
-                }
-                target = Some(i);
-            }
-        }
-        let target = target.ok_or(Error::NoTarget)?;
-
-        // Physical overlap, found with a grid so that validation stays O(N).
-        let centres: Vec<Point2<f64>> = doc
-            .objects
-            .iter()
-            .map(|o| Point2::new(o.pos[0], o.pos[1]))
-            .collect();
-        let radii: Vec<f64> = doc.objects.iter().map(|o| o.radius).collect();
-        let grid = SpatialGrid::new(&centres, &radii);
-        let mut worst: Option<(usize, usize)> = None;
-        grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
-            let d = (centres[i] - centres[j]).norm();
-            if d < radii[i] + radii[j] {
-                let key = (i.min(j), i.max(j));
-                if worst.is_none_or(|w| key < w) {
-                    worst = Some(key);
-                }
-            }
-        });
-        if let Some((i, j)) = worst {
-            return Err(Error::Overlap {
-                a: doc.objects[i].id.clone(),
-                b: doc.objects[j].id.clone(),
-                distance: (centres[i] - centres[j]).norm(),
-                sum: radii[i] + radii[j],
-            });
-        }
-
-        let [hx, hy] = g.home;
-        if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
-            return Err(Error::HomeInsideTable { x: hx, y: hy });
-        }
-        let home = Point2::new(hx, hy);
-        if !Side::ALL
-            .iter()
-            .any(|&s| open[s.index()] && s.is_beyond(&home, t.width, t.depth))
-        {
-            let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
-            return Err(Error::HomeNotBeyondOpenSide {
-                x: hx,
-                y: hy,
-                open: names.join(", "),
-            });
-        }
-        for o in &doc.objects {
-            let c = Point2::new(o.pos[0], o.pos[1]);
-            if (home - c).norm() < o.radius + g.radius {
-                return Err(Error::HomeInCollision {
-                    x: hx,
-                    y: hy,
-                    id: o.id.clone(),
-                });
-            }
-        }
+        let open = validate_table(&doc.table)?;
+        validate_gripper(&doc.gripper)?;
+        let target = validate_objects(&doc)?;
+        check_overlaps(&doc)?;
+        check_home(&doc, open)?;
         Ok(Scene {
             target: ObjIdx(target as u32),
             open,
@@ -480,6 +369,146 @@ impl Scene {
     pub fn indices(&self) -> impl Iterator<Item = ObjIdx> + '_ {
         (0..self.len() as u32).map(ObjIdx)
     }
+}
+
+/// `table.width`, `table.depth` and `table.open`: the open flags, indexed by [`Side::index`].
+fn validate_table(t: &Table) -> Result<[bool; 4]> {
+    positive(|| "table.width".into(), t.width)?;
+    positive(|| "table.depth".into(), t.depth)?;
+    if t.open.is_empty() {
+        return Err(Error::NoOpenSide);
+    }
+    let mut open = [false; 4];
+    for s in &t.open {
+        if open[s.index()] {
+            return Err(Error::DuplicateSide(s.name().into()));
+        }
+        open[s.index()] = true;
+    }
+    Ok(open)
+}
+
+/// `gripper.radius` and `gripper.home` are numbers of the right sign.
+fn validate_gripper(g: &Gripper) -> Result<()> {
+    positive(|| "gripper.radius".into(), g.radius)?;
+    finite(|| "gripper.home[0]".into(), g.home[0])?;
+    finite(|| "gripper.home[1]".into(), g.home[1])?;
+
+    Ok(())
+}
+
+/// Every object's id, numbers and place on the table, and exactly one target: its index.
+fn validate_objects(doc: &SceneDoc) -> Result<usize> {
+    let t = &doc.table;
+    let mut ids: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut target: Option<usize> = None;
+    for (i, o) in doc.objects.iter().enumerate() {
+        if o.id.is_empty() {
+            return Err(Error::EmptyId { index: i });
+        }
+        if let Some(&first) = ids.get(o.id.as_str()) {
+            return Err(Error::DuplicateId {
+                id: o.id.clone(),
+                first,
+                second: i,
+            });
+        }
+        ids.insert(&o.id, i);
+        let name = |f: &str| format!("objects[{i}].{f} (object '{}')", o.id);
+        finite(|| name("pos[0]"), o.pos[0])?;
+        finite(|| name("pos[1]"), o.pos[1])?;
+        positive(|| name("radius"), o.radius)?;
+        let [x, y] = o.pos;
+        if x - o.radius < 0.0
+            || x + o.radius > t.width
+            || y - o.radius < 0.0
+            || y + o.radius > t.depth
+        {
+            return Err(Error::OffTable {
+                id: o.id.clone(),
+                x,
+                y,
+                radius: o.radius,
+                width: t.width,
+                depth: t.depth,
+            });
+        }
+        if o.target {
+            if let Some(f) = target {
+                return Err(Error::TwoTargets {
+                    first: doc.objects[f].id.clone(),
+                    second: o.id.clone(),
+                });
+            }
+            target = Some(i);
+        }
+    }
+    let target = target.ok_or(Error::NoTarget)?;
+
+    Ok(target)
+}
+
+/// No two objects overlap physically (found with a grid, so validation stays O(N)).
+fn check_overlaps(doc: &SceneDoc) -> Result<()> {
+    let centres: Vec<Point2<f64>> = doc
+        .objects
+        .iter()
+        .map(|o| Point2::new(o.pos[0], o.pos[1]))
+        .collect();
+    let radii: Vec<f64> = doc.objects.iter().map(|o| o.radius).collect();
+    let grid = SpatialGrid::new(&centres, &radii);
+    let mut worst: Option<(usize, usize)> = None;
+    grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
+        let d = (centres[i] - centres[j]).norm();
+        if d < radii[i] + radii[j] {
+            let key = (i.min(j), i.max(j));
+            if worst.is_none_or(|w| key < w) {
+                worst = Some(key);
+            }
+        }
+    });
+    if let Some((i, j)) = worst {
+        return Err(Error::Overlap {
+            a: doc.objects[i].id.clone(),
+            b: doc.objects[j].id.clone(),
+            distance: (centres[i] - centres[j]).norm(),
+            sum: radii[i] + radii[j],
+        });
+    }
+
+    Ok(())
+}
+
+/// `gripper.home` lies outside the table, beyond an open side, clear of every object.
+fn check_home(doc: &SceneDoc, open: [bool; 4]) -> Result<()> {
+    let (t, g) = (&doc.table, &doc.gripper);
+    let [hx, hy] = g.home;
+    if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
+        return Err(Error::HomeInsideTable { x: hx, y: hy });
+    }
+    let home = Point2::new(hx, hy);
+    if !Side::ALL
+        .iter()
+        .any(|&s| open[s.index()] && s.is_beyond(&home, t.width, t.depth))
+    {
+        let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
+        return Err(Error::HomeNotBeyondOpenSide {
+            x: hx,
+            y: hy,
+            open: names.join(", "),
+        });
+    }
+    for o in &doc.objects {
+        let c = Point2::new(o.pos[0], o.pos[1]);
+        if (home - c).norm() < o.radius + g.radius {
+            return Err(Error::HomeInCollision {
+                x: hx,
+                y: hy,
+                id: o.id.clone(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The JSON Schema of the scene format, pretty-printed with a trailing newline

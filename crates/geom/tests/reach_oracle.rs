@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Side};
+use declutter_geom::{boundary_report, reachability, CSpace, Disc, ObjIdx, Side};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -152,6 +152,10 @@ fn exact_reachability_matches_pixel_oracle() {
         let cs = random_cspace(&mut rng);
         scenes += 1;
         let exact = reachability(&cs, &[]);
+        // The boundary's invariants hold, and no vertex needed the nearest-point fallback.
+        let report = boundary_report(&cs, &[]);
+        assert_eq!(report.fallback_links, 0, "case {case}: {report:?} {cs:?}");
+        assert!(report.loops >= report.components, "case {case}: {report:?}");
         // Lower bound: grown world; the last straight step to the circle is checked exactly.
         let lower = flood(&cs, h, 2.0 * h, 3.0 * h, |p, i| {
             let c = cs.discs()[i];
@@ -207,6 +211,7 @@ fn removing_discs_only_adds_reachability() {
         let base = reachability(&cs, &[]);
         let removed: Vec<bool> = (0..cs.len()).map(|_| rng.next_u32() % 4 == 0).collect();
         let more = reachability(&cs, &removed);
+        assert_eq!(boundary_report(&cs, &removed).fallback_links, 0, "{cs:?}");
         for i in 0..cs.len() {
             if removed[i] {
                 assert!(!more.flags()[i]);
@@ -291,4 +296,34 @@ fn island_inside_pocket_is_not_reachable() {
     assert!(!r.is_reachable(ObjIdx(1)));
     assert!(r.is_reachable(ObjIdx(14)));
     assert!((2..14).all(|i| r.is_reachable(ObjIdx(i))));
+}
+
+#[test]
+fn generated_dense_scenes_need_no_fallback_links() {
+    use declutter_geom::{generate, GenParams, Scene};
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED + 7);
+    let mut pieces = 0;
+    for seed in 0..60u64 {
+        let n = 5 + (seed as usize * 7) % 60;
+        let mut p = GenParams::paper(seed, n);
+        let side = (0.078 * (n as f64).sqrt()).max(0.5);
+        (p.width, p.depth) = (side, side);
+        let scene = Scene::new(generate(&p).expect("generator")).expect("valid scene");
+        let cs = CSpace::new(&scene);
+        for round in 0..3 {
+            let removed: Vec<bool> = (0..cs.len())
+                .map(|_| round > 0 && rng.next_u32() % 3 == 0)
+                .collect();
+            let report = boundary_report(&cs, &removed);
+            assert_eq!(
+                report.fallback_links, 0,
+                "seed {seed} round {round}: {report:?}"
+            );
+            pieces += report.pieces;
+        }
+    }
+    assert!(
+        pieces > 5_000,
+        "scenes too small to check much: {pieces} pieces"
+    );
 }

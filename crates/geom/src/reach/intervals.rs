@@ -1,0 +1,106 @@
+//! Blocked intervals along a circle or a side, and the free gaps between them.
+
+use super::VKey;
+use std::f64::consts::TAU;
+
+/// An interval of blocked parameter (an angle on a circle, a distance along a side) with
+/// the vertex keys at its two ends.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Blocked {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+    pub(super) lo_key: VKey,
+    pub(super) hi_key: VKey,
+}
+
+/// A free CCW arc `(a0, a1, key at a0, key at a1)` of a circle; no keys on a full circle.
+pub(super) type Gap = (f64, f64, Option<VKey>, Option<VKey>);
+
+/// `a` in `[0, 2π)`.
+pub(super) fn norm_angle(a: f64) -> f64 {
+    let r = a.rem_euclid(TAU);
+    if r >= TAU {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// Sort `iv` and merge overlapping intervals (an interval that extends the last one
+/// takes over its upper key).
+pub(super) fn merge_sorted(iv: &mut [Blocked]) -> Vec<Blocked> {
+    iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
+    let mut out: Vec<Blocked> = Vec::with_capacity(iv.len());
+    for &mut b in iv {
+        match out.last_mut() {
+            Some(last) if b.lo <= last.hi => {
+                if b.hi > last.hi {
+                    last.hi = b.hi;
+                    last.hi_key = b.hi_key;
+                }
+            }
+            _ => out.push(b),
+        }
+    }
+    out
+}
+
+/// The free CCW arcs of a circle with the given blocked intervals; `None` when it is fully
+/// covered. With nothing blocked, one full-circle arc without end keys.
+pub(super) fn circle_gaps(iv: &mut [Blocked]) -> Option<Vec<Gap>> {
+    if iv.iter().any(|b| b.hi - b.lo >= TAU) {
+        return None;
+    }
+    if iv.is_empty() {
+        return Some(vec![(0.0, TAU, None, None)]);
+    }
+    let mut m = merge_sorted(iv);
+    // Wrap: intervals running past 2π swallow those at the start.
+    let mut first = 0;
+    while m.len() - first > 1 {
+        let last = m[m.len() - 1];
+        let f = m[first];
+        if last.hi - TAU >= f.lo {
+            let l = m.last_mut().expect("non-empty");
+            if f.hi + TAU > l.hi {
+                l.hi = f.hi + TAU;
+                l.hi_key = f.hi_key;
+            }
+            first += 1;
+        } else {
+            break;
+        }
+    }
+    let m = &m[first..];
+    let last = m[m.len() - 1];
+    if last.hi - TAU >= m[0].lo {
+        return None;
+    }
+    let mut out = Vec::with_capacity(m.len());
+    for k in 0..m.len() {
+        let (g0, k0) = (m[k].hi, m[k].hi_key);
+        let (g1, k1) = if k + 1 < m.len() {
+            (m[k + 1].lo, m[k + 1].lo_key)
+        } else {
+            (m[0].lo + TAU, m[0].lo_key)
+        };
+        if g1 > g0 {
+            out.push((g0, g1, Some(k0), Some(k1)));
+        }
+    }
+    Some(out)
+}
+
+/// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (angles may exceed 2π) share a stretch of
+/// positive length.
+pub(super) fn arcs_overlap(a0: f64, a1: f64, b0: f64, b1: f64) -> bool {
+    [-2.0 * TAU, -TAU, 0.0, TAU, 2.0 * TAU]
+        .iter()
+        .any(|&sh| a0.max(b0 + sh) < a1.min(b1 + sh))
+}
+
+/// Whether angle `t` lies in the CCW interval `[a0, a1]` (`a0 ≥ 0`, `a1 − a0 ≤ 2π`).
+pub(super) fn angle_in(t: f64, a0: f64, a1: f64) -> bool {
+    let t = norm_angle(t);
+    (t >= a0 && t <= a1) || (t + TAU >= a0 && t + TAU <= a1)
+}

@@ -1,0 +1,239 @@
+//! The pieces of the free-space boundary: free arcs of the kept circles (from the blocked
+//! intervals of each pair of overlapping discs and of the sides) and free stretches of the
+//! table's sides.
+
+use super::intervals::{arcs_overlap, circle_gaps, merge_sorted, norm_angle, Blocked};
+use super::{Piece, PieceGeom, VKey};
+use crate::cspace::{lens_half_angle, CSpace, Disc};
+use crate::csr::Csr;
+use crate::grid::SpatialGrid;
+use crate::scene::Side;
+use nalgebra::Point2;
+use std::f64::consts::PI;
+
+/// What the pieces are cut from: the C-space, its discs in a grid, which are kept.
+pub(super) struct Cutter<'a> {
+    pub(super) cs: &'a CSpace,
+    pub(super) discs: &'a [Disc],
+    pub(super) kept: &'a [bool],
+    pub(super) grid: SpatialGrid,
+    centres: Vec<Point2<f64>>,
+    radii: Vec<f64>,
+}
+
+/// The pieces found, and which discs are touchable from beyond an open side.
+pub(super) struct Cut {
+    pub(super) pieces: Vec<Piece>,
+    pub(super) exterior: Vec<bool>,
+}
+
+impl<'a> Cutter<'a> {
+    pub(super) fn new(cs: &'a CSpace, discs: &'a [Disc], kept: &'a [bool]) -> Self {
+        let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.c).collect();
+        let radii: Vec<f64> = discs.iter().map(|d| d.r).collect();
+        Cutter {
+            cs,
+            discs,
+            kept,
+            grid: SpatialGrid::new(&centres, &radii),
+            centres,
+            radii,
+        }
+    }
+
+    /// Every piece: circle arcs first (by disc), then the sides (in [`Side::ALL`] order).
+    pub(super) fn cut(&self) -> Cut {
+        let (blocked, covered) = self.pairwise_blocked();
+        let mut cut = Cut {
+            pieces: Vec::new(),
+            exterior: vec![false; self.discs.len()],
+        };
+        let mut scratch = Vec::new();
+        for (i, &inside_another) in covered.iter().enumerate() {
+            if self.kept[i] && !inside_another {
+                self.circle_pieces(i, blocked.bucket(i), &mut scratch, &mut cut);
+            }
+        }
+        for side in Side::ALL {
+            self.side_pieces(side, &mut cut.pieces);
+        }
+        cut
+    }
+
+    /// Blocked intervals from circle–circle overlaps, both sides of each pair at once,
+    /// bucketed per disc; and which discs lie inside another.
+    fn pairwise_blocked(&self) -> (Csr<Blocked>, Vec<bool>) {
+        let (discs, kept) = (self.discs, self.kept);
+        let mut covered = vec![false; discs.len()];
+        let mut pairs: Vec<(u32, Blocked)> = Vec::new();
+        self.grid
+            .for_each_overlapping_pair(&self.centres, &self.radii, 0.0, |i, j| {
+                if !(kept[i] && kept[j]) {
+                    return;
+                }
+                let (di, dj) = (discs[i], discs[j]);
+                let v = dj.c - di.c;
+                let d = v.norm();
+                if d + di.r <= dj.r {
+                    covered[i] = true;
+                    return;
+                }
+                if d + dj.r <= di.r {
+                    covered[j] = true;
+                    return;
+                }
+                if d >= di.r + dj.r {
+                    return;
+                }
+                let theta = v.y.atan2(v.x);
+                let (a, b) = (i as u32, j as u32); // i < j
+                let ai = lens_half_angle(d, di.r, dj.r);
+                let aj = lens_half_angle(d, dj.r, di.r);
+                // Seen from the lower index, θ+α is left of lo → hi; seen from the higher, right.
+                let lo = norm_angle(theta - ai);
+                pairs.push((
+                    a,
+                    Blocked {
+                        lo,
+                        hi: lo + 2.0 * ai,
+                        lo_key: VKey::CircleCircle(a, b, false),
+                        hi_key: VKey::CircleCircle(a, b, true),
+                    },
+                ));
+                let lo = norm_angle(theta + PI - aj);
+                pairs.push((
+                    b,
+                    Blocked {
+                        lo,
+                        hi: lo + 2.0 * aj,
+                        lo_key: VKey::CircleCircle(a, b, true),
+                        hi_key: VKey::CircleCircle(a, b, false),
+                    },
+                ));
+            });
+        (Csr::new(discs.len(), &pairs), covered)
+    }
+
+    /// The intervals of disc `i`'s circle beyond each side's line; `None` when the whole
+    /// circle is beyond one (nothing of it is on the table).
+    fn side_blocked(&self, i: usize, iv: &mut Vec<Blocked>) -> Option<()> {
+        let di = self.discs[i];
+        let (w, d) = (self.cs.width(), self.cs.depth());
+        for side in Side::ALL {
+            let h = side.inside_distance(&di.c, w, d);
+            if h >= di.r {
+                continue;
+            }
+            if h <= -di.r {
+                return None;
+            }
+            let beta = (h / di.r).clamp(-1.0, 1.0).acos();
+            // Whether the interval's low end (angle φ − β) is the high-coordinate crossing.
+            let lo_high = matches!(side, Side::Top | Side::Left);
+            let lo = norm_angle(side.outward_angle() - beta);
+            iv.push(Blocked {
+                lo,
+                hi: lo + 2.0 * beta,
+                lo_key: VKey::CircleSide(i as u32, side, lo_high),
+                hi_key: VKey::CircleSide(i as u32, side, !lo_high),
+            });
+        }
+        Some(())
+    }
+
+    /// The free arcs of disc `i` given its pairwise blocked intervals, and whether part of
+    /// it beyond an open side is free (so it is touchable from outside the table).
+    fn circle_pieces(&self, i: usize, pairwise: &[Blocked], iv: &mut Vec<Blocked>, cut: &mut Cut) {
+        iv.clear();
+        iv.extend_from_slice(pairwise);
+        let n_cc = iv.len();
+        if self.side_blocked(i, iv).is_none() {
+            return;
+        }
+        // The parts of the circle beyond an open side face the outside of the table,
+        // where nothing but other discs blocks the gripper: touchable if any is free.
+        let gaps_cc = circle_gaps(&mut iv[..n_cc].to_vec());
+        for b in &iv[n_cc..] {
+            let open = matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s));
+            if let (Some(gaps), true) = (&gaps_cc, open) {
+                if gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)) {
+                    cut.exterior[i] = true;
+                }
+            }
+        }
+        let Some(gaps) = circle_gaps(iv) else {
+            return;
+        };
+        for (g0, g1, k0, k1) in gaps {
+            cut.pieces.push(Piece {
+                geom: PieceGeom::Arc {
+                    disc: i as u32,
+                    a0: g0,
+                    a1: g1,
+                },
+                start: k1,
+                end: k0,
+            });
+        }
+    }
+
+    /// The stretches of `side` outside every kept disc, counter-clockwise round the table.
+    fn side_pieces(&self, side: Side, pieces: &mut Vec<Piece>) {
+        let (a, b) = self.cs.side_segment(side);
+        let len = (b - a).norm();
+        let dir = (b - a) / len;
+        let (w, d) = (self.cs.width(), self.cs.depth());
+        // Along the traversal direction, t grows with the side's axis for bottom/right.
+        let grows = matches!(side, Side::Bottom | Side::Right);
+        let mut iv: Vec<Blocked> = Vec::new();
+        let lo = Point2::new(a.x.min(b.x), a.y.min(b.y));
+        let hi = Point2::new(a.x.max(b.x), a.y.max(b.y));
+        self.grid.for_each_in_box(lo, hi, |k| {
+            if !self.kept[k] {
+                return;
+            }
+            let dk = self.discs[k];
+            let h = side.inside_distance(&dk.c, w, d).abs();
+            if h >= dk.r {
+                return;
+            }
+            let half = (dk.r * dk.r - h * h).sqrt();
+            let tc = (dk.c - a).dot(&dir);
+            iv.push(Blocked {
+                lo: tc - half,
+                hi: tc + half,
+                lo_key: VKey::CircleSide(k as u32, side, !grows),
+                hi_key: VKey::CircleSide(k as u32, side, grows),
+            });
+        });
+        let (corner_a, corner_b) = (VKey::Corner(side), VKey::Corner(side.next()));
+        let at = |t: f64| a + dir * t;
+        let mut push = |p: Point2<f64>, q: Point2<f64>, start: VKey, end: VKey| {
+            pieces.push(Piece {
+                geom: PieceGeom::Side { side, p, q },
+                start: Some(start),
+                end: Some(end),
+            });
+        };
+        let (mut cur_t, mut cur_key) = (0.0, corner_a);
+        for bl in &merge_sorted(&mut iv) {
+            if bl.lo > cur_t && bl.lo > 0.0 {
+                let end_t = bl.lo.min(len);
+                let end_key = if bl.lo >= len { corner_b } else { bl.lo_key };
+                if end_t > cur_t {
+                    push(at(cur_t), at(end_t), cur_key, end_key);
+                }
+            }
+            if bl.hi > cur_t {
+                cur_t = bl.hi;
+                cur_key = bl.hi_key;
+            }
+            if cur_t >= len {
+                break;
+            }
+        }
+        if cur_t < len {
+            push(at(cur_t.max(0.0)), b, cur_key, corner_b);
+        }
+    }
+}
