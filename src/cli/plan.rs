@@ -1,12 +1,40 @@
 //! `declutter plan SCENE`.
 
-use super::InputError;
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
-use declutter_plan::{Plan, Planner, PlannerKind};
+use declutter_plan::{NamedPlan, Plan, Planner, PlannerKind};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// `--planner`: one planner or `all`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlannerChoice {
+    /// One planner.
+    One(PlannerKind),
+    /// Every planner, in [`PlannerKind::ALL`] order.
+    All,
+}
+
+impl PlannerChoice {
+    /// The planners chosen, in the order they run.
+    pub fn kinds(self) -> Vec<PlannerKind> {
+        match self {
+            PlannerChoice::One(k) => vec![k],
+            PlannerChoice::All => PlannerKind::ALL.to_vec(),
+        }
+    }
+}
+
+/// Parse `--planner` for clap (a usage error, exit 2, when unknown).
+fn parse_planner(s: &str) -> std::result::Result<PlannerChoice, String> {
+    if s == "all" {
+        return Ok(PlannerChoice::All);
+    }
+    s.parse::<PlannerKind>()
+        .map(PlannerChoice::One)
+        .map_err(|e| e.to_string())
+}
 
 /// The scene and the planner choice, shared by `plan` and `run`.
 #[derive(Debug, clap::Args)]
@@ -14,21 +42,20 @@ pub struct Target {
     /// Scene JSON file.
     pub scene: PathBuf,
     /// `min-rearrange`, `baseline` or `all`.
-    #[arg(long, default_value = "min-rearrange")]
-    pub planner: String,
+    #[arg(long, default_value = "min-rearrange", value_parser = parse_planner)]
+    pub planner: PlannerChoice,
 }
 
 impl Target {
-    /// Parse `--planner` (usage errors first), then read and validate the scene.
+    /// Read and validate the scene.
     pub fn load(&self) -> Result<(Vec<PlannerKind>, Scene)> {
-        let kinds = planners(&self.planner)?;
         let scene = Scene::from_path(&self.scene)?;
-        Ok((kinds, scene))
+        Ok((self.planner.kinds(), scene))
     }
 
     /// Whether `--planner all` was asked for.
     pub fn all(&self) -> bool {
-        self.planner == "all"
+        self.planner == PlannerChoice::All
     }
 
     /// Plan `scene` with `k`, returning the plan and the wall-clock planning time in µs.
@@ -50,42 +77,12 @@ pub struct Args {
     json: bool,
 }
 
-/// The JSON form of a plan.
+/// The JSON form of a plan: the plan with ids, and the planning time.
 #[derive(Debug, Serialize)]
 struct PlanJson<'a> {
-    planner: &'a str,
-    relocations: Vec<&'a str>,
-    path: Vec<[f64; 2]>,
-    hops: usize,
-    path_length: f64,
-    predicted_collisions: Vec<&'a str>,
+    #[serde(flatten)]
+    plan: NamedPlan<'a>,
     plan_time_us: u64,
-}
-
-fn to_json<'a>(scene: &'a Scene, plan: &'a Plan, us: u64) -> PlanJson<'a> {
-    PlanJson {
-        planner: plan.planner,
-        relocations: plan.relocation_ids(scene),
-        path: plan.path.iter().map(|p| [p.x, p.y]).collect(),
-        hops: plan.hops,
-        path_length: plan.path_length,
-        predicted_collisions: plan
-            .predicted_collisions
-            .iter()
-            .map(|&i| scene.id(i))
-            .collect(),
-        plan_time_us: us,
-    }
-}
-
-/// Parse `--planner`: one planner or `all`.
-pub fn planners(name: &str) -> Result<Vec<PlannerKind>> {
-    if name == "all" {
-        return Ok(PlannerKind::ALL.to_vec());
-    }
-    PlannerKind::parse(name)
-        .map(|k| vec![k])
-        .map_err(|e| InputError(e.to_string()).into())
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -97,7 +94,10 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         let js: Vec<PlanJson> = results
             .iter()
-            .map(|(p, us)| to_json(&scene, p, *us))
+            .map(|(p, us)| PlanJson {
+                plan: p.named(&scene),
+                plan_time_us: *us,
+            })
             .collect();
         let text = if a.target.all() {
             serde_json::to_string_pretty(&js)?

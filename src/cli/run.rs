@@ -4,9 +4,8 @@ use super::plan::Target;
 use super::InputError;
 use anyhow::Result;
 use declutter_geom::Scene;
-use declutter_plan::Planner;
 use declutter_record::{RecordOptions, Recorder};
-use declutter_sim::{run_episode, Episode, NoObserver, SimConfig};
+use declutter_sim::{run_episode, NamedEpisode, NoObserver, SimConfig};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -77,7 +76,7 @@ pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
 #[derive(Serialize)]
 struct RunJson<'a> {
     #[serde(flatten)]
-    episode: &'a Episode,
+    episode: NamedEpisode<'a>,
     plan_time_us: u64,
 }
 
@@ -125,7 +124,7 @@ pub fn run(a: Args) -> Result<()> {
         let js: Vec<RunJson> = out
             .iter()
             .map(|(e, us)| RunJson {
-                episode: e,
+                episode: e.named(&scene),
                 plan_time_us: *us,
             })
             .collect();

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::plan::{polyline_length, Plan};
-use crate::Planner;
+use crate::{Planner, PlannerKind};
 use declutter_geom::{CSpace, Scene};
 
 /// The straight-line baseline.
@@ -11,8 +11,8 @@ use declutter_geom::{CSpace, Scene};
 pub struct Baseline;
 
 impl Planner for Baseline {
-    fn name(&self) -> &'static str {
-        "baseline"
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Baseline
     }
 
     /// The segment from `home` to the target centroid, cut where it enters the target's
@@ -40,7 +40,7 @@ impl Planner for Baseline {
             .collect();
         let path = vec![home, contact];
         Ok(Plan {
-            planner: self.name(),
+            planner: self.kind(),
             hops: relocations.len(),
             relocations,
             path_length: polyline_length(&path),

@@ -22,7 +22,8 @@
 //! assert_eq!(plan.relocation_ids(&scene), ["o"]);
 //! ```
 //!
-//! Cargo features: none.
+//! Cargo features:
+//! - `clap`: derive `clap::ValueEnum` for [`PlannerKind`] (the `declutter` CLI enables it).
 
 mod baseline;
 mod error;
@@ -32,14 +33,14 @@ mod plan;
 pub use baseline::Baseline;
 pub use error::{Error, Result};
 pub use min_rearrange::{min_hop_path, MinRearrange};
-pub use plan::{path_hits, polyline_length, Check, Plan};
+pub use plan::{path_hits, polyline_length, Check, NamedPlan, Plan};
 
 use declutter_geom::Scene;
 
 /// A rearrangement planner.
 pub trait Planner {
-    /// The planner's name as used on the command line.
-    fn name(&self) -> &'static str;
+    /// Which planner this is.
+    fn kind(&self) -> PlannerKind;
 
     /// Plan the retrieval of `scene`'s target.
     ///
@@ -48,8 +49,13 @@ pub trait Planner {
     fn plan(&self, scene: &Scene) -> Result<Plan>;
 }
 
-/// The planners by name, for command lines and configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+/// The planners by name, for command lines and configuration: serialized (and, with the
+/// `clap` feature, parsed by clap) as `min-rearrange`, `baseline`.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
 pub enum PlannerKind {
     /// [`MinRearrange`].
     MinRearrange,
@@ -61,25 +67,40 @@ impl PlannerKind {
     /// Every planner, in the order `--planner all` runs them.
     pub const ALL: [PlannerKind; 2] = [PlannerKind::MinRearrange, PlannerKind::Baseline];
 
-    /// Parse a planner name.
-    ///
-    /// # Errors
-    /// [`Error::UnknownPlanner`] for anything but `min-rearrange` or `baseline`.
-    pub fn parse(name: &str) -> Result<PlannerKind> {
-        match name {
-            "min-rearrange" => Ok(PlannerKind::MinRearrange),
-            "baseline" => Ok(PlannerKind::Baseline),
-            other => Err(Error::UnknownPlanner(other.into())),
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::MinRearrange => "min-rearrange",
+            PlannerKind::Baseline => "baseline",
         }
     }
 }
 
+impl std::fmt::Display for PlannerKind {
+    /// The name, honouring width and alignment (`{:<14}`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl std::str::FromStr for PlannerKind {
+    type Err = Error;
+
+    /// Parse a planner name.
+    ///
+    /// # Errors
+    /// [`Error::UnknownPlanner`] for anything but `min-rearrange` or `baseline`.
+    fn from_str(name: &str) -> Result<PlannerKind> {
+        PlannerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| Error::UnknownPlanner(name.into()))
+    }
+}
+
 impl Planner for PlannerKind {
-    fn name(&self) -> &'static str {
-        match self {
-            PlannerKind::MinRearrange => MinRearrange.name(),
-            PlannerKind::Baseline => Baseline.name(),
-        }
+    fn kind(&self) -> PlannerKind {
+        *self
     }
 
     fn plan(&self, scene: &Scene) -> Result<Plan> {

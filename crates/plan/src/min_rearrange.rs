@@ -11,7 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::plan::{path_hits, polyline_length, Plan};
-use crate::Planner;
+use crate::{Planner, PlannerKind};
 use declutter_geom::{reachability, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -104,8 +104,8 @@ pub fn min_hop_path(
 }
 
 impl Planner for MinRearrange {
-    fn name(&self) -> &'static str {
-        "min-rearrange"
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::MinRearrange
     }
 
     /// Relocations are `P*` without the target, outermost first. The path is the router's
@@ -128,7 +128,7 @@ impl Planner for MinRearrange {
         };
         if reach.is_reachable(target) {
             let r = route(target)?;
-            return Ok(finish(self.name(), &cs, Vec::new(), r.points, target));
+            return Ok(finish(self.kind(), &cs, Vec::new(), r.points, target));
         }
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let graph = DelaunayGraph::new(&points);
@@ -140,12 +140,12 @@ impl Planner for MinRearrange {
         let mut path = route(first)?.points;
         path.extend(relocations.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        Ok(finish(self.name(), &cs, relocations, path, target))
+        Ok(finish(self.kind(), &cs, relocations, path, target))
     }
 }
 
 fn finish(
-    name: &'static str,
+    planner: PlannerKind,
     cs: &CSpace,
     relocations: Vec<ObjIdx>,
     path: Vec<Point2<f64>>,
@@ -157,7 +157,7 @@ fn finish(
         skip[o.index()] = true;
     }
     Plan {
-        planner: name,
+        planner,
         hops: relocations.len(),
         predicted_collisions: path_hits(cs, &path, &skip),
         path_length: polyline_length(&path),

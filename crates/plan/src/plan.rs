@@ -1,13 +1,14 @@
 //! The planners' common output.
 
+use crate::PlannerKind;
 use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
 use nalgebra::Point2;
 
 /// A rearrangement plan: which obstacles to relocate, in order, and the gripper's path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
-    /// Name of the planner that made it (`min-rearrange`, `baseline`).
-    pub planner: &'static str,
+    /// The planner that made it.
+    pub planner: PlannerKind,
     /// Obstacles to relocate, first to last (outermost first).
     pub relocations: Vec<ObjIdx>,
     /// The gripper point's path as a polyline, starting at `home`.
@@ -20,6 +21,23 @@ pub struct Plan {
     /// Obstacles neither relocated nor the target whose C-space disc interior the path
     /// enters, in order of first entry.
     pub predicted_collisions: Vec<ObjIdx>,
+}
+
+/// A [`Plan`] with ids instead of indices (see [`Plan::named`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct NamedPlan<'s> {
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Ids of the obstacles to relocate, in order.
+    pub relocations: Vec<&'s str>,
+    /// The path as `[x, y]` pairs.
+    pub path: Vec<[f64; 2]>,
+    /// [`Plan::hops`].
+    pub hops: usize,
+    /// [`Plan::path_length`].
+    pub path_length: f64,
+    /// Ids of [`Plan::predicted_collisions`].
+    pub predicted_collisions: Vec<&'s str>,
 }
 
 /// What [`Plan::check`] finds when it replays a plan geometrically.
@@ -56,6 +74,24 @@ impl Plan {
         Check {
             unreachable_steps,
             target_reachable,
+        }
+    }
+
+    /// The plan with object ids resolved in `scene`, for JSON (`plan --json`, the
+    /// recording's `plan.json` attachment): `planner`, `relocations`, `path`, `hops`,
+    /// `path_length`, `predicted_collisions`.
+    pub fn named<'s>(&'s self, scene: &'s Scene) -> NamedPlan<'s> {
+        NamedPlan {
+            planner: self.planner,
+            relocations: self.relocation_ids(scene),
+            path: self.path.iter().map(|p| [p.x, p.y]).collect(),
+            hops: self.hops,
+            path_length: self.path_length,
+            predicted_collisions: self
+                .predicted_collisions
+                .iter()
+                .map(|&i| scene.id(i))
+                .collect(),
         }
     }
 

@@ -31,7 +31,7 @@ pub use messages::{
     initial_roles, plan_update, FrameDiff, Moved, Role, SceneDrawer, SceneTracker, FRAME,
 };
 pub use recorder::{
-    plan_json, RecordOptions, Recorder, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS, TOPIC_PLAN,
-    TOPIC_SCENE,
+    plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS,
+    TOPIC_PLAN, TOPIC_SCENE,
 };
 pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary};

@@ -1,7 +1,7 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
 use declutter_geom::{DelaunayGraph, Scene, Side};
-use declutter_plan::Plan;
+use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
     line_primitive, scene_entity_deletion, Color, CubePrimitive, CylinderPrimitive, LinePrimitive,
@@ -458,7 +458,7 @@ pub fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
             a: 1.0,
         },
     ));
-    if plan.planner == "min-rearrange" {
+    if plan.planner == PlannerKind::MinRearrange {
         let pts: Vec<Point2<f64>> = scene.indices().map(|i| scene.centre(i)).collect();
         let graph = DelaunayGraph::new(&pts);
         let mut seg = Vec::with_capacity(2 * graph.num_edges());

@@ -18,14 +18,47 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
+/// The recording's topics; each has one channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Topic {
+    /// The world state (`foxglove.SceneUpdate`).
+    Scene,
+    /// The plan drawing (`foxglove.SceneUpdate`).
+    Plan,
+    /// The event log (`foxglove.Log`).
+    Events,
+    /// The running metrics (JSON).
+    Metrics,
+}
+
+impl Topic {
+    /// Every topic, in channel order.
+    pub const ALL: [Topic; 4] = [Topic::Scene, Topic::Plan, Topic::Events, Topic::Metrics];
+
+    /// The topic name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Topic::Scene => "/scene",
+            Topic::Plan => "/plan",
+            Topic::Events => "/events",
+            Topic::Metrics => "/metrics",
+        }
+    }
+
+    /// Position in [`Topic::ALL`] (indexes per-topic arrays).
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// Topic of the world state.
-pub const TOPIC_SCENE: &str = "/scene";
+pub const TOPIC_SCENE: &str = Topic::Scene.name();
 /// Topic of the plan drawing.
-pub const TOPIC_PLAN: &str = "/plan";
+pub const TOPIC_PLAN: &str = Topic::Plan.name();
 /// Topic of the event log.
-pub const TOPIC_EVENTS: &str = "/events";
+pub const TOPIC_EVENTS: &str = Topic::Events.name();
 /// Topic of the running metrics.
-pub const TOPIC_METRICS: &str = "/metrics";
+pub const TOPIC_METRICS: &str = Topic::Metrics.name();
 
 /// JSON Schema of the `/metrics` messages (JSON encoded; plottable as `/metrics.A` etc.).
 pub const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"}},"required":["t","A","B","A_plus_B"]}"#;
@@ -101,9 +134,8 @@ enum Cmd {
 
 /// One queued message.
 enum Queued {
-    /// Already encoded for topic `k` (an index into [`Sink::channels`]) at time `t`; its bytes end
-    /// at `end` in the batch's data.
-    Encoded { k: usize, t: f64, end: usize },
+    /// Already encoded for `topic` at time `t`; its bytes end at `end` in the batch's data.
+    Encoded { topic: Topic, t: f64, end: usize },
     /// A `/scene` frame, drawn and encoded by the writer thread.
     Scene(FrameDiff),
 }
@@ -126,7 +158,7 @@ const BATCH_MESSAGES: usize = 32;
 /// the `/scene` drawer with its encoding buffer.
 struct Sink {
     writer: mcap::Writer<BufWriter<File>>,
-    /// Channel ids of `/scene`, `/plan`, `/events`, `/metrics`, indexed by topic.
+    /// Channel ids, indexed by [`Topic::index`].
     channels: [u16; 4],
     seq: [u32; 4],
     drawer: SceneDrawer,
@@ -135,7 +167,8 @@ struct Sink {
 }
 
 impl Sink {
-    fn write(&mut self, k: usize, t: f64, data: &[u8]) -> Result<()> {
+    fn write(&mut self, topic: Topic, t: f64, data: &[u8]) -> Result<()> {
+        let k = topic.index();
         let header = MessageHeader {
             channel_id: self.channels[k],
             sequence: self.seq[k],
@@ -151,7 +184,7 @@ impl Sink {
         let mut buf = std::mem::take(&mut self.buf);
         buf.clear();
         self.drawer.encode(d, &mut buf);
-        let res = self.write(0, d.t, &buf);
+        let res = self.write(Topic::Scene, d.t, &buf);
         self.buf = buf;
         res
     }
@@ -167,8 +200,8 @@ impl Sink {
                         break;
                     }
                     self.first_error = match m {
-                        &Queued::Encoded { k, t, end } => {
-                            let r = self.write(k, t, &b.data[start..end]);
+                        &Queued::Encoded { topic, t, end } => {
+                            let r = self.write(topic, t, &b.data[start..end]);
                             start = end;
                             r.err()
                         }
@@ -238,12 +271,12 @@ struct Outbox {
 }
 
 impl Outbox {
-    /// Encode one message on topic `k` at time `t` into the batch with `encode`, which
+    /// Encode one message on `topic` at time `t` into the batch with `encode`, which
     /// appends the message's bytes; an error leaves the batch as it was and poisons the
     /// recorder.
     fn queue(
         &mut self,
-        k: usize,
+        topic: Topic,
         t: f64,
         encode: impl FnOnce(&mut Vec<u8>) -> std::result::Result<(), String>,
     ) {
@@ -257,7 +290,7 @@ impl Outbox {
             return;
         }
         self.batch.msgs.push(Queued::Encoded {
-            k,
+            topic,
             t,
             end: self.batch.data.len(),
         });
@@ -449,7 +482,7 @@ impl<'a> Recorder<'a> {
             path: path.to_path_buf(),
         };
         let up = plan_update(0.0, scene, plan);
-        r.write_msg(1, 0.0, &up, TOPIC_PLAN);
+        r.write_msg(Topic::Plan, 0.0, &up);
         r.write_metrics(0.0);
         if let Some(e) = r.out.error.take() {
             r.abort();
@@ -458,11 +491,11 @@ impl<'a> Recorder<'a> {
         Ok(r)
     }
 
-    fn write_msg<M: Encode>(&mut self, k: usize, t: f64, msg: &M, topic: &'static str) {
-        self.out.queue(k, t, |buf| {
+    fn write_msg<M: Encode>(&mut self, topic: Topic, t: f64, msg: &M) {
+        self.out.queue(topic, t, |buf| {
             buf.reserve(msg.encoded_len().unwrap_or(256));
             msg.encode(buf)
-                .map_err(|e| format!("cannot encode {topic}: {e}"))
+                .map_err(|e| format!("cannot encode {}: {e}", topic.name()))
         });
     }
 
@@ -473,7 +506,7 @@ impl<'a> Recorder<'a> {
             serde_json::Value::from(t),
             a + b
         );
-        self.out.queue(3, t, |buf| {
+        self.out.queue(Topic::Metrics, t, |buf| {
             buf.extend_from_slice(data.as_bytes());
             Ok(())
         });
@@ -566,14 +599,8 @@ impl Drop for Recorder<'_> {
 
 /// The plan as JSON (the same keys as `declutter plan --json`, without the timing).
 pub fn plan_json(scene: &Scene, plan: &Plan) -> String {
-    let v = serde_json::json!({
-        "planner": plan.planner,
-        "relocations": plan.relocation_ids(scene),
-        "path": plan.path.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
-        "hops": plan.hops,
-        "path_length": plan.path_length,
-        "predicted_collisions": plan.predicted_collisions.iter().map(|&i| scene.id(i)).collect::<Vec<_>>(),
-    });
+    // Through a `Value`, so the keys come out in the map's order, as they always have.
+    let v = serde_json::to_value(plan.named(scene)).expect("plan serializes");
     serde_json::to_string_pretty(&v).expect("plan serializes")
 }
 
@@ -600,37 +627,41 @@ impl Observer for Recorder<'_> {
     fn on_event(&mut self, e: &Event) {
         // The values just before the event, then after it: the Plot shows clean steps.
         self.write_metrics(e.t);
+        let id = |o: &declutter_geom::ObjIdx| self.scene.id(*o);
         let (level, text) = match &e.kind {
-            EventKind::Grasp { id } => (log::Level::Info, format!("grasp {id}")),
-            EventKind::Release { id } => {
-                if self.scene.find(id) != Some(self.scene.target()) {
+            EventKind::Grasp { object } => (log::Level::Info, format!("grasp {}", id(object))),
+            EventKind::Release { object } => {
+                let text = format!("release {} into the bin", id(object));
+                if *object != self.scene.target() {
                     self.relocated += 1;
                 }
-                (log::Level::Info, format!("release {id} into the bin"))
+                (log::Level::Info, text)
             }
-            EventKind::Collision { id, displacement } => {
-                self.collisions += 1;
-                if let Some(i) = self.scene.find(id) {
-                    if self.roles[i.index()] == Role::Kept {
-                        self.roles[i.index()] = Role::Disturbed;
+            EventKind::Collision {
+                object,
+                displacement,
+            } => {
+                let text = match displacement {
+                    Some(d) => {
+                        format!("collision with {}: displaced {:.1} mm", id(object), d * 1e3)
                     }
+                    None => format!("collision with {}: pushed off the table", id(object)),
+                };
+                self.collisions += 1;
+                if self.roles[object.index()] == Role::Kept {
+                    self.roles[object.index()] = Role::Disturbed;
                 }
-                (
-                    log::Level::Warning,
-                    format!(
-                        "collision with {id}: displaced {:.1} mm",
-                        displacement * 1e3
-                    ),
-                )
+                (log::Level::Warning, text)
             }
-            EventKind::PushedOff { id } => {
-                (log::Level::Warning, format!("{id} pushed off the table"))
-            }
+            EventKind::PushedOff { object } => (
+                log::Level::Warning,
+                format!("{} pushed off the table", id(object)),
+            ),
             EventKind::Success => (
                 log::Level::Info,
                 "success: the target is in the bin".to_string(),
             ),
-            EventKind::Failure { reason } => (log::Level::Error, format!("failure: {reason}")),
+            EventKind::Failure { failure } => (log::Level::Error, format!("failure: {failure}")),
         };
         let msg = Log {
             timestamp: Some(stamp(e.t)),
@@ -640,7 +671,7 @@ impl Observer for Recorder<'_> {
             file: String::new(),
             line: 0,
         };
-        self.write_msg(2, e.t, &msg, TOPIC_EVENTS);
+        self.write_msg(Topic::Events, e.t, &msg);
         self.write_metrics(e.t);
     }
 }

@@ -1,50 +1,53 @@
 //! What an episode produces: events, metrics and a determinism digest.
 
+use crate::failure::Failure;
+use declutter_geom::{ObjIdx, Scene};
+use declutter_plan::PlannerKind;
 use serde::Serialize;
 
-/// Something that happened during an episode.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+/// Something that happened during an episode. Objects are scene indices; [`Episode::named`]
+/// gives the form with ids that `run --json` prints.
+#[derive(Debug, Clone, PartialEq)]
 pub enum EventKind {
     /// The gripper grasped an object.
     Grasp {
-        /// Object id.
-        id: String,
+        /// The object.
+        object: ObjIdx,
     },
     /// An object was released into the bin.
     Release {
-        /// Object id.
-        id: String,
+        /// The object.
+        object: ObjIdx,
     },
     /// A contact episode between the gripper (or the object it carries) and another object
     /// displaced that object by more than the collision threshold.
     Collision {
-        /// Object id.
-        id: String,
-        /// Displacement between the contact's start and end, metres.
-        displacement: f64,
+        /// The object.
+        object: ObjIdx,
+        /// Displacement between the contact's start and end, metres; `None` when the
+        /// contact pushed the object off the table.
+        displacement: Option<f64>,
     },
     /// An object was pushed off the table.
     PushedOff {
-        /// Object id.
-        id: String,
+        /// The object.
+        object: ObjIdx,
     },
     /// The target is in the bin.
     Success,
     /// The episode failed.
     Failure {
         /// Why.
-        reason: String,
+        failure: Failure,
     },
 }
 
 /// A timestamped event.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     /// Simulated time, s.
     pub t: f64,
     /// What happened.
-    #[serde(flatten)]
     pub kind: EventKind,
 }
 
@@ -52,7 +55,7 @@ pub struct Event {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
     /// The planner whose plan was executed.
-    pub planner: String,
+    pub planner: PlannerKind,
     /// A: obstacles relocated (the target not counted).
     pub relocated: usize,
     /// B: collisions that moved an object (see [`EventKind::Collision`]).
@@ -69,8 +72,8 @@ pub struct Metrics {
     pub travel: f64,
     /// Whether the target reached the bin.
     pub success: bool,
-    /// Why the episode failed, if it did.
-    pub failure: Option<String>,
+    /// Why the episode failed, if it did (serialized as its one-line text).
+    pub failure: Option<Failure>,
     /// Physics steps taken.
     pub steps: u64,
     /// FNV-1a digest of the final state (every pose's bits) and the metrics, as hex.
@@ -78,7 +81,7 @@ pub struct Metrics {
 }
 
 /// Everything an episode produced.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Episode {
     /// The metrics.
     pub metrics: Metrics,
@@ -86,9 +89,86 @@ pub struct Episode {
     pub events: Vec<Event>,
 }
 
+impl Episode {
+    /// The episode with object ids resolved in `scene`, for JSON: `{metrics, events}` with
+    /// each event `{t, kind, id, ...}`.
+    pub fn named<'a>(&'a self, scene: &'a Scene) -> NamedEpisode<'a> {
+        NamedEpisode {
+            metrics: &self.metrics,
+            events: self
+                .events
+                .iter()
+                .map(|e| NamedEvent::new(e, scene))
+                .collect(),
+        }
+    }
+}
+
+/// [`Episode`] with ids instead of indices (see [`Episode::named`]).
+#[derive(Debug, Serialize)]
+pub struct NamedEpisode<'a> {
+    metrics: &'a Metrics,
+    events: Vec<NamedEvent<'a>>,
+}
+
+#[derive(Debug, Serialize)]
+struct NamedEvent<'a> {
+    t: f64,
+    #[serde(flatten)]
+    kind: NamedKind<'a>,
+}
+
+#[derive(Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum NamedKind<'a> {
+    Grasp {
+        id: &'a str,
+    },
+    Release {
+        id: &'a str,
+    },
+    Collision {
+        id: &'a str,
+        displacement: Option<f64>,
+    },
+    PushedOff {
+        id: &'a str,
+    },
+    Success,
+    Failure {
+        reason: &'a Failure,
+    },
+}
+
+impl<'a> NamedEvent<'a> {
+    fn new(e: &'a Event, scene: &'a Scene) -> Self {
+        let kind = match &e.kind {
+            EventKind::Grasp { object } => NamedKind::Grasp {
+                id: scene.id(*object),
+            },
+            EventKind::Release { object } => NamedKind::Release {
+                id: scene.id(*object),
+            },
+            EventKind::Collision {
+                object,
+                displacement,
+            } => NamedKind::Collision {
+                id: scene.id(*object),
+                displacement: *displacement,
+            },
+            EventKind::PushedOff { object } => NamedKind::PushedOff {
+                id: scene.id(*object),
+            },
+            EventKind::Success => NamedKind::Success,
+            EventKind::Failure { failure } => NamedKind::Failure { reason: failure },
+        };
+        NamedEvent { t: e.t, kind }
+    }
+}
+
 /// 64-bit FNV-1a.
 #[derive(Debug, Clone, Copy)]
-pub struct Fnv(u64);
+pub(crate) struct Fnv(u64);
 
 impl Default for Fnv {
     fn default() -> Self {
@@ -98,7 +178,7 @@ impl Default for Fnv {
 
 impl Fnv {
     /// Feed bytes.
-    pub fn bytes(&mut self, b: &[u8]) {
+    pub(crate) fn bytes(&mut self, b: &[u8]) {
         for &x in b {
             self.0 ^= u64::from(x);
             self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
@@ -106,17 +186,17 @@ impl Fnv {
     }
 
     /// Feed a u64 (little endian).
-    pub fn u64(&mut self, v: u64) {
+    pub(crate) fn u64(&mut self, v: u64) {
         self.bytes(&v.to_le_bytes());
     }
 
     /// Feed an f64's bit pattern.
-    pub fn f64(&mut self, v: f64) {
+    pub(crate) fn f64(&mut self, v: f64) {
         self.u64(v.to_bits());
     }
 
     /// The digest.
-    pub fn finish(self) -> u64 {
+    pub(crate) fn finish(self) -> u64 {
         self.0
     }
 }

@@ -12,9 +12,11 @@
 
 use crate::config::SimConfig;
 use crate::episode::{Episode, Event, EventKind, Fnv, Metrics};
+use crate::failure::{Failure, Phase};
+use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
 use crate::world::TableWorld;
-use declutter_geom::{ObjIdx, Scene, Side};
+use declutter_geom::{ObjIdx, Scene};
 use declutter_plan::Plan;
 use nalgebra::{Point2, Vector2};
 
@@ -32,102 +34,232 @@ pub struct NoObserver;
 
 impl Observer for NoObserver {}
 
-/// Where relocated objects go: `bin_offset` beyond `home`, away from the open side it faces.
-pub fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
-    let h = scene.home();
-    let (w, d) = (scene.width(), scene.depth());
-    let beyond = [
-        (Side::Bottom, h.y < 0.0),
-        (Side::Right, h.x > w),
-        (Side::Top, h.y > d),
-        (Side::Left, h.x < 0.0),
-    ];
-    let side = beyond
-        .iter()
-        .find(|(s, b)| *b && scene.is_open(*s))
-        .map_or(Side::Bottom, |x| x.0);
-    let n = match side {
-        Side::Bottom => Vector2::new(0.0, -1.0),
-        Side::Right => Vector2::new(1.0, 0.0),
-        Side::Top => Vector2::new(0.0, 1.0),
-        Side::Left => Vector2::new(-1.0, 0.0),
-    };
-    h + n * cfg.bin_offset
-}
+/// Most straight corrective moves after an approach, closing in on an object that moved.
+const CORRECTIONS: usize = 3;
 
-/// The prefix of `path` up to the first point where a disc of radius `reach` around it
-/// touches `c`; if the path never gets that close, the prefix to its closest point and then
-/// straight to contact.
-pub fn approach_path(path: &[Point2<f64>], c: Point2<f64>, reach: f64) -> Vec<Point2<f64>> {
-    let mut out = vec![path[0]];
-    if (path[0] - c).norm() <= reach {
-        return out;
-    }
-    for w in path.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let d = b - a;
-        let f = a - c;
-        let (aa, bb, cc) = (
-            d.norm_squared(),
-            f.dot(&d),
-            f.norm_squared() - reach * reach,
-        );
-        let disc = bb * bb - aa * cc;
-        if aa > 0.0 && disc >= 0.0 {
-            let t = (-bb - disc.sqrt()) / aa;
-            if (0.0..=1.0).contains(&t) {
-                out.push(a + d * t);
-                return out;
-            }
-        }
-        out.push(b);
-    }
-    // Never within reach: back up to the closest point, then go straight in.
-    let mut best = (f64::INFINITY, 0usize, path[0]);
-    for (k, w) in path.windows(2).enumerate() {
-        let d = w[1] - w[0];
-        let t = if d.norm_squared() > 0.0 {
-            ((c - w[0]).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let q = w[0] + d * t;
-        let dist = (q - c).norm();
-        if dist < best.0 {
-            best = (dist, k, q);
-        }
-    }
-    let mut out: Vec<Point2<f64>> = path[..=best.1].to_vec();
-    out.push(best.2);
-    let v = best.2 - c;
-    let n = v.norm();
-    let contact = if n > 0.0 { c + v * (reach / n) } else { c };
-    out.push(contact);
-    out
-}
+/// How far (m) the gripper may stop short of an object and still grasp it.
+const GRASP_REACH: f64 = 0.01;
 
+/// Guard against dividing by a zero distance when closing in on an object.
+const MIN_DISTANCE: f64 = 1e-12;
+
+/// One episode in progress: the world, the clock and the accounting.
 struct Run<'a> {
     scene: &'a Scene,
+    plan: &'a Plan,
     cfg: &'a SimConfig,
+    obs: &'a mut dyn Observer,
     world: TableWorld,
+    bin: Point2<f64>,
     t: f64,
     steps: u64,
     travel: f64,
     events: Vec<Event>,
     /// Contact start positions, per object.
     contact: Vec<Option<Point2<f64>>>,
-    /// Objects that are neither collision partners now (being fetched or carried).
+    /// The object being fetched or carried (not a collision partner).
     busy: Option<ObjIdx>,
+    /// The carried object and its offset from the gripper.
     held: Option<(ObjIdx, Vector2<f64>)>,
+    relocated: usize,
     collisions: usize,
     disturbed: Vec<bool>,
     pushed_off: usize,
 }
 
-impl Run<'_> {
-    fn event(&mut self, kind: EventKind, obs: &mut dyn Observer) {
+/// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
+/// give the same [`Episode`], bit for bit.
+///
+/// For each relocation in order, then the target: [`approach`](Run::approach),
+/// [`grasp`](Run::grasp), [`carry_out`](Run::carry_out), [`release`](Run::release), and
+/// (unless it was the target) [`return_home`](Run::return_home). The first phase that
+/// fails ends the episode with a [`Failure`].
+pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Observer) -> Episode {
+    let mut run = Run::new(scene, plan, cfg, obs);
+    let outcome = run.retrieve_all();
+    run.finish(outcome)
+}
+
+impl<'a> Run<'a> {
+    fn new(
+        scene: &'a Scene,
+        plan: &'a Plan,
+        cfg: &'a SimConfig,
+        obs: &'a mut dyn Observer,
+    ) -> Self {
+        let n = scene.len();
+        Run {
+            scene,
+            plan,
+            cfg,
+            obs,
+            world: TableWorld::new(scene, cfg),
+            bin: bin_position(scene, cfg),
+            t: 0.0,
+            steps: 0,
+            travel: 0.0,
+            events: Vec::new(),
+            contact: vec![None; n],
+            busy: None,
+            held: None,
+            relocated: 0,
+            collisions: 0,
+            disturbed: vec![false; n],
+            pushed_off: 0,
+        }
+    }
+
+    /// Every relocation in order, then the target.
+    fn retrieve_all(&mut self) -> Result<(), Failure> {
+        let target = self.scene.target();
+        let order: Vec<ObjIdx> = self
+            .plan
+            .relocations
+            .iter()
+            .copied()
+            .chain([target])
+            .collect();
+        for o in order {
+            let approach = self.approach(o)?;
+            let c = self.grasp(o)?;
+            self.carry_out(o, c, &approach)?;
+            self.release(o)?;
+            if o == target {
+                self.event(EventKind::Success);
+                return Ok(());
+            }
+            self.relocated += 1;
+            self.return_home()?;
+        }
+        Ok(())
+    }
+
+    fn id(&self, o: ObjIdx) -> String {
+        self.scene.id(o).to_string()
+    }
+
+    fn time_limit(&self, phase: Phase, o: Option<ObjIdx>) -> Failure {
+        Failure::TimeLimit {
+            limit: self.cfg.time_limit,
+            phase,
+            id: o.map(|o| self.id(o)),
+        }
+    }
+
+    /// Move from `home` along the plan's path to contact with `o` at its current pose, then
+    /// close in on it if it was pushed meanwhile. Returns the path travelled.
+    fn approach(&mut self, o: ObjIdx) -> Result<Vec<Point2<f64>>, Failure> {
+        let c = (self.world.position(o)).ok_or_else(|| Failure::NotOnTable { id: self.id(o) })?;
+        self.busy = Some(o);
+        let reach = self.scene.gripper_radius() + self.world.radius(o);
+        let mut approach = approach_path(&self.plan.path, c, reach);
+        if !self.travel_along(approach.clone()) {
+            return Err(self.time_limit(Phase::Approach, Some(o)));
+        }
+        let lost = self.close_in(o, reach, &mut approach);
+        if self.over_time() {
+            return Err(self.time_limit(Phase::Approach, Some(o)));
+        }
+        let Some(c) = self.world.position(o).filter(|_| !lost) else {
+            return Err(Failure::FellOff {
+                id: self.id(o),
+                phase: Phase::Approach,
+            });
+        };
+        let gap = (c - self.world.gripper()).norm() - reach;
+        if gap > GRASP_REACH {
+            return Err(Failure::ShortOf {
+                id: self.id(o),
+                gap,
+            });
+        }
+        Ok(approach)
+    }
+
+    /// The object may have been pushed while the gripper came: close in on its current
+    /// pose (up to [`CORRECTIONS`] straight moves, each appended to `approach`) until they
+    /// touch. Returns whether the object left the table meanwhile.
+    fn close_in(&mut self, o: ObjIdx, reach: f64, approach: &mut Vec<Point2<f64>>) -> bool {
+        for _ in 0..CORRECTIONS {
+            let Some(c) = self.world.position(o) else {
+                return true;
+            };
+            let gp = self.world.gripper();
+            if (c - gp).norm() - reach <= self.cfg.contact_tolerance {
+                break;
+            }
+            let v = gp - c;
+            let contact = c + v * (reach / v.norm().max(MIN_DISTANCE));
+            approach.push(contact);
+            if !self.travel_along(vec![gp, contact]) {
+                break;
+            }
+        }
+        false
+    }
+
+    /// Dwell in contact for the grasp time, then attach `o`. Returns where it was grasped.
+    fn grasp(&mut self, o: ObjIdx) -> Result<Point2<f64>, Failure> {
+        if !self.dwell(self.cfg.grasp_time) {
+            return Err(self.time_limit(Phase::Grasp, Some(o)));
+        }
+        let Some(c) = self.world.position(o) else {
+            return Err(Failure::FellOff {
+                id: self.id(o),
+                phase: Phase::Grasp,
+            });
+        };
+        self.world.grasp(o);
+        self.held = Some((o, c - self.world.gripper()));
+        self.event(EventKind::Grasp { object: o });
+        Ok(c)
+    }
+
+    /// Carry `o` (grasped at `c`) back out along the reversed approach and on to the bin,
+    /// towed along the gripper's own path.
+    fn carry_out(
+        &mut self,
+        o: ObjIdx,
+        c: Point2<f64>,
+        approach: &[Point2<f64>],
+    ) -> Result<(), Failure> {
+        let mut out: Vec<Point2<f64>> = vec![self.world.gripper()];
+        out.extend(approach.iter().rev().skip(1));
+        out.push(self.bin);
+        let trail = Mover::new(
+            std::iter::once(c).chain(out.iter().copied()).collect(),
+            self.cfg.gripper_speed,
+            self.cfg.gripper_accel,
+        );
+        if !self.tow_along(out, Some(&trail)) {
+            return Err(self.time_limit(Phase::CarryOut, Some(o)));
+        }
+        Ok(())
+    }
+
+    /// Dwell at the bin for the release time, then drop `o` (it leaves the physics).
+    fn release(&mut self, o: ObjIdx) -> Result<(), Failure> {
+        if !self.dwell(self.cfg.release_time) {
+            return Err(self.time_limit(Phase::Release, Some(o)));
+        }
+        self.world.remove(o);
+        self.held = None;
+        self.busy = None;
+        self.event(EventKind::Release { object: o });
+        Ok(())
+    }
+
+    /// Go from the bin back to `home`.
+    fn return_home(&mut self) -> Result<(), Failure> {
+        if !self.travel_along(vec![self.bin, self.scene.home()]) {
+            return Err(self.time_limit(Phase::ReturnHome, None));
+        }
+        Ok(())
+    }
+
+    fn event(&mut self, kind: EventKind) {
         let e = Event { t: self.t, kind };
-        obs.on_event(&e);
+        self.obs.on_event(&e);
         self.events.push(e);
     }
 
@@ -136,7 +268,7 @@ impl Run<'_> {
     }
 
     /// One physics step with the gripper commanded to `p`.
-    fn step(&mut self, p: Point2<f64>, obs: &mut dyn Observer) {
+    fn step(&mut self, p: Point2<f64>) {
         let before = self.world.gripper();
         self.world.move_gripper(p);
         if let Some((h, off)) = self.held {
@@ -148,39 +280,31 @@ impl Run<'_> {
         self.travel += (self.world.gripper() - before).norm();
         for i in fell {
             self.pushed_off += 1;
-            let id = self.scene.id(i).to_string();
-            if let Some(start) = self.contact[i.index()].take() {
-                // Pushed off while in contact: the contact moved it far.
-                let _ = start;
-                self.count_collision(i, f64::INFINITY, obs);
+            if self.contact[i.index()].take().is_some() {
+                // Pushed off while in contact: the contact moved it without bound.
+                self.count_collision(i, None);
             }
-            self.event(EventKind::PushedOff { id }, obs);
+            self.event(EventKind::PushedOff { object: i });
         }
-        self.account(obs);
-        obs.on_step(self.t, &self.world);
+        self.account();
+        self.obs.on_step(self.t, &self.world);
     }
 
-    fn count_collision(&mut self, i: ObjIdx, displacement: f64, obs: &mut dyn Observer) {
-        if displacement > self.cfg.collision_threshold {
+    /// Count a contact that displaced `i` by `displacement` (`None`: off the table) if that
+    /// is more than the collision threshold.
+    fn count_collision(&mut self, i: ObjIdx, displacement: Option<f64>) {
+        if displacement.is_none_or(|d| d > self.cfg.collision_threshold) {
             self.collisions += 1;
             self.disturbed[i.index()] = true;
-            let id = self.scene.id(i).to_string();
-            self.event(
-                EventKind::Collision {
-                    id,
-                    displacement: if displacement.is_finite() {
-                        displacement
-                    } else {
-                        -1.0
-                    },
-                },
-                obs,
-            );
+            self.event(EventKind::Collision {
+                object: i,
+                displacement,
+            });
         }
     }
 
     /// Open and close contact episodes.
-    fn account(&mut self, obs: &mut dyn Observer) {
+    fn account(&mut self) {
         let g = self.world.gripper();
         let gr = self.world.gripper_radius();
         let held = self
@@ -202,7 +326,7 @@ impl Run<'_> {
                 (None, gap) if gap <= on => self.contact[k] = Some(p),
                 (Some(start), gap) if gap > off => {
                     self.contact[k] = None;
-                    self.count_collision(i, (p - start).norm(), obs);
+                    self.count_collision(i, Some((p - start).norm()));
                 }
                 _ => {}
             }
@@ -210,8 +334,8 @@ impl Run<'_> {
     }
 
     /// Move along `path`; `false` if the time limit ran out.
-    fn travel_along(&mut self, path: Vec<Point2<f64>>, obs: &mut dyn Observer) -> bool {
-        self.tow_along(path, None, obs)
+    fn travel_along(&mut self, path: Vec<Point2<f64>>) -> bool {
+        self.tow_along(path, None)
     }
 
     /// Move along `path` towing the held object along `trail`: when the gripper has
@@ -219,19 +343,14 @@ impl Run<'_> {
     /// at the object and runs through the gripper's start onto `path`. So the object goes
     /// exactly where the gripper went (the wrist turns the grasp into each new direction)
     /// instead of swinging wide at every corner at a fixed offset.
-    fn tow_along(
-        &mut self,
-        path: Vec<Point2<f64>>,
-        trail: Option<&Mover>,
-        obs: &mut dyn Observer,
-    ) -> bool {
+    fn tow_along(&mut self, path: Vec<Point2<f64>>, trail: Option<&Mover>) -> bool {
         let mut m = Mover::new(path, self.cfg.gripper_speed, self.cfg.gripper_accel);
         while !m.done() {
             let p = m.advance(self.cfg.dt);
             if let (Some(trail), Some((h, _))) = (trail, self.held) {
                 self.held = Some((h, trail.position_at(m.travelled()) - p));
             }
-            self.step(p, obs);
+            self.step(p);
             if self.over_time() {
                 return false;
             }
@@ -240,203 +359,77 @@ impl Run<'_> {
     }
 
     /// Stay put for `secs`; `false` if the time limit ran out.
-    fn dwell(&mut self, secs: f64, obs: &mut dyn Observer) -> bool {
+    fn dwell(&mut self, secs: f64) -> bool {
         let p = self.world.gripper();
         let n = (secs / self.cfg.dt).round() as u64;
         for _ in 0..n {
-            self.step(p, obs);
+            self.step(p);
             if self.over_time() {
                 return false;
             }
         }
         true
     }
-}
 
-/// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
-/// give the same [`Episode`], bit for bit.
-pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Observer) -> Episode {
-    let n = scene.len();
-    let mut run = Run {
-        scene,
-        cfg,
-        world: TableWorld::new(scene, cfg),
-        t: 0.0,
-        steps: 0,
-        travel: 0.0,
-        events: Vec::new(),
-        contact: vec![None; n],
-        busy: None,
-        held: None,
-        collisions: 0,
-        disturbed: vec![false; n],
-        pushed_off: 0,
-    };
-    let home = scene.home();
-    let bin = bin_position(scene, cfg);
-    let target = scene.target();
-    let mut order = plan.relocations.clone();
-    order.push(target);
-    let mut relocated = 0;
-    let mut failure: Option<String> = None;
-    let g = scene.gripper_radius();
-    for &o in &order {
-        let id = scene.id(o).to_string();
-        let Some(c) = run.world.position(o) else {
-            failure = Some(format!("object '{id}' is no longer on the table"));
-            break;
-        };
-        run.busy = Some(o);
-        let approach = approach_path(&plan.path, c, g + run.world.radius(o));
-        if !run.travel_along(approach.clone(), obs) {
-            failure = Some(format!(
-                "time limit of {} s reached while approaching '{id}'",
-                cfg.time_limit
-            ));
-            break;
-        }
-        // The object may have been pushed while the gripper came: close in on its current
-        // pose (up to three straight corrective moves) until they touch.
-        let reach = g + run.world.radius(o);
-        let mut approach = approach;
-        let mut lost = false;
-        for _ in 0..3 {
-            let Some(c) = run.world.position(o) else {
-                lost = true;
-                break;
-            };
-            let gp = run.world.gripper();
-            if (c - gp).norm() - reach <= cfg.contact_tolerance {
-                break;
-            }
-            let v = gp - c;
-            let contact = c + v * (reach / v.norm().max(1e-12));
-            approach.push(contact);
-            if !run.travel_along(vec![gp, contact], obs) {
-                break;
+    /// Close the contacts still open, log the failure if any, and measure the episode.
+    fn finish(mut self, outcome: Result<(), Failure>) -> Episode {
+        for k in 0..self.scene.len() {
+            let i = ObjIdx(k as u32);
+            if let (Some(start), Some(p)) = (self.contact[k], self.world.position(i)) {
+                self.contact[k] = None;
+                self.count_collision(i, Some((p - start).norm()));
             }
         }
-        if run.over_time() {
-            failure = Some(format!(
-                "time limit of {} s reached while approaching '{id}'",
-                cfg.time_limit
-            ));
-            break;
+        let failure = outcome.err();
+        if let Some(f) = &failure {
+            self.event(EventKind::Failure { failure: f.clone() });
         }
-        let Some(c) = run.world.position(o).filter(|_| !lost) else {
-            failure = Some(format!(
-                "object '{id}' fell off the table during the approach"
-            ));
-            break;
+        let success = failure.is_none();
+        let metrics = Metrics {
+            planner: self.plan.planner,
+            relocated: self.relocated,
+            collisions: self.collisions,
+            a_plus_b: self.relocated + self.collisions,
+            disturbed: self.disturbed.iter().filter(|&&d| d).count(),
+            pushed_off: self.pushed_off,
+            task_time: self.t,
+            travel: self.travel,
+            success,
+            failure,
+            steps: self.steps,
+            digest: format!("{:016x}", self.digest(success)),
         };
-        let gap = (c - run.world.gripper()).norm() - reach;
-        if gap > 0.01 {
-            failure = Some(format!(
-                "gripper cannot reach '{id}' (stopped {gap:.3} m short)"
-            ));
-            break;
-        }
-        if !run.dwell(cfg.grasp_time, obs) {
-            failure = Some(format!(
-                "time limit of {} s reached while grasping '{id}'",
-                cfg.time_limit
-            ));
-            break;
-        }
-        let Some(c) = run.world.position(o) else {
-            failure = Some(format!("object '{id}' fell off the table during the grasp"));
-            break;
-        };
-        run.world.grasp(o);
-        run.held = Some((o, c - run.world.gripper()));
-        run.event(EventKind::Grasp { id: id.clone() }, obs);
-        let mut out: Vec<Point2<f64>> = vec![run.world.gripper()];
-        out.extend(approach.iter().rev().skip(1));
-        out.push(bin);
-        let trail = Mover::new(
-            std::iter::once(c).chain(out.iter().copied()).collect(),
-            cfg.gripper_speed,
-            cfg.gripper_accel,
-        );
-        if !run.tow_along(out, Some(&trail), obs) || !run.dwell(cfg.release_time, obs) {
-            failure = Some(format!(
-                "time limit of {} s reached while carrying '{id}'",
-                cfg.time_limit
-            ));
-            break;
-        }
-        run.world.remove(o);
-        run.held = None;
-        run.busy = None;
-        run.event(EventKind::Release { id: id.clone() }, obs);
-        if o == target {
-            run.event(EventKind::Success, obs);
-            break;
-        }
-        relocated += 1;
-        if !run.travel_along(vec![bin, home], obs) {
-            failure = Some(format!(
-                "time limit of {} s reached returning home",
-                cfg.time_limit
-            ));
-            break;
+        Episode {
+            metrics,
+            events: self.events,
         }
     }
-    // Close contacts still open at the end.
-    for k in 0..n {
-        if let (Some(start), Some(p)) = (run.contact[k], run.world.position(ObjIdx(k as u32))) {
-            run.contact[k] = None;
-            run.count_collision(ObjIdx(k as u32), (p - start).norm(), obs);
-        }
-    }
-    if let Some(reason) = &failure {
-        run.event(
-            EventKind::Failure {
-                reason: reason.clone(),
-            },
-            obs,
-        );
-    }
-    let success = failure.is_none();
-    let mut h = Fnv::default();
-    for i in scene.indices() {
-        match run.world.pose(i) {
-            Some((p, a)) => {
-                h.u64(1);
-                h.f64(p.x);
-                h.f64(p.y);
-                h.f64(a);
+
+    /// FNV-1a of every final pose's bits and the counts.
+    fn digest(&self, success: bool) -> u64 {
+        let mut h = Fnv::default();
+        for i in self.scene.indices() {
+            match self.world.pose(i) {
+                Some((p, a)) => {
+                    h.u64(1);
+                    h.f64(p.x);
+                    h.f64(p.y);
+                    h.f64(a);
+                }
+                None => h.u64(0),
             }
-            None => h.u64(0),
         }
-    }
-    for v in [
-        relocated as u64,
-        run.collisions as u64,
-        run.pushed_off as u64,
-        run.steps,
-        u64::from(success),
-    ] {
-        h.u64(v);
-    }
-    h.f64(run.t);
-    h.f64(run.travel);
-    let metrics = Metrics {
-        planner: plan.planner.to_string(),
-        relocated,
-        collisions: run.collisions,
-        a_plus_b: relocated + run.collisions,
-        disturbed: run.disturbed.iter().filter(|&&d| d).count(),
-        pushed_off: run.pushed_off,
-        task_time: run.t,
-        travel: run.travel,
-        success,
-        failure,
-        steps: run.steps,
-        digest: format!("{:016x}", h.finish()),
-    };
-    Episode {
-        metrics,
-        events: run.events,
+        for v in [
+            self.relocated as u64,
+            self.collisions as u64,
+            self.pushed_off as u64,
+            self.steps,
+            u64::from(success),
+        ] {
+            h.u64(v);
+        }
+        h.f64(self.t);
+        h.f64(self.travel);
+        h.finish()
     }
 }

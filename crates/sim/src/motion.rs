@@ -5,7 +5,7 @@ use nalgebra::Point2;
 
 /// Progress along a polyline.
 #[derive(Debug, Clone)]
-pub struct Mover {
+pub(crate) struct Mover {
     pts: Vec<Point2<f64>>,
     cum: Vec<f64>,
     s: f64,
@@ -16,7 +16,7 @@ pub struct Mover {
 
 impl Mover {
     /// Start at rest at the first point of `pts` (at least one point).
-    pub fn new(pts: Vec<Point2<f64>>, vmax: f64, amax: f64) -> Mover {
+    pub(crate) fn new(pts: Vec<Point2<f64>>, vmax: f64, amax: f64) -> Mover {
         let mut cum = Vec::with_capacity(pts.len());
         let mut acc = 0.0;
         for (k, p) in pts.iter().enumerate() {
@@ -36,17 +36,17 @@ impl Mover {
     }
 
     /// Total length.
-    pub fn length(&self) -> f64 {
+    pub(crate) fn length(&self) -> f64 {
         *self.cum.last().unwrap_or(&0.0)
     }
 
     /// Whether the end has been reached.
-    pub fn done(&self) -> bool {
+    pub(crate) fn done(&self) -> bool {
         self.s >= self.length()
     }
 
     /// Advance by one time step and return the new position.
-    pub fn advance(&mut self, dt: f64) -> Point2<f64> {
+    pub(crate) fn advance(&mut self, dt: f64) -> Point2<f64> {
         let rest = (self.length() - self.s).max(0.0);
         let v = self
             .vmax
@@ -60,17 +60,17 @@ impl Mover {
     }
 
     /// The arc length travelled so far.
-    pub fn travelled(&self) -> f64 {
+    pub(crate) fn travelled(&self) -> f64 {
         self.s
     }
 
     /// Position at the current arc length.
-    pub fn position(&self) -> Point2<f64> {
+    pub(crate) fn position(&self) -> Point2<f64> {
         self.position_at(self.s)
     }
 
     /// Position at arc length `s` (clamped to the polyline).
-    pub fn position_at(&self, s: f64) -> Point2<f64> {
+    pub(crate) fn position_at(&self, s: f64) -> Point2<f64> {
         let k = self.cum.partition_point(|&c| c <= s);
         if k == 0 {
             return self.pts[0];

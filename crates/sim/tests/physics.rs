@@ -161,7 +161,6 @@ type Carried = (Vec<nalgebra::Point2<f64>>, Vec<nalgebra::Point2<f64>>);
 
 /// Records every carry.
 struct Tow {
-    ids: Vec<String>,
     held: Option<ObjIdx>,
     carries: Vec<Carried>,
 }
@@ -177,9 +176,8 @@ impl Observer for Tow {
     }
     fn on_event(&mut self, e: &Event) {
         match &e.kind {
-            EventKind::Grasp { id } => {
-                let k = self.ids.iter().position(|x| x == id).expect("known id");
-                self.held = Some(ObjIdx(k as u32));
+            EventKind::Grasp { object } => {
+                self.held = Some(*object);
                 self.carries.push((Vec::new(), Vec::new()));
             }
             EventKind::Release { .. } => self.held = None,
@@ -213,7 +211,6 @@ fn a_carried_object_is_towed_along_the_grippers_own_path() {
     let s = Scene::from_json(&text).unwrap();
     let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
     let mut obs = Tow {
-        ids: s.indices().map(|i| s.id(i).to_string()).collect(),
         held: None,
         carries: Vec::new(),
     };

@@ -1,0 +1,159 @@
+//! Why an episode failed, as a type: what the executor returns with `?` from each phase.
+
+use std::fmt;
+
+/// A phase of one retrieval (approach, grasp, carry out, release, return home).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Phase {
+    /// Moving from `home` to contact with the object.
+    Approach,
+    /// Dwelling in contact before attaching the object.
+    Grasp,
+    /// Carrying the object out and on to the bin.
+    CarryOut,
+    /// Dwelling at the bin before dropping the object.
+    Release,
+    /// Going from the bin back to `home`.
+    ReturnHome,
+}
+
+/// Why an episode ended without the target in the bin.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// The time limit ran out in `phase` (while handling object `id`, except returning
+    /// home).
+    TimeLimit {
+        /// The limit, s.
+        limit: f64,
+        /// Where it ran out.
+        phase: Phase,
+        /// The object being handled (`None` returning home).
+        id: Option<String>,
+    },
+    /// The object's turn came but it is no longer on the table (pushed off earlier).
+    NotOnTable {
+        /// The object.
+        id: String,
+    },
+    /// The object fell off the table during `phase` (the approach or the grasp).
+    FellOff {
+        /// The object.
+        id: String,
+        /// When.
+        phase: Phase,
+    },
+    /// After the approach and its corrections the gripper is still `gap` short of the
+    /// object (it pushed the object ahead of it).
+    ShortOf {
+        /// The object.
+        id: String,
+        /// Remaining distance between the gripper's and the object's discs, m.
+        gap: f64,
+    },
+}
+
+impl Failure {
+    /// A short machine-readable name of the kind: `time_limit`, `not_on_table`,
+    /// `fell_off`, `short_of`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Failure::TimeLimit { .. } => "time_limit",
+            Failure::NotOnTable { .. } => "not_on_table",
+            Failure::FellOff { .. } => "fell_off",
+            Failure::ShortOf { .. } => "short_of",
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::TimeLimit { limit, phase, id } => {
+                write!(f, "time limit of {limit} s reached ")?;
+                let id = id.as_deref().unwrap_or("");
+                match phase {
+                    Phase::Approach => write!(f, "while approaching '{id}'"),
+                    Phase::Grasp => write!(f, "while grasping '{id}'"),
+                    // The release dwell is reported as part of carrying the object.
+                    Phase::CarryOut | Phase::Release => write!(f, "while carrying '{id}'"),
+                    Phase::ReturnHome => write!(f, "returning home"),
+                }
+            }
+            Failure::NotOnTable { id } => write!(f, "object '{id}' is no longer on the table"),
+            Failure::FellOff { id, phase } => {
+                let during = match phase {
+                    Phase::Grasp => "grasp",
+                    _ => "approach",
+                };
+                write!(f, "object '{id}' fell off the table during the {during}")
+            }
+            Failure::ShortOf { id, gap } => {
+                write!(f, "gripper cannot reach '{id}' (stopped {gap:.3} m short)")
+            }
+        }
+    }
+}
+
+impl serde::Serialize for Failure {
+    /// As its one-line text (the form `run --json` has always printed).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texts_are_the_documented_ones() {
+        let id = || "o1".to_string();
+        let cases = [
+            (
+                Failure::TimeLimit {
+                    limit: 900.0,
+                    phase: Phase::Approach,
+                    id: Some(id()),
+                },
+                "time limit of 900 s reached while approaching 'o1'",
+            ),
+            (
+                Failure::TimeLimit {
+                    limit: 900.0,
+                    phase: Phase::Release,
+                    id: Some(id()),
+                },
+                "time limit of 900 s reached while carrying 'o1'",
+            ),
+            (
+                Failure::TimeLimit {
+                    limit: 12.5,
+                    phase: Phase::ReturnHome,
+                    id: None,
+                },
+                "time limit of 12.5 s reached returning home",
+            ),
+            (
+                Failure::NotOnTable { id: id() },
+                "object 'o1' is no longer on the table",
+            ),
+            (
+                Failure::FellOff {
+                    id: id(),
+                    phase: Phase::Grasp,
+                },
+                "object 'o1' fell off the table during the grasp",
+            ),
+            (
+                Failure::ShortOf {
+                    id: id(),
+                    gap: 0.0174,
+                },
+                "gripper cannot reach 'o1' (stopped 0.017 m short)",
+            ),
+        ];
+        for (f, text) in cases {
+            assert_eq!(f.to_string(), text);
+        }
+    }
+}
