@@ -41,7 +41,7 @@ pub use generate::{generate, GenParams};
 pub use grid::SpatialGrid;
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{route_to_disc, route_to_disc_in, Route};
-pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
+pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};
 pub use tol::INTERIOR_TOL;
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.

@@ -13,6 +13,9 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fmt;
 
+/// Thickness (m) of the wall along a closed side, in the simulator and in recordings.
+pub const WALL_THICKNESS: f64 = 0.05;
+
 /// A side of the rectangular table.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema,

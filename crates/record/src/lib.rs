@@ -21,11 +21,13 @@
 //!
 //! Cargo features: none.
 
+mod atomic;
 mod error;
 mod messages;
 mod recorder;
 mod summary;
 
+pub use atomic::{write_atomic, AtomicFile};
 pub use error::{Error, Result};
 pub use messages::{
     initial_roles, plan_update, FrameDiff, Moved, Role, SceneDrawer, SceneTracker, FRAME,

@@ -1,6 +1,6 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
-use declutter_geom::{DelaunayGraph, Scene, Side};
+use declutter_geom::{DelaunayGraph, Scene, Side, WALL_THICKNESS};
 use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
@@ -144,12 +144,8 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
         if scene.is_open(s) {
             continue;
         }
-        let (c, sx, sy) = match s {
-            Side::Bottom => (Point2::new(w / 2.0, -0.025), w + 0.1, 0.05),
-            Side::Top => (Point2::new(w / 2.0, d + 0.025), w + 0.1, 0.05),
-            Side::Left => (Point2::new(-0.025, d / 2.0), 0.05, d + 0.1),
-            Side::Right => (Point2::new(w + 0.025, d / 2.0), 0.05, d + 0.1),
-        };
+        let (c, half) = s.wall_box(w, d, WALL_THICKNESS);
+        let (sx, sy) = (2.0 * half.x, 2.0 * half.y);
         table.cubes.push(CubePrimitive {
             pose: Some(pose(c, 0.05, 0.0)),
             size: Some(Vector3 {

@@ -1,5 +1,6 @@
 //! The MCAP recorder: an [`Observer`] of one episode that writes one file.
 
+use crate::atomic::{io, AtomicFile};
 use crate::error::{Error, Result};
 use crate::messages::{
     initial_roles, nanos, plan_update, stamp, FrameDiff, Role, SceneDrawer, SceneTracker,
@@ -117,8 +118,8 @@ pub struct Recorder<'a> {
     relocated: usize,
     collisions: usize,
     last_t: f64,
-    tmp: PathBuf,
-    path: PathBuf,
+    /// The file being written; `None` once committed or discarded.
+    file: Option<AtomicFile>,
 }
 
 /// What the writer thread is asked to do.
@@ -360,14 +361,6 @@ impl Outbox {
 /// Batches queued for the writer thread before the simulation waits for it.
 const QUEUE: usize = 64;
 
-fn io<'p>(action: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> Error + 'p {
-    move |source| Error::Io {
-        action,
-        path: path.display().to_string(),
-        source,
-    }
-}
-
 impl<'a> Recorder<'a> {
     /// Start a recording of `plan` executed on `scene` with `cfg`, to be written at `path`.
     ///
@@ -381,16 +374,8 @@ impl<'a> Recorder<'a> {
         cfg: &'a SimConfig,
         opts: RecordOptions,
     ) -> Result<Recorder<'a>> {
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "recording.mcap".into());
-        let tmp = dir.join(format!(".{name}.partial-{}", std::process::id()));
-        let file = File::create(&tmp).map_err(io("create", path))?;
+        let atomic = AtomicFile::create(path)?;
+        let file = atomic.try_clone_file()?;
         let opened = (|| -> Result<Sink> {
             let mut w = WriteOptions::new()
                 .compression(Some(mcap::Compression::Zstd))
@@ -443,20 +428,14 @@ impl<'a> Recorder<'a> {
         })();
         let sink = match opened {
             Ok(sink) => sink,
-            Err(e) => {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(e);
-            }
+            Err(e) => return Err(e),
         };
         let sink = if opts.writer_thread {
             let (tx, rx) = sync_channel(QUEUE);
             let thread = std::thread::Builder::new()
                 .name("declutter-record".into())
                 .spawn(move || sink.run(rx))
-                .map_err(|e| {
-                    let _ = std::fs::remove_file(&tmp);
-                    io("start a writer thread for", path)(e)
-                })?;
+                .map_err(io("start a writer thread for", path))?;
             SinkHandle::Thread { tx, thread }
         } else {
             SinkHandle::Inline(Box::new(sink))
@@ -478,8 +457,7 @@ impl<'a> Recorder<'a> {
             relocated: 0,
             collisions: 0,
             last_t: 0.0,
-            tmp,
-            path: path.to_path_buf(),
+            file: Some(atomic),
         };
         let up = plan_update(0.0, scene, plan);
         r.write_msg(Topic::Plan, 0.0, &up);
@@ -517,7 +495,9 @@ impl<'a> Recorder<'a> {
         if self.out.sink.is_some() {
             let _ = self.out.close(None);
         }
-        let _ = std::fs::remove_file(&self.tmp);
+        if let Some(f) = self.file.take() {
+            f.discard();
+        }
     }
 
     /// Write the final metrics, metadata (planner, scene, seed, version, config) and
@@ -576,15 +556,17 @@ impl<'a> Recorder<'a> {
             };
             self.out.close(Some(finish))
         })();
-        if let Err(e) = res {
-            let _ = std::fs::remove_file(&self.tmp);
-            return Err(e);
+        let file = self
+            .file
+            .take()
+            .expect("a recording in progress has its file");
+        match res {
+            Ok(()) => file.commit(),
+            Err(e) => {
+                file.discard();
+                Err(e)
+            }
         }
-        if let Err(e) = std::fs::rename(&self.tmp, &self.path) {
-            let _ = std::fs::remove_file(&self.tmp);
-            return Err(io("write", &self.path)(e));
-        }
-        Ok(self.path.clone())
     }
 }
 

@@ -10,7 +10,7 @@
 
 use crate::config::SimConfig;
 use crate::convert::{from_rapier, real, to_rapier};
-use declutter_geom::{ObjIdx, Scene, Side};
+use declutter_geom::{ObjIdx, Scene, Side, WALL_THICKNESS};
 use nalgebra::Point2;
 use rapier2d::prelude::*;
 
@@ -26,9 +26,6 @@ pub struct TableWorld {
     mu_g: f64,
 }
 
-/// Wall thickness, metres.
-const WALL: f64 = 0.05;
-
 impl TableWorld {
     /// Build the world of `scene` with the gripper at `home`.
     pub fn new(scene: &Scene, cfg: &SimConfig) -> TableWorld {
@@ -40,28 +37,8 @@ impl TableWorld {
             if scene.is_open(side) {
                 continue;
             }
-            let (c, hx, hy) = match side {
-                Side::Bottom => (
-                    Point2::new(w / 2.0, -WALL / 2.0),
-                    w / 2.0 + WALL,
-                    WALL / 2.0,
-                ),
-                Side::Top => (
-                    Point2::new(w / 2.0, d + WALL / 2.0),
-                    w / 2.0 + WALL,
-                    WALL / 2.0,
-                ),
-                Side::Left => (
-                    Point2::new(-WALL / 2.0, d / 2.0),
-                    WALL / 2.0,
-                    d / 2.0 + WALL,
-                ),
-                Side::Right => (
-                    Point2::new(w + WALL / 2.0, d / 2.0),
-                    WALL / 2.0,
-                    d / 2.0 + WALL,
-                ),
-            };
+            let (c, half) = side.wall_box(w, d, WALL_THICKNESS);
+            let (hx, hy) = (half.x, half.y);
             let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();
             let col = ColliderBuilder::cuboid(real(hx), real(hy))
                 .friction(real(cfg.contact_friction))
