@@ -2,6 +2,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
+use common::tmpdir;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -23,18 +26,11 @@ fn stderr(o: &Output) -> String {
 }
 
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    common::root()
 }
 
 fn scene(name: &str) -> String {
-    root().join("scenes").join(name).display().to_string()
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("declutter-cli-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scene_path(name).display().to_string()
 }
 
 fn base_scene() -> Value {

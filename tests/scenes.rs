@@ -5,16 +5,10 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter::geom::Scene;
-use declutter::plan::{Planner, PlannerKind};
-use std::path::PathBuf;
+mod common;
 
-fn load(name: &str) -> Scene {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name);
-    Scene::from_path(&p).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
+use common::{committed_scene_files, load_scene as load};
+use declutter::plan::{Planner, PlannerKind};
 
 /// (scene, min-rearrange relocations, baseline relocations)
 const EXPECTED: &[(&str, &[&str], &[&str])] = &[
@@ -66,13 +60,7 @@ fn committed_scenes_plan_as_expected() {
 
 #[test]
 fn every_scene_file_is_listed_and_valid() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut files: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".json") && n != "scene.schema.json")
-        .collect();
-    files.sort();
+    let files = committed_scene_files();
     let mut listed: Vec<String> = EXPECTED.iter().map(|e| e.0.to_string()).collect();
     listed.sort();
     assert_eq!(

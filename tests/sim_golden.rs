@@ -8,26 +8,23 @@
 //! DECLUTTER_BLESS=1 cargo test --test sim_golden
 //! ```
 
+mod common;
+
+use common::{committed_scene_files, load_scene};
 use declutter::geom::{generate, GenParams, Scene};
 use declutter::plan::{Planner, PlannerKind};
 use declutter::sim::{run_episode, NoObserver, SimConfig};
-use std::path::PathBuf;
 
 const HEADER: &str = "scene\tplanner\tA\tB\ttask_time\tsuccess\tdigest";
 
 fn rows() -> Vec<String> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut scenes: Vec<(String, Scene)> = Vec::new();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("scenes"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json") && !p.ends_with("scene.schema.json"))
+    let mut scenes: Vec<(String, Scene)> = committed_scene_files()
+        .into_iter()
+        .map(|name| {
+            let s = load_scene(&name);
+            (name, s)
+        })
         .collect();
-    files.sort();
-    for f in files {
-        let name = f.file_name().unwrap().to_string_lossy().into_owned();
-        scenes.push((name, Scene::from_path(&f).unwrap()));
-    }
     for seed in 1..=20u64 {
         let doc = generate(&GenParams::paper(seed + 1000, 9)).unwrap();
         scenes.push((format!("gen:{}:9", seed + 1000), Scene::new(doc).unwrap()));
@@ -54,7 +51,7 @@ fn rows() -> Vec<String> {
 
 #[test]
 fn simulated_episodes_match_the_golden_table() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden/sim.tsv");
+    let path = common::root().join("tests/golden/sim.tsv");
     let got = rows();
     if std::env::var_os("DECLUTTER_BLESS").is_some() {
         let mut text = format!("{HEADER}\n");

@@ -212,7 +212,7 @@ impl CSpace {
     }
 }
 
-/// A [`CSpace`]'s discs in a [`SpatialGrid`]: [`CSpace::segment_hits`] in time proportional
+/// A [`CSpace`]'s discs in a uniform bucket grid: [`CSpace::segment_hits`] in time proportional
 /// to the segment's length rather than to the number of discs.
 #[derive(Debug, Clone)]
 pub struct DiscIndex<'a> {

@@ -8,7 +8,7 @@ use nalgebra::Point2;
 ///
 /// Queries report candidates in ascending index order per cell; callers do the exact test.
 #[derive(Debug, Clone)]
-pub struct SpatialGrid {
+pub(crate) struct SpatialGrid {
     min: Point2<f64>,
     cell: f64,
     nx: usize,
@@ -20,7 +20,7 @@ pub struct SpatialGrid {
 
 impl SpatialGrid {
     /// Build the grid over discs `(centres[i], radii[i])`.
-    pub fn new(centres: &[Point2<f64>], radii: &[f64]) -> SpatialGrid {
+    pub(crate) fn new(centres: &[Point2<f64>], radii: &[f64]) -> SpatialGrid {
         let n = centres.len();
         let mut min = Point2::new(f64::INFINITY, f64::INFINITY);
         let mut max = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -77,13 +77,18 @@ impl SpatialGrid {
     }
 
     /// The largest radius of the discs in the grid.
-    pub fn rmax(&self) -> f64 {
+    pub(crate) fn rmax(&self) -> f64 {
         self.rmax
     }
 
     /// Call `f(j)` for every disc whose centre lies in a cell meeting the box
     /// `[lo - rmax, hi + rmax]`: a superset of the discs that can meet the box.
-    pub fn for_each_in_box(&self, lo: Point2<f64>, hi: Point2<f64>, mut f: impl FnMut(usize)) {
+    pub(crate) fn for_each_in_box(
+        &self,
+        lo: Point2<f64>,
+        hi: Point2<f64>,
+        mut f: impl FnMut(usize),
+    ) {
         if self.cells.has_no_items() {
             return;
         }
@@ -104,7 +109,7 @@ impl SpatialGrid {
     /// Call `f(j)` for every disc whose centre lies in a cell within one cell of segment
     /// `a → b` (a superset of the discs that can meet the segment), row by row, until `f`
     /// returns `true`. Returns whether it did. Costs O(length / cell) cells, not the box.
-    pub fn any_near_segment(
+    pub(crate) fn any_near_segment(
         &self,
         a: Point2<f64>,
         b: Point2<f64>,
@@ -151,7 +156,7 @@ impl SpatialGrid {
 
     /// Call `f(i, j)` (i < j) for every pair whose discs, each grown by `grow`, may overlap.
     /// Each candidate pair is reported once; the exact test is the caller's.
-    pub fn for_each_overlapping_pair(
+    pub(crate) fn for_each_overlapping_pair(
         &self,
         centres: &[Point2<f64>],
         radii: &[f64],

@@ -38,7 +38,6 @@ pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams};
-pub use grid::SpatialGrid;
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};

@@ -14,8 +14,8 @@
 //! `log_time` is simulated time, so the same inputs give byte-identical files. A
 //! [`Recorder`] is a [`declutter_sim::Observer`]; the simulator never knows it is recorded.
 //!
-//! The simulating thread only finds what changed each frame ([`SceneTracker`]); one writer
-//! thread per recording draws the frames into kept entities ([`SceneDrawer`]), encodes them,
+//! The simulating thread only finds what changed each frame (`SceneTracker`); one writer
+//! thread per recording draws the frames into kept entities (`SceneDrawer`), encodes them,
 //! and does the MCAP framing and zstd compression, taking the messages in production order,
 //! so the bytes do not depend on scheduling.
 //!
@@ -29,9 +29,6 @@ mod summary;
 
 pub use atomic::{write_atomic, AtomicFile};
 pub use error::{Error, Result};
-pub use messages::{
-    initial_roles, plan_update, FrameDiff, Moved, Role, SceneDrawer, SceneTracker, FRAME,
-};
 pub use recorder::{
     plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS,
     TOPIC_PLAN, TOPIC_SCENE,

@@ -10,11 +10,11 @@ use foxglove::messages::{
 use nalgebra::Point2;
 
 /// The frame every entity is drawn in (x right, y away from the robot, z up).
-pub const FRAME: &str = "table";
+pub(crate) const FRAME: &str = "table";
 
 /// What an object is, for its colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
+pub(crate) enum Role {
     /// The target.
     Target,
     /// Planned for relocation and not yet relocated.
@@ -166,7 +166,7 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
 
 /// One object drawn anew in a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Moved {
+pub(crate) struct Moved {
     /// The object's index.
     pub index: u32,
     /// Its centre.
@@ -183,7 +183,7 @@ pub struct Moved {
 /// [`SceneDrawer`]. The split lets the simulating thread find the changes (cheap) and a
 /// writer thread draw and encode them.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct FrameDiff {
+pub(crate) struct FrameDiff {
     /// Simulated time, s.
     pub t: f64,
     /// Clear everything and draw the table and walls first.
@@ -205,7 +205,7 @@ pub struct FrameDiff {
 /// nothing at all when nothing changed (the gripper dwelling). Entities persist in the viewer
 /// until replaced, so replaying the frames in order reproduces the world at every frame.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SceneTracker {
+pub(crate) struct SceneTracker {
     shown: Vec<Option<(Point2<f64>, f64, Role)>>,
     gripper: Option<Point2<f64>>,
 }
@@ -280,7 +280,7 @@ impl SceneTracker {
 /// that changed, and [`SceneDrawer::encode`] writes the kept entities straight into the
 /// output buffer, so a frame costs no allocation.
 #[derive(Debug, Clone)]
-pub struct SceneDrawer {
+pub(crate) struct SceneDrawer {
     cspace_rings: bool,
     gripper_radius: f64,
     ids: Vec<String>,
@@ -429,7 +429,9 @@ impl SceneDrawer {
         }
     }
 
-    /// Frame `d` (already [drawn](SceneDrawer::draw)) as a message.
+    /// Frame `d` (already [drawn](SceneDrawer::draw)) as a message (the tests compare it
+    /// with the streamed encoding).
+    #[cfg(test)]
     pub fn message(&self, d: &FrameDiff) -> SceneUpdate {
         SceneUpdate {
             deletions: self.deletions(d).collect(),
@@ -440,7 +442,7 @@ impl SceneDrawer {
 
 /// What `/plan` shows: the planned path as a line strip and, for min-rearrange, the
 /// Voronoi/Delaunay graph of the centroids with the chosen chain P* highlighted (Fig. 2).
-pub fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
+pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
     let mut e = entity(t, format!("plan/{}", plan.planner));
     e.lines.push(line(
         line_primitive::Type::LineStrip,
@@ -496,7 +498,7 @@ pub fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
 }
 
 /// The initial roles of every object under `plan`.
-pub fn initial_roles(scene: &Scene, plan: &Plan) -> Vec<Role> {
+pub(crate) fn initial_roles(scene: &Scene, plan: &Plan) -> Vec<Role> {
     let mut roles = vec![Role::Kept; scene.len()];
     for &o in &plan.relocations {
         roles[o.index()] = Role::ToRelocate;

@@ -426,10 +426,8 @@ impl<'a> Recorder<'a> {
                 first_error: None,
             })
         })();
-        let sink = match opened {
-            Ok(sink) => sink,
-            Err(e) => return Err(e),
-        };
+        // On an error the temporary file goes with `atomic`'s drop.
+        let sink = opened?;
         let sink = if opts.writer_thread {
             let (tx, rx) = sync_channel(QUEUE);
             let thread = std::thread::Builder::new()

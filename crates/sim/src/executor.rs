@@ -70,10 +70,9 @@ struct Run<'a> {
 /// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
 /// give the same [`Episode`], bit for bit.
 ///
-/// For each relocation in order, then the target: [`approach`](Run::approach),
-/// [`grasp`](Run::grasp), [`carry_out`](Run::carry_out), [`release`](Run::release), and
-/// (unless it was the target) [`return_home`](Run::return_home). The first phase that
-/// fails ends the episode with a [`Failure`].
+/// For each relocation in order, then the target, the phases of [`Phase`]: approach,
+/// grasp, carry out, release and (unless it was the target) return home. The first phase
+/// that fails ends the episode with a [`Failure`].
 pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Observer) -> Episode {
     let mut run = Run::new(scene, plan, cfg, obs);
     let outcome = run.retrieve_all();

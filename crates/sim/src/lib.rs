@@ -26,7 +26,6 @@ mod motion;
 mod world;
 
 pub use config::SimConfig;
-pub use convert::{from_rapier, to_rapier};
 pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
