@@ -1,9 +1,9 @@
 //! `declutter plan SCENE`.
 
+use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
 use declutter_plan::{NamedPlan, Plan, Planner, PlannerKind};
-use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -77,14 +77,6 @@ pub struct Args {
     json: bool,
 }
 
-/// The JSON form of a plan: the plan with ids, and the planning time.
-#[derive(Debug, Serialize)]
-struct PlanJson<'a> {
-    #[serde(flatten)]
-    plan: NamedPlan<'a>,
-    plan_time_us: u64,
-}
-
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let mut results = Vec::new();
@@ -92,20 +84,14 @@ pub fn run(a: Args) -> Result<()> {
         results.push(a.target.plan_timed(k, &scene)?);
     }
     if a.json {
-        let js: Vec<PlanJson> = results
+        let js: Vec<Timed<NamedPlan>> = results
             .iter()
-            .map(|(p, us)| PlanJson {
-                plan: p.named(&scene),
+            .map(|(p, us)| Timed {
+                value: p.named(&scene),
                 plan_time_us: *us,
             })
             .collect();
-        let text = if a.target.all() {
-            serde_json::to_string_pretty(&js)?
-        } else {
-            serde_json::to_string_pretty(&js[0])?
-        };
-        println!("{text}");
-        return Ok(());
+        return print_json(&js, a.target.all());
     }
     println!(
         "scene '{}': {} obstacles + target '{}', table {} x {} m",

@@ -1,12 +1,12 @@
 //! `declutter run SCENE`: execute plans in the Rapier tabletop and print Table II metrics.
 
+use super::output::{print_json, Timed};
 use super::plan::Target;
 use super::InputError;
 use anyhow::Result;
 use declutter_geom::Scene;
 use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, NamedEpisode, NoObserver, SimConfig};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -73,13 +73,6 @@ pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
     parsed.map_err(|e| InputError(format!("{}: {e}", p.display())).into())
 }
 
-#[derive(Serialize)]
-struct RunJson<'a> {
-    #[serde(flatten)]
-    episode: NamedEpisode<'a>,
-    plan_time_us: u64,
-}
-
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let cfg = load_config(a.config.as_deref())?;
@@ -121,19 +114,14 @@ pub fn run(a: Args) -> Result<()> {
         out.push((ep, us));
     }
     if a.json {
-        let js: Vec<RunJson> = out
+        let js: Vec<Timed<NamedEpisode>> = out
             .iter()
-            .map(|(e, us)| RunJson {
-                episode: e.named(&scene),
+            .map(|(e, us)| Timed {
+                value: e.named(&scene),
                 plan_time_us: *us,
             })
             .collect();
-        let text = if js.len() == 1 && !a.target.all() {
-            serde_json::to_string_pretty(&js[0])?
-        } else {
-            serde_json::to_string_pretty(&js)?
-        };
-        println!("{text}");
+        print_json(&js, a.target.all())?;
         for w in &written {
             eprintln!("recorded {}", w.display());
         }

@@ -197,7 +197,7 @@ impl CSpace {
             .filter(|(i, _)| !removed.get(*i).copied().unwrap_or(false))
             .filter_map(|(i, d)| d.segment_entry(a, b).map(|t| (t, ObjIdx(i as u32))))
             .collect();
-        hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        sort_by_entry(&mut hits);
         hits
     }
 
@@ -210,6 +210,11 @@ impl CSpace {
             grid: SpatialGrid::new(&centres, &radii),
         }
     }
+}
+
+/// Order segment hits by entry parameter, ties by index.
+fn sort_by_entry(hits: &mut [(f64, ObjIdx)]) {
+    hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
 }
 
 /// A [`CSpace`]'s discs in a uniform bucket grid: [`CSpace::segment_hits`] in time proportional
@@ -237,7 +242,7 @@ impl DiscIndex<'_> {
             }
             false
         });
-        hits.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        sort_by_entry(&mut hits);
         hits
     }
 }

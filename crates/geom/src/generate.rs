@@ -11,6 +11,9 @@ use crate::scene::{Gripper, Object, Scene, SceneDoc, Side, Table};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 
+/// Squared length below which a rejection-sampled direction is drawn again.
+const MIN_SQUARED_NORM: f64 = 1e-6;
+
 /// Parameters of [`generate`]; [`GenParams::paper`] gives the paper's setting.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenParams {
@@ -60,7 +63,8 @@ impl Uniform {
         loop {
             let (u, v) = (self.range(-1.0, 1.0), self.range(-1.0, 1.0));
             let s = u * u + v * v;
-            if s > 1e-6 && s <= 1.0 {
+            // Too close to the centre for a well-conditioned direction: draw again.
+            if s > MIN_SQUARED_NORM && s <= 1.0 {
                 let l = s.sqrt();
                 return (u / l, v / l);
             }

@@ -12,6 +12,10 @@ use nalgebra::Point2;
 /// The frame every entity is drawn in (x right, y away from the robot, z up).
 pub(crate) const FRAME: &str = "table";
 
+/// An object or the gripper that moved less than this (m, and rad for a heading) since it
+/// was last drawn is not drawn again.
+const REDRAW_TOL: f64 = 1e-6;
+
 /// What an object is, for its colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Role {
@@ -250,7 +254,7 @@ impl SceneTracker {
                 Some((p, a)) => {
                     let role = roles[k];
                     let same = shown.is_some_and(|(q, b, r)| {
-                        (q - p).norm() <= 1e-6 && (b - a).abs() <= 1e-6 && r == role
+                        (q - p).norm() <= REDRAW_TOL && (b - a).abs() <= REDRAW_TOL && r == role
                     });
                     if !same {
                         *shown = Some((p, a, role));
@@ -266,7 +270,7 @@ impl SceneTracker {
             }
         }
         let gp = world.gripper();
-        if self.gripper.is_none_or(|q| (q - gp).norm() > 1e-6) {
+        if self.gripper.is_none_or(|q| (q - gp).norm() > REDRAW_TOL) {
             self.gripper = Some(gp);
             d.gripper = Some(gp);
         }

@@ -361,6 +361,10 @@ impl Outbox {
 /// Batches queued for the writer thread before the simulation waits for it.
 const QUEUE: usize = 64;
 
+/// A step this close (s) before the next frame's time counts as reaching it (the steps'
+/// times are sums of `dt` and carry rounding).
+const FRAME_TIME_SLACK: f64 = 1e-9;
+
 impl<'a> Recorder<'a> {
     /// Start a recording of `plan` executed on `scene` with `cfg`, to be written at `path`.
     ///
@@ -587,7 +591,7 @@ pub fn plan_json(scene: &Scene, plan: &Plan) -> String {
 impl Observer for Recorder<'_> {
     fn on_step(&mut self, t: f64, world: &TableWorld) {
         self.last_t = t;
-        if t + 1e-9 < self.next_frame || self.out.error.is_some() {
+        if t + FRAME_TIME_SLACK < self.next_frame || self.out.error.is_some() {
             return;
         }
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
