@@ -34,53 +34,15 @@ impl<'a> World<'a> {
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.1.c).collect();
         let radii: Vec<f64> = discs.iter().map(|d| d.1.r).collect();
         let grid = SpatialGrid::new(&centres, &radii);
-        let (walls, sealed, wall_ends) = Self::build_walls(cs);
+        let walls = Walls::new(cs);
         World {
             cs,
             discs,
             grid,
-            walls,
-            sealed,
-            wall_ends,
+            walls: walls.segments,
+            sealed: walls.sealed,
+            wall_ends: walls.ends,
         }
-    }
-
-    /// The closed sides, the corners where two of them meet, and the wall ends (sorted,
-    /// deduplicated; a sealed corner nudged just outside, so that a path round the outside
-    /// of it wraps a point and never slips along a wall line into the table).
-    #[allow(clippy::type_complexity)]
-    fn build_walls(
-        cs: &CSpace,
-    ) -> (
-        Vec<(Point2<f64>, Point2<f64>)>,
-        Vec<Point2<f64>>,
-        Vec<Point2<f64>>,
-    ) {
-        let mut walls = Vec::new();
-        let mut sealed = Vec::new();
-        let mut ends: Vec<Point2<f64>> = Vec::new();
-        for s in Side::ALL {
-            if !cs.is_open(s) {
-                let (a, b) = cs.side_segment(s);
-                walls.push((a, b));
-                ends.push(a);
-                ends.push(b);
-                if !cs.is_open(s.next()) {
-                    sealed.push(b);
-                }
-            }
-        }
-        ends.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-        ends.dedup();
-        let centre = Point2::new(cs.width() / 2.0, cs.depth() / 2.0);
-        let nudge = CORNER_NUDGE * (1.0 + cs.width() + cs.depth());
-        for w in ends.iter_mut() {
-            if sealed.iter().any(|c| c == w) {
-                let out = *w - centre;
-                *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
-            }
-        }
-        (walls, sealed, ends)
     }
 
     /// Index of the goal among [`World::discs`].
@@ -285,5 +247,51 @@ impl<'a> World<'a> {
             }
         }
         best
+    }
+}
+
+/// The closed sides of a table.
+struct Walls {
+    /// The closed sides, as segments.
+    segments: Vec<(Point2<f64>, Point2<f64>)>,
+    /// Corners where two closed sides meet.
+    sealed: Vec<Point2<f64>>,
+    /// The wall ends, sorted and deduplicated; a sealed corner nudged just outside, so that
+    /// a path round the outside of it wraps a point and never slips along a wall line into
+    /// the table.
+    ends: Vec<Point2<f64>>,
+}
+
+impl Walls {
+    fn new(cs: &CSpace) -> Walls {
+        let mut segments = Vec::new();
+        let mut sealed = Vec::new();
+        let mut ends: Vec<Point2<f64>> = Vec::new();
+        for s in Side::ALL {
+            if !cs.is_open(s) {
+                let (a, b) = cs.side_segment(s);
+                segments.push((a, b));
+                ends.push(a);
+                ends.push(b);
+                if !cs.is_open(s.next()) {
+                    sealed.push(b);
+                }
+            }
+        }
+        ends.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        ends.dedup();
+        let centre = Point2::new(cs.width() / 2.0, cs.depth() / 2.0);
+        let nudge = CORNER_NUDGE * (1.0 + cs.width() + cs.depth());
+        for w in ends.iter_mut() {
+            if sealed.iter().any(|c| c == w) {
+                let out = *w - centre;
+                *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
+            }
+        }
+        Walls {
+            segments,
+            sealed,
+            ends,
+        }
     }
 }
