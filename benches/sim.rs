@@ -1,13 +1,13 @@
 //! Simulation benchmarks: one full episode on a paper-sized scene (N = 9), and episodes on
 //! N = 30 and 100 (report steps per second from the printed step counts and the medians).
 //!
-//! Run with `cargo bench --bench sim`.
+//! Run with `cargo bench --bench sim` (`-- episode_routed` for routed motion alone).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use declutter::geom::{generate, GenParams, Scene};
 use declutter::plan::{Planner, PlannerKind};
 use declutter::record::{RecordOptions, Recorder};
-use declutter::sim::{run_episode, NoObserver, SimConfig};
+use declutter::sim::{run_episode, Motion, NoObserver, SimConfig};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -18,22 +18,36 @@ fn scene(n: usize) -> Scene {
     Scene::new(generate(&p).expect("generator")).expect("valid scene")
 }
 
-fn episodes(c: &mut Criterion) {
-    let mut g = c.benchmark_group("episode");
+/// One bench per planner and size, in group `group`, with `cfg`.
+fn bench_episodes(c: &mut Criterion, group: &str, cfg: &SimConfig, sizes: &[usize]) {
+    let mut g = c.benchmark_group(group);
     g.sample_size(20).measurement_time(Duration::from_secs(4));
-    let cfg = SimConfig::default();
-    for n in [9usize, 30, 100] {
+    for &n in sizes {
         let s = scene(n);
         for k in PlannerKind::ALL {
             let plan = k.plan(&s).unwrap();
-            let steps = run_episode(&s, &plan, &cfg, &mut NoObserver).metrics.steps;
-            eprintln!("episode/{}/{n}: {steps} steps per episode", k.name());
+            let steps = run_episode(&s, &plan, cfg, &mut NoObserver).metrics.steps;
+            eprintln!("{group}/{}/{n}: {steps} steps per episode", k.name());
             g.bench_with_input(BenchmarkId::new(k.name(), n), &n, |b, _| {
-                b.iter(|| run_episode(black_box(&s), &plan, &cfg, &mut NoObserver))
+                b.iter(|| run_episode(black_box(&s), &plan, cfg, &mut NoObserver))
             });
         }
     }
     g.finish();
+}
+
+fn episodes(c: &mut Criterion) {
+    bench_episodes(c, "episode", &SimConfig::default(), &[9, 30, 100]);
+}
+
+/// Routed motion (every move planned in the perceived state): the same scenes, so the
+/// difference to the `episode` group is the router's share (plus the different steps).
+fn routed_episodes(c: &mut Criterion) {
+    let cfg = SimConfig {
+        motion: Motion::Routed,
+        ..SimConfig::default()
+    };
+    bench_episodes(c, "episode_routed", &cfg, &[9, 100]);
 }
 
 /// The same N = 9 episode with and without an MCAP recording (30 Hz scene updates, zstd).
@@ -115,5 +129,5 @@ fn recording_overhead(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-criterion_group!(benches, episodes, recording_overhead);
+criterion_group!(benches, episodes, routed_episodes, recording_overhead);
 criterion_main!(benches);

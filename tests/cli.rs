@@ -484,6 +484,52 @@ fn run_rejects_bad_configs_with_exit_2() {
 }
 
 #[test]
+fn run_motion_modes_and_replanning() {
+    let fig2 = scene("paper-fig2.json");
+    let o = run(&["run", &fig2, "--motion", "sideways"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown motion 'sideways'"),
+        "{}",
+        stderr(&o)
+    );
+    // The default is the paper's motion; `--motion routed` and `--replan` are reported in
+    // the metrics, with B split by stage.
+    let o = run(&["run", &fig2, "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["metrics"]["motion"], "paper");
+    assert_eq!(v["metrics"]["collisions"], 3);
+    let o = run(&["run", &fig2, "--motion", "routed", "--replan", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let m = &v["metrics"];
+    assert_eq!(m["motion"], "routed");
+    assert_eq!(m["replans"], m["relocated"]);
+    let by = &m["collisions_by_stage"];
+    let sum: u64 = ["approach", "carry_out", "final_fetch"]
+        .iter()
+        .map(|k| by[*k].as_u64().unwrap())
+        .sum();
+    assert_eq!(sum, m["collisions"].as_u64().unwrap());
+    let replans = v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "replan")
+        .count();
+    assert_eq!(json!(replans), m["replans"]);
+    // The table shows the motion and the stages.
+    let o = run(&["run", &fig2, "--planner", "all", "--motion", "routed"]);
+    let s = stdout(&o);
+    assert!(s.contains("B in/out/fetch"), "{s}");
+    assert!(
+        s.lines().filter(|l| l.contains(" routed ")).count() == 2,
+        "{s}"
+    );
+}
+
+#[test]
 fn run_records_mcap_and_replay_summarises_it() {
     let d = tmpdir("mcap");
     let o = run(&[

@@ -1,8 +1,10 @@
-//! Golden regression table of simulated episodes: (scene, planner) → (A, B, task time,
-//! success, digest) for every scene in `scenes/` and 20 generated paper-sized seeds.
+//! Golden regression tables of simulated episodes: (scene, planner) → (A, B, task time,
+//! success, digest) for every scene in `scenes/` and 20 generated paper-sized seeds, one
+//! table per motion mode (`tests/golden/sim.tsv` for `paper`, `sim-routed.tsv` for
+//! `routed`, whose rows also give B by stage approach/carry-out/final fetch).
 //!
 //! A change fails with a diff naming the rows that moved. After a deliberate change,
-//! regenerate the table with:
+//! regenerate the tables with:
 //!
 //! ```sh
 //! DECLUTTER_BLESS=1 cargo test --test sim_golden
@@ -13,11 +15,11 @@ mod common;
 use common::{committed_scene_files, load_scene};
 use declutter::geom::{generate, GenParams, Scene};
 use declutter::plan::{Planner, PlannerKind};
-use declutter::sim::{run_episode, NoObserver, SimConfig};
+use declutter::sim::{run_episode, Motion, NoObserver, SimConfig};
 
 const HEADER: &str = "scene\tplanner\tA\tB\ttask_time\tsuccess\tdigest";
 
-fn rows() -> Vec<String> {
+fn rows(motion: Motion) -> Vec<String> {
     let mut scenes: Vec<(String, Scene)> = committed_scene_files()
         .into_iter()
         .map(|name| {
@@ -29,13 +31,16 @@ fn rows() -> Vec<String> {
         let doc = generate(&GenParams::paper(seed + 1000, 9)).unwrap();
         scenes.push((format!("gen:{}:9", seed + 1000), Scene::new(doc).unwrap()));
     }
-    let cfg = SimConfig::default();
+    let cfg = SimConfig {
+        motion,
+        ..SimConfig::default()
+    };
     let mut out = Vec::new();
     for (name, s) in &scenes {
         for k in PlannerKind::ALL {
             let plan = k.plan(s).unwrap();
             let m = run_episode(s, &plan, &cfg, &mut NoObserver).metrics;
-            out.push(format!(
+            let mut row = format!(
                 "{name}\t{}\t{}\t{}\t{:.4}\t{}\t{}",
                 k.name(),
                 m.relocated,
@@ -43,19 +48,23 @@ fn rows() -> Vec<String> {
                 m.task_time,
                 m.success,
                 m.digest
-            ));
+            );
+            if motion == Motion::Routed {
+                let by = m.collisions_by_stage;
+                row += &format!("\t{}/{}/{}", by.approach, by.carry_out, by.final_fetch);
+            }
+            out.push(row);
         }
     }
     out
 }
 
-#[test]
-fn simulated_episodes_match_the_golden_table() {
-    let path = common::root().join("tests/golden/sim.tsv");
-    let got = rows();
+/// Compare `rows` with the golden file `name` (or write it when blessing).
+fn check_golden(name: &str, header: &str, got: &[String]) {
+    let path = common::root().join("tests/golden").join(name);
     if std::env::var_os("DECLUTTER_BLESS").is_some() {
-        let mut text = format!("{HEADER}\n");
-        for r in &got {
+        let mut text = format!("{header}\n");
+        for r in got {
             text.push_str(r);
             text.push('\n');
         }
@@ -63,7 +72,7 @@ fn simulated_episodes_match_the_golden_table() {
         return;
     }
     let text = std::fs::read_to_string(&path)
-        .expect("tests/golden/sim.tsv (bless with DECLUTTER_BLESS=1)");
+        .unwrap_or_else(|e| panic!("tests/golden/{name}: {e} (bless with DECLUTTER_BLESS=1)"));
     let want: Vec<&str> = text.lines().skip(1).collect();
     let mut diff = Vec::new();
     for (i, g) in got.iter().enumerate() {
@@ -78,9 +87,23 @@ fn simulated_episodes_match_the_golden_table() {
     }
     assert!(
         diff.is_empty(),
-        "{} golden rows moved ({HEADER}); regenerate with DECLUTTER_BLESS=1 cargo test --test sim_golden if intended:\n{}",
+        "{} golden rows of {name} moved ({header}); regenerate with DECLUTTER_BLESS=1 cargo test --test sim_golden if intended:\n{}",
         diff.len(),
         diff.join("\n")
     );
     assert!(got.len() >= 2 * (20 + 7));
+}
+
+#[test]
+fn simulated_episodes_match_the_golden_table() {
+    check_golden("sim.tsv", HEADER, &rows(Motion::Paper));
+}
+
+#[test]
+fn routed_episodes_match_their_golden_table() {
+    check_golden(
+        "sim-routed.tsv",
+        &format!("{HEADER}\tB_by_stage"),
+        &rows(Motion::Routed),
+    );
 }

@@ -6,7 +6,7 @@ use super::InputError;
 use anyhow::Result;
 use declutter_geom::Scene;
 use declutter_record::{RecordOptions, Recorder};
-use declutter_sim::{run_episode, NamedEpisode, NoObserver, SimConfig};
+use declutter_sim::{run_episode, Motion, NamedEpisode, NoObserver, SimConfig};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -16,6 +16,15 @@ pub struct Args {
     /// Simulation config overrides (JSON, or TOML if the name ends in .toml).
     #[arg(long)]
     config: Option<PathBuf>,
+    /// How the gripper moves: `paper` (the plan's polyline, as in the paper's experiment;
+    /// the default) or `routed` (every move planned in the perceived state, with
+    /// clearance). Overrides the config file's `motion`.
+    #[arg(long, value_parser = parse_motion)]
+    motion: Option<Motion>,
+    /// Run the planner again on the perceived state after each relocation (sets the
+    /// config's `replan`).
+    #[arg(long)]
+    replan: bool,
     /// Print JSON (an array for `all`) instead of a table.
     #[arg(long)]
     json: bool,
@@ -58,6 +67,14 @@ fn seed_of(scene: &Scene) -> Option<u64> {
     rest.split('-').next()?.parse().ok()
 }
 
+/// Parse `--motion` for clap (a usage error, exit 2, when unknown).
+fn parse_motion(s: &str) -> std::result::Result<Motion, String> {
+    [Motion::Routed, Motion::Paper]
+        .into_iter()
+        .find(|m| m.name() == s)
+        .ok_or_else(|| format!("unknown motion '{s}' (expected routed or paper)"))
+}
+
 /// Load `--config`: JSON or TOML by extension; defaults without one.
 pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
     let Some(p) = path else {
@@ -75,7 +92,11 @@ pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
 
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
-    let cfg = load_config(a.config.as_deref())?;
+    let mut cfg = load_config(a.config.as_deref())?;
+    if let Some(m) = a.motion {
+        cfg.motion = m;
+    }
+    cfg.replan |= a.replan;
     let all = kinds.len() > 1;
     if let Some(m) = &a.mcap {
         if all {
@@ -134,8 +155,17 @@ pub fn run(a: Args) -> Result<()> {
         scene.id(scene.target())
     );
     println!(
-        "{:<14} {:>3} {:>3} {:>5} {:>10}  {:>8}  {:>9}  {:>8}  result",
-        "planner", "A", "B", "A+B", "time (s)", "travel", "disturbed", "plan"
+        "{:<14} {:<6} {:>3} {:>3} {:>14} {:>5} {:>10}  {:>8}  {:>9}  {:>8}  result",
+        "planner",
+        "motion",
+        "A",
+        "B",
+        "B in/out/fetch",
+        "A+B",
+        "time (s)",
+        "travel",
+        "disturbed",
+        "plan"
     );
     for (e, us) in &out {
         let m = &e.metrics;
@@ -143,11 +173,14 @@ pub fn run(a: Args) -> Result<()> {
             None => "success".to_string(),
             Some(r) => format!("FAILED: {r}"),
         };
+        let by = m.collisions_by_stage;
         println!(
-            "{:<14} {:>3} {:>3} {:>5} {:>10.1}  {:>6.2} m  {:>9}  {:>5} us  {}  digest {}",
+            "{:<14} {:<6} {:>3} {:>3} {:>14} {:>5} {:>10.1}  {:>6.2} m  {:>9}  {:>5} us  {}  digest {}",
             m.planner,
+            m.motion.name(),
             m.relocated,
             m.collisions,
+            format!("{}/{}/{}", by.approach, by.carry_out, by.final_fetch),
             m.a_plus_b,
             m.task_time,
             m.travel,

@@ -290,6 +290,38 @@ impl Scene {
         })
     }
 
+    /// The scene as perceived later: each object at `poses[i]`, objects whose pose is `None`
+    /// (relocated, pushed off) left out. Returns the scene and, for each of its objects,
+    /// its index in `self`; `None` when the target is gone or `poses` is not one per
+    /// object.
+    ///
+    /// Not validated again: perceived objects may touch, overlap by a contact's
+    /// penetration, or hang over an open edge after a push, and the planners accept that.
+    pub fn perceived(&self, poses: &[Option<Point2<f64>>]) -> Option<(Scene, Vec<ObjIdx>)> {
+        if poses.len() != self.len() || poses[self.target.index()].is_none() {
+            return None;
+        }
+        let mut doc = self.doc.clone();
+        let mut kept = Vec::with_capacity(self.len());
+        doc.objects = self
+            .indices()
+            .filter_map(|i| {
+                let p = poses[i.index()]?;
+                kept.push(i);
+                let mut o = self.object(i).clone();
+                o.pos = [p.x, p.y];
+                Some(o)
+            })
+            .collect();
+        let target = kept.iter().position(|&i| i == self.target)?;
+        let scene = Scene {
+            doc,
+            target: ObjIdx(target as u32),
+            open: self.open,
+        };
+        Some((scene, kept))
+    }
+
     /// The document this scene was built from.
     pub fn doc(&self) -> &SceneDoc {
         &self.doc
@@ -521,4 +553,33 @@ pub fn scene_schema_json() -> String {
     let mut s = serde_json::to_string_pretty(&schema).expect("schema serializes");
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn perceived_scenes_drop_gone_objects_and_map_indices_back() {
+        let s = Scene::from_json(
+            r#"{ "name": "p", "table": { "width": 0.5, "depth": 0.5, "open": ["bottom"] },
+                 "gripper": { "radius": 0.02, "home": [0.25, -0.05] },
+                 "objects": [ { "id": "a", "pos": [0.1, 0.1], "radius": 0.02 },
+                              { "id": "t", "pos": [0.25, 0.25], "radius": 0.02, "target": true },
+                              { "id": "b", "pos": [0.4, 0.1], "radius": 0.02 } ] }"#,
+        )
+        .unwrap();
+        let moved = Point2::new(0.3, 0.2);
+        let (p, original) = s
+            .perceived(&[None, Some(s.centre(ObjIdx(1))), Some(moved)])
+            .unwrap();
+        assert_eq!(original, [ObjIdx(1), ObjIdx(2)]);
+        assert_eq!(p.len(), 2);
+        assert_eq!(p.id(p.target()), "t");
+        assert_eq!(p.centre(ObjIdx(1)), moved);
+        assert_eq!(p.id(ObjIdx(1)), "b");
+        // The target gone, or the wrong number of poses: no scene.
+        assert!(s.perceived(&[Some(moved), None, Some(moved)]).is_none());
+        assert!(s.perceived(&[None]).is_none());
+    }
 }

@@ -233,3 +233,36 @@ fn route_is_no_longer_than_a_grid_path() {
     }
     assert!(compared > 100, "only {compared} comparisons");
 }
+
+#[test]
+fn route_from_works_inside_a_pocket_cut_off_from_the_open_sides() {
+    // A ring of discs encloses a pocket holding a small disc; from a point inside the
+    // pocket the small disc can be touched, from home it cannot.
+    let mut discs = vec![Disc {
+        c: Point2::new(0.5, 0.5),
+        r: 0.02,
+    }];
+    for k in 0..10 {
+        let a = k as f64 * std::f64::consts::TAU / 10.0;
+        discs.push(Disc {
+            c: Point2::new(0.5 + 0.2 * a.cos(), 0.5 + 0.2 * a.sin()),
+            r: 0.07,
+        });
+    }
+    let cs = CSpace::from_parts(discs, 1.0, 1.0, [true, false, false, false], ObjIdx(0));
+    let home = Point2::new(0.5, -0.1);
+    assert!(route_to_disc(&cs, &[], home, ObjIdx(0)).is_none());
+    assert!(declutter_geom::route_from(&cs, &[], home, ObjIdx(0)).is_none());
+    let inside = Point2::new(0.5, 0.4);
+    let r = declutter_geom::route_from(&cs, &[], inside, ObjIdx(0)).expect("a route in the pocket");
+    assert!(
+        (r.length - (0.1 - 0.02)).abs() < 1e-9,
+        "straight up: {}",
+        r.length
+    );
+    for w in r.points.windows(2) {
+        for d in &cs.discs()[1..] {
+            assert!(d.segment_entry(&w[0], &w[1]).is_none());
+        }
+    }
+}

@@ -624,12 +624,15 @@ impl Observer for Recorder<'_> {
             EventKind::Collision {
                 object,
                 displacement,
+                stage,
             } => {
+                let (who, during) = (id(object), stage.name());
                 let text = match displacement {
-                    Some(d) => {
-                        format!("collision with {}: displaced {:.1} mm", id(object), d * 1e3)
-                    }
-                    None => format!("collision with {}: pushed off the table", id(object)),
+                    Some(d) => format!(
+                        "collision with {who} ({during}): displaced {:.1} mm",
+                        d * 1e3
+                    ),
+                    None => format!("collision with {who} ({during}): pushed off the table"),
                 };
                 self.collisions += 1;
                 if self.roles[object.index()] == Role::Kept {
@@ -640,6 +643,13 @@ impl Observer for Recorder<'_> {
             EventKind::PushedOff { object } => (
                 log::Level::Warning,
                 format!("{} pushed off the table", id(object)),
+            ),
+            EventKind::Replan { changed, remaining } => (
+                log::Level::Info,
+                format!(
+                    "replanned: {} ({remaining} relocations pending)",
+                    if *changed { "new plan" } else { "same plan" }
+                ),
             ),
             EventKind::Success => (
                 log::Level::Info,

@@ -3,6 +3,34 @@
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
+/// How the gripper moves between grasps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Motion {
+    /// The plan's polyline, as in the paper's experiment: approach each object along it,
+    /// correct with straight moves if the object was pushed, carry out along the reversed
+    /// approach.
+    #[default]
+    Paper,
+    /// Every move planned in the current perceived state: the approach from `home` (with
+    /// the earlier relocations gone and pushed objects where they are) with `clearance`
+    /// from every kept object, re-routed if the object moved, stopping on contact; the
+    /// carry-out as a shortest path for the gripper-and-object pair (a disc of the larger of
+    /// the two radii plus `clearance`) to the bin, after a short extraction away from the
+    /// objects they touch.
+    Routed,
+}
+
+impl Motion {
+    /// The name used on the command line and in files (`paper`, `routed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Motion::Paper => "paper",
+            Motion::Routed => "routed",
+        }
+    }
+}
+
 /// Simulation parameters. All fields have defaults; a JSON or TOML file may override any
 /// subset (unknown fields are rejected).
 ///
@@ -43,6 +71,15 @@ pub struct SimConfig {
     pub contact_release: f64,
     /// An episode fails when simulated time exceeds this, s (default 900).
     pub time_limit: f64,
+    /// How the gripper moves (default `paper`, the paper's experiment; `routed` plans every
+    /// move in the perceived state).
+    pub motion: Motion,
+    /// Routed motion keeps this far from every kept object, m (default 0.003); where no path
+    /// has it, the router tries half, a quarter, then zero.
+    pub clearance: f64,
+    /// Run the planner again on the perceived state after each relocation and continue with
+    /// its first relocation (default false).
+    pub replan: bool,
 }
 
 impl Default for SimConfig {
@@ -62,6 +99,9 @@ impl Default for SimConfig {
             contact_tolerance: 0.0005,
             contact_release: 0.005,
             time_limit: 900.0,
+            motion: Motion::Paper,
+            clearance: 0.003,
+            replan: false,
         }
     }
 }
@@ -120,6 +160,7 @@ impl SimConfig {
             ("grasp_time", self.grasp_time),
             ("release_time", self.release_time),
             ("contact_friction", self.contact_friction),
+            ("clearance", self.clearance),
         ] {
             if !value.is_finite() || value < 0.0 {
                 return Err(Error::ConfigValue {

@@ -1,9 +1,57 @@
 //! What an episode produces: events, metrics and a determinism digest.
 
+use crate::config::Motion;
 use crate::failure::Failure;
 use declutter_geom::{ObjIdx, Scene};
 use declutter_plan::PlannerKind;
 use serde::Serialize;
+
+/// Where a collision happened, for the breakdown of B: on the way in to an obstacle (and
+/// while grasping it), while carrying an obstacle out (and releasing it, and returning
+/// home), or while fetching the target (its approach, grasp and carry-out).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Approaching or grasping an obstacle to relocate.
+    Approach,
+    /// Carrying an obstacle out, releasing it, going home.
+    CarryOut,
+    /// Fetching the target.
+    FinalFetch,
+}
+
+impl Stage {
+    /// The name used in JSON and logs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Approach => "approach",
+            Stage::CarryOut => "carry_out",
+            Stage::FinalFetch => "final_fetch",
+        }
+    }
+}
+
+/// Collisions per [`Stage`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct StageCounts {
+    /// On the way in to obstacles.
+    pub approach: usize,
+    /// Carrying obstacles out.
+    pub carry_out: usize,
+    /// Fetching the target.
+    pub final_fetch: usize,
+}
+
+impl StageCounts {
+    /// The counter of `stage`.
+    pub fn get_mut(&mut self, stage: Stage) -> &mut usize {
+        match stage {
+            Stage::Approach => &mut self.approach,
+            Stage::CarryOut => &mut self.carry_out,
+            Stage::FinalFetch => &mut self.final_fetch,
+        }
+    }
+}
 
 /// Something that happened during an episode. Objects are scene indices; [`Episode::named`]
 /// gives the form with ids that `run --json` prints.
@@ -27,11 +75,20 @@ pub enum EventKind {
         /// Displacement between the contact's start and end, metres; `None` when the
         /// contact pushed the object off the table.
         displacement: Option<f64>,
+        /// What the gripper was doing when the contact began.
+        stage: Stage,
     },
     /// An object was pushed off the table.
     PushedOff {
         /// The object.
         object: ObjIdx,
+    },
+    /// The planner ran again on the perceived state after a relocation.
+    Replan {
+        /// Whether its relocations differ from the ones still pending.
+        changed: bool,
+        /// Relocations pending now.
+        remaining: usize,
     },
     /// The target is in the bin.
     Success,
@@ -62,6 +119,19 @@ pub struct Metrics {
     pub collisions: usize,
     /// A + B.
     pub a_plus_b: usize,
+    /// B split by where the contact began.
+    pub collisions_by_stage: StageCounts,
+    /// How the gripper moved.
+    pub motion: Motion,
+    /// Smallest clearance (m) a routed move kept from the kept objects (`None` in paper
+    /// motion; negative when a carry-out had to be planned for the gripper alone).
+    pub min_clearance: Option<f64>,
+    /// Routed moves for which no path existed, executed along the plan's path instead.
+    pub unrouted_moves: usize,
+    /// Times the planner ran again on the perceived state (`replan`).
+    pub replans: usize,
+    /// Replans whose relocations differed from the pending ones.
+    pub plan_changes: usize,
     /// Distinct objects moved by at least one collision.
     pub disturbed: usize,
     /// Objects pushed off the table.
@@ -130,9 +200,14 @@ enum NamedKind<'a> {
     Collision {
         id: &'a str,
         displacement: Option<f64>,
+        stage: Stage,
     },
     PushedOff {
         id: &'a str,
+    },
+    Replan {
+        changed: bool,
+        remaining: usize,
     },
     Success,
     Failure {
@@ -152,12 +227,18 @@ impl<'a> NamedEvent<'a> {
             EventKind::Collision {
                 object,
                 displacement,
+                stage,
             } => NamedKind::Collision {
                 id: scene.id(*object),
                 displacement: *displacement,
+                stage: *stage,
             },
             EventKind::PushedOff { object } => NamedKind::PushedOff {
                 id: scene.id(*object),
+            },
+            EventKind::Replan { changed, remaining } => NamedKind::Replan {
+                changed: *changed,
+                remaining: *remaining,
             },
             EventKind::Success => NamedKind::Success,
             EventKind::Failure { failure } => NamedKind::Failure { reason: failure },

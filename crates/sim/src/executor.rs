@@ -1,23 +1,26 @@
 //! Executing a plan in the tabletop world and accounting for collisions.
 //!
-//! For each relocation in order, then the target: move from `home` along the plan's path to
-//! contact with the object at its *current* pose, dwell for the grasp, attach it (it becomes
-//! kinematic and rides with the gripper), carry it back out along the reversed approach and
-//! on to the bin, dwell for the release, drop it (it leaves the physics), and go back home.
+//! For each relocation in order, then the target: move from `home` to contact with the
+//! object at its *current* pose, dwell for the grasp, attach it (it becomes kinematic and
+//! rides with the gripper), carry it out to the bin, dwell for the release, drop it (it
+//! leaves the physics), and go back home. How the gripper moves is the [`Motion`]: along the
+//! plan's path and its reverse (paper), or routed in the perceived state (`moves.rs`). With
+//! `replan`, the planner runs again after each relocation.
 //!
 //! A collision is counted as in the paper: a contact episode between the gripper (or the
 //! object it carries) and any other object that displaces that object by more than
 //! `collision_threshold` between the contact's start and its end. The object being
 //! approached or carried is not a collision partner.
 
-use crate::config::SimConfig;
-use crate::episode::{Episode, Event, EventKind, Fnv, Metrics};
+use crate::config::{Motion, SimConfig};
+use crate::episode::{Episode, Event, EventKind, Fnv, Metrics, Stage, StageCounts};
 use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
+use crate::moves;
 use crate::world::TableWorld;
 use declutter_geom::{ObjIdx, Scene};
-use declutter_plan::Plan;
+use declutter_plan::{Plan, Planner};
 use nalgebra::{Point2, Vector2};
 
 /// Watches an episode as it runs; the simulator never knows what it is for.
@@ -34,7 +37,8 @@ pub struct NoObserver;
 
 impl Observer for NoObserver {}
 
-/// Most straight corrective moves after an approach, closing in on an object that moved.
+/// Most corrective moves after an approach, closing in on an object that moved (straight
+/// ones in paper motion, re-routed ones in routed motion).
 const CORRECTIONS: usize = 3;
 
 /// How far (m) the gripper may stop short of an object and still grasp it.
@@ -55,8 +59,19 @@ struct Run<'a> {
     steps: u64,
     travel: f64,
     events: Vec<Event>,
-    /// Contact start positions, per object.
-    contact: Vec<Option<Point2<f64>>>,
+    /// Contact start positions and the stage they started in, per object.
+    contact: Vec<Option<(Point2<f64>, Stage)>>,
+    /// What the gripper is doing now, for the collision breakdown.
+    stage: Stage,
+    by_stage: StageCounts,
+    /// Smallest clearance kept by a routed move, m.
+    min_clearance: Option<f64>,
+    /// Routed moves that found no path and fell back to the plan's path.
+    unrouted: usize,
+    /// The current plan's path (the plan's, or the last replan's).
+    path: Vec<Point2<f64>>,
+    replans: usize,
+    plan_changes: usize,
     /// The object being fetched or carried (not a collision partner).
     busy: Option<ObjIdx>,
     /// The carried object and its offset from the gripper.
@@ -99,6 +114,13 @@ impl<'a> Run<'a> {
             travel: 0.0,
             events: Vec::new(),
             contact: vec![None; n],
+            stage: Stage::Approach,
+            by_stage: StageCounts::default(),
+            min_clearance: None,
+            unrouted: 0,
+            path: plan.path.clone(),
+            replans: 0,
+            plan_changes: 0,
             busy: None,
             held: None,
             relocated: 0,
@@ -109,16 +131,13 @@ impl<'a> Run<'a> {
     }
 
     /// Every relocation in order, then the target.
+    /// With `replan`, the planner runs again on the perceived state after each relocation
+    /// and the episode continues with the new plan's first relocation.
     fn retrieve_all(&mut self) -> Result<(), Failure> {
         let target = self.scene.target();
-        let order: Vec<ObjIdx> = self
-            .plan
-            .relocations
-            .iter()
-            .copied()
-            .chain([target])
-            .collect();
-        for o in order {
+        let mut pending = self.plan.relocations.clone();
+        loop {
+            let o = pending.first().copied().unwrap_or(target);
             let approach = self.approach(o)?;
             let c = self.grasp(o)?;
             self.carry_out(o, c, &approach)?;
@@ -127,10 +146,47 @@ impl<'a> Run<'a> {
                 self.event(EventKind::Success);
                 return Ok(());
             }
+            pending.remove(0);
             self.relocated += 1;
             self.return_home()?;
+            if self.cfg.replan {
+                self.replan(&mut pending);
+            }
         }
-        Ok(())
+    }
+
+    /// Run the planner on the perceived state (relocated and pushed-off objects gone,
+    /// pushed objects where they are) and make its relocations the pending ones. A planner
+    /// error keeps the current plan.
+    fn replan(&mut self, pending: &mut Vec<ObjIdx>) {
+        let poses: Vec<Option<Point2<f64>>> = self
+            .scene
+            .indices()
+            .map(|i| self.world.position(i))
+            .collect();
+        let Some((perceived, original)) = self.scene.perceived(&poses) else {
+            return;
+        };
+        self.replans += 1;
+        let fresh = self.plan.planner.plan(&perceived).ok().map(|p| {
+            let relocations: Vec<ObjIdx> =
+                p.relocations.iter().map(|j| original[j.index()]).collect();
+            (relocations, p.path)
+        });
+        let changed = match fresh {
+            Some((relocations, path)) => {
+                let changed = relocations != *pending;
+                *pending = relocations;
+                self.path = path;
+                changed
+            }
+            None => false,
+        };
+        self.plan_changes += usize::from(changed);
+        self.event(EventKind::Replan {
+            changed,
+            remaining: pending.len(),
+        });
     }
 
     fn id(&self, o: ObjIdx) -> String {
@@ -145,14 +201,33 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Move from `home` along the plan's path to contact with `o` at its current pose, then
-    /// close in on it if it was pushed meanwhile. Returns the path travelled.
+    /// Move from `home` to contact with `o` at its current pose — along the plan's path
+    /// (paper motion) or a route in the perceived state that stops on contact (routed) —,
+    /// then close in on it if it was pushed meanwhile. Returns the path travelled.
     fn approach(&mut self, o: ObjIdx) -> Result<Vec<Point2<f64>>, Failure> {
         let c = (self.world.position(o)).ok_or_else(|| Failure::NotOnTable { id: self.id(o) })?;
         self.busy = Some(o);
+        self.stage = if o == self.scene.target() {
+            Stage::FinalFetch
+        } else {
+            Stage::Approach
+        };
         let reach = self.scene.gripper_radius() + self.world.radius(o);
-        let mut approach = approach_path(&self.plan.path, c, reach);
-        if !self.travel_along(approach.clone()) {
+        let routed = self.cfg.motion == Motion::Routed;
+        let planned = approach_path(&self.path, c, reach);
+        let mut approach = if routed {
+            let m = moves::approach(
+                self.scene,
+                &self.world,
+                o,
+                self.world.gripper(),
+                self.cfg.clearance,
+            );
+            self.routed_or(m, planned)
+        } else {
+            planned
+        };
+        if !self.move_along(approach.clone(), None, routed.then_some(o)) {
             return Err(self.time_limit(Phase::Approach, Some(o)));
         }
         let lost = self.close_in(o, reach, &mut approach);
@@ -175,10 +250,34 @@ impl<'a> Run<'a> {
         Ok(approach)
     }
 
+    /// The routed move's points (noting its clearance), or `fallback` when there was none.
+    fn routed_or(
+        &mut self,
+        m: Option<moves::RoutedMove>,
+        fallback: Vec<Point2<f64>>,
+    ) -> Vec<Point2<f64>> {
+        match m {
+            Some(m) => {
+                self.min_clearance = Some(
+                    self.min_clearance
+                        .map_or(m.clearance, |c| c.min(m.clearance)),
+                );
+                m.points
+            }
+            None => {
+                self.unrouted += 1;
+                fallback
+            }
+        }
+    }
+
     /// The object may have been pushed while the gripper came: close in on its current
-    /// pose (up to [`CORRECTIONS`] straight moves, each appended to `approach`) until they
-    /// touch. Returns whether the object left the table meanwhile.
+    /// pose (up to [`CORRECTIONS`] moves, each appended to `approach`) until they touch —
+    /// straight moves in paper motion; in routed motion a route to the perceived pose that
+    /// stops on contact, straight only where no route exists. Returns whether the object
+    /// left the table meanwhile.
     fn close_in(&mut self, o: ObjIdx, reach: f64, approach: &mut Vec<Point2<f64>>) -> bool {
+        let routed = self.cfg.motion == Motion::Routed;
         for _ in 0..CORRECTIONS {
             let Some(c) = self.world.position(o) else {
                 return true;
@@ -189,8 +288,14 @@ impl<'a> Run<'a> {
             }
             let v = gp - c;
             let contact = c + v * (reach / v.norm().max(MIN_DISTANCE));
-            approach.push(contact);
-            if !self.travel_along(vec![gp, contact]) {
+            let path = if routed {
+                let m = moves::approach(self.scene, &self.world, o, gp, self.cfg.clearance);
+                self.routed_or(m, vec![gp, contact])
+            } else {
+                vec![gp, contact]
+            };
+            approach.extend(path.iter().skip(1).copied());
+            if !self.move_along(path, None, routed.then_some(o)) {
                 break;
             }
         }
@@ -214,23 +319,48 @@ impl<'a> Run<'a> {
         Ok(c)
     }
 
-    /// Carry `o` (grasped at `c`) back out along the reversed approach and on to the bin,
-    /// towed along the gripper's own path.
+    /// Carry `o` (grasped at `c`) out to the bin, towed along the gripper's own path: the
+    /// reversed approach (paper motion), or a route for the gripper-and-object pair in the
+    /// perceived state (routed; the reversed approach where none exists).
     fn carry_out(
         &mut self,
         o: ObjIdx,
         c: Point2<f64>,
         approach: &[Point2<f64>],
     ) -> Result<(), Failure> {
-        let mut out: Vec<Point2<f64>> = vec![self.world.gripper()];
-        out.extend(approach.iter().rev().skip(1));
-        out.push(self.bin);
-        let trail = Mover::new(
-            std::iter::once(c).chain(out.iter().copied()).collect(),
-            self.cfg.gripper_speed,
-            self.cfg.gripper_accel,
-        );
-        if !self.tow_along(out, Some(&trail)) {
+        if o != self.scene.target() {
+            self.stage = Stage::CarryOut;
+        }
+        let gp = self.world.gripper();
+        let mut reversed: Vec<Point2<f64>> = vec![gp];
+        reversed.extend(approach.iter().rev().skip(1));
+        reversed.push(self.bin);
+        let (out, trail) = if self.cfg.motion == Motion::Routed {
+            let step = moves::extraction(self.scene, &self.world, o, gp, c);
+            let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
+            let m = moves::carry_out(
+                self.scene,
+                &self.world,
+                o,
+                from,
+                self.bin,
+                self.cfg.clearance,
+            );
+            let mut out = self.routed_or(m, reversed);
+            // The pair first moves together by `step`; the object then follows the path.
+            let mut trail = vec![c];
+            if let Some(step) = step {
+                out.insert(0, gp);
+                trail.push(c + step);
+            }
+            trail.extend(out.iter().skip(usize::from(step.is_some())).copied());
+            (out, trail)
+        } else {
+            let trail = std::iter::once(c).chain(reversed.iter().copied()).collect();
+            (reversed, trail)
+        };
+        let trail = Mover::new(trail, self.cfg.gripper_speed, self.cfg.gripper_accel);
+        if !self.move_along(out, Some(&trail), None) {
             return Err(self.time_limit(Phase::CarryOut, Some(o)));
         }
         Ok(())
@@ -250,7 +380,7 @@ impl<'a> Run<'a> {
 
     /// Go from the bin back to `home`.
     fn return_home(&mut self) -> Result<(), Failure> {
-        if !self.travel_along(vec![self.bin, self.scene.home()]) {
+        if !self.move_along(vec![self.bin, self.scene.home()], None, None) {
             return Err(self.time_limit(Phase::ReturnHome, None));
         }
         Ok(())
@@ -279,9 +409,9 @@ impl<'a> Run<'a> {
         self.travel += (self.world.gripper() - before).norm();
         for i in fell {
             self.pushed_off += 1;
-            if self.contact[i.index()].take().is_some() {
+            if let Some((_, stage)) = self.contact[i.index()].take() {
                 // Pushed off while in contact: the contact moved it without bound.
-                self.count_collision(i, None);
+                self.count_collision(i, None, stage);
             }
             self.event(EventKind::PushedOff { object: i });
         }
@@ -289,15 +419,17 @@ impl<'a> Run<'a> {
         self.obs.on_step(self.t, &self.world);
     }
 
-    /// Count a contact that displaced `i` by `displacement` (`None`: off the table) if that
-    /// is more than the collision threshold.
-    fn count_collision(&mut self, i: ObjIdx, displacement: Option<f64>) {
+    /// Count a contact that began in `stage` and displaced `i` by `displacement` (`None`:
+    /// off the table) if that is more than the collision threshold.
+    fn count_collision(&mut self, i: ObjIdx, displacement: Option<f64>, stage: Stage) {
         if displacement.is_none_or(|d| d > self.cfg.collision_threshold) {
             self.collisions += 1;
+            *self.by_stage.get_mut(stage) += 1;
             self.disturbed[i.index()] = true;
             self.event(EventKind::Collision {
                 object: i,
                 displacement,
+                stage,
             });
         }
     }
@@ -322,27 +454,28 @@ impl<'a> Run<'a> {
             let gap = ((p - g).norm() - gr - r)
                 .min(held.map_or(f64::INFINITY, |(hp, hr)| (p - hp).norm() - hr - r));
             match (self.contact[k], gap) {
-                (None, gap) if gap <= on => self.contact[k] = Some(p),
-                (Some(start), gap) if gap > off => {
+                (None, gap) if gap <= on => self.contact[k] = Some((p, self.stage)),
+                (Some((start, stage)), gap) if gap > off => {
                     self.contact[k] = None;
-                    self.count_collision(i, Some((p - start).norm()));
+                    self.count_collision(i, Some((p - start).norm()), stage);
                 }
                 _ => {}
             }
         }
     }
 
-    /// Move along `path`; `false` if the time limit ran out.
-    fn travel_along(&mut self, path: Vec<Point2<f64>>) -> bool {
-        self.tow_along(path, None)
-    }
-
-    /// Move along `path` towing the held object along `trail`: when the gripper has
+    /// Move along `path` towing the held object along `trail` (if any): when the gripper has
     /// travelled `s` along `path`, the object is at arc length `s` of `trail`, which starts
     /// at the object and runs through the gripper's start onto `path`. So the object goes
     /// exactly where the gripper went (the wrist turns the grasp into each new direction)
-    /// instead of swinging wide at every corner at a fixed offset.
-    fn tow_along(&mut self, path: Vec<Point2<f64>>, trail: Option<&Mover>) -> bool {
+    /// instead of swinging wide at every corner at a fixed offset. With `stop_at`, the move
+    /// ends early once the gripper touches that object. `false` if the time limit ran out.
+    fn move_along(
+        &mut self,
+        path: Vec<Point2<f64>>,
+        trail: Option<&Mover>,
+        stop_at: Option<ObjIdx>,
+    ) -> bool {
         let mut m = Mover::new(path, self.cfg.gripper_speed, self.cfg.gripper_accel);
         while !m.done() {
             let p = m.advance(self.cfg.dt);
@@ -353,8 +486,19 @@ impl<'a> Run<'a> {
             if self.over_time() {
                 return false;
             }
+            if stop_at.is_some_and(|o| self.touching(o)) {
+                return true;
+            }
         }
         true
+    }
+
+    /// Whether the gripper is within the contact tolerance of object `o`.
+    fn touching(&self, o: ObjIdx) -> bool {
+        self.world.position(o).is_some_and(|c| {
+            (c - self.world.gripper()).norm() - self.world.gripper_radius() - self.world.radius(o)
+                <= self.cfg.contact_tolerance
+        })
     }
 
     /// Stay put for `secs`; `false` if the time limit ran out.
@@ -374,9 +518,9 @@ impl<'a> Run<'a> {
     fn finish(mut self, outcome: Result<(), Failure>) -> Episode {
         for k in 0..self.scene.len() {
             let i = ObjIdx(k as u32);
-            if let (Some(start), Some(p)) = (self.contact[k], self.world.position(i)) {
+            if let (Some((start, stage)), Some(p)) = (self.contact[k], self.world.position(i)) {
                 self.contact[k] = None;
-                self.count_collision(i, Some((p - start).norm()));
+                self.count_collision(i, Some((p - start).norm()), stage);
             }
         }
         let failure = outcome.err();
@@ -389,6 +533,12 @@ impl<'a> Run<'a> {
             relocated: self.relocated,
             collisions: self.collisions,
             a_plus_b: self.relocated + self.collisions,
+            collisions_by_stage: self.by_stage,
+            motion: self.cfg.motion,
+            min_clearance: self.min_clearance,
+            unrouted_moves: self.unrouted,
+            replans: self.replans,
+            plan_changes: self.plan_changes,
             disturbed: self.disturbed.iter().filter(|&&d| d).count(),
             pushed_off: self.pushed_off,
             task_time: self.t,

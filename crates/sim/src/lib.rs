@@ -23,10 +23,11 @@ mod executor;
 mod failure;
 mod legs;
 mod motion;
+mod moves;
 mod world;
 
-pub use config::SimConfig;
-pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode};
+pub use config::{Motion, SimConfig};
+pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, Stage, StageCounts};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, Phase};

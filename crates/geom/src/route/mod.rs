@@ -80,6 +80,40 @@ pub fn route_to_disc_in(
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
+    let (w, dd) = (cs.width(), cs.depth());
+    let relevant = |i: usize, d: &Disc| {
+        reach.is_reachable(ObjIdx(i as u32))
+            || d.c.x - d.r < 0.0
+            || d.c.x + d.r > w
+            || d.c.y - d.r < 0.0
+            || d.c.y + d.r > dd
+    };
+    route_among(cs, removed, start, goal, relevant)
+}
+
+/// [`route_to_disc`] from any point of free space: every kept disc is an obstacle (no
+/// reachability filter), so `start` may lie on the table, in a pocket cut off from the open
+/// sides, or anywhere outside the kept discs, and the goal may be any disc (on the table or
+/// beyond it). `None` when no path touches the goal or `start` is inside a kept disc.
+/// Slower than [`route_to_disc_in`] in dense scenes, where most discs are hidden behind
+/// others.
+pub fn route_from(
+    cs: &CSpace,
+    removed: &[bool],
+    start: Point2<f64>,
+    goal: ObjIdx,
+) -> Option<Route> {
+    route_among(cs, removed, start, goal, |_, _| true)
+}
+
+/// The ellipse-bounded search with the discs for which `relevant` holds as obstacles.
+fn route_among(
+    cs: &CSpace,
+    removed: &[bool],
+    start: Point2<f64>,
+    goal: ObjIdx,
+    relevant: impl Fn(usize, &Disc) -> bool,
+) -> Option<Route> {
     let goal_disc = cs.disc(goal);
     let is_kept = |i: usize| !removed.get(i).copied().unwrap_or(false);
     if cs
@@ -90,14 +124,6 @@ pub fn route_to_disc_in(
     {
         return None;
     }
-    let (w, dd) = (cs.width(), cs.depth());
-    let relevant = |i: usize, d: &Disc| {
-        reach.is_reachable(ObjIdx(i as u32))
-            || d.c.x - d.r < 0.0
-            || d.c.x + d.r > w
-            || d.c.y - d.r < 0.0
-            || d.c.y + d.r > dd
-    };
     let straight = ((start - goal_disc.c).norm() - goal_disc.r).max(0.0);
     let mut bound = 1.5 * straight + 4.0 * goal_disc.r + ROUTE_BOUND_SLACK;
     loop {
