@@ -11,24 +11,26 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 impl FreeBoundary {
+    /// Where piece `p` starts (an arc is traversed clockwise, from `a1`).
     pub(super) fn start_point(&self, p: &Piece) -> Point2<f64> {
         match p.geom {
-            PieceGeom::Arc { disc, a1, .. } => {
-                let d = self.discs[disc as usize];
-                d.c + Vector2::new(a1.cos(), a1.sin()) * d.r
-            }
+            PieceGeom::Arc { disc, a1, .. } => self.on_circle(disc, a1),
             PieceGeom::Side { p, .. } => p,
         }
     }
 
+    /// Where piece `p` ends (an arc at `a0`).
     pub(super) fn end_point(&self, p: &Piece) -> Point2<f64> {
         match p.geom {
-            PieceGeom::Arc { disc, a0, .. } => {
-                let d = self.discs[disc as usize];
-                d.c + Vector2::new(a0.cos(), a0.sin()) * d.r
-            }
+            PieceGeom::Arc { disc, a0, .. } => self.on_circle(disc, a0),
             PieceGeom::Side { q, .. } => q,
         }
+    }
+
+    /// The point at angle `a` on the circle of `disc`.
+    fn on_circle(&self, disc: u32, a: f64) -> Point2<f64> {
+        let d = self.discs[disc as usize];
+        d.c + Vector2::new(a.cos(), a.sin()) * d.r
     }
 
     /// Link pieces into loops by their symbolic end vertices.
