@@ -36,8 +36,13 @@ fn bench_episodes(c: &mut Criterion, group: &str, cfg: &SimConfig, sizes: &[usiz
     g.finish();
 }
 
+/// Paper motion (the plan's polyline), as in the paper's experiment.
 fn episodes(c: &mut Criterion) {
-    bench_episodes(c, "episode", &SimConfig::default(), &[9, 30, 100]);
+    let cfg = SimConfig {
+        motion: Motion::Paper,
+        ..SimConfig::default()
+    };
+    bench_episodes(c, "episode", &cfg, &[9, 30, 100]);
 }
 
 /// Routed motion (every move planned in the perceived state): the same scenes, so the

@@ -493,14 +493,19 @@ fn run_motion_modes_and_replanning() {
         "{}",
         stderr(&o)
     );
-    // The default is the paper's motion; `--motion routed` and `--replan` are reported in
-    // the metrics, with B split by stage.
+    // The default is routed motion; `--motion paper` reproduces the paper's experiment
+    // (three collisions on Fig. 2, all while carrying out); the motion and `--replan` are
+    // reported in the metrics, with B split by stage.
     let o = run(&["run", &fig2, "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["metrics"]["motion"], "routed");
+    assert_eq!(v["metrics"]["collisions"], 0);
+    let o = run(&["run", &fig2, "--motion", "paper", "--json"]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["metrics"]["motion"], "paper");
     assert_eq!(v["metrics"]["collisions"], 3);
-    let o = run(&["run", &fig2, "--motion", "routed", "--replan", "--json"]);
+    let o = run(&["run", &fig2, "--replan", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let m = &v["metrics"];

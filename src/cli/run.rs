@@ -16,9 +16,9 @@ pub struct Args {
     /// Simulation config overrides (JSON, or TOML if the name ends in .toml).
     #[arg(long)]
     config: Option<PathBuf>,
-    /// How the gripper moves: `paper` (the plan's polyline, as in the paper's experiment;
-    /// the default) or `routed` (every move planned in the perceived state, with
-    /// clearance). Overrides the config file's `motion`.
+    /// How the gripper moves: `routed` (every move planned in the perceived state, with
+    /// clearance; the default) or `paper` (the plan's polyline, as in the paper's
+    /// experiment). Overrides the config file's `motion`.
     #[arg(long, value_parser = parse_motion)]
     motion: Option<Motion>,
     /// Run the planner again on the perceived state after each relocation (sets the

@@ -10,7 +10,6 @@ pub enum Motion {
     /// The plan's polyline, as in the paper's experiment: approach each object along it,
     /// correct with straight moves if the object was pushed, carry out along the reversed
     /// approach.
-    #[default]
     Paper,
     /// Every move planned in the current perceived state: the approach from `home` (with
     /// the earlier relocations gone and pushed objects where they are) with `clearance`
@@ -18,6 +17,7 @@ pub enum Motion {
     /// carry-out as a shortest path for the gripper-and-object pair (a disc of the larger of
     /// the two radii plus `clearance`) to the bin, after a short extraction away from the
     /// objects they touch.
+    #[default]
     Routed,
 }
 
@@ -71,8 +71,8 @@ pub struct SimConfig {
     pub contact_release: f64,
     /// An episode fails when simulated time exceeds this, s (default 900).
     pub time_limit: f64,
-    /// How the gripper moves (default `paper`, the paper's experiment; `routed` plans every
-    /// move in the perceived state).
+    /// How the gripper moves (default `routed`, every move planned in the perceived state;
+    /// `paper` reproduces the paper's experiment).
     pub motion: Motion,
     /// Routed motion keeps this far from every kept object, m (default 0.003); where no path
     /// has it, the router tries half, a quarter, then zero.
@@ -99,7 +99,7 @@ impl Default for SimConfig {
             contact_tolerance: 0.0005,
             contact_release: 0.005,
             time_limit: 900.0,
-            motion: Motion::Paper,
+            motion: Motion::Routed,
             clearance: 0.003,
             replan: false,
         }

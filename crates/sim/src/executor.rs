@@ -37,9 +37,13 @@ pub struct NoObserver;
 
 impl Observer for NoObserver {}
 
-/// Most corrective moves after an approach, closing in on an object that moved (straight
-/// ones in paper motion, re-routed ones in routed motion).
+/// Most straight corrective moves after a paper-motion approach, closing in on an object
+/// that moved.
 const CORRECTIONS: usize = 3;
+
+/// Most re-routed corrective moves in routed motion (closed loop: each move is planned to
+/// the object's pose as perceived then).
+const CLOSED_LOOP_CORRECTIONS: usize = 10;
 
 /// How far (m) the gripper may stop short of an object and still grasp it.
 const GRASP_REACH: f64 = 0.01;
@@ -272,13 +276,18 @@ impl<'a> Run<'a> {
     }
 
     /// The object may have been pushed while the gripper came: close in on its current
-    /// pose (up to [`CORRECTIONS`] moves, each appended to `approach`) until they touch —
-    /// straight moves in paper motion; in routed motion a route to the perceived pose that
-    /// stops on contact, straight only where no route exists. Returns whether the object
-    /// left the table meanwhile.
+    /// pose (each move appended to `approach`) until they touch — up to [`CORRECTIONS`]
+    /// straight moves in paper motion; in routed motion up to [`CLOSED_LOOP_CORRECTIONS`]
+    /// routes to the perceived pose that stop on contact, straight only where no route
+    /// exists. Returns whether the object left the table meanwhile.
     fn close_in(&mut self, o: ObjIdx, reach: f64, approach: &mut Vec<Point2<f64>>) -> bool {
         let routed = self.cfg.motion == Motion::Routed;
-        for _ in 0..CORRECTIONS {
+        let tries = if routed {
+            CLOSED_LOOP_CORRECTIONS
+        } else {
+            CORRECTIONS
+        };
+        for _ in 0..tries {
             let Some(c) = self.world.position(o) else {
                 return true;
             };

@@ -3,8 +3,18 @@
 
 use declutter_geom::{ObjIdx, Scene};
 use declutter_plan::{Planner, PlannerKind};
-use declutter_sim::{run_episode, Event, EventKind, NoObserver, Observer, SimConfig, TableWorld};
+use declutter_sim::{
+    run_episode, Event, EventKind, Motion, NoObserver, Observer, SimConfig, TableWorld,
+};
 use nalgebra::Vector2;
+
+/// The default config with the paper's motion (the plan's polyline and its reverse).
+fn paper() -> SimConfig {
+    SimConfig {
+        motion: Motion::Paper,
+        ..SimConfig::default()
+    }
+}
 
 fn scene(objects: &str, open: &str) -> Scene {
     Scene::from_json(&format!(
@@ -132,7 +142,8 @@ fn a_clear_path_costs_no_collisions_and_calibrated_time() {
         r#""bottom""#,
     );
     let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
-    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut NoObserver);
+    // Paper motion: the calibration below is for the plan's straight legs.
+    let ep = run_episode(&s, &plan, &paper(), &mut NoObserver);
     let m = &ep.metrics;
     assert!(m.success);
     assert_eq!((m.relocated, m.collisions, m.pushed_off), (0, 0, 0));
@@ -214,7 +225,9 @@ fn a_carried_object_is_towed_along_the_grippers_own_path() {
         held: None,
         carries: Vec::new(),
     };
-    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut obs);
+    // Paper motion: the object follows the gripper's path from the grasp on (routed motion
+    // first translates the pair together, off that path, for its extraction step).
+    let ep = run_episode(&s, &plan, &paper(), &mut obs);
     assert!(ep.metrics.success, "{:?}", ep.metrics.failure);
     let carries = obs.carries;
     assert_eq!(carries.len(), plan.relocations.len() + 1);

@@ -136,3 +136,22 @@ fn routed_episodes_are_deterministic() {
     let b = run(&s, PlannerKind::MinRearrange, Motion::Routed, true);
     assert_eq!(a.0, b.0);
 }
+
+/// `declutter gen --seed 154 --obstacles 9`: with paper motion min-rearrange pushes `o1`
+/// ahead of the gripper and stops 1.7 cm short; closed-loop routed motion re-approaches the
+/// pushed object and finishes.
+#[test]
+fn issue_9_seed_154_succeeds_with_routed_motion() {
+    let s = Scene::new(generate(&GenParams::paper(154, 9)).unwrap()).unwrap();
+    let (paper, _) = run(&s, PlannerKind::MinRearrange, Motion::Paper, false);
+    assert!(!paper.success);
+    assert!(paper
+        .failure
+        .unwrap()
+        .to_string()
+        .contains("stopped 0.017 m short"));
+    for replan in [false, true] {
+        let (routed, _) = run(&s, PlannerKind::MinRearrange, Motion::Routed, replan);
+        assert!(routed.success, "replan {replan}: {:?}", routed.failure);
+    }
+}
