@@ -4,7 +4,7 @@
 //! `cargo run --release --example motion_sweep -- N SEEDS` runs seeds `0..SEEDS` of
 //! `declutter gen --obstacles N` with paper and routed motion, without and with
 //! `--replan`. (A stopgap until `declutter experiment` exists; the README's motion table
-//! was made with `-- 9 200` and `-- 30 100`.)
+//! was made with `-- 9 1000` and `-- 30 200`.)
 
 use declutter::geom::{generate, GenParams, Scene};
 use declutter::plan::{Planner, PlannerKind};
