@@ -344,7 +344,7 @@ impl<'a> Run<'a> {
         let mut reversed: Vec<Point2<f64>> = vec![gp];
         reversed.extend(approach.iter().rev().skip(1));
         reversed.push(self.bin);
-        let (out, trail) = if self.cfg.motion == Motion::Routed {
+        let routed = (self.cfg.motion == Motion::Routed).then(|| {
             let step = moves::extraction(self.scene, &self.world, o, gp, c);
             let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
             let m = moves::carry_out(
@@ -355,18 +355,32 @@ impl<'a> Run<'a> {
                 self.bin,
                 self.cfg.clearance,
             );
-            let mut out = self.routed_or(m, reversed);
-            // The pair first moves together by `step`; the object then follows the path.
-            let mut trail = vec![c];
-            if let Some(step) = step {
-                out.insert(0, gp);
-                trail.push(c + step);
+            m.map(|m| (step, m))
+        });
+        let (out, trail) = match routed {
+            // The pair first moves together by `step` (the gripper from `gp`, the object from
+            // `c`); then the gripper follows the route and the object its trail.
+            Some(Some((step, m))) => {
+                let points = self.routed_or(Some(m), Vec::new());
+                let out: Vec<Point2<f64>> = step
+                    .map(|_| gp)
+                    .into_iter()
+                    .chain(points.iter().copied())
+                    .collect();
+                let trail = std::iter::once(c)
+                    .chain(step.map(|st| c + st))
+                    .chain(points)
+                    .collect();
+                (out, trail)
             }
-            trail.extend(out.iter().skip(usize::from(step.is_some())).copied());
-            (out, trail)
-        } else {
-            let trail = std::iter::once(c).chain(reversed.iter().copied()).collect();
-            (reversed, trail)
+            routed => {
+                // Paper motion, or no route for the pair: the reversed approach.
+                if routed.is_some() {
+                    self.unrouted += 1;
+                }
+                let trail = std::iter::once(c).chain(reversed.iter().copied()).collect();
+                (reversed, trail)
+            }
         };
         let trail = Mover::new(trail, self.cfg.gripper_speed, self.cfg.gripper_accel);
         if !self.move_along(out, Some(&trail), None) {
