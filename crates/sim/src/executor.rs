@@ -254,6 +254,15 @@ impl<'a> Run<'a> {
         Ok(approach)
     }
 
+    /// The routed move's points, noting the clearance it keeps.
+    fn follow(&mut self, m: moves::RoutedMove) -> Vec<Point2<f64>> {
+        self.min_clearance = Some(
+            self.min_clearance
+                .map_or(m.clearance, |c| c.min(m.clearance)),
+        );
+        m.points
+    }
+
     /// The routed move's points (noting its clearance), or `fallback` when there was none.
     fn routed_or(
         &mut self,
@@ -261,13 +270,7 @@ impl<'a> Run<'a> {
         fallback: Vec<Point2<f64>>,
     ) -> Vec<Point2<f64>> {
         match m {
-            Some(m) => {
-                self.min_clearance = Some(
-                    self.min_clearance
-                        .map_or(m.clearance, |c| c.min(m.clearance)),
-                );
-                m.points
-            }
+            Some(m) => self.follow(m),
             None => {
                 self.unrouted += 1;
                 fallback
@@ -361,7 +364,7 @@ impl<'a> Run<'a> {
             // The pair first moves together by `step` (the gripper from `gp`, the object from
             // `c`); then the gripper follows the route and the object its trail.
             Some(Some((step, m))) => {
-                let points = self.routed_or(Some(m), Vec::new());
+                let points = self.follow(m);
                 let out: Vec<Point2<f64>> = step
                     .map(|_| gp)
                     .into_iter()

@@ -36,14 +36,11 @@ fn clearances(max: f64) -> [f64; 4] {
 }
 
 /// The perceived C-space: each object on the table as a disc of its radius plus
-/// `dilation(i)`, objects that left the table (or `skip`) flagged removed. With `start`,
-/// a disc that would contain it is shrunk to pass through it: the gripper already touches
-/// (or has pushed into) that object and may leave along it, but not move further in.
+/// `dilation(i)`, objects that left the table (or `skip`) flagged removed.
 fn perceived(
     scene: &Scene,
     world: &TableWorld,
     skip: Option<ObjIdx>,
-    start: Option<Point2<f64>>,
     dilation: impl Fn(ObjIdx) -> f64,
 ) -> (Vec<Disc>, Vec<bool>) {
     let mut discs = Vec::with_capacity(scene.len() + 1);
@@ -51,10 +48,9 @@ fn perceived(
     for i in scene.indices() {
         let pos = world.position(i).filter(|_| Some(i) != skip);
         let c = pos.unwrap_or_else(|| scene.centre(i));
-        let r = world.radius(i) + dilation(i);
         discs.push(Disc {
             c,
-            r: start.map_or(r, |p| r.min((p - c).norm())),
+            r: world.radius(i) + dilation(i),
         });
         removed.push(pos.is_none());
     }
@@ -79,8 +75,7 @@ pub(crate) fn approach(
     let g = world.gripper_radius();
     let on_table = from.x > 0.0 && from.x < scene.width() && from.y > 0.0 && from.y < scene.depth();
     clearances(max_clearance).into_iter().find_map(|c| {
-        let (discs, removed) =
-            perceived(scene, world, None, None, |i| if i == o { g } else { g + c });
+        let (discs, removed) = perceived(scene, world, None, |i| if i == o { g } else { g + c });
         let cs = cspace(scene, discs);
         // From outside the table the reachability-filtered search is exact; from a point on
         // the table (re-routing after the object moved) every disc must be an obstacle.
@@ -117,7 +112,7 @@ pub(crate) fn carry_out(
         .into_iter()
         .chain(squeezed.chain([g]).map(|d| (d, d - pair)));
     for (dilation, c) in sizes {
-        let (mut discs, mut removed) = perceived(scene, world, Some(held), None, |_| dilation);
+        let (mut discs, mut removed) = perceived(scene, world, Some(held), |_| dilation);
         let goal = ObjIdx(discs.len() as u32);
         discs.push(Disc {
             c: bin,
@@ -168,17 +163,16 @@ pub(crate) fn extraction(
             .filter(move |&i| i != held)
             .filter_map(move |i| world.position(i).map(|p| (p, world.radius(i))))
     };
-    let mut away = nalgebra::Vector2::zeros();
     let mut normals = Vec::new();
     for (p, r) in others() {
         for (q, rq) in [(c, ro), (g, rg)] {
             let v = q - p;
             if v.norm() - r - rq < TOUCHING && v.norm() > 0.0 {
-                away += v.normalize();
                 normals.push(v.normalize());
             }
         }
     }
+    let away: nalgebra::Vector2<f64> = normals.iter().sum();
     if normals.is_empty() || away.norm() < f64::EPSILON {
         return None;
     }
