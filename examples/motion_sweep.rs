@@ -1,5 +1,7 @@
 //! Compare the motion modes and replanning on generated scenes: for every planner, the
-//! means of A, B (by stage), A+B and task time, the success count and the failures.
+//! means of A, B (by stage), A+B and task time, the success count, the episodes in which some
+//! routed move found no route keeping a non-negative clearance (with the collisions in
+//! them), and the failures.
 //!
 //! `cargo run --release --example motion_sweep -- N SEEDS` runs seeds `0..SEEDS` of
 //! `declutter gen --obstacles N` with paper and routed motion, without and with
@@ -23,7 +25,9 @@ fn main() {
         .map(|seed| Scene::new(generate(&GenParams::paper(seed, n)).expect("gen")).expect("valid"))
         .collect();
     println!("N = {n}, seeds 0..{seeds}");
-    println!("motion  replan planner          A     B  (in / out / fetch)   A+B   time  success");
+    println!(
+        "motion  replan planner          A     B  (in / out / fetch)   A+B   time  success  squeezed (B)"
+    );
     for (motion, replan) in [
         (Motion::Paper, false),
         (Motion::Routed, false),
@@ -50,8 +54,13 @@ fn main() {
             let mean = |f: &dyn Fn(&Metrics) -> f64| {
                 runs.iter().map(|(_, m)| f(m)).sum::<f64>() / seeds as f64
             };
+            let squeezed: Vec<&Metrics> = runs
+                .iter()
+                .map(|(_, m)| m)
+                .filter(|m| m.unrouted_moves > 0 || m.min_clearance.is_some_and(|c| c < 0.0))
+                .collect();
             println!(
-                "{:<7} {:<6} {:<14} {:>5.2} {:>5.2}  ({:.2} / {:.2} / {:.2})  {:>5.2} {:>6.1}  {}/{}",
+                "{:<7} {:<6} {:<14} {:>5.2} {:>5.2}  ({:.2} / {:.2} / {:.2})  {:>5.2} {:>6.1}  {}/{}  {} ({})",
                 motion.name(),
                 if replan { "yes" } else { "no" },
                 k.name(),
@@ -63,7 +72,9 @@ fn main() {
                 mean(&|m| m.a_plus_b as f64),
                 mean(&|m| m.task_time),
                 runs.iter().filter(|(_, m)| m.success).count(),
-                seeds
+                seeds,
+                squeezed.len(),
+                squeezed.iter().map(|m| m.collisions).sum::<usize>()
             );
             for (seed, m) in runs.iter().filter(|(_, m)| !m.success) {
                 let why = m

@@ -494,7 +494,7 @@ fn run_motion_modes_and_replanning() {
         stderr(&o)
     );
     // The default is routed motion; `--motion paper` reproduces the paper's experiment
-    // (three collisions on Fig. 2, all while carrying out); the motion and `--replan` are
+    // (two collisions on Fig. 2, both while fetching the target); the motion and `--replan` are
     // reported in the metrics, with B split by stage.
     let o = run(&["run", &fig2, "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -504,7 +504,8 @@ fn run_motion_modes_and_replanning() {
     let o = run(&["run", &fig2, "--motion", "paper", "--json"]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["metrics"]["motion"], "paper");
-    assert_eq!(v["metrics"]["collisions"], 3);
+    assert_eq!(v["metrics"]["collisions"], 2);
+    assert_eq!(v["metrics"]["collisions_by_stage"]["final_fetch"], 2);
     let o = run(&["run", &fig2, "--replan", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();

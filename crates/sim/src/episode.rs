@@ -124,10 +124,13 @@ pub struct Metrics {
     /// How the gripper moved.
     pub motion: Motion,
     /// Smallest clearance (m) a routed move kept from the kept objects (`None` in paper
-    /// motion; negative when a carry-out had to be planned for the gripper alone).
+    /// motion; negative when no carry-out route kept the carried object clear: the shortfall).
     pub min_clearance: Option<f64>,
     /// Routed moves for which no path existed, executed along the plan's path instead.
     pub unrouted_moves: usize,
+    /// Corrective moves to an object that moved while the gripper came for it (closed-loop
+    /// re-routes in routed motion, straight corrections in paper motion).
+    pub reapproaches: usize,
     /// Times the planner ran again on the perceived state (`replan`).
     pub replans: usize,
     /// Replans whose relocations differed from the pending ones.

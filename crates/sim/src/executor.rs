@@ -72,6 +72,7 @@ struct Run<'a> {
     min_clearance: Option<f64>,
     /// Routed moves that found no path and fell back to the plan's path.
     unrouted: usize,
+    reapproaches: usize,
     /// The current plan's path (the plan's, or the last replan's).
     path: Vec<Point2<f64>>,
     replans: usize,
@@ -122,6 +123,7 @@ impl<'a> Run<'a> {
             by_stage: StageCounts::default(),
             min_clearance: None,
             unrouted: 0,
+            reapproaches: 0,
             path: plan.path.clone(),
             replans: 0,
             plan_changes: 0,
@@ -306,6 +308,7 @@ impl<'a> Run<'a> {
             } else {
                 vec![gp, contact]
             };
+            self.reapproaches += 1;
             approach.extend(path.iter().skip(1).copied());
             if !self.move_along(path, None, routed.then_some(o)) {
                 break;
@@ -331,9 +334,10 @@ impl<'a> Run<'a> {
         Ok(c)
     }
 
-    /// Carry `o` (grasped at `c`) out to the bin, towed along the gripper's own path: the
-    /// reversed approach (paper motion), or a route for the gripper-and-object pair in the
-    /// perceived state (routed; the reversed approach where none exists).
+    /// Carry `o` (grasped at `c`) out to the bin: along the reversed approach towing the
+    /// object along the gripper's own trail (paper motion), or (routed) rigidly, first a
+    /// short extraction away from what the pair touches and then a route in the C-space of
+    /// the translating pair (the reversed approach, towed, where none exists).
     fn carry_out(
         &mut self,
         o: ObjIdx,
@@ -344,9 +348,6 @@ impl<'a> Run<'a> {
             self.stage = Stage::CarryOut;
         }
         let gp = self.world.gripper();
-        let mut reversed: Vec<Point2<f64>> = vec![gp];
-        reversed.extend(approach.iter().rev().skip(1));
-        reversed.push(self.bin);
         let routed = (self.cfg.motion == Motion::Routed).then(|| {
             let step = moves::extraction(self.scene, &self.world, o, gp, c);
             let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
@@ -355,38 +356,43 @@ impl<'a> Run<'a> {
                 &self.world,
                 o,
                 from,
+                c - gp,
                 self.bin,
                 self.cfg.clearance,
             );
             m.map(|m| (step, m))
         });
-        let (out, trail) = match routed {
-            // The pair first moves together by `step` (the gripper from `gp`, the object from
-            // `c`); then the gripper follows the route and the object its trail.
+        let moved = match routed {
+            // The pair moves together by `step`; then the gripper follows the route and the
+            // object either keeps the grasp offset or goes along the gripper's trail.
             Some(Some((step, m))) => {
-                let points = self.follow(m);
-                let out: Vec<Point2<f64>> = step
-                    .map(|_| gp)
-                    .into_iter()
-                    .chain(points.iter().copied())
-                    .collect();
-                let trail = std::iter::once(c)
-                    .chain(step.map(|st| c + st))
-                    .chain(points)
-                    .collect();
-                (out, trail)
+                let points = self.follow(m.route);
+                let lead = step.map(|_| gp).into_iter();
+                let out: Vec<Point2<f64>> = lead.chain(points.iter().copied()).collect();
+                match m.hold {
+                    moves::Hold::Rigid => self.move_along(out, None, None),
+                    moves::Hold::Towed => {
+                        // The object: its own extraction step, then into the route's start.
+                        let lead = std::iter::once(c).chain(step.map(|st| c + st));
+                        let trail = self.mover(lead.chain(points).collect());
+                        self.move_along(out, Some(&trail), None)
+                    }
+                }
             }
             routed => {
-                // Paper motion, or no route for the pair: the reversed approach.
+                // Paper motion, or no route for the pair: the reversed approach, towed.
                 if routed.is_some() {
                     self.unrouted += 1;
                 }
-                let trail = std::iter::once(c).chain(reversed.iter().copied()).collect();
-                (reversed, trail)
+                let mut reversed: Vec<Point2<f64>> = vec![gp];
+                reversed.extend(approach.iter().rev().skip(1));
+                reversed.push(self.bin);
+                let trail =
+                    self.mover(std::iter::once(c).chain(reversed.iter().copied()).collect());
+                self.move_along(reversed, Some(&trail), None)
             }
         };
-        let trail = Mover::new(trail, self.cfg.gripper_speed, self.cfg.gripper_accel);
-        if !self.move_along(out, Some(&trail), None) {
+        if !moved {
             return Err(self.time_limit(Phase::CarryOut, Some(o)));
         }
         Ok(())
@@ -490,6 +496,11 @@ impl<'a> Run<'a> {
         }
     }
 
+    /// A trapezoidal mover along `points` at the gripper's speed and acceleration.
+    fn mover(&self, points: Vec<Point2<f64>>) -> Mover {
+        Mover::new(points, self.cfg.gripper_speed, self.cfg.gripper_accel)
+    }
+
     /// Move along `path` towing the held object along `trail` (if any): when the gripper has
     /// travelled `s` along `path`, the object is at arc length `s` of `trail`, which starts
     /// at the object and runs through the gripper's start onto `path`. So the object goes
@@ -563,6 +574,7 @@ impl<'a> Run<'a> {
             motion: self.cfg.motion,
             min_clearance: self.min_clearance,
             unrouted_moves: self.unrouted,
+            reapproaches: self.reapproaches,
             replans: self.replans,
             plan_changes: self.plan_changes,
             disturbed: self.disturbed.iter().filter(|&&d| d).count(),

@@ -5,13 +5,14 @@
 //! The approach routes the gripper point among the kept objects dilated by the gripper
 //! radius plus the clearance, to contact with the object to fetch (dilated by the gripper
 //! radius alone). The carry-out starts with a short [`extraction`] away from the objects the
-//! pair touches, then routes the gripper-and-object pair: the carried object is towed along
-//! the gripper's own path, so a path that keeps a disc of the larger of the two radii (plus
-//! the clearance) clear of every kept object keeps both clear.
+//! pair touches, then routes the gripper-and-object pair exactly ([`carry_out`]): rigidly in
+//! the C-space of the translating pair, or towed along the gripper's own path where the pair
+//! must turn to get out. The held object is checked against the kept objects only, not the
+//! walls (a carried object is kinematic; it cannot be stopped by a wall in the simulation).
 
 use crate::world::TableWorld;
 use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene};
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 
 /// Radius (m) of the pseudo-object at the bin that a carry-out route ends in contact with.
 const BIN_GOAL_RADIUS: f64 = 0.001;
@@ -88,45 +89,140 @@ pub(crate) fn approach(
     })
 }
 
-/// The way out for the gripper holding `held`, from `from` to the bin: a shortest path for
-/// a disc of the larger of the two radii plus the clearance among the kept objects, ending
-/// at `bin`. `None` when even a disc of the gripper's own radius cannot get out.
+/// How the carried object follows the gripper on a carry-out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Hold {
+    /// At the grasp offset all the way (the pair translates).
+    Rigid,
+    /// Along the gripper's own path, at the arc length the gripper has travelled: it first
+    /// moves into the gripper's start, then goes exactly where the gripper went (the wrist
+    /// turns the grasp into each new direction).
+    Towed,
+}
+
+/// A carry-out route and how the object is held along it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CarryMove {
+    /// The gripper's route and the clearance it keeps for both.
+    pub(crate) route: RoutedMove,
+    /// Rigid or towed.
+    pub(crate) hold: Hold,
+}
+
+/// The way out for the gripper holding `held` (the object at `from + offset`), from `from`
+/// to the bin, keeping the largest clearance (of `clearances(max)`) that some exact model
+/// admits:
+/// - [`Hold::Rigid`]: a shortest path for the gripper's centre in the C-space of the
+///   translating pair — every kept object dilated by the gripper radius plus the clearance
+///   around its centre, and by the held object's radius plus the clearance around its centre
+///   shifted by `−offset`;
+/// - [`Hold::Towed`] (where the pair cannot translate out but can turn): a shortest path for
+///   a disc of the larger of the two radii plus the clearance, provided the object's first
+///   leg (from where it is into the gripper's start) is that clear too; then the object goes
+///   where the gripper went.
+///
+/// Where neither fits, the carried object's disc in the rigid C-space shrinks (in steps to
+/// its centre alone) and last the gripper goes alone: the path that intrudes least, the
+/// shortfall reported as a negative clearance. `None` when not even the gripper can get out.
 pub(crate) fn carry_out(
     scene: &Scene,
     world: &TableWorld,
     held: ObjIdx,
     from: Point2<f64>,
+    offset: Vector2<f64>,
     bin: Point2<f64>,
     max_clearance: f64,
-) -> Option<RoutedMove> {
-    let g = world.gripper_radius();
-    let pair = g.max(world.radius(held));
-    // Where the pair does not fit, the widest disc between the gripper's size and the
-    // pair's that gets out: the path that intrudes least (the carried object may brush
-    // kept objects by the shortfall, reported as a negative clearance).
-    let squeezed = (1..SQUEEZE_STEPS)
-        .rev()
-        .map(|k| g + (pair - g) * k as f64 / SQUEEZE_STEPS as f64);
-    let sizes = clearances(max_clearance)
-        .map(|c| (pair + c, c))
-        .into_iter()
-        .chain(squeezed.chain([g]).map(|d| (d, d - pair)));
-    for (dilation, c) in sizes {
-        let (mut discs, mut removed) = perceived(scene, world, Some(held), |_| dilation);
-        let goal = ObjIdx(discs.len() as u32);
-        discs.push(Disc {
-            c: bin,
-            r: BIN_GOAL_RADIUS,
-        });
-        removed.push(false);
-        let cs = cspace(scene, discs);
-        if let Some(r) = route_from(&cs, &removed, from, goal) {
-            let mut m = moved(r, c);
-            m.points.push(bin);
-            return Some(m);
+) -> Option<CarryMove> {
+    let (g, r) = (world.gripper_radius(), world.radius(held));
+    let rigid = |gripper: f64, object: Option<f64>, clearance: f64| {
+        let cs = pair_cspace(scene, world, held, offset, gripper, object, bin);
+        let route = route_from(&cs.cspace, &cs.removed, from, cs.goal)?;
+        Some(CarryMove {
+            route: to_bin(route, clearance, bin),
+            hold: Hold::Rigid,
+        })
+    };
+    let towed = |c: f64| {
+        let start = Disc {
+            c: from + offset,
+            r: r + c,
+        };
+        if !leg_clear(scene, world, held, start, from) {
+            return None;
         }
+        let d = g.max(r) + c;
+        let cs = pair_cspace(scene, world, held, offset, d, None, bin);
+        let route = route_from(&cs.cspace, &cs.removed, from, cs.goal)?;
+        Some(CarryMove {
+            route: to_bin(route, c, bin),
+            hold: Hold::Towed,
+        })
+    };
+    let exact = clearances(max_clearance)
+        .into_iter()
+        .find_map(|c| rigid(g + c, Some(r + c), c).or_else(|| towed(c)));
+    exact.or_else(|| {
+        (0..SQUEEZE_STEPS)
+            .rev()
+            .map(|k| r * k as f64 / SQUEEZE_STEPS as f64)
+            .find_map(|o| rigid(g, Some(o), o - r))
+            .or_else(|| rigid(g, None, -r))
+    })
+}
+
+/// Whether disc `d` (the carried object with its clearance) can slide straight to centre
+/// `to` without entering a kept object.
+fn leg_clear(scene: &Scene, world: &TableWorld, held: ObjIdx, d: Disc, to: Point2<f64>) -> bool {
+    let (discs, removed) = perceived(scene, world, Some(held), |_| d.r);
+    (discs.iter().zip(removed)).all(|(k, gone)| gone || k.segment_entry(&d.c, &to).is_none())
+}
+
+/// The route with the bin appended, as a move keeping `clearance`.
+fn to_bin(route: Route, clearance: f64, bin: Point2<f64>) -> RoutedMove {
+    let mut m = moved(route, clearance);
+    m.points.push(bin);
+    m
+}
+
+/// The translating pair's C-space and the bin goal in it.
+struct PairSpace {
+    cspace: CSpace,
+    removed: Vec<bool>,
+    goal: ObjIdx,
+}
+
+/// The C-space of the gripper carrying `held` at `offset`: each kept object as a disc of
+/// its radius plus `gripper` at its centre and (when `object` is given) of its radius plus
+/// `object` at its centre minus `offset`; the bin as a small goal disc, last.
+fn pair_cspace(
+    scene: &Scene,
+    world: &TableWorld,
+    held: ObjIdx,
+    offset: Vector2<f64>,
+    gripper: f64,
+    object: Option<f64>,
+    bin: Point2<f64>,
+) -> PairSpace {
+    let (mut discs, mut removed) = perceived(scene, world, Some(held), |_| gripper);
+    if let Some(o) = object {
+        let (shifted, gone) = perceived(scene, world, Some(held), |_| o);
+        discs.extend(shifted.into_iter().map(|d| Disc {
+            c: d.c - offset,
+            r: d.r,
+        }));
+        removed.extend(gone);
     }
-    None
+    let goal = ObjIdx(discs.len() as u32);
+    discs.push(Disc {
+        c: bin,
+        r: BIN_GOAL_RADIUS,
+    });
+    removed.push(false);
+    PairSpace {
+        cspace: cspace(scene, discs),
+        removed,
+        goal,
+    }
 }
 
 fn moved(r: Route, clearance: f64) -> RoutedMove {
@@ -155,7 +251,7 @@ pub(crate) fn extraction(
     held: ObjIdx,
     g: Point2<f64>,
     c: Point2<f64>,
-) -> Option<nalgebra::Vector2<f64>> {
+) -> Option<Vector2<f64>> {
     let (rg, ro) = (world.gripper_radius(), world.radius(held));
     let others = || {
         scene
@@ -172,7 +268,7 @@ pub(crate) fn extraction(
             }
         }
     }
-    let away: nalgebra::Vector2<f64> = normals.iter().sum();
+    let away: Vector2<f64> = normals.iter().sum();
     if normals.is_empty() || away.norm() < f64::EPSILON {
         return None;
     }

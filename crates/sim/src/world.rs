@@ -32,6 +32,11 @@ impl TableWorld {
         let mut pw = PhysicsWorld::new();
         pw.gravity = Vector::ZERO;
         pw.integration_parameters.dt = real(cfg.dt);
+        // Recycled contact pairs keep contact points up to 5 cm stale (Rapier's default,
+        // tuned for metre-sized game objects): at our 2 cm scale they let the gripper drag
+        // objects it no longer touches (measured: a neighbour moved ~0.8 mm a step at a 3-7 mm
+        // gap). Every pair is therefore updated every step.
+        pw.integration_parameters.contact_recycling = false;
         let (w, d) = (scene.width(), scene.depth());
         for side in Side::ALL {
             if scene.is_open(side) {

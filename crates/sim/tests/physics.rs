@@ -258,3 +258,35 @@ fn a_carried_object_is_towed_along_the_grippers_own_path() {
         "no carry went round a corner; the test proves nothing"
     );
 }
+
+/// The gripper circles a resting disc at a few millimetres' gap (as a routed move does round
+/// a kept object at the clearance) and must not move it: nothing touches it. (Rapier's
+/// default contact recycling kept a stale contact for such a pair and dragged the disc
+/// along at up to 0.8 mm a step; `TableWorld` turns it off.)
+#[test]
+fn a_gripper_passing_at_a_gap_does_not_move_an_object() {
+    let cfg = SimConfig::default();
+    let s = scene(
+        r#"{ "id": "t", "pos": [0.5, 0.5], "radius": 0.02, "target": true }"#,
+        r#""bottom""#,
+    );
+    let c = nalgebra::Point2::new(0.5, 0.5);
+    for gap in [0.001, 0.003, 0.006] {
+        let mut w = TableWorld::new(&s, &cfg);
+        let r = 0.02 + 0.02 + gap;
+        // Come in radially to the gap, then go half way round at 0.1 m/s.
+        for k in 0..=30 {
+            let d = 0.05 - (0.05 - r) * f64::from(k) / 30.0;
+            w.move_gripper(c + Vector2::new(-d, 0.0));
+            w.step();
+        }
+        let steps = (std::f64::consts::PI * r / (0.1 * cfg.dt)).ceil() as u32;
+        for k in 0..=steps {
+            let a = std::f64::consts::PI * (1.0 - f64::from(k) / f64::from(steps));
+            w.move_gripper(c + Vector2::new(a.cos(), a.sin()) * r);
+            w.step();
+        }
+        let moved = (w.position(ObjIdx(0)).unwrap() - c).norm();
+        assert!(moved < 1e-6, "gap {gap}: the disc moved {moved} m");
+    }
+}

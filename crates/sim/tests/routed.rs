@@ -24,12 +24,11 @@ fn run(s: &Scene, k: PlannerKind, motion: Motion, replan: bool) -> (Metrics, Vec
 
 #[test]
 fn routed_motion_removes_the_carry_out_collisions_of_fig2() {
-    // Paper motion: min-rearrange's three collisions on Fig. 2 all happen while carrying an
-    // object out along the path planned for the gripper alone.
+    // Paper motion: min-rearrange's two collisions on Fig. 2 happen while the target is
+    // fetched along the plan's centroid path and carried back along it.
     let s = committed("paper-fig2.json");
     let (paper, _) = run(&s, PlannerKind::MinRearrange, Motion::Paper, false);
-    assert_eq!((paper.relocated, paper.collisions), (2, 3));
-    assert_eq!(paper.collisions_by_stage.approach, 1);
+    assert_eq!((paper.relocated, paper.collisions), (2, 2));
     assert_eq!(paper.collisions_by_stage.final_fetch, 2);
     assert_eq!(paper.min_clearance, None);
     let (routed, _) = run(&s, PlannerKind::MinRearrange, Motion::Routed, false);
@@ -98,8 +97,9 @@ fn routed_baseline_succeeds_and_collides_no_more_than_paper_motion() {
 #[test]
 fn replanning_runs_after_every_relocation_and_says_whether_the_plan_changed() {
     let mut changed_seen = 0;
-    for seed in 0..20u64 {
-        let s = Scene::new(generate(&GenParams::paper(seed, 12)).unwrap()).unwrap();
+    // Dense scenes, where objects pushed by earlier moves change later plans.
+    for seed in 40..46u64 {
+        let s = Scene::new(generate(&GenParams::paper(seed, 30)).unwrap()).unwrap();
         for motion in [Motion::Paper, Motion::Routed] {
             let (m, events) = run(&s, PlannerKind::MinRearrange, motion, true);
             let replans: Vec<bool> = events
@@ -137,21 +137,107 @@ fn routed_episodes_are_deterministic() {
     assert_eq!(a.0, b.0);
 }
 
-/// `declutter gen --seed 154 --obstacles 9`: with paper motion min-rearrange pushes `o1`
-/// ahead of the gripper and stops 1.7 cm short; closed-loop routed motion re-approaches the
-/// pushed object and finishes.
+/// `declutter gen --seed 154 --obstacles 9`: min-rearrange used to push `o1` ahead of the
+/// gripper and stop 1.7 cm short — the gripper dragged objects it no longer touched (stale
+/// recycled contacts in Rapier, now off). Both motions finish, with and without replanning.
 #[test]
-fn issue_9_seed_154_succeeds_with_routed_motion() {
+fn issue_9_seed_154_succeeds() {
     let s = Scene::new(generate(&GenParams::paper(154, 9)).unwrap()).unwrap();
-    let (paper, _) = run(&s, PlannerKind::MinRearrange, Motion::Paper, false);
-    assert!(!paper.success);
-    assert!(paper
-        .failure
-        .unwrap()
-        .to_string()
-        .contains("stopped 0.017 m short"));
-    for replan in [false, true] {
-        let (routed, _) = run(&s, PlannerKind::MinRearrange, Motion::Routed, replan);
-        assert!(routed.success, "replan {replan}: {:?}", routed.failure);
+    for (motion, replan) in [
+        (Motion::Paper, false),
+        (Motion::Routed, false),
+        (Motion::Routed, true),
+    ] {
+        let (m, _) = run(&s, PlannerKind::MinRearrange, motion, replan);
+        assert!(m.success, "{motion:?} replan {replan}: {:?}", m.failure);
+        assert_eq!(m.reapproaches, 0, "{motion:?}");
     }
+}
+
+/// `declutter gen --seed 72 --obstacles 30`: min-rearrange's plan leaves no gripper-sized
+/// way to the target (its approach has no route and falls back to the plan's path), so the
+/// gripper pushes the target while it comes; the closed loop goes after its perceived pose
+/// and grasps it instead of stopping short.
+#[test]
+fn a_pushed_object_is_re_approached_and_grasped() {
+    let s = Scene::new(generate(&GenParams::paper(72, 30)).unwrap()).unwrap();
+    let (m, events) = run(&s, PlannerKind::MinRearrange, Motion::Routed, false);
+    assert!(m.success, "{:?}", m.failure);
+    assert!(m.reapproaches >= 1, "nothing was re-approached");
+    assert!(m.unrouted_moves >= 1);
+    let target = s.target();
+    assert!(events
+        .iter()
+        .any(|e| matches!(e, EventKind::Grasp { object } if *object == target)));
+}
+
+/// Records, from the simulated trajectory, the deepest overlap of the gripper or the
+/// carried object with any other object on the table.
+#[derive(Default)]
+struct Overlap {
+    held: Option<declutter_geom::ObjIdx>,
+    deepest: f64,
+}
+
+impl declutter_sim::Observer for Overlap {
+    fn on_step(&mut self, _t: f64, w: &declutter_sim::TableWorld) {
+        let mut movers = vec![(w.gripper(), w.gripper_radius())];
+        movers.extend(
+            self.held
+                .and_then(|h| w.position(h).map(|p| (p, w.radius(h)))),
+        );
+        for k in 0..w.len() {
+            let i = declutter_geom::ObjIdx(k as u32);
+            let Some(p) = w.position(i).filter(|_| Some(i) != self.held) else {
+                continue;
+            };
+            for (q, r) in &movers {
+                let overlap = r + w.radius(i) - (p - q).norm();
+                self.deepest = self.deepest.max(overlap);
+            }
+        }
+    }
+
+    fn on_event(&mut self, e: &declutter_sim::Event) {
+        match e.kind {
+            EventKind::Grasp { object } => self.held = Some(object),
+            EventKind::Release { .. } => self.held = None,
+            _ => {}
+        }
+    }
+}
+
+/// The property behind routed motion: whenever every move of an episode found a route that
+/// keeps a non-negative clearance, neither the gripper nor the object it carries ever
+/// overlaps another object by more than the contact tolerance — checked step by step from
+/// the simulated trajectory, for every planner, on seeded scenes of two densities — and
+/// such an episode collides with nothing.
+#[test]
+fn routed_motion_never_overlaps_a_kept_object_where_it_kept_clearance() {
+    let cfg = SimConfig::default();
+    let (mut checked, mut episodes) = (0, 0);
+    for (n, seeds) in [(9, 0..24u64), (30, 0..6u64)] {
+        for seed in seeds {
+            let s = Scene::new(generate(&GenParams::paper(seed, n)).unwrap()).unwrap();
+            for k in PlannerKind::ALL {
+                let mut obs = Overlap::default();
+                let m = run_episode(&s, &k.plan(&s).unwrap(), &cfg, &mut obs).metrics;
+                episodes += 1;
+                if m.unrouted_moves > 0 || m.min_clearance.is_some_and(|c| c < 0.0) {
+                    continue;
+                }
+                checked += 1;
+                assert!(
+                    obs.deepest <= cfg.contact_tolerance,
+                    "N {n} seed {seed} {k}: overlap {} m",
+                    obs.deepest
+                );
+                assert_eq!(m.collisions, 0, "N {n} seed {seed} {k}");
+            }
+        }
+    }
+    assert!(
+        checked * 4 >= episodes * 3,
+        "only {checked} of {episodes} episodes kept their clearance: the test checks little"
+    );
 }
