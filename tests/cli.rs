@@ -258,6 +258,7 @@ fn plan_json_has_the_documented_keys() {
         "path",
         "hops",
         "path_length",
+        "clearance",
         "predicted_collisions",
         "plan_time_us",
     ];
@@ -271,6 +272,19 @@ fn plan_json_has_the_documented_keys() {
         let path = p["path"].as_array().unwrap();
         assert_eq!(path[0], json!([0.5, -0.05]), "path starts at home");
         assert!(p["path_length"].as_f64().unwrap() > 0.0);
+        assert_eq!(
+            p["clearance"],
+            json!(0.003),
+            "Fig. 2 has room for the default"
+        );
+        for c in p["predicted_collisions"].as_array().unwrap() {
+            assert!(c["id"].is_string(), "{c}");
+            let stage = c["stage"].as_str().unwrap();
+            assert!(
+                ["approach", "carry_out", "final_fetch"].contains(&stage),
+                "{c}"
+            );
+        }
     }
     assert_eq!(arr[0]["planner"], "min-rearrange");
     assert_eq!(arr[1]["planner"], "baseline");
@@ -609,4 +623,28 @@ fn run_records_mcap_and_replay_summarises_it() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(stderr(&o).trim_end().lines().count(), 1);
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn clearance_option_reaches_the_planner_and_is_validated() {
+    let fig2 = scene("paper-fig2.json");
+    for bad in ["-0.001", "nan", "inf", "wide"] {
+        let o = run(&["plan", &fig2, "--clearance", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(stderr(&o).contains("--clearance"), "{bad}: {}", stderr(&o));
+    }
+    // 0 gives the paper's tangent path; the default keeps 3 mm where it can.
+    let o = run(&["plan", &fig2, "--clearance", "0", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let tangent: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(tangent["clearance"], json!(0.0));
+    let o = run(&["plan", &fig2, "--json"]);
+    let wide: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(wide["clearance"], json!(0.003));
+    assert!(wide["path_length"].as_f64() > tangent["path_length"].as_f64());
+    // `run --clearance` sets the routed moves' clearance too.
+    let o = run(&["run", &fig2, "--clearance", "0.001", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["metrics"]["min_clearance"].as_f64().unwrap() <= 0.001);
 }

@@ -3,7 +3,7 @@
 use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
-use declutter_plan::{NamedPlan, Plan, Planner, PlannerKind};
+use declutter_plan::{NamedPlan, Plan, PlanOptions, Planner, PlannerKind};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -44,6 +44,20 @@ pub struct Target {
     /// `min-rearrange`, `baseline` or `all`.
     #[arg(long, default_value = "min-rearrange", value_parser = parse_planner)]
     pub planner: PlannerChoice,
+    /// Clearance margin, m, that routes keep from kept objects where they can (the
+    /// planner's router and its carry-out check; with `run`, the routed moves too,
+    /// overriding the config's `clearance`). Default 0.003; 0 gives the paper's tangent
+    /// paths.
+    #[arg(long, value_parser = parse_clearance, allow_hyphen_values = true)]
+    pub clearance: Option<f64>,
+}
+
+/// Parse `--clearance` for clap: a finite length ≥ 0 (a usage error, exit 2, otherwise).
+fn parse_clearance(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(c) if c.is_finite() && c >= 0.0 => Ok(c),
+        _ => Err(format!("must be a length in metres >= 0, got '{s}'")),
+    }
 }
 
 impl Target {
@@ -58,11 +72,23 @@ impl Target {
         self.planner == PlannerChoice::All
     }
 
+    /// The planner options: `--clearance`, else `default_clearance`.
+    pub fn options(&self, default_clearance: f64) -> PlanOptions {
+        PlanOptions {
+            clearance: self.clearance.unwrap_or(default_clearance),
+        }
+    }
+
     /// Plan `scene` with `k`, returning the plan and the wall-clock planning time in µs.
-    pub fn plan_timed(&self, k: PlannerKind, scene: &Scene) -> Result<(Plan, u64)> {
+    pub fn plan_timed(
+        &self,
+        k: PlannerKind,
+        scene: &Scene,
+        opts: &PlanOptions,
+    ) -> Result<(Plan, u64)> {
         let t0 = Instant::now();
         let plan = k
-            .plan(scene)
+            .plan_with(scene, opts)
             .with_context(|| format!("{} on {}", k.name(), self.scene.display()))?;
         Ok((plan, t0.elapsed().as_micros() as u64))
     }
@@ -79,9 +105,10 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
+    let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let mut results = Vec::new();
     for k in kinds {
-        results.push(a.target.plan_timed(k, &scene)?);
+        results.push(a.target.plan_timed(k, &scene, &opts)?);
     }
     if a.json {
         let js: Vec<Timed<NamedPlan>> = results
@@ -115,18 +142,19 @@ pub fn run(a: Args) -> Result<()> {
             "NOT feasible: the target stays unreachable".to_string()
         };
         let ids = p.relocation_ids(&scene);
-        let coll: Vec<&str> = p
+        let coll: Vec<String> = p
             .predicted_collisions
             .iter()
-            .map(|&i| scene.id(i))
+            .map(|c| format!("{} ({})", scene.id(c.object), c.stage.name()))
             .collect();
         println!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  predicted collisions {} [{}]  {}  ({} us)",
+            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m  predicted collisions {} [{}]  {}  ({} us)",
             p.planner,
             ids.len(),
             ids.join(", "),
             p.hops,
             p.path_length,
+            p.clearance,
             coll.len(),
             coll.join(", "),
             feas,

@@ -97,6 +97,8 @@ pub fn run(a: Args) -> Result<()> {
         cfg.motion = m;
     }
     cfg.replan |= a.replan;
+    let opts = a.target.options(cfg.clearance);
+    cfg.clearance = opts.clearance;
     let all = kinds.len() > 1;
     if let Some(m) = &a.mcap {
         if all {
@@ -114,7 +116,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut out = Vec::new();
     let mut written = Vec::new();
     for k in kinds {
-        let (plan, us) = a.target.plan_timed(k, &scene)?;
+        let (plan, us) = a.target.plan_timed(k, &scene, &opts)?;
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {

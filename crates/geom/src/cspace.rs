@@ -22,6 +22,18 @@ impl Disc {
         rr > 0.0 && (p - self.c).norm_squared() < rr * rr
     }
 
+    /// The gap between segment `a → b` and the disc: the distance from the segment to the
+    /// centre minus the radius (negative when the segment enters the disc).
+    pub fn segment_gap(&self, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
+        let ab: Vector2<f64> = b - a;
+        let t = if ab.norm_squared() > 0.0 {
+            ((self.c - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a + ab * t - self.c).norm() - self.r
+    }
+
     /// The parameter `t` in `[0, 1]` at which segment `a → b` first enters the disc's open
     /// interior (beyond [`INTERIOR_TOL`]), if it does.
     pub fn segment_entry(&self, a: &Point2<f64>, b: &Point2<f64>) -> Option<f64> {
@@ -90,6 +102,35 @@ impl CSpace {
             open,
             target: scene.target(),
         }
+    }
+
+    /// The objects of `scene` dilated by `dilation` instead of the gripper radius: the
+    /// C-space of a disc of radius `dilation` (a carried object, say) among them.
+    pub fn with_dilation(scene: &Scene, dilation: f64) -> CSpace {
+        let mut cs = CSpace::new(scene);
+        let g = scene.gripper_radius();
+        for d in &mut cs.discs {
+            d.r += dilation - g;
+        }
+        cs
+    }
+
+    /// This C-space with every disc but `except` grown by `extra` (a clearance margin).
+    pub fn dilated(&self, extra: f64, except: Option<ObjIdx>) -> CSpace {
+        let mut cs = self.clone();
+        for (k, d) in cs.discs.iter_mut().enumerate() {
+            if except.map(ObjIdx::index) != Some(k) {
+                d.r += extra;
+            }
+        }
+        cs
+    }
+
+    /// This C-space with `disc` appended (a goal that is not an object); returns its index.
+    pub fn with_goal(mut self, disc: Disc) -> (CSpace, ObjIdx) {
+        self.discs.push(disc);
+        let goal = ObjIdx((self.discs.len() - 1) as u32);
+        (self, goal)
     }
 
     /// Build from raw parts (used by tests and generators).

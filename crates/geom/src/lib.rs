@@ -39,7 +39,7 @@ pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
-pub use route::{route_from, route_to_disc, route_to_disc_in, Route};
+pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};
 pub use tol::INTERIOR_TOL;
 

@@ -2,9 +2,10 @@
 //! straight from `home` to the target and relocate everything the segment cuts.
 
 use crate::error::{Error, Result};
-use crate::plan::{polyline_length, Plan};
+use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{CSpace, Scene};
+use nalgebra::Point2;
 
 /// The straight-line baseline.
 #[derive(Debug, Clone, Copy, Default)]
@@ -17,11 +18,13 @@ impl Planner for Baseline {
 
     /// The segment from `home` to the target centroid, cut where it enters the target's
     /// C-space disc; every other obstacle whose C-space interior it enters is relocated, in
-    /// order of first entry. Nothing is left on the path, so `predicted_collisions` is empty.
+    /// order of first entry. Nothing is left on the path, so `predicted_collisions` lists
+    /// only carry-out sweeps. The segment is not routed: its `clearance` is the one it
+    /// happens to keep from the kept objects, capped at the option's.
     ///
     /// # Errors
     /// [`Error::CrossesWall`] if the segment crosses a wall.
-    fn plan(&self, scene: &Scene) -> Result<Plan> {
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         let cs = CSpace::new(scene);
         let home = scene.home();
         let t = cs.disc(scene.target());
@@ -38,14 +41,28 @@ impl Planner for Baseline {
             .into_iter()
             .map(|(_, i)| i)
             .collect();
-        let path = vec![home, contact];
-        Ok(Plan {
-            planner: self.kind(),
-            hops: relocations.len(),
+        let mut gone = skip;
+        for &o in &relocations {
+            gone[o.index()] = true;
+        }
+        let clearance = segment_clearance(&cs, &gone, home, contact).min(opts.clearance);
+        Ok(Plan::new(
+            self.kind(),
+            scene,
             relocations,
-            path_length: polyline_length(&path),
-            path,
-            predicted_collisions: Vec::new(),
-        })
+            vec![home, contact],
+            clearance,
+            opts,
+        ))
     }
+}
+
+/// The smallest gap between segment `a → b` and the kept (not `gone`) C-space discs.
+fn segment_clearance(cs: &CSpace, gone: &[bool], a: Point2<f64>, b: Point2<f64>) -> f64 {
+    cs.discs()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !gone[*i])
+        .map(|(_, d)| d.segment_gap(&a, &b))
+        .fold(f64::INFINITY, f64::min)
 }

@@ -29,11 +29,15 @@ mod baseline;
 mod error;
 mod min_rearrange;
 mod plan;
+mod predict;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
 pub use min_rearrange::{min_hop_path, MinRearrange};
-pub use plan::{path_hits, polyline_length, Check, NamedPlan, Plan};
+pub use plan::{
+    path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, DEFAULT_CLEARANCE,
+};
+pub use predict::{NamedPrediction, PredictedCollision, Stage};
 
 use declutter_geom::Scene;
 
@@ -42,11 +46,19 @@ pub trait Planner {
     /// Which planner this is.
     fn kind(&self) -> PlannerKind;
 
-    /// Plan the retrieval of `scene`'s target.
+    /// Plan the retrieval of `scene`'s target with the default [`PlanOptions`].
     ///
     /// # Errors
     /// Planner specific; see each implementation.
-    fn plan(&self, scene: &Scene) -> Result<Plan>;
+    fn plan(&self, scene: &Scene) -> Result<Plan> {
+        self.plan_with(scene, &PlanOptions::default())
+    }
+
+    /// Plan the retrieval of `scene`'s target with `opts`.
+    ///
+    /// # Errors
+    /// Planner specific; see each implementation.
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan>;
 }
 
 /// The planners by name, for command lines and configuration: serialized (and, with the
@@ -103,10 +115,10 @@ impl Planner for PlannerKind {
         *self
     }
 
-    fn plan(&self, scene: &Scene) -> Result<Plan> {
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         match self {
-            PlannerKind::MinRearrange => MinRearrange.plan(scene),
-            PlannerKind::Baseline => Baseline.plan(scene),
+            PlannerKind::MinRearrange => MinRearrange.plan_with(scene, opts),
+            PlannerKind::Baseline => Baseline.plan_with(scene, opts),
         }
     }
 }

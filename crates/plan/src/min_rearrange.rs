@@ -10,9 +10,12 @@
 //! happens to return, so its `P*` is never longer than the paper's.
 
 use crate::error::{Error, Result};
-use crate::plan::{path_hits, polyline_length, Plan};
+use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{reachability, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx, Scene};
+use declutter_geom::{
+    clearance_ladder, reachability, route_to_disc, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx,
+    Reachability, Route, Scene,
+};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -117,18 +120,18 @@ impl Planner for MinRearrange {
     /// # Errors
     /// [`Error::NoFrontier`] when no obstacle is reachable; [`Error::Unroutable`] if the
     /// router cannot reach the first obstacle (which reachability says it can).
-    fn plan(&self, scene: &Scene) -> Result<Plan> {
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         let cs = CSpace::new(scene);
         let target = scene.target();
         let reach = reachability(&cs, &[]);
         let home = scene.home();
         let route = |goal: ObjIdx| {
-            route_to_disc_in(&cs, &[], &reach, home, goal)
+            routed(&cs, &reach, home, goal, opts.clearance)
                 .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
-            let r = route(target)?;
-            return Ok(finish(self.kind(), &cs, Vec::new(), r.points, target));
+            let (r, c) = route(target)?;
+            return Ok(Plan::new(self.kind(), scene, Vec::new(), r.points, c, opts));
         }
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let graph = DelaunayGraph::new(&points);
@@ -136,32 +139,31 @@ impl Planner for MinRearrange {
             min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
         // chain = target, ..., t: relocate from t inward.
         let relocations: Vec<ObjIdx> = chain[1..].iter().rev().copied().collect();
-        let first = relocations[0];
-        let mut path = route(first)?.points;
+        let (first, c) = route(relocations[0])?;
+        let mut path = first.points;
         path.extend(relocations.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        Ok(finish(self.kind(), &cs, relocations, path, target))
+        Ok(Plan::new(self.kind(), scene, relocations, path, c, opts))
     }
 }
 
-fn finish(
-    planner: PlannerKind,
+/// The router's shortest path from `home` to contact with `goal` keeping the largest
+/// clearance of the ladder up to `max` (the kept discs grown by it) that admits one, and
+/// that clearance. Without clearance the reachability at hand serves; with it the grown
+/// C-space has its own.
+fn routed(
     cs: &CSpace,
-    relocations: Vec<ObjIdx>,
-    path: Vec<Point2<f64>>,
-    target: ObjIdx,
-) -> Plan {
-    let mut skip = vec![false; cs.len()];
-    skip[target.index()] = true;
-    for &o in &relocations {
-        skip[o.index()] = true;
-    }
-    Plan {
-        planner,
-        hops: relocations.len(),
-        predicted_collisions: path_hits(cs, &path, &skip),
-        path_length: polyline_length(&path),
-        path,
-        relocations,
-    }
+    reach: &Reachability,
+    home: Point2<f64>,
+    goal: ObjIdx,
+    max: f64,
+) -> Option<(Route, f64)> {
+    clearance_ladder(max).into_iter().find_map(|c| {
+        let route = if c > 0.0 {
+            route_to_disc(&cs.dilated(c, Some(goal)), &[], home, goal)
+        } else {
+            route_to_disc_in(cs, &[], reach, home, goal)
+        };
+        route.map(|r| (r, c))
+    })
 }

@@ -1,8 +1,31 @@
 //! The planners' common output.
 
+use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::PlannerKind;
 use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
 use nalgebra::Point2;
+
+/// The default clearance margin (m) a planner's router keeps from kept objects, and the
+/// simulator's routed moves too (`SimConfig::clearance`).
+pub const DEFAULT_CLEARANCE: f64 = 0.003;
+
+/// Options every planner takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanOptions {
+    /// Margin (m) the router keeps between the gripper and every kept object, relaxed to
+    /// half, a quarter and none only where no path has it (see
+    /// [`declutter_geom::clearance_ladder`]); also the margin a carry-out must keep for the
+    /// carried object to be predicted collision-free. 0 gives the paper's tangent paths.
+    pub clearance: f64,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            clearance: DEFAULT_CLEARANCE,
+        }
+    }
+}
 
 /// A rearrangement plan: which obstacles to relocate, in order, and the gripper's path.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,9 +41,15 @@ pub struct Plan {
     pub hops: usize,
     /// Length of `path`, metres.
     pub path_length: f64,
-    /// Obstacles neither relocated nor the target whose C-space disc interior the path
-    /// enters, in order of first entry.
-    pub predicted_collisions: Vec<ObjIdx>,
+    /// The clearance (m) the path keeps from every kept object until it first touches an
+    /// object to grasp: the largest of the clearance ladder (up to
+    /// [`PlanOptions::clearance`]) that admitted it.
+    pub clearance: f64,
+    /// Kept objects (neither relocated nor the target) the execution is expected to touch,
+    /// with the stage: those whose C-space disc interior the path enters, in order of first
+    /// entry, then those a carry-out sweeps where the carried object has no way out that
+    /// keeps it clear (see the `predict` module).
+    pub predicted_collisions: Vec<PredictedCollision>,
 }
 
 /// A [`Plan`] with ids instead of indices (see [`Plan::named`]).
@@ -36,8 +65,10 @@ pub struct NamedPlan<'s> {
     pub hops: usize,
     /// [`Plan::path_length`].
     pub path_length: f64,
-    /// Ids of [`Plan::predicted_collisions`].
-    pub predicted_collisions: Vec<&'s str>,
+    /// [`Plan::clearance`].
+    pub clearance: f64,
+    /// [`Plan::predicted_collisions`], with ids: `{id, stage}`.
+    pub predicted_collisions: Vec<NamedPrediction<'s>>,
 }
 
 /// What [`Plan::check`] finds when it replays a plan geometrically.
@@ -58,6 +89,27 @@ impl Check {
 }
 
 impl Plan {
+    /// The plan of `planner` that relocates `relocations` in order along `path` (whose
+    /// approach keeps `clearance`), with its length, hops and predicted collisions.
+    pub fn new(
+        planner: PlannerKind,
+        scene: &Scene,
+        relocations: Vec<ObjIdx>,
+        path: Vec<Point2<f64>>,
+        clearance: f64,
+        opts: &PlanOptions,
+    ) -> Plan {
+        Plan {
+            planner,
+            hops: relocations.len(),
+            path_length: polyline_length(&path),
+            predicted_collisions: predict(scene, &relocations, &path, opts.clearance),
+            clearance,
+            path,
+            relocations,
+        }
+    }
+
     /// Replay the relocations with exact reachability: each must be touchable with the ones
     /// before it removed, and the target at the end.
     pub fn check(&self, scene: &Scene) -> Check {
@@ -79,7 +131,7 @@ impl Plan {
 
     /// The plan with object ids resolved in `scene`, for JSON (`plan --json`, the
     /// recording's `plan.json` attachment): `planner`, `relocations`, `path`, `hops`,
-    /// `path_length`, `predicted_collisions`.
+    /// `path_length`, `clearance`, `predicted_collisions`.
     pub fn named<'s>(&'s self, scene: &'s Scene) -> NamedPlan<'s> {
         NamedPlan {
             planner: self.planner,
@@ -87,10 +139,14 @@ impl Plan {
             path: self.path.iter().map(|p| [p.x, p.y]).collect(),
             hops: self.hops,
             path_length: self.path_length,
+            clearance: self.clearance,
             predicted_collisions: self
                 .predicted_collisions
                 .iter()
-                .map(|&i| scene.id(i))
+                .map(|p| NamedPrediction {
+                    id: scene.id(p.object),
+                    stage: p.stage,
+                })
                 .collect(),
         }
     }
@@ -108,14 +164,27 @@ pub fn polyline_length(path: &[Point2<f64>]) -> f64 {
 
 /// Discs not in `skip` whose interior `path` enters, in order of first entry along the path.
 pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &[bool]) -> Vec<ObjIdx> {
+    path_hits_at(cs, path, skip)
+        .into_iter()
+        .map(|(_, i)| i)
+        .collect()
+}
+
+/// [`path_hits`] with where each disc is first entered: the segment's index in `path` and
+/// the parameter along it.
+pub(crate) fn path_hits_at(
+    cs: &CSpace,
+    path: &[Point2<f64>],
+    skip: &[bool],
+) -> Vec<((usize, f64), ObjIdx)> {
     let mut seen = vec![false; cs.len()];
     let mut out = Vec::new();
     let index = cs.index();
-    for w in path.windows(2) {
-        for (_, i) in index.segment_hits(&w[0], &w[1], skip) {
+    for (k, w) in path.windows(2).enumerate() {
+        for (t, i) in index.segment_hits(&w[0], &w[1], skip) {
             if !seen[i.index()] {
                 seen[i.index()] = true;
-                out.push(i);
+                out.push(((k, t), i));
             }
         }
     }

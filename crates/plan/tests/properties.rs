@@ -173,16 +173,19 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
         let hits = cs.segment_hits(&w[0], &w[1], &[]);
         assert!(hits.is_empty(), "router segment enters {hits:?}");
     }
-    // Predicted collisions are exactly the kept discs the path enters.
+    // Predicted collisions start with exactly the kept discs the path enters; the rest are
+    // carry-out sweeps.
     let mut skip = vec![false; cs.len()];
     skip[target.index()] = true;
     for &o in &plan.relocations {
         skip[o.index()] = true;
     }
-    assert_eq!(
-        plan.predicted_collisions,
-        declutter_plan::path_hits(&cs, &plan.path, &skip)
-    );
+    let hits = declutter_plan::path_hits(&cs, &plan.path, &skip);
+    let predicted: Vec<ObjIdx> = plan.predicted_collisions.iter().map(|p| p.object).collect();
+    assert_eq!(predicted[..hits.len()], hits[..]);
+    for p in &plan.predicted_collisions[hits.len()..] {
+        assert_ne!(p.stage, declutter_plan::Stage::Approach, "{p:?}");
+    }
 }
 
 fn check_baseline(scene: &Scene, plan: &Plan) {
@@ -206,7 +209,11 @@ fn check_baseline(scene: &Scene, plan: &Plan) {
         cs.segment_hits(&a, &b, &removed).is_empty(),
         "baseline's set does not clear its segment"
     );
-    assert!(plan.predicted_collisions.is_empty());
+    // Nothing is left on the path: only carry-out sweeps are predicted.
+    assert!(plan
+        .predicted_collisions
+        .iter()
+        .all(|p| p.stage != declutter_plan::Stage::Approach));
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Every simulation parameter, with documented defaults.
 
 use crate::error::{Error, Result};
+use declutter_plan::DEFAULT_CLEARANCE;
 use serde::{Deserialize, Serialize};
 
 /// How the gripper moves between grasps.
@@ -14,9 +15,9 @@ pub enum Motion {
     /// Every move planned in the current perceived state: the approach from `home` (with
     /// the earlier relocations gone and pushed objects where they are) with `clearance`
     /// from every kept object, re-routed if the object moved, stopping on contact; the
-    /// carry-out as a shortest path for the gripper-and-object pair (a disc of the larger of
-    /// the two radii plus `clearance`) to the bin, after a short extraction away from the
-    /// objects they touch.
+    /// carry-out as an exact shortest path for the gripper-and-object pair (rigid, or towed
+    /// where it must turn) keeping `clearance` to the bin, after a short extraction away
+    /// from the objects they touch.
     #[default]
     Routed,
 }
@@ -74,8 +75,9 @@ pub struct SimConfig {
     /// How the gripper moves (default `routed`, every move planned in the perceived state;
     /// `paper` reproduces the paper's experiment).
     pub motion: Motion,
-    /// Routed motion keeps this far from every kept object, m (default 0.003); where no path
-    /// has it, the router tries half, a quarter, then zero.
+    /// Routed motion keeps this far from every kept object, m (default
+    /// [`declutter_plan::DEFAULT_CLEARANCE`], 0.003); where no path has it, the router tries
+    /// half, a quarter, then zero. Replanning plans with it too.
     pub clearance: f64,
     /// Run the planner again on the perceived state after each relocation and continue with
     /// its first relocation (default false).
@@ -100,7 +102,7 @@ impl Default for SimConfig {
             contact_release: 0.005,
             time_limit: 900.0,
             motion: Motion::Routed,
-            clearance: 0.003,
+            clearance: DEFAULT_CLEARANCE,
             replan: false,
         }
     }

@@ -3,33 +3,8 @@
 use crate::config::Motion;
 use crate::failure::Failure;
 use declutter_geom::{ObjIdx, Scene};
-use declutter_plan::PlannerKind;
+use declutter_plan::{PlannerKind, Stage};
 use serde::Serialize;
-
-/// Where a collision happened, for the breakdown of B: on the way in to an obstacle (and
-/// while grasping it), while carrying an obstacle out (and releasing it, and returning
-/// home), or while fetching the target (its approach, grasp and carry-out).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Stage {
-    /// Approaching or grasping an obstacle to relocate.
-    Approach,
-    /// Carrying an obstacle out, releasing it, going home.
-    CarryOut,
-    /// Fetching the target.
-    FinalFetch,
-}
-
-impl Stage {
-    /// The name used in JSON and logs.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stage::Approach => "approach",
-            Stage::CarryOut => "carry_out",
-            Stage::FinalFetch => "final_fetch",
-        }
-    }
-}
 
 /// Collisions per [`Stage`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]

@@ -13,14 +13,14 @@
 //! approached or carried is not a collision partner.
 
 use crate::config::{Motion, SimConfig};
-use crate::episode::{Episode, Event, EventKind, Fnv, Metrics, Stage, StageCounts};
+use crate::episode::{Episode, Event, EventKind, Fnv, Metrics, StageCounts};
 use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
 use crate::moves;
 use crate::world::TableWorld;
 use declutter_geom::{ObjIdx, Scene};
-use declutter_plan::{Plan, Planner};
+use declutter_plan::{Plan, PlanOptions, Planner, Stage};
 use nalgebra::{Point2, Vector2};
 
 /// Watches an episode as it runs; the simulator never knows what it is for.
@@ -174,11 +174,19 @@ impl<'a> Run<'a> {
             return;
         };
         self.replans += 1;
-        let fresh = self.plan.planner.plan(&perceived).ok().map(|p| {
-            let relocations: Vec<ObjIdx> =
-                p.relocations.iter().map(|j| original[j.index()]).collect();
-            (relocations, p.path)
-        });
+        let opts = PlanOptions {
+            clearance: self.cfg.clearance,
+        };
+        let fresh = self
+            .plan
+            .planner
+            .plan_with(&perceived, &opts)
+            .ok()
+            .map(|p| {
+                let relocations: Vec<ObjIdx> =
+                    p.relocations.iter().map(|j| original[j.index()]).collect();
+                (relocations, p.path)
+            });
         let changed = match fresh {
             Some((relocations, path)) => {
                 let changed = relocations != *pending;

@@ -27,7 +27,8 @@ mod moves;
 mod world;
 
 pub use config::{Motion, SimConfig};
-pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, Stage, StageCounts};
+pub use declutter_plan::Stage;
+pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, StageCounts};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, Phase};

@@ -11,7 +11,9 @@
 //! walls (a carried object is kinematic; it cannot be stopped by a wall in the simulation).
 
 use crate::world::TableWorld;
-use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene};
+use declutter_geom::{
+    clearance_ladder, route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene,
+};
 use nalgebra::{Point2, Vector2};
 
 /// Radius (m) of the pseudo-object at the bin that a carry-out route ends in contact with.
@@ -29,11 +31,6 @@ pub(crate) struct RoutedMove {
     /// negative for a carry-out planned for the gripper alone (the carried object, larger
     /// than the gripper by that much, may brush kept objects).
     pub(crate) clearance: f64,
-}
-
-/// The clearances tried, largest first: the configured one, half, a quarter, zero.
-fn clearances(max: f64) -> [f64; 4] {
-    [max, max / 2.0, max / 4.0, 0.0]
 }
 
 /// The perceived C-space: each object on the table as a disc of its radius plus
@@ -64,7 +61,7 @@ fn cspace(scene: &Scene, discs: Vec<Disc>) -> CSpace {
 }
 
 /// The shortest path for the gripper from `from` to contact with object `o` at its
-/// perceived pose, keeping the largest clearance (of `clearances(max)`) that admits one.
+/// perceived pose, keeping the largest clearance (of [`clearance_ladder`]`(max)`) that admits one.
 /// `None` when `o` cannot be touched at all.
 pub(crate) fn approach(
     scene: &Scene,
@@ -75,7 +72,7 @@ pub(crate) fn approach(
 ) -> Option<RoutedMove> {
     let g = world.gripper_radius();
     let on_table = from.x > 0.0 && from.x < scene.width() && from.y > 0.0 && from.y < scene.depth();
-    clearances(max_clearance).into_iter().find_map(|c| {
+    clearance_ladder(max_clearance).into_iter().find_map(|c| {
         let (discs, removed) = perceived(scene, world, None, |i| if i == o { g } else { g + c });
         let cs = cspace(scene, discs);
         // From outside the table the reachability-filtered search is exact; from a point on
@@ -110,7 +107,7 @@ pub(crate) struct CarryMove {
 }
 
 /// The way out for the gripper holding `held` (the object at `from + offset`), from `from`
-/// to the bin, keeping the largest clearance (of `clearances(max)`) that some exact model
+/// to the bin, keeping the largest clearance (of [`clearance_ladder`]`(max)`) that some exact model
 /// admits:
 /// - [`Hold::Rigid`]: a shortest path for the gripper's centre in the C-space of the
 ///   translating pair — every kept object dilated by the gripper radius plus the clearance
@@ -158,7 +155,7 @@ pub(crate) fn carry_out(
             hold: Hold::Towed,
         })
     };
-    let exact = clearances(max_clearance)
+    let exact = clearance_ladder(max_clearance)
         .into_iter()
         .find_map(|c| rigid(g + c, Some(r + c), c).or_else(|| towed(c)));
     exact.or_else(|| {

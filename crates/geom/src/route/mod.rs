@@ -38,6 +38,13 @@ mod world;
 use search::Search;
 use world::World;
 
+/// The clearance margins to try, largest first: `max`, half, a quarter, none. A router
+/// that must keep a margin from the kept objects grows them by each in turn and keeps the
+/// first that admits a path.
+pub fn clearance_ladder(max: f64) -> [f64; 4] {
+    [max, max / 2.0, max / 4.0, 0.0]
+}
+
 /// A collision-free path from the start point to contact with the goal disc.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Route {
