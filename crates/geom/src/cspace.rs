@@ -133,6 +133,58 @@ impl CSpace {
         (self, goal)
     }
 
+    /// The part of this C-space inside the box `lo..hi` as a C-space of its own: disc `keep`
+    /// and every kept disc (not `removed`) that meets the box, shifted so that `lo` is the
+    /// origin, on a `hi − lo` table whose sides are open where `open` says. Returns it and
+    /// `keep`'s index in it (also its target). Inside the box the free space of the two is
+    /// the same, so a way out the crop finds through a side that is open in both is one
+    /// here too; with the box's other sides closed the crop never finds a way this C-space
+    /// lacks.
+    pub fn crop(
+        &self,
+        removed: &[bool],
+        lo: Point2<f64>,
+        hi: Point2<f64>,
+        open: [bool; 4],
+        keep: ObjIdx,
+    ) -> (CSpace, ObjIdx) {
+        self.crop_among(0..self.len(), removed, lo, hi, open, keep)
+    }
+
+    /// [`CSpace::crop`] with the discs to consider given (a superset of those meeting the
+    /// box, in increasing order).
+    fn crop_among(
+        &self,
+        candidates: impl Iterator<Item = usize>,
+        removed: &[bool],
+        lo: Point2<f64>,
+        hi: Point2<f64>,
+        open: [bool; 4],
+        keep: ObjIdx,
+    ) -> (CSpace, ObjIdx) {
+        let meets = |d: &Disc| {
+            d.c.x + d.r > lo.x && d.c.x - d.r < hi.x && d.c.y + d.r > lo.y && d.c.y - d.r < hi.y
+        };
+        let shift = lo - Point2::origin();
+        let moved = |d: &Disc| Disc {
+            c: d.c - shift,
+            r: d.r,
+        };
+        let mut discs = vec![moved(&self.discs[keep.index()])];
+        discs.extend(
+            candidates
+                .filter(|&i| i != keep.index() && !removed.get(i).copied().unwrap_or(false))
+                .map(|i| &self.discs[i])
+                .filter(|d| meets(d))
+                .map(moved),
+        );
+        let size = hi - lo;
+        (
+            CSpace::from_parts(discs, size.x, size.y, open, ObjIdx(0)),
+            ObjIdx(0),
+        )
+    }
+
     /// Build from raw parts (used by tests and generators).
     ///
     /// # Panics
@@ -274,10 +326,44 @@ impl DiscIndex<'_> {
         b: &Point2<f64>,
         removed: &[bool],
     ) -> Vec<(f64, ObjIdx)> {
+        self.segment_hits_of(self.cs, a, b, removed)
+    }
+
+    /// [`CSpace::crop`] of `other` (a C-space like those of
+    /// [`DiscIndex::segment_hits_of`]), finding the discs that meet the box through this
+    /// index instead of scanning them all.
+    pub fn crop_of(
+        &self,
+        other: &CSpace,
+        removed: &[bool],
+        lo: Point2<f64>,
+        hi: Point2<f64>,
+        open: [bool; 4],
+        keep: ObjIdx,
+    ) -> (CSpace, ObjIdx) {
+        let mut near = Vec::new();
+        self.grid.for_each_in_box(lo, hi, |i| near.push(i));
+        near.sort_unstable();
+        other.crop_among(near.into_iter(), removed, lo, hi, open, keep)
+    }
+
+    /// [`CSpace::segment_hits`] of `other`, a C-space whose first discs have this index's
+    /// centres and radii no larger (the same objects dilated less; discs beyond those are
+    /// ignored): one index serves every dilation up to the one it was built for.
+    pub fn segment_hits_of(
+        &self,
+        other: &CSpace,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &[bool],
+    ) -> Vec<(f64, ObjIdx)> {
+        debug_assert!(other.len() >= self.cs.len());
         let mut hits = Vec::new();
         self.grid.any_near_segment(*a, *b, |i| {
             if !removed.get(i).copied().unwrap_or(false) {
-                if let Some(t) = self.cs.discs[i].segment_entry(a, b) {
+                let d = other.discs[i];
+                debug_assert!(d.c == self.cs.discs[i].c && d.r <= self.cs.discs[i].r);
+                if let Some(t) = d.segment_entry(a, b) {
                     hits.push((t, ObjIdx(i as u32)));
                 }
             }

@@ -52,7 +52,6 @@ impl Planner for Baseline {
             relocations,
             vec![home, contact],
             clearance,
-            opts,
         ))
     }
 }

@@ -13,8 +13,8 @@ use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{
-    clearance_ladder, reachability, route_to_disc, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx,
-    Reachability, Route, Scene,
+    clearance_ladder, reachability, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx, Reachability,
+    Route, Scene,
 };
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -131,7 +131,7 @@ impl Planner for MinRearrange {
         };
         if reach.is_reachable(target) {
             let (r, c) = route(target)?;
-            return Ok(Plan::new(self.kind(), scene, Vec::new(), r.points, c, opts));
+            return Ok(Plan::new(self.kind(), scene, Vec::new(), r.points, c));
         }
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let graph = DelaunayGraph::new(&points);
@@ -143,7 +143,7 @@ impl Planner for MinRearrange {
         let mut path = first.points;
         path.extend(relocations.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        Ok(Plan::new(self.kind(), scene, relocations, path, c, opts))
+        Ok(Plan::new(self.kind(), scene, relocations, path, c))
     }
 }
 
@@ -160,7 +160,13 @@ fn routed(
 ) -> Option<(Route, f64)> {
     clearance_ladder(max).into_iter().find_map(|c| {
         let route = if c > 0.0 {
-            route_to_disc(&cs.dilated(c, Some(goal)), &[], home, goal)
+            // An unreachable goal has no route: skip the search that would prove it.
+            let grown = cs.dilated(c, Some(goal));
+            let reach = reachability(&grown, &[]);
+            reach
+                .is_reachable(goal)
+                .then(|| route_to_disc_in(&grown, &[], &reach, home, goal))
+                .flatten()
         } else {
             route_to_disc_in(cs, &[], reach, home, goal)
         };

@@ -97,13 +97,12 @@ impl Plan {
         relocations: Vec<ObjIdx>,
         path: Vec<Point2<f64>>,
         clearance: f64,
-        opts: &PlanOptions,
     ) -> Plan {
         Plan {
             planner,
             hops: relocations.len(),
             path_length: polyline_length(&path),
-            predicted_collisions: predict(scene, &relocations, &path, opts.clearance),
+            predicted_collisions: predict(scene, &relocations, &path),
             clearance,
             path,
             relocations,

@@ -3,14 +3,15 @@
 //! out. Shared by every planner, so each plan's `predicted_collisions` means the same.
 //!
 //! The carry-out check is the planner's model, coarser than the simulator's: the carried
-//! object of radius `r` is a disc of radius `r + clearance` centred on the object (the
-//! gripper assumed inside it), routed among the kept objects from where the object lies to
-//! `home` (beyond an open side). Where no such route exists even without clearance, the
-//! object's disc is shrunk step by step towards its centre until one does, and the kept
-//! objects that route brings the full-size object into are the ones it will sweep.
+//! object is a disc of its radius centred on the object (the gripper assumed inside it),
+//! which must find a way among the kept objects from where it lies to `home` (beyond an open
+//! side). A route that keeps a clearance exists only where one without it does, so this is
+//! decided without clearance. Where there is none, the carry-out is predicted to go back
+//! along the plan's own approach to the object (as the paper's execution does), and the kept
+//! objects that way brings the object into are the ones it sweeps.
 
 use crate::plan::path_hits_at;
-use declutter_geom::{clearance_ladder, route_from, CSpace, Disc, ObjIdx, Scene};
+use declutter_geom::{reachability, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side};
 use nalgebra::Point2;
 use serde::Serialize;
 
@@ -58,13 +59,6 @@ pub struct NamedPrediction<'s> {
     pub stage: Stage,
 }
 
-/// Shrinking steps of the carried disc (from its radius to its centre) where no route
-/// keeps it clear.
-const SQUEEZE_STEPS: usize = 4;
-
-/// Radius (m) of the goal disc at `home` that a carry-out route ends in contact with.
-const HOME_GOAL_RADIUS: f64 = 0.001;
-
 /// The predictions for a plan that relocates `relocations` in order along `path` and then
 /// fetches the target: first the kept objects the path enters (in order of entry; stage
 /// [`Stage::FinalFetch`] beyond the point where it reaches the last relocated object,
@@ -75,7 +69,6 @@ pub(crate) fn predict(
     scene: &Scene,
     relocations: &[ObjIdx],
     path: &[Point2<f64>],
-    clearance: f64,
 ) -> Vec<PredictedCollision> {
     let cs = CSpace::new(scene);
     let target = scene.target();
@@ -98,6 +91,13 @@ pub(crate) fn predict(
             },
         })
         .collect();
+    // One index for every carried object's C-space: the widest dilation.
+    let rmax = scene
+        .indices()
+        .map(|i| scene.object(i).radius)
+        .fold(0.0, f64::max);
+    let widest = CSpace::with_dilation(scene, rmax);
+    let index = widest.index();
     let mut removed = vec![false; cs.len()];
     for &o in relocations.iter().chain([&target]) {
         let stage = if o == target {
@@ -105,10 +105,14 @@ pub(crate) fn predict(
         } else {
             Stage::CarryOut
         };
-        for object in carry_sweeps(scene, &removed, o, clearance) {
-            let p = PredictedCollision { object, stage };
-            if !out.contains(&p) {
-                out.push(p);
+        let carry = Carry::new(scene, &removed, o);
+        let back = way_back(scene, &cs.disc(o), path);
+        if !carry.gets_out(&index, &back) {
+            for object in carry.sweeps(&index, &back) {
+                let p = PredictedCollision { object, stage };
+                if !out.contains(&p) {
+                    out.push(p);
+                }
             }
         }
         removed[o.index()] = true;
@@ -123,41 +127,152 @@ fn first_entry(disc: &Disc, path: &[Point2<f64>]) -> Option<(usize, f64)> {
         .find_map(|(k, w)| disc.segment_entry(&w[0], &w[1]).map(|t| (k, t)))
 }
 
-/// The kept objects (not `removed`, not `o`) that carrying `o` from where it lies to `home`
-/// will sweep: none when a route keeps `o`'s disc (plus a clearance of the ladder) clear.
-fn carry_sweeps(scene: &Scene, removed: &[bool], o: ObjIdx, clearance: f64) -> Vec<ObjIdx> {
-    let r = scene.object(o).radius;
-    let from = scene.centre(o);
-    let route = |dilation: f64| {
-        let (cs, goal) = CSpace::with_dilation(scene, dilation).with_goal(Disc {
-            c: scene.home(),
-            r: HOME_GOAL_RADIUS,
+/// One carried object and its own C-space: the other objects dilated by its radius, with
+/// the `removed` ones and itself gone and a pin-point disc at its centre.
+struct Carry<'s> {
+    scene: &'s Scene,
+    radius: f64,
+    /// The C-space; the pin is its last disc.
+    cs: CSpace,
+    pin: ObjIdx,
+    /// Removed objects, the carried one and the pin.
+    gone: Vec<bool>,
+}
+
+impl<'s> Carry<'s> {
+    fn new(scene: &'s Scene, removed: &[bool], o: ObjIdx) -> Self {
+        let radius = scene.object(o).radius;
+        let (cs, pin) = CSpace::with_dilation(scene, radius).with_goal(Disc {
+            c: scene.centre(o),
+            r: PIN_RADIUS,
         });
         let mut gone = removed.to_vec();
         gone[o.index()] = true;
-        gone.push(false);
-        route_from(&cs, &gone, from, goal)
-    };
-    if clearance_ladder(clearance)
-        .into_iter()
-        .any(|c| route(r + c).is_some())
-    {
-        return Vec::new();
+        gone.push(true);
+        Carry {
+            scene,
+            radius,
+            cs,
+            pin,
+            gone,
+        }
     }
-    let squeezed = (0..SQUEEZE_STEPS)
-        .rev()
-        .find_map(|k| route(r * k as f64 / SQUEEZE_STEPS as f64));
-    let sweep = match squeezed {
-        Some(route) => route.points,
-        None => vec![from, scene.home()],
-    };
-    let mut skip = removed.to_vec();
-    skip[o.index()] = true;
-    let full = CSpace::with_dilation(scene, r);
-    path_hits_at(&full, &sweep, &skip)
-        .into_iter()
-        .map(|(_, i)| i)
-        .collect()
+
+    /// Whether the object has a way from where it lies to `home` among the kept objects,
+    /// given the plan's way `back` for it. Exact, and as cheap as the answer allows: a
+    /// clear way back, straight out through an open side or straight to `home` is a way
+    /// out; otherwise exact reachability of the pin decides, on growing crops of the table
+    /// first (see [`Carry::crop_verdict`]), on the whole table last.
+    fn gets_out(&self, index: &DiscIndex, back: &[Point2<f64>]) -> bool {
+        let scene = self.scene;
+        let from = self.cs.disc(self.pin).c;
+        let straight_out = Side::ALL
+            .into_iter()
+            .filter(|&side| scene.is_open(side))
+            .map(|side| {
+                let beyond =
+                    side.inside_distance(&from, scene.width(), scene.depth()) + self.radius;
+                vec![from, from + side.outward_normal() * beyond]
+            })
+            .chain([vec![from, scene.home()]]);
+        let clear = |way: &[Point2<f64>]| self.sweeps(index, way).is_empty();
+        if clear(back) || straight_out.into_iter().any(|way| clear(&way)) {
+            return true;
+        }
+        let mut gone = self.gone.clone();
+        gone[self.pin.index()] = false;
+        let mut half = CROP_START * self.radius;
+        while half < scene.width().max(scene.depth()) {
+            if let Some(out) = self.crop_verdict(index, &gone, half) {
+                return out;
+            }
+            half *= CROP_GROWTH;
+        }
+        reachability(&self.cs, &gone).is_reachable(self.pin)
+    }
+
+    /// What crops of half-size `half` round the pin prove, if anything (`gone` without the
+    /// pin). The box round it with every side open that is not a real wall: if the pin is
+    /// not reachable even there, it is enclosed (the discs left out lie outside the box, and
+    /// reaching the box's edge counts as out). A strip from it to each open side with its
+    /// other sides closed: reachable there is reachable on the table (inside the strip the
+    /// free space is the table's).
+    fn crop_verdict(&self, index: &DiscIndex, gone: &[bool], half: f64) -> Option<bool> {
+        let scene = self.scene;
+        let (w, d) = (scene.width(), scene.depth());
+        let p = self.cs.disc(self.pin).c;
+        let lo = Point2::new((p.x - half).max(0.0), (p.y - half).max(0.0));
+        let hi = Point2::new((p.x + half).min(w), (p.y + half).min(d));
+        let at_edge = [lo.y <= 0.0, hi.x >= w, hi.y >= d, lo.x <= 0.0];
+        let open = Side::ALL.map(|s| !at_edge[s.index()] || scene.is_open(s));
+        let (crop, at) = index.crop_of(&self.cs, gone, lo, hi, open, self.pin);
+        if !reachability(&crop, &[]).is_reachable(at) {
+            return Some(false);
+        }
+        for side in Side::ALL.into_iter().filter(|&s| scene.is_open(s)) {
+            let (lo, hi) = strip(p, half, side, w, d);
+            let mut open = [false; 4];
+            open[side.index()] = true;
+            let (crop, at) = index.crop_of(&self.cs, gone, lo, hi, open, self.pin);
+            if reachability(&crop, &[]).is_reachable(at) {
+                return Some(true);
+            }
+        }
+        None
+    }
+
+    /// The kept objects that carrying the object along `way` brings it into, in order
+    /// (`index` of a C-space of the same objects dilated at least as much).
+    fn sweeps(&self, index: &DiscIndex, way: &[Point2<f64>]) -> Vec<ObjIdx> {
+        let mut seen = vec![false; self.cs.len()];
+        let mut out = Vec::new();
+        for w in way.windows(2) {
+            for (_, i) in index.segment_hits_of(&self.cs, &w[0], &w[1], &self.gone) {
+                if !std::mem::replace(&mut seen[i.index()], true) {
+                    out.push(i);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Radius (m) of the pin-point disc at a carried object's centre whose reachability says
+/// whether the object can get out.
+const PIN_RADIUS: f64 = 1e-7;
+
+/// Half-size (in the carried object's radii) of the first crop [`gets_out`] tries, and
+/// the factor between one crop and the next.
+const CROP_START: f64 = 4.0;
+const CROP_GROWTH: f64 = 4.0;
+
+/// The box from `p` to `side` of a `w` × `d` table, `half` wide on either side of `p` and
+/// reaching `half` past it inward, clamped to the table but for `side`, which it passes by
+/// `half` (so a way out ends beyond the table).
+fn strip(p: Point2<f64>, half: f64, side: Side, w: f64, d: f64) -> (Point2<f64>, Point2<f64>) {
+    let (x0, x1) = ((p.x - half).max(0.0), (p.x + half).min(w));
+    let (y0, y1) = ((p.y - half).max(0.0), (p.y + half).min(d));
+    match side {
+        Side::Bottom => (Point2::new(x0, -half), Point2::new(x1, y1)),
+        Side::Top => (Point2::new(x0, y0), Point2::new(x1, d + half)),
+        Side::Left => (Point2::new(-half, y0), Point2::new(x1, y1)),
+        Side::Right => (Point2::new(x0, y0), Point2::new(w + half, y1)),
+    }
+}
+
+/// The plan's way back out from the object whose gripper C-space disc is `disc`: from its
+/// centre to where `path` first reaches the disc, then back along `path` to `home`.
+fn way_back(scene: &Scene, disc: &Disc, path: &[Point2<f64>]) -> Vec<Point2<f64>> {
+    let mut back = vec![disc.c];
+    match first_entry(disc, path) {
+        Some((k, t)) => {
+            back.push(path[k] + (path[k + 1] - path[k]) * t);
+            back.extend(path[..=k].iter().rev());
+        }
+        None => back.extend(path.iter().rev()),
+    }
+    back.push(scene.home());
+    back
 }
 
 #[cfg(test)]
@@ -173,7 +288,7 @@ mod tests {
         let r = scene.object(o).radius;
         let (cs, pin) = CSpace::with_dilation(scene, r).with_goal(Disc {
             c: scene.centre(o),
-            r: 1e-7,
+            r: PIN_RADIUS,
         });
         let mut gone = removed.to_vec();
         gone[o.index()] = true;
@@ -181,20 +296,54 @@ mod tests {
         reachability(&cs, &gone).is_reachable(pin)
     }
 
+    /// A generated scene of `n` obstacles on a table grown so that they fit (as the
+    /// benches do).
+    fn grown(seed: u64, n: usize) -> Scene {
+        let mut p = GenParams::paper(seed, n);
+        let side = (0.078 * (n as f64).sqrt()).max(0.5);
+        (p.width, p.depth) = (side, side);
+        Scene::new(generate(&p).unwrap()).unwrap()
+    }
+
     #[test]
     fn a_carry_out_is_predicted_clean_exactly_when_the_object_can_get_out() {
-        let (mut clean, mut swept) = (0, 0);
-        for (n, seeds) in [(9, 0..40u64), (30, 0..20u64), (60, 0..6u64)] {
+        let (mut clean, mut swept, mut crops) = (0, 0, 0);
+        let scenes = [
+            (9, 0..40u64),
+            (30, 0..20),
+            (60, 0..6),
+            (300, 0..3),
+            (1000, 0..2),
+        ];
+        for (n, seeds) in scenes {
             for seed in seeds {
-                let scene = Scene::new(generate(&GenParams::paper(seed, n)).unwrap()).unwrap();
+                let scene = grown(seed, n);
                 for k in PlannerKind::ALL {
                     let plan = k.plan(&scene).unwrap();
+                    let cs = CSpace::new(&scene);
+                    let widest = CSpace::with_dilation(&scene, 0.025);
+                    let index = widest.index();
                     let mut removed = vec![false; scene.len()];
                     for &o in plan.relocations.iter().chain([&scene.target()]) {
-                        let sweeps = carry_sweeps(&scene, &removed, o, 0.0);
                         let out = escapes(&scene, &removed, o);
-                        assert_eq!(sweeps.is_empty(), out, "N {n} seed {seed} {k}: {o:?}");
-                        assert!(sweeps.iter().all(|s| !removed[s.index()] && *s != o));
+                        let carry = Carry::new(&scene, &removed, o);
+                        let back = way_back(&scene, &cs.disc(o), &plan.path);
+                        assert_eq!(
+                            carry.gets_out(&index, &back),
+                            out,
+                            "N {n} seed {seed} {k}: {o:?}"
+                        );
+                        // Every crop that claims an answer claims the right one.
+                        let mut gone = carry.gone.clone();
+                        gone[carry.pin.index()] = false;
+                        let mut half = CROP_START * carry.radius;
+                        while half < scene.width() {
+                            if let Some(v) = carry.crop_verdict(&index, &gone, half) {
+                                assert_eq!(v, out, "N {n} seed {seed} {k}: {o:?} at {half}");
+                                crops += 1;
+                            }
+                            half *= CROP_GROWTH;
+                        }
                         if out {
                             clean += 1;
                         } else {
@@ -206,8 +355,8 @@ mod tests {
             }
         }
         assert!(
-            clean > 0 && swept > 0,
-            "clean {clean}, swept {swept}: the test checks little"
+            clean > 20 && swept > 20 && crops > 20,
+            "clean {clean}, swept {swept}, crop verdicts {crops}: the test checks little"
         );
     }
 
@@ -230,7 +379,7 @@ mod tests {
             scene.centre(a),
             scene.centre(scene.target()),
         ];
-        let p = predict(&scene, &[a], &path, 0.0);
+        let p = predict(&scene, &[a], &path);
         assert_eq!(
             p,
             [PredictedCollision {
@@ -239,7 +388,7 @@ mod tests {
             }]
         );
         // Without relocations every hit is on the way to the target.
-        let p = predict(&scene, &[], &path, 0.0);
+        let p = predict(&scene, &[], &path);
         assert!(p.iter().all(|c| c.stage == Stage::FinalFetch), "{p:?}");
     }
 }

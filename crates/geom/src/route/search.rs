@@ -86,11 +86,26 @@ impl PartialOrd for Entry {
     }
 }
 
+/// How a [`Search`] ended.
+#[derive(Debug)]
+pub(super) enum Outcome {
+    /// The shortest path.
+    Found(Route),
+    /// No path at all in this world: the search ran out without the limit cutting any
+    /// edge. More obstacles would not make one, so a caller with a subset of the obstacles
+    /// may stop.
+    Unreachable,
+    /// No path within the limit; a longer one may exist.
+    BeyondLimit,
+}
+
 /// One shortest-path search in a [`World`], paths no longer than `limit`.
 pub(super) struct Search<'w> {
     world: &'w World<'w>,
     start: Point2<f64>,
     limit: f64,
+    /// Whether the limit cut an edge.
+    cut: bool,
     /// Point nodes: the start, free wall ends, then the goal's free-arc ends.
     points: Vec<Point2<f64>>,
     /// Index of the first goal vertex in `points` (reaching one touches the goal).
@@ -118,6 +133,7 @@ impl<'w> Search<'w> {
             world,
             start,
             limit,
+            cut: false,
             first_terminal: points.len(),
             points,
             on_disc: vec![Vec::new(); world.goal_local()],
@@ -213,11 +229,13 @@ impl<'w> Search<'w> {
         if f <= self.limit {
             self.edges.push(e);
             self.heap.push(Entry(f, (self.edges.len() - 1) as u32));
+        } else {
+            self.cut = true;
         }
     }
 
-    /// Run to the goal: the [`Route`], or `None` when no path within the limit touches it.
-    pub(super) fn run(mut self) -> Option<Route> {
+    /// Run to the goal: the [`Route`] (see [`Outcome`]).
+    pub(super) fn run(mut self) -> Outcome {
         while let Some(Entry(_, ei)) = self.heap.pop() {
             let e = self.edges[ei as usize];
             let key = e.to.key();
@@ -228,7 +246,7 @@ impl<'w> Search<'w> {
             let idx = self.settled.len() as u32;
             self.settled.push(ei);
             if self.is_terminal(e.to) {
-                return Some(self.rebuild());
+                return Outcome::Found(self.rebuild());
             }
             match e.to {
                 State::Point(_) => self.expand_from_point(idx, e.seg.1, e.cost),
@@ -238,7 +256,11 @@ impl<'w> Search<'w> {
                 State::Goal => {}
             }
         }
-        None
+        if self.cut {
+            Outcome::BeyondLimit
+        } else {
+            Outcome::Unreachable
+        }
     }
 
     /// The lazy check of the edge that leads to a state: its arc is free (and, sliding
