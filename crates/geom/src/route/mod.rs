@@ -104,55 +104,13 @@ pub fn route_to_disc_in(
 /// beyond it). `None` when no path touches the goal or `start` is inside a kept disc.
 /// Slower than [`route_to_disc_in`] in dense scenes, where most discs are hidden behind
 /// others.
-///
-/// The search starts among the discs near `start` and widens only while needed: a search
-/// among a subset of the discs that finds no path proves there is none (more obstacles make
-/// no path), and a path it finds is the answer once it enters none of the discs left out
-/// (it is then feasible among all, and no longer than the shortest among all). So a start in
-/// a closed pocket costs the pocket, not the scene.
 pub fn route_from(
     cs: &CSpace,
     removed: &[bool],
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
-    let rmax = cs.discs().iter().map(|d| d.r).fold(0.0, f64::max);
-    let mut near = WINDOW_START * rmax;
-    loop {
-        let within = |d: &Disc| (d.c - start).norm() - d.r <= near;
-        let all = cs
-            .discs()
-            .iter()
-            .enumerate()
-            .all(|(i, d)| i == goal.index() || within(d));
-        let route = route_among(cs, removed, start, goal, |_, d| all || within(d))?;
-        if all || enters_none(cs, removed, goal, &route, &|d: &Disc| !within(d)) {
-            return Some(route);
-        }
-        near *= 2.0;
-    }
-}
-
-/// The window (in largest disc radii round the start) [`route_from`] searches first.
-const WINDOW_START: f64 = 6.0;
-
-/// Whether `route` enters no kept disc (other than the goal) for which `left_out` holds.
-fn enters_none(
-    cs: &CSpace,
-    removed: &[bool],
-    goal: ObjIdx,
-    route: &Route,
-    left_out: &dyn Fn(&Disc) -> bool,
-) -> bool {
-    let mut skip: Vec<bool> = (0..cs.len())
-        .map(|i| removed.get(i).copied().unwrap_or(false) || !left_out(&cs.disc(ObjIdx(i as u32))))
-        .collect();
-    skip[goal.index()] = true;
-    let index = cs.index();
-    route
-        .points
-        .windows(2)
-        .all(|w| index.segment_hits(&w[0], &w[1], &skip).is_empty())
+    route_among(cs, removed, start, goal, |_, _| true)
 }
 
 /// The ellipse-bounded search with the discs for which `relevant` holds as obstacles.
