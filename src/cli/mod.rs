@@ -1,6 +1,7 @@
 //! Subcommands, one file each.
 
 mod gen;
+mod layout;
 mod output;
 mod plan;
 mod replay;
@@ -33,6 +34,8 @@ enum Command {
     Validate(validate::Args),
     /// Print the JSON Schema of the scene format.
     Schema,
+    /// Print (or write) the Foxglove layout, its camera fitted to a scene's table.
+    Layout(layout::Args),
 }
 
 /// An error caused by the user's input (exit code 2), as opposed to a failure (exit 1).
@@ -74,6 +77,7 @@ pub fn main() -> ExitCode {
         Command::Gen(a) => gen::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Schema => schema::run(),
+        Command::Layout(a) => layout::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

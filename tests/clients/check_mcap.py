@@ -7,7 +7,11 @@ Needs `pip install mcap==1.6.0 mcap-protobuf-support==0.6.0`. For every file it 
 every CRC (stream read), checks the channels, schemas and encodings, decodes every message
 with the schemas stored in the file (protobuf FileDescriptorSets, JSON), checks the summary's
 message counts against what was read, that log times never go backwards per topic, and that
-the metadata and attachments are there. Exits 1 with one line per problem.
+the metadata and attachments are there. It also replays every entity topic under a viewer's
+seek rule — at every message time, between them and past the end, the last message at or
+before that time taken alone must show exactly the entities that playing from the start
+shows — and checks that the last /scene and /gripper messages come at the episode's end,
+after the last event. Exits 1 with one line per problem.
 """
 
 import json
@@ -19,12 +23,53 @@ from mcap.stream_reader import StreamReader
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 
 EXPECTED = {
+    "/table": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
+    "/tf": ("protobuf", "foxglove.FrameTransforms", "protobuf"),
     "/scene": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
+    "/gripper": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
     "/plan": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
     "/events": ("protobuf", "foxglove.Log", "protobuf"),
     "/metrics": ("json", "declutter.Metrics", "jsonschema"),
 }
 METADATA_KEYS = {"planner", "scene", "seed", "declutter_version", "config", "metrics"}
+
+
+ENTITY_TOPICS = ("/table", "/scene", "/gripper", "/plan")
+DELETE_ALL = 1
+
+
+def apply(state, update):
+    """Apply a SceneUpdate the way a viewer does: deletions, then entities replace by id."""
+    for d in update.deletions:
+        if d.type == DELETE_ALL:
+            state.clear()
+        else:
+            state.pop(d.id, None)
+    for e in update.entities:
+        state[e.id] = e.SerializeToString(deterministic=True)
+
+
+def seek_problems(path, updates):
+    """Compare, per entity topic, playback from the start with the last message alone."""
+    problems = []
+    times = sorted({t for msgs in updates.values() for t, _ in msgs})
+    seeks = sorted(set(times) | {(a + b) // 2 for a, b in zip(times, times[1:])}
+                   | {times[-1] + 1_000_000_000} if times else set())
+    for topic in ENTITY_TOPICS:
+        msgs = updates.get(topic, [])
+        played, nxt = {}, 0
+        for t in seeks:
+            while nxt < len(msgs) and msgs[nxt][0] <= t:
+                apply(played, msgs[nxt][1])
+                nxt += 1
+            alone = {}
+            if nxt:
+                apply(alone, msgs[nxt - 1][1])
+            if played != alone:
+                problems.append(f"{path}: {topic} after a seek to {t} ns shows "
+                                f"{sorted(alone)} instead of {sorted(played)}")
+                break
+    return problems
 
 
 class JsonDecoderFactory(_Base):
@@ -52,17 +97,20 @@ def check(path):
             problems.append(f"{path}: channels {topics} != {EXPECTED}")
         counts, last_time, scene_entities = {}, {}, 0
         final_metrics = None
+        updates = {t: [] for t in ENTITY_TOPICS}
         for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
             topic = channel.topic
             counts[channel.id] = counts.get(channel.id, 0) + 1
             if message.log_time < last_time.get(topic, 0):
                 problems.append(f"{path}: {topic} log_time goes backwards at {message.log_time}")
             last_time[topic] = message.log_time
-            if topic == "/scene":
-                scene_entities += len(decoded.entities)
+            if topic in ENTITY_TOPICS:
+                updates[topic].append((message.log_time, decoded))
                 for e in decoded.entities:
                     if e.frame_id != "table":
                         problems.append(f"{path}: entity {e.id} in frame {e.frame_id!r}")
+            if topic == "/scene":
+                scene_entities += len(decoded.entities)
             elif topic == "/metrics":
                 final_metrics = decoded
         if counts != dict(summary.statistics.channel_message_counts):
@@ -70,6 +118,14 @@ def check(path):
                             f"{dict(summary.statistics.channel_message_counts)}")
         if scene_entities == 0:
             problems.append(f"{path}: /scene draws nothing")
+        for topic in ENTITY_TOPICS:
+            updates[topic].sort(key=lambda m: m[0])
+        problems += seek_problems(path, updates)
+        end = last_time.get("/events", 0)
+        for topic in ("/scene", "/gripper"):
+            if last_time.get(topic, -1) < end:
+                problems.append(f"{path}: the last {topic} message ({last_time.get(topic)}) "
+                                f"comes before the last event ({end})")
         if not final_metrics or not {"t", "A", "B", "A_plus_B"} <= final_metrics.keys():
             problems.append(f"{path}: last /metrics message {final_metrics!r}")
         metadata = list(reader.iter_metadata())
@@ -85,7 +141,9 @@ def check(path):
             problems.append(f"{path}: attachments {names}")
         if not problems:
             n = sum(counts.values())
-            print(f"{path}: ok ({records} records, {n} messages, {scene_entities} scene entities)")
+            seeks = sum(len(m) for m in updates.values())
+            print(f"{path}: ok ({records} records, {n} messages, {scene_entities} scene entities, "
+                  f"seek rule held on {len(ENTITY_TOPICS)} entity topics, {seeks} updates)")
     return problems
 
 

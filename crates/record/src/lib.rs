@@ -6,23 +6,33 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/scene` | `foxglove.SceneUpdate` | table, walls, objects (flat cylinders coloured by role), gripper, optional C-space rings, at 30 Hz of simulated time: a full keyframe every 2 s, otherwise only what changed |
+//! | `/table` | `foxglove.SceneUpdate` | the table top and the walls on its closed sides, once at t = 0 |
+//! | `/tf` | `foxglove.FrameTransforms` | the `table` frame (origin at the table's bottom-left corner) in `table_centre`, once at t = 0 |
+//! | `/scene` | `foxglove.SceneUpdate` | every object lying on the table (flat cylinders coloured by role, optional C-space rings), whole in every message, sent when any of them changed (at most 30 Hz of simulated time) |
+//! | `/gripper` | `foxglove.SceneUpdate` | the gripper and the object it holds, whole in every message, sent when they moved (at most 30 Hz) |
 //! | `/plan` | `foxglove.SceneUpdate` | the planned path; for min-rearrange also the Delaunay graph and P* |
 //! | `/events` | `foxglove.Log` | grasp, release, collision (id, displacement), success or failure |
-//! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel (at every event, before and after, and with every keyframe) |
+//! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel (at every event, before and after, and every 2 s) |
+//!
+//! Every entity topic is whole in each message (it deletes everything and draws its whole
+//! part of the world), so after a seek — when a viewer shows per topic only the last message
+//! at or before that time — the scene is complete; the last `/scene` and `/gripper` messages
+//! are at the episode's end, after the final release. [`layout`] builds the viewer layout.
 //!
 //! `log_time` is simulated time, so the same inputs give byte-identical files. A
 //! [`Recorder`] is a [`declutter_sim::Observer`]; the simulator never knows it is recorded.
 //!
-//! The simulating thread only finds what changed each frame (`SceneTracker`); one writer
-//! thread per recording draws the frames into kept entities (`SceneDrawer`), encodes them,
-//! and does the MCAP framing and zstd compression, taking the messages in production order,
-//! so the bytes do not depend on scheduling.
+//! The simulating thread only reads the world and tells what changed each frame
+//! (`SceneTracker`); one writer thread per recording draws the frames into kept entities
+//! (`SceneDrawer`, which keeps each entity's encoding until it changes), and does the MCAP
+//! framing and zstd compression, taking the messages in production order, so the bytes do
+//! not depend on scheduling.
 //!
 //! Cargo features: none.
 
 mod atomic;
 mod error;
+pub mod layout;
 mod messages;
 mod recorder;
 mod summary;
@@ -30,7 +40,7 @@ mod summary;
 pub use atomic::{write_atomic, AtomicFile};
 pub use error::{Error, Result};
 pub use recorder::{
-    plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_METRICS,
-    TOPIC_PLAN, TOPIC_SCENE,
+    plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_GRIPPER,
+    TOPIC_METRICS, TOPIC_PLAN, TOPIC_SCENE, TOPIC_TABLE, TOPIC_TF,
 };
 pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary};

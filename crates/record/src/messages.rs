@@ -1,19 +1,25 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
-use declutter_geom::{DelaunayGraph, Scene, Side, WALL_THICKNESS};
+use declutter_geom::{DelaunayGraph, ObjIdx, Scene, Side, WALL_THICKNESS};
 use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
-    line_primitive, scene_entity_deletion, Color, CubePrimitive, CylinderPrimitive, LinePrimitive,
-    Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion, SceneUpdate, Timestamp, Vector3,
+    line_primitive, scene_entity_deletion, Color, CubePrimitive, CylinderPrimitive, FrameTransform,
+    FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion,
+    SceneUpdate, Timestamp, Vector3,
 };
 use nalgebra::Point2;
 
-/// The frame every entity is drawn in (x right, y away from the robot, z up).
+/// The frame every entity is drawn in (x right, y away from the robot, z up; the origin at
+/// the table's bottom-left corner, as in the scene file).
 pub(crate) const FRAME: &str = "table";
 
-/// An object or the gripper that moved less than this (m, and rad for a heading) since it
-/// was last drawn is not drawn again.
+/// The root frame, at the table's centre: the layout's 3D panel follows it, so the camera
+/// is centred on any table. `/tf` places [`FRAME`] in it.
+pub(crate) const CENTRE_FRAME: &str = "table_centre";
+
+/// An object or the gripper that moved less than this (m) since it was last drawn is not
+/// drawn again (a disc looks the same at any heading).
 const REDRAW_TOL: f64 = 1e-6;
 
 /// What an object is, for its colour.
@@ -75,11 +81,14 @@ fn delete_all(t: f64) -> SceneEntityDeletion {
     }
 }
 
+/// An entity in [`FRAME`], locked to it (the frame is static, so the entity's timestamp
+/// never selects a transform).
 fn entity(t: f64, id: String) -> SceneEntity {
     SceneEntity {
         timestamp: Some(stamp(t)),
         frame_id: FRAME.into(),
         id,
+        frame_locked: true,
         ..SceneEntity::default()
     }
 }
@@ -127,7 +136,7 @@ fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
-fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
+fn table_entity(t: f64, scene: &Scene) -> SceneEntity {
     let (w, d) = (scene.width(), scene.depth());
     let mut table = entity(t, "table".into());
     table.cubes.push(CubePrimitive {
@@ -168,50 +177,103 @@ fn static_entity(t: f64, scene: &Scene) -> SceneEntity {
     table
 }
 
-/// One object drawn anew in a frame.
+/// What `/table` shows, once at the start: the table top and the walls on its closed sides.
+pub(crate) fn table_update(scene: &Scene) -> SceneUpdate {
+    SceneUpdate {
+        deletions: vec![delete_all(0.0)],
+        entities: vec![table_entity(0.0, scene)],
+    }
+}
+
+/// What `/tf` says, once at the start: [`FRAME`] placed in [`CENTRE_FRAME`], so the table's
+/// centre is that frame's origin.
+pub(crate) fn table_transforms(scene: &Scene) -> FrameTransforms {
+    FrameTransforms {
+        transforms: vec![FrameTransform {
+            timestamp: Some(stamp(0.0)),
+            parent_frame_id: CENTRE_FRAME.into(),
+            child_frame_id: FRAME.into(),
+            translation: Some(Vector3 {
+                x: -scene.width() / 2.0,
+                y: -scene.depth() / 2.0,
+                z: 0.0,
+            }),
+            rotation: Some(Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
+            }),
+        }],
+    }
+}
+
+/// One object as a frame draws it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Moved {
     /// The object's index.
     pub index: u32,
     /// Its centre.
     pub p: Point2<f64>,
-    /// Its heading, rad.
-    pub heading: f64,
     /// Its role (colour).
     pub role: Role,
     /// Its radius.
     pub radius: f64,
 }
 
-/// What one `/scene` frame changes, found by [`SceneTracker::diff`] and drawn by
-/// [`SceneDrawer`]. The split lets the simulating thread find the changes (cheap) and a
-/// writer thread draw and encode them.
+/// What changed at one frame time, found by [`SceneTracker::frame`] and drawn by
+/// [`SceneDrawer`] into up to two messages: `/scene` (the objects lying on the table) and
+/// `/gripper` (the gripper and the object it holds). The split lets the simulating thread
+/// read the world (cheap) and a writer thread draw and encode it.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct FrameDiff {
+pub(crate) struct Frame {
     /// Simulated time, s.
     pub t: f64,
-    /// Clear everything and draw the table and walls first.
-    pub keyframe: bool,
-    /// Objects that left the table since the last frame.
-    pub deleted: Vec<u32>,
-    /// Objects to draw (new, moved, or with a new role), by index.
-    pub moved: Vec<Moved>,
-    /// The gripper's centre, if it is to be drawn.
-    pub gripper: Option<Point2<f64>>,
+    /// Every object lying on the table (not held), by index, when any of them changed.
+    pub objects: Option<Vec<Moved>>,
+    /// The gripper and what it holds, when either moved.
+    pub hand: Option<Hand>,
 }
 
-/// What the viewer has been sent, to find each frame's changes.
+/// The gripper and the object it holds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Hand {
+    /// The gripper's centre.
+    pub gripper: Point2<f64>,
+    /// The held object.
+    pub held: Option<Moved>,
+}
+
+impl Hand {
+    /// Whether drawing `other` would show the same as drawing this.
+    fn looks_like(&self, other: &Hand) -> bool {
+        let near = |p: Point2<f64>, q: Point2<f64>| (p - q).norm() <= REDRAW_TOL;
+        near(self.gripper, other.gripper)
+            && match (self.held, other.held) {
+                (None, None) => true,
+                (Some(a), Some(b)) => a.index == b.index && near(a.p, b.p) && a.role == b.role,
+                _ => false,
+            }
+    }
+}
+
+/// What the viewer was last sent, to tell whether a frame shows anything new.
 ///
-/// A keyframe clears everything and draws the table, the walls, every object on the table
-/// (flat cylinders coloured by role), the gripper and optionally the C-space rings. Other
-/// frames carry only what changed since the last one: the gripper, objects that moved (by
-/// more than 1 µm or 1 µrad) or changed role, and deletions of objects that left the table;
-/// nothing at all when nothing changed (the gripper dwelling). Entities persist in the viewer
-/// until replaced, so replaying the frames in order reproduces the world at every frame.
+/// Every message on `/scene` and on `/gripper` is whole: it deletes everything on its topic
+/// and draws all of its part of the world — on `/scene` every object lying on the table
+/// (flat cylinders coloured by role, optionally with C-space rings), on `/gripper` the
+/// gripper and the object it holds. So the last message at or before any time, taken
+/// alone, shows exactly what playing from the start shows then — which is what a viewer
+/// displays after a seek. A part is sent only when it changed since it was last sent (an
+/// object or the gripper moved by more than 1 µm, changed role, was grasped, or left the
+/// table), or when forced (the first frame and the last): while the gripper travels, only
+/// `/gripper` flows; `/scene` changes when something is grasped, released or pushed.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SceneTracker {
-    shown: Vec<Option<(Point2<f64>, f64, Role)>>,
-    gripper: Option<Point2<f64>>,
+    /// Objects on the table as last sent on `/scene` (`None`: not there).
+    shown: Vec<Option<(Point2<f64>, Role)>>,
+    /// The hand as last sent on `/gripper`.
+    hand: Option<Hand>,
 }
 
 impl SceneTracker {
@@ -219,78 +281,110 @@ impl SceneTracker {
     pub fn new(n: usize) -> SceneTracker {
         SceneTracker {
             shown: vec![None; n],
-            gripper: None,
+            hand: None,
         }
     }
 
-    /// The frame at time `t` of `world`, with `roles` giving each object's colour; a
-    /// `keyframe` redraws everything. `None` when nothing changed.
-    pub fn diff(
+    /// The frame at time `t` of `world` with `held` in the gripper, `roles` giving each
+    /// object's colour; `None` when nothing changed since the last frame returned, unless
+    /// `force`.
+    pub fn frame(
         &mut self,
         t: f64,
         scene: &Scene,
         world: &TableWorld,
         roles: &[Role],
-        keyframe: bool,
-    ) -> Option<FrameDiff> {
-        let mut d = FrameDiff {
-            t,
-            keyframe,
-            ..FrameDiff::default()
+        held: Option<ObjIdx>,
+        force: bool,
+    ) -> Option<Frame> {
+        let moved = |i: ObjIdx| {
+            world.position(i).map(|p| Moved {
+                index: i.0,
+                p,
+                role: roles[i.index()],
+                radius: world.radius(i),
+            })
         };
-        if keyframe {
-            self.shown.fill(None);
-            self.gripper = None;
-        }
-        for i in scene.indices() {
+        let mut changed = force;
+        let mut objects = Vec::with_capacity(scene.len());
+        for i in scene.indices().filter(|&i| Some(i) != held) {
             let k = i.index();
-            let shown = &mut self.shown[k];
-            match world.pose(i) {
-                None => {
-                    if shown.take().is_some() {
-                        d.deleted.push(k as u32);
-                    }
-                }
-                Some((p, a)) => {
-                    let role = roles[k];
-                    let same = shown.is_some_and(|(q, b, r)| {
-                        (q - p).norm() <= REDRAW_TOL && (b - a).abs() <= REDRAW_TOL && r == role
-                    });
-                    if !same {
-                        *shown = Some((p, a, role));
-                        d.moved.push(Moved {
-                            index: k as u32,
-                            p,
-                            heading: a,
-                            role,
-                            radius: world.radius(i),
-                        });
-                    }
-                }
+            let now = moved(i);
+            let same = match (self.shown[k], now) {
+                (None, None) => true,
+                (Some((q, r)), Some(m)) => (q - m.p).norm() <= REDRAW_TOL && r == m.role,
+                _ => false,
+            };
+            if !same {
+                self.shown[k] = now.map(|m| (m.p, m.role));
+                changed = true;
             }
+            objects.extend(now);
         }
-        let gp = world.gripper();
-        if self.gripper.is_none_or(|q| (q - gp).norm() > REDRAW_TOL) {
-            self.gripper = Some(gp);
-            d.gripper = Some(gp);
+        if let Some(h) = held {
+            // A grasped object leaves the table's part of the world.
+            changed |= self.shown[h.index()].take().is_some();
         }
-        let empty = !keyframe && d.deleted.is_empty() && d.moved.is_empty() && d.gripper.is_none();
-        (!empty).then_some(d)
+        let hand = Hand {
+            gripper: world.gripper(),
+            held: held.and_then(moved),
+        };
+        let hand_same = self.hand.is_some_and(|h| h.looks_like(&hand));
+        if !hand_same {
+            self.hand = Some(hand);
+        }
+        let frame = Frame {
+            t,
+            objects: changed.then_some(objects),
+            hand: (force || !hand_same).then_some(hand),
+        };
+        (frame.objects.is_some() || frame.hand.is_some()).then_some(frame)
     }
 }
 
-/// Draws [`FrameDiff`]s as `foxglove.SceneUpdate`s. Every entity (table, each object, the
-/// gripper) is built once and kept; a frame rewrites only the poses, colours and timestamps
-/// that changed, and [`SceneDrawer::encode`] writes the kept entities straight into the
-/// output buffer, so a frame costs no allocation.
+/// Draws [`Frame`]s as `foxglove.SceneUpdate`s. Every entity (each object, the gripper)
+/// is built once and kept with its protobuf encoding; a frame re-encodes only the entities
+/// whose pose or colour changed (their timestamp becomes the frame's; an unchanged entity
+/// keeps the time it was last drawn), and [`SceneDrawer::encode`] copies the kept encodings
+/// into the output buffer.
 #[derive(Debug, Clone)]
 pub(crate) struct SceneDrawer {
     cspace_rings: bool,
     gripper_radius: f64,
     ids: Vec<String>,
-    table: SceneEntity,
-    objects: Vec<Option<SceneEntity>>,
-    gripper: SceneEntity,
+    objects: Vec<Option<Drawn>>,
+    gripper: Drawn,
+}
+
+/// One kept entity, what it shows, and its encoding as a `SceneUpdate` entities field.
+#[derive(Debug, Clone)]
+struct Drawn {
+    entity: SceneEntity,
+    shows: Option<(Point2<f64>, Role)>,
+    bytes: Vec<u8>,
+}
+
+impl Drawn {
+    fn new(entity: SceneEntity) -> Drawn {
+        Drawn {
+            entity,
+            shows: None,
+            bytes: Vec::new(),
+        }
+    }
+
+    /// Whether it already shows `p` in `role`.
+    fn shows(&self, p: Point2<f64>, role: Role) -> bool {
+        self.shows
+            .is_some_and(|(q, r)| (q - p).norm() <= REDRAW_TOL && r == role)
+    }
+
+    /// Re-encode after the entity changed to show `p` in `role`.
+    fn encoded(&mut self, p: Point2<f64>, role: Role) {
+        self.shows = Some((p, role));
+        self.bytes.clear();
+        prost::encoding::message::encode(2, &self.entity, &mut self.bytes);
+    }
 }
 
 const GRIPPER_COLOR: Color = Color {
@@ -337,9 +431,8 @@ impl SceneDrawer {
                 .indices()
                 .map(|i| format!("object/{}", scene.id(i)))
                 .collect(),
-            table: static_entity(0.0, scene),
             objects: vec![None; scene.len()],
-            gripper,
+            gripper: Drawn::new(gripper),
         }
     }
 
@@ -367,80 +460,92 @@ impl SceneDrawer {
     }
 
     /// Bring the kept entities to frame `d`; then [`SceneDrawer::encode`] or
-    /// [`SceneDrawer::message`] give it.
-    pub fn draw(&mut self, d: &FrameDiff) {
+    /// [`SceneDrawer::message`] give its messages. A disc looks the same at any heading, so
+    /// only the centre and the role are drawn.
+    pub fn draw(&mut self, d: &Frame) {
         let ts = Some(stamp(d.t));
-        if d.keyframe {
-            self.table.timestamp = ts;
+        let held = d.hand.and_then(|h| h.held);
+        for m in d.objects.iter().flatten().chain(held.iter()) {
+            self.draw_object(m, ts);
         }
-        for m in &d.moved {
-            let k = m.index as usize;
-            if self.objects[k].is_none() {
-                self.objects[k] = Some(self.object_entity(k, m.radius));
+        if let Some(h) = d.hand {
+            let g = &mut self.gripper;
+            if !g.shows(h.gripper, Role::Kept) {
+                g.entity.timestamp = ts;
+                set_pose(
+                    &mut g.entity.cylinders[0].pose,
+                    h.gripper,
+                    GRIPPER_HEIGHT / 2.0,
+                    0.0,
+                );
+                g.encoded(h.gripper, Role::Kept);
             }
-            let e = self.objects[k].as_mut().expect("entity just made");
-            e.timestamp = ts;
-            let c = &mut e.cylinders[0];
-            set_pose(&mut c.pose, m.p, OBJECT_HEIGHT / 2.0, m.heading);
-            c.color = Some(m.role.color());
-            if let Some(l) = e.lines.first_mut() {
-                set_pose(&mut l.pose, m.p, 0.0, 0.0);
-            }
-        }
-        if let Some(gp) = d.gripper {
-            self.gripper.timestamp = ts;
-            set_pose(
-                &mut self.gripper.cylinders[0].pose,
-                gp,
-                GRIPPER_HEIGHT / 2.0,
-                0.0,
-            );
         }
     }
 
-    fn entities<'d>(&'d self, d: &'d FrameDiff) -> impl Iterator<Item = &'d SceneEntity> + 'd {
-        let table = d.keyframe.then_some(&self.table);
-        let objects = d.moved.iter().map(|m| {
+    fn draw_object(&mut self, m: &Moved, ts: Option<Timestamp>) {
+        let k = m.index as usize;
+        if self.objects[k].is_none() {
+            self.objects[k] = Some(Drawn::new(self.object_entity(k, m.radius)));
+        }
+        let o = self.objects[k].as_mut().expect("entity just made");
+        if o.shows(m.p, m.role) {
+            return;
+        }
+        let e = &mut o.entity;
+        e.timestamp = ts;
+        let c = &mut e.cylinders[0];
+        set_pose(&mut c.pose, m.p, OBJECT_HEIGHT / 2.0, 0.0);
+        c.color = Some(m.role.color());
+        if let Some(l) = e.lines.first_mut() {
+            set_pose(&mut l.pose, m.p, 0.0, 0.0);
+        }
+        o.encoded(m.p, m.role);
+    }
+
+    /// The kept entities of `d`'s `/scene` part (`None` when it has none) and of its
+    /// `/gripper` part.
+    fn parts<'d>(&'d self, d: &'d Frame) -> [Option<Vec<&'d Drawn>>; 2] {
+        let object = |m: &Moved| {
             self.objects[m.index as usize]
                 .as_ref()
                 .expect("drawn before encoding")
+        };
+        let objects = d.objects.as_ref().map(|os| os.iter().map(object).collect());
+        let hand = d.hand.map(|h| {
+            std::iter::once(&self.gripper)
+                .chain(h.held.as_ref().map(object))
+                .collect()
         });
-        let gripper = d.gripper.map(|_| &self.gripper);
-        table.into_iter().chain(objects).chain(gripper)
+        [objects, hand]
     }
 
-    fn deletions<'d>(&'d self, d: &'d FrameDiff) -> impl Iterator<Item = SceneEntityDeletion> + 'd {
-        let all = d.keyframe.then(|| delete_all(d.t));
-        let one = d.deleted.iter().map(|&k| SceneEntityDeletion {
-            timestamp: Some(stamp(d.t)),
-            r#type: scene_entity_deletion::Type::MatchingId as i32,
-            id: self.ids[k as usize].clone(),
-        });
-        all.into_iter().chain(one)
-    }
-
-    /// Append frame `d` (already [drawn](SceneDrawer::draw)), protobuf-encoded as a
-    /// `foxglove.SceneUpdate`, to `buf`: the same bytes as encoding
+    /// Append the `/scene` and `/gripper` messages of frame `d` (already
+    /// [drawn](SceneDrawer::draw)), protobuf-encoded as `foxglove.SceneUpdate`s, to `scene`
+    /// and `hand`; an absent part appends nothing. The same bytes as encoding
     /// [`SceneDrawer::message`], without building it.
-    pub fn encode(&self, d: &FrameDiff, buf: &mut Vec<u8>) {
-        use prost::encoding::message;
-        // A message's fields go out in tag order: deletions (1), then entities (2).
-        for del in self.deletions(d) {
-            message::encode(1, &del, buf);
-        }
-        for e in self.entities(d) {
-            message::encode(2, e, buf);
+    pub fn encode(&self, d: &Frame, scene: &mut Vec<u8>, hand: &mut Vec<u8>) {
+        for (part, buf) in self.parts(d).into_iter().zip([scene, hand]) {
+            if let Some(drawn) = part {
+                // A message's fields go out in tag order: deletions (1), then entities (2).
+                prost::encoding::message::encode(1, &delete_all(d.t), buf);
+                for e in drawn {
+                    buf.extend_from_slice(&e.bytes);
+                }
+            }
         }
     }
 
-    /// Frame `d` (already [drawn](SceneDrawer::draw)) as a message (the tests compare it
-    /// with the streamed encoding).
+    /// Frame `d`'s `/scene` and `/gripper` messages (already [drawn](SceneDrawer::draw)),
+    /// built (the tests compare them with the streamed encoding).
     #[cfg(test)]
-    pub fn message(&self, d: &FrameDiff) -> SceneUpdate {
-        SceneUpdate {
-            deletions: self.deletions(d).collect(),
-            entities: self.entities(d).cloned().collect(),
-        }
+    pub fn message(&self, d: &Frame) -> [Option<SceneUpdate>; 2] {
+        self.parts(d).map(|part| {
+            part.map(|drawn| SceneUpdate {
+                deletions: vec![delete_all(d.t)],
+                entities: drawn.into_iter().map(|e| e.entity.clone()).collect(),
+            })
+        })
     }
 }
 
@@ -519,40 +624,74 @@ mod tests {
     use declutter_sim::{run_episode, Observer, SimConfig};
     use prost::Message;
 
-    /// Checks every frame of an episode: the streamed encoding equals the built message's,
-    /// and every drawn object (cylinder and ring) sits where the world has it.
+    /// Checks every frame of an episode: the streamed encoding equals the built messages',
+    /// `/scene` holds every object lying on the table and `/gripper` the gripper and the
+    /// held object, and every drawn object (cylinder and ring) sits where the world has it.
     struct Check<'a> {
         scene: &'a Scene,
         roles: Vec<Role>,
         tracker: SceneTracker,
         drawer: SceneDrawer,
+        held: Option<ObjIdx>,
         n: u32,
-        sent: u32,
+        sent: [u32; 2],
         deletions: u32,
+        held_frames: u32,
     }
 
     impl Observer for Check<'_> {
+        fn on_event(&mut self, e: &declutter_sim::Event) {
+            match e.kind {
+                declutter_sim::EventKind::Grasp { object } => self.held = Some(object),
+                declutter_sim::EventKind::Release { .. } => self.held = None,
+                _ => {}
+            }
+        }
+
         fn on_step(&mut self, t: f64, world: &TableWorld) {
-            let keyframe = self.n % 50 == 0;
             self.n += 1;
-            let Some(d) = self
-                .tracker
-                .diff(t, self.scene, world, &self.roles, keyframe)
+            let Some(d) =
+                self.tracker
+                    .frame(t, self.scene, world, &self.roles, self.held, self.n == 1)
             else {
                 return;
             };
-            self.sent += 1;
             self.drawer.draw(&d);
-            let mut buf = vec![7u8];
-            self.drawer.encode(&d, &mut buf);
-            let msg = self.drawer.message(&d);
-            assert_eq!(
-                &buf[1..],
-                msg.encode_to_vec().as_slice(),
-                "frame {}",
-                self.n
-            );
-            self.deletions += msg.deletions.len() as u32;
+            let (mut scene, mut hand) = (vec![7u8], vec![7u8]);
+            self.drawer.encode(&d, &mut scene, &mut hand);
+            let msgs = self.drawer.message(&d);
+            for (k, (msg, buf)) in msgs.iter().zip([&scene, &hand]).enumerate() {
+                let Some(msg) = msg else {
+                    assert_eq!(buf.len(), 1, "an absent part encodes nothing");
+                    continue;
+                };
+                self.sent[k] += 1;
+                assert_eq!(
+                    &buf[1..],
+                    msg.encode_to_vec().as_slice(),
+                    "frame {}",
+                    self.n
+                );
+                self.deletions += msg.deletions.len() as u32;
+                self.check_positions(msg, world);
+            }
+            if let Some(objects) = &d.objects {
+                let lying = self
+                    .scene
+                    .indices()
+                    .filter(|&i| world.alive(i) && Some(i) != self.held)
+                    .count();
+                assert_eq!(objects.len(), lying);
+            }
+            if let Some(h) = d.hand {
+                assert_eq!(h.held.map(|m| ObjIdx(m.index)), self.held);
+                self.held_frames += u32::from(h.held.is_some());
+            }
+        }
+    }
+
+    impl Check<'_> {
+        fn check_positions(&self, msg: &SceneUpdate, world: &TableWorld) {
             for e in &msg.entities {
                 let Some(id) = e.id.strip_prefix("object/") else {
                     continue;
@@ -560,10 +699,10 @@ mod tests {
                 let i = self.scene.find(id).expect("drawn object exists");
                 let (p, _) = world.pose(i).expect("drawn object is on the table");
                 let c = e.cylinders[0].pose.unwrap().position.unwrap();
-                assert!((c.x - p.x).abs() < 1e-12 && (c.y - p.y).abs() < 1e-12);
+                assert!((c.x - p.x).abs() <= REDRAW_TOL && (c.y - p.y).abs() <= REDRAW_TOL);
                 if let Some(l) = e.lines.first() {
                     let o = l.pose.unwrap().position.unwrap();
-                    assert!((o.x - p.x).abs() < 1e-12 && (o.y - p.y).abs() < 1e-12);
+                    assert!((o.x - c.x).abs() < 1e-12 && (o.y - c.y).abs() < 1e-12);
                     let r = world.radius(i) + self.scene.gripper_radius();
                     for q in &l.points {
                         assert!(((q.x * q.x + q.y * q.y).sqrt() - r).abs() < 1e-9);
@@ -583,15 +722,25 @@ mod tests {
                 roles: initial_roles(&scene, &plan),
                 tracker: SceneTracker::new(scene.len()),
                 drawer: SceneDrawer::new(&scene, rings),
+                held: None,
                 n: 0,
-                sent: 0,
+                sent: [0; 2],
                 deletions: 0,
+                held_frames: 0,
             };
             let ep = run_episode(&scene, &plan, &SimConfig::default(), &mut c);
             assert!(ep.metrics.relocated > 0);
-            // Keyframes clear everything; relocated objects are deleted in between.
-            assert!(c.sent > 100, "{} frames sent", c.sent);
-            assert!(c.deletions as usize > ep.metrics.relocated);
+            // Every message clears its topic first; the gripper moves most of the time and
+            // the table's objects rarely; nothing is sent while nothing moves.
+            let [scene_msgs, hand_msgs] = c.sent;
+            assert_eq!(c.deletions, scene_msgs + hand_msgs);
+            assert!(hand_msgs > 100 && scene_msgs >= 2 * ep.metrics.relocated as u32);
+            assert!(
+                scene_msgs < hand_msgs / 4,
+                "{scene_msgs} /scene, {hand_msgs} /gripper"
+            );
+            assert!((hand_msgs as u64) < ep.metrics.steps);
+            assert!(c.held_frames > 50);
         }
     }
 }

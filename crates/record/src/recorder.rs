@@ -3,12 +3,13 @@
 use crate::atomic::{io, AtomicFile};
 use crate::error::{Error, Result};
 use crate::messages::{
-    initial_roles, nanos, plan_update, stamp, FrameDiff, Role, SceneDrawer, SceneTracker,
+    initial_roles, nanos, plan_update, stamp, table_transforms, table_update, Frame, Role,
+    SceneDrawer, SceneTracker,
 };
 use declutter_geom::Scene;
 use declutter_plan::Plan;
 use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
-use foxglove::messages::{log, Log, SceneUpdate};
+use foxglove::messages::{log, FrameTransforms, Log, SceneUpdate};
 use foxglove::Encode;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, WriteOptions};
@@ -22,8 +23,14 @@ use std::thread::JoinHandle;
 /// The recording's topics; each has one channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Topic {
-    /// The world state (`foxglove.SceneUpdate`).
+    /// The table and its walls, once (`foxglove.SceneUpdate`).
+    Table,
+    /// The table's frame in the centre frame, once (`foxglove.FrameTransforms`).
+    Tf,
+    /// The objects lying on the table, every message whole (`foxglove.SceneUpdate`).
     Scene,
+    /// The gripper and the object it holds, every message whole (`foxglove.SceneUpdate`).
+    Gripper,
     /// The plan drawing (`foxglove.SceneUpdate`).
     Plan,
     /// The event log (`foxglove.Log`).
@@ -34,12 +41,23 @@ pub enum Topic {
 
 impl Topic {
     /// Every topic, in channel order.
-    pub const ALL: [Topic; 4] = [Topic::Scene, Topic::Plan, Topic::Events, Topic::Metrics];
+    pub const ALL: [Topic; 7] = [
+        Topic::Table,
+        Topic::Tf,
+        Topic::Scene,
+        Topic::Gripper,
+        Topic::Plan,
+        Topic::Events,
+        Topic::Metrics,
+    ];
 
     /// The topic name.
     pub const fn name(self) -> &'static str {
         match self {
+            Topic::Table => "/table",
+            Topic::Tf => "/tf",
             Topic::Scene => "/scene",
+            Topic::Gripper => "/gripper",
             Topic::Plan => "/plan",
             Topic::Events => "/events",
             Topic::Metrics => "/metrics",
@@ -52,8 +70,14 @@ impl Topic {
     }
 }
 
-/// Topic of the world state.
+/// Topic of the table and walls.
+pub const TOPIC_TABLE: &str = Topic::Table.name();
+/// Topic of the frame transforms.
+pub const TOPIC_TF: &str = Topic::Tf.name();
+/// Topic of the objects on the table.
 pub const TOPIC_SCENE: &str = Topic::Scene.name();
+/// Topic of the gripper and what it holds.
+pub const TOPIC_GRIPPER: &str = Topic::Gripper.name();
 /// Topic of the plan drawing.
 pub const TOPIC_PLAN: &str = Topic::Plan.name();
 /// Topic of the event log.
@@ -73,11 +97,6 @@ pub struct RecordOptions {
     pub cspace_rings: bool,
     /// The scene's generator seed, if known, for the metadata.
     pub seed: Option<u64>,
-    /// Every this many `/scene` frames, a full keyframe (default 60: every 2 s of simulated
-    /// time at 30 Hz). Viewers backfill only the latest message when they seek, so after a
-    /// seek the whole world shows within 2 s. Smaller values make seeking snappier and
-    /// recording slower.
-    pub keyframe_every: u32,
     /// Draw, encode, frame and compress on a writer thread beside the simulation (default
     /// true). `false` does it all on the calling thread: for sweeps that already keep every
     /// core busy. The bytes are the same either way.
@@ -90,7 +109,6 @@ impl Default for RecordOptions {
             scene_rate_hz: 30.0,
             cspace_rings: false,
             seed: None,
-            keyframe_every: 60,
             writer_thread: true,
         }
     }
@@ -113,6 +131,8 @@ pub struct Recorder<'a> {
     out: Outbox,
     next_frame: f64,
     roles: Vec<Role>,
+    /// The object in the gripper, from the events.
+    held: Option<declutter_geom::ObjIdx>,
     tracker: SceneTracker,
     frames: u32,
     relocated: usize,
@@ -138,7 +158,7 @@ enum Queued {
     /// Already encoded for `topic` at time `t`; its bytes end at `end` in the batch's data.
     Encoded { topic: Topic, t: f64, end: usize },
     /// A `/scene` frame, drawn and encoded by the writer thread.
-    Scene(FrameDiff),
+    Scene(Frame),
 }
 
 /// Messages in production order, encoded ones back to back in `data`. Handing the writer
@@ -160,10 +180,11 @@ const BATCH_MESSAGES: usize = 32;
 struct Sink {
     writer: mcap::Writer<BufWriter<File>>,
     /// Channel ids, indexed by [`Topic::index`].
-    channels: [u16; 4],
-    seq: [u32; 4],
+    channels: [u16; Topic::ALL.len()],
+    seq: [u32; Topic::ALL.len()],
     drawer: SceneDrawer,
-    buf: Vec<u8>,
+    /// Encoding buffers of the `/scene` and `/gripper` parts of a frame.
+    bufs: [Vec<u8>; 2],
     first_error: Option<Error>,
 }
 
@@ -180,13 +201,20 @@ impl Sink {
         Ok(self.writer.write_to_known_channel(&header, data)?)
     }
 
-    fn write_scene(&mut self, d: &FrameDiff) -> Result<()> {
+    fn write_scene(&mut self, d: &Frame) -> Result<()> {
         self.drawer.draw(d);
-        let mut buf = std::mem::take(&mut self.buf);
-        buf.clear();
-        self.drawer.encode(d, &mut buf);
-        let res = self.write(Topic::Scene, d.t, &buf);
-        self.buf = buf;
+        let [mut scene, mut hand] = std::mem::take(&mut self.bufs);
+        scene.clear();
+        hand.clear();
+        self.drawer.encode(d, &mut scene, &mut hand);
+        let mut res = Ok(());
+        if d.objects.is_some() {
+            res = self.write(Topic::Scene, d.t, &scene);
+        }
+        if res.is_ok() && d.hand.is_some() {
+            res = self.write(Topic::Gripper, d.t, &hand);
+        }
+        self.bufs = [scene, hand];
         res
     }
 
@@ -299,7 +327,7 @@ impl Outbox {
     }
 
     /// Queue a `/scene` frame.
-    fn queue_scene(&mut self, d: FrameDiff) {
+    fn queue_scene(&mut self, d: Frame) {
         if self.error.is_some() || self.sink.is_none() {
             return;
         }
@@ -361,6 +389,10 @@ impl Outbox {
 /// Batches queued for the writer thread before the simulation waits for it.
 const QUEUE: usize = 64;
 
+/// `/metrics` gets the running values every this many `/scene` frame times (2 s at 30 Hz)
+/// as well as around every event.
+const METRICS_EVERY: u32 = 60;
+
 /// A step this close (s) before the next frame's time counts as reaching it (the steps'
 /// times are sums of `dt` and carry rounding).
 const FRAME_TIME_SLACK: f64 = 1e-9;
@@ -400,18 +432,18 @@ impl<'a> Recorder<'a> {
                 };
                 Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
             };
-            let scene_ch = add(
+            let scene_update = || SceneUpdate::get_schema();
+            let scene_enc = SceneUpdate::get_message_encoding();
+            let table_ch = add(&mut w, TOPIC_TABLE, scene_update(), &scene_enc)?;
+            let tf_ch = add(
                 &mut w,
-                TOPIC_SCENE,
-                SceneUpdate::get_schema(),
-                &SceneUpdate::get_message_encoding(),
+                TOPIC_TF,
+                FrameTransforms::get_schema(),
+                &FrameTransforms::get_message_encoding(),
             )?;
-            let plan_ch = add(
-                &mut w,
-                TOPIC_PLAN,
-                SceneUpdate::get_schema(),
-                &SceneUpdate::get_message_encoding(),
-            )?;
+            let scene_ch = add(&mut w, TOPIC_SCENE, scene_update(), &scene_enc)?;
+            let gripper_ch = add(&mut w, TOPIC_GRIPPER, scene_update(), &scene_enc)?;
+            let plan_ch = add(&mut w, TOPIC_PLAN, scene_update(), &scene_enc)?;
             let events_ch = add(
                 &mut w,
                 TOPIC_EVENTS,
@@ -423,10 +455,12 @@ impl<'a> Recorder<'a> {
             let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
             Ok(Sink {
                 writer: w,
-                channels: [scene_ch, plan_ch, events_ch, metrics_ch],
-                seq: [0; 4],
+                channels: [
+                    table_ch, tf_ch, scene_ch, gripper_ch, plan_ch, events_ch, metrics_ch,
+                ],
+                seq: [0; Topic::ALL.len()],
                 drawer: SceneDrawer::new(scene, opts.cspace_rings),
-                buf: Vec::with_capacity(4096),
+                bufs: [Vec::with_capacity(4096), Vec::with_capacity(512)],
                 first_error: None,
             })
         })();
@@ -454,6 +488,7 @@ impl<'a> Recorder<'a> {
             },
             next_frame: 0.0,
             roles: initial_roles(scene, plan),
+            held: None,
             tracker: SceneTracker::new(scene.len()),
             frames: 0,
             relocated: 0,
@@ -461,6 +496,8 @@ impl<'a> Recorder<'a> {
             last_t: 0.0,
             file: Some(atomic),
         };
+        r.write_msg(Topic::Table, 0.0, &table_update(scene));
+        r.write_msg(Topic::Tf, 0.0, &table_transforms(scene));
         let up = plan_update(0.0, scene, plan);
         r.write_msg(Topic::Plan, 0.0, &up);
         r.write_metrics(0.0);
@@ -595,16 +632,30 @@ impl Observer for Recorder<'_> {
             return;
         }
         self.next_frame += 1.0 / self.opts.scene_rate_hz;
-        let keyframe = self.frames % self.opts.keyframe_every.max(1) == 0;
+        let first = self.frames == 0;
         self.frames += 1;
         if let Some(d) = self
             .tracker
-            .diff(t, self.scene, world, &self.roles, keyframe)
+            .frame(t, self.scene, world, &self.roles, self.held, first)
         {
             self.out.queue_scene(d);
         }
-        if keyframe {
+        if self.frames % METRICS_EVERY == 1 {
             self.write_metrics(t);
+        }
+    }
+
+    fn on_finish(&mut self, t: f64, world: &TableWorld) {
+        // The final state (after the last release and the success or failure event), so
+        // the last frame shows how the episode ended.
+        self.last_t = self.last_t.max(t);
+        if self.out.error.is_none() {
+            if let Some(d) =
+                self.tracker
+                    .frame(self.last_t, self.scene, world, &self.roles, self.held, true)
+            {
+                self.out.queue_scene(d);
+            }
         }
     }
 
@@ -613,8 +664,12 @@ impl Observer for Recorder<'_> {
         self.write_metrics(e.t);
         let id = |o: &declutter_geom::ObjIdx| self.scene.id(*o);
         let (level, text) = match &e.kind {
-            EventKind::Grasp { object } => (log::Level::Info, format!("grasp {}", id(object))),
+            EventKind::Grasp { object } => {
+                self.held = Some(*object);
+                (log::Level::Info, format!("grasp {}", id(object)))
+            }
             EventKind::Release { object } => {
+                self.held = None;
                 let text = format!("release {} into the bin", id(object));
                 if *object != self.scene.target() {
                     self.relocated += 1;

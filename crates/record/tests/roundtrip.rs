@@ -33,16 +33,27 @@ struct Tee<'a, 'b> {
 
 impl Observer for Tee<'_, '_> {
     fn on_step(&mut self, t: f64, w: &TableWorld) {
+        self.on_step_poses(t, w);
+        self.rec.on_step(t, w);
+    }
+    fn on_event(&mut self, e: &Event) {
+        self.rec.on_event(e);
+    }
+    fn on_finish(&mut self, t: f64, w: &TableWorld) {
+        // The final state replaces the last step's (a release takes the object out).
+        self.on_step_poses(t, w);
+        self.rec.on_finish(t, w);
+    }
+}
+
+impl Tee<'_, '_> {
+    fn on_step_poses(&mut self, t: f64, w: &TableWorld) {
         let ps = (0..w.len())
             .map(|k| w.position(ObjIdx(k as u32)).map(|p| (p.x, p.y)))
             .collect();
         let g = w.gripper();
         self.poses
             .insert((t * 1e9).round() as u64, (ps, (g.x, g.y)));
-        self.rec.on_step(t, w);
-    }
-    fn on_event(&mut self, e: &Event) {
-        self.rec.on_event(e);
     }
 }
 
@@ -91,12 +102,14 @@ fn round_trip_schemas_counts_and_poses() {
     let mut counts: BTreeMap<String, (String, String, usize)> = BTreeMap::new();
     let mut compared = 0;
     let mut scene_frames = 0usize;
-    let mut state: BTreeMap<String, foxglove::messages::SceneEntity> = BTreeMap::new();
+    let mut last_scene_time = 0u64;
+    // What a viewer playing from the start shows on each entity topic, and the world state
+    // at the time of each batch of `/scene`/`/gripper` messages.
+    let mut state: BTreeMap<&str, BTreeMap<String, foxglove::messages::SceneEntity>> =
+        BTreeMap::new();
+    let mut by_time: BTreeMap<u64, Vec<(String, Vec<u8>)>> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
-        if m.channel.topic == "/scene" {
-            scene_frames += 1;
-        }
         let schema = m
             .channel
             .schema
@@ -110,74 +123,95 @@ fn round_trip_schemas_counts_and_poses() {
         ));
         e.2 += 1;
         if m.channel.topic == "/scene" {
+            scene_frames += 1;
+            last_scene_time = m.log_time;
+        }
+        if ["/scene", "/gripper"].contains(&m.channel.topic.as_str()) {
+            by_time
+                .entry(m.log_time)
+                .or_default()
+                .push((m.channel.topic.clone(), m.data.to_vec()));
+        }
+    }
+    for (t, msgs) in &by_time {
+        for (topic, data) in msgs {
             // Replay the updates the way a viewer does: deletions, then entities by id.
-            let up = SceneUpdate::decode(&m.data[..]).unwrap();
+            let up = SceneUpdate::decode(&data[..]).unwrap();
+            let st = state
+                .entry(if topic == "/scene" {
+                    "/scene"
+                } else {
+                    "/gripper"
+                })
+                .or_default();
             for del in &up.deletions {
                 if del.r#type == 1 {
-                    state.clear();
+                    st.clear();
                 } else {
-                    state.remove(&del.id);
+                    st.remove(&del.id);
                 }
             }
             for e in &up.entities {
-                state.insert(e.id.clone(), e.clone());
+                st.insert(e.id.clone(), e.clone());
             }
-            let sim = poses
-                .get(&m.log_time)
-                .expect("a scene update at a simulated step time");
-            let gp = state["gripper"].cylinders[0]
-                .pose
-                .unwrap()
-                .position
-                .unwrap();
-            let (gx, gy) = grip[&m.log_time];
-            assert!(
-                (gp.x - gx).abs() <= 1e-6 && (gp.y - gy).abs() <= 1e-6,
-                "gripper pose differs"
-            );
-            for i in scene.indices() {
-                let ent = state.get(&format!("object/{}", scene.id(i)));
-                match (sim[i.index()], ent) {
-                    (Some((x, y)), Some(ent)) => {
-                        let p = ent.cylinders[0]
-                            .pose
-                            .as_ref()
-                            .unwrap()
-                            .position
-                            .as_ref()
-                            .unwrap();
-                        assert!(
-                            (p.x - x).abs() <= 1e-6 && (p.y - y).abs() <= 1e-6,
-                            "pose of {} differs",
-                            scene.id(i)
-                        );
-                        compared += 1;
-                    }
-                    (None, None) => {}
-                    (a, b) => panic!(
-                        "object {} present in sim {:?} vs recording {:?}",
-                        scene.id(i),
-                        a.is_some(),
-                        b.is_some()
-                    ),
-                }
-            }
-            assert!(state.contains_key("gripper") && state.contains_key("table"));
         }
+        let sim = poses
+            .get(t)
+            .expect("a scene update at a simulated step time");
+        let hand = &state["/gripper"];
+        let lying = state.get("/scene").cloned().unwrap_or_default();
+        let gp = hand["gripper"].cylinders[0].pose.unwrap().position.unwrap();
+        let (gx, gy) = grip[t];
+        assert!(
+            (gp.x - gx).abs() <= 1e-6 && (gp.y - gy).abs() <= 1e-6,
+            "gripper pose differs"
+        );
+        for i in scene.indices() {
+            let id = format!("object/{}", scene.id(i));
+            let (a, b) = (lying.get(&id), hand.get(&id));
+            assert!(a.is_none() || b.is_none(), "{id} both lying and held");
+            match (sim[i.index()], a.or(b)) {
+                (Some((x, y)), Some(ent)) => {
+                    let p = ent.cylinders[0].pose.unwrap().position.unwrap();
+                    assert!(
+                        (p.x - x).abs() <= 1e-6 && (p.y - y).abs() <= 1e-6,
+                        "pose of {} differs",
+                        scene.id(i)
+                    );
+                    compared += 1;
+                }
+                (None, None) => {}
+                (a, b) => panic!(
+                    "object {} present in sim {:?} vs recording {:?}",
+                    scene.id(i),
+                    a.is_some(),
+                    b.is_some()
+                ),
+            }
+        }
+        assert!(!lying.contains_key("table") && !lying.contains_key("gripper"));
     }
     assert!(compared > 1000, "compared only {compared} poses");
     assert_eq!(counts["/scene"].0, "foxglove.SceneUpdate");
     assert_eq!(counts["/scene"].1, "protobuf");
+    assert_eq!(counts["/gripper"].0, "foxglove.SceneUpdate");
+    assert!(counts["/gripper"].2 > 4 * counts["/scene"].2);
+    for once in ["/plan", "/table"] {
+        assert_eq!(
+            counts[once],
+            ("foxglove.SceneUpdate".into(), "protobuf".into(), 1),
+            "{once}"
+        );
+    }
     assert_eq!(
-        counts["/plan"],
-        ("foxglove.SceneUpdate".into(), "protobuf".into(), 1)
+        counts["/tf"],
+        ("foxglove.FrameTransforms".into(), "protobuf".into(), 1)
     );
     assert_eq!(counts["/events"].0, "foxglove.Log");
     assert_eq!(counts["/events"].2, ep.events.len());
     assert_eq!(counts["/metrics"].0, "declutter.Metrics");
     assert_eq!(counts["/metrics"].1, "json");
-    // At most 30 Hz of simulated time, at least the keyframes (every 2 s); dwells publish
-    // nothing new between keyframes.
+    // At most 30 Hz of simulated time plus the final state; dwells publish nothing new.
     assert_eq!(scene_frames, counts["/scene"].2);
     let frames = counts["/scene"].2 as f64;
     let t = ep.metrics.task_time;
@@ -185,6 +219,10 @@ fn round_trip_schemas_counts_and_poses() {
         frames <= t * 30.0 + 2.0 && frames >= t / 2.0,
         "{frames} scene updates for {t} s"
     );
+    // The last frame is the end of the episode: the target is in the bin.
+    assert_eq!(last_scene_time, (t * 1e9).round() as u64);
+    let target = format!("object/{}", scene.id(scene.target()));
+    assert!(!state["/scene"].contains_key(&target) && !state["/gripper"].contains_key(&target));
     let s = summarize(&path).unwrap();
     assert_eq!(s.metadata["planner"], "min-rearrange");
     assert_eq!(s.metadata["scene"], scene.name());

@@ -29,6 +29,10 @@ pub trait Observer {
     fn on_step(&mut self, _t: f64, _world: &TableWorld) {}
     /// Called for every event, as it happens.
     fn on_event(&mut self, _event: &Event) {}
+    /// Called once at the end, after the last event (the final release and the success, or
+    /// the failure), with the final world: the state after the last step may not be it
+    /// (a release takes the object out of the world without a step).
+    fn on_finish(&mut self, _t: f64, _world: &TableWorld) {}
 }
 
 /// An observer that does nothing.
@@ -572,6 +576,7 @@ impl<'a> Run<'a> {
         if let Some(f) = &failure {
             self.event(EventKind::Failure { failure: f.clone() });
         }
+        self.obs.on_finish(self.t, &self.world);
         let success = failure.is_none();
         let metrics = Metrics {
             planner: self.plan.planner,

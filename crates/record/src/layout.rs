@@ -1,0 +1,235 @@
+//! The Foxglove/Lichtblick layout for declutter recordings: a top-down 3D panel on the
+//! table, a Plot of A and B, and the event log.
+//!
+//! The 3D panel follows the `table_centre` frame (the recording's `/tf` puts the table's
+//! frame in it), so the camera is centred on any table; the orthographic camera shows a
+//! `distance`-high strip of the plane (Lichtblick: the view is `distance` tall and
+//! `distance × aspect` wide), so [`Camera::for_scene`] picks the distance that fits the table
+//! and its walls with a margin. Frame axes and their labels are hidden: the frames are
+//! bookkeeping, not something to look at.
+
+use declutter_geom::{Scene, WALL_THICKNESS};
+use serde_json::{json, Value};
+
+/// The committed layout's view height (m): tables up to about a metre across, walls
+/// included, fit in a panel at least as wide as it is tall. `declutter layout SCENE`
+/// writes one fitted to any other table.
+pub const GENERIC_VIEW: f64 = 1.3;
+
+/// The margin round the table and its walls, as a fraction of the view.
+const MARGIN: f64 = 0.08;
+
+/// The narrowest panel (width over height) the fitted view is made for.
+pub const MIN_ASPECT: f64 = 1.0;
+
+/// A top-down orthographic camera on the table's centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// The height of the view, m (Lichtblick's `distance` for an orthographic camera).
+    pub distance: f64,
+}
+
+impl Camera {
+    /// The camera that shows `scene`'s table and walls whole, with a margin, in a panel at
+    /// least [`MIN_ASPECT`] wide for its height.
+    pub fn for_scene(scene: &Scene) -> Camera {
+        let (w, d) = footprint(scene);
+        let need = (d).max(w / MIN_ASPECT);
+        Camera {
+            distance: need / (1.0 - 2.0 * MARGIN),
+        }
+    }
+
+    /// The rectangle of the table plane it shows in a panel of `aspect` (width over
+    /// height), centred on the table's centre: (half-width, half-height), m.
+    pub fn half_extent(&self, aspect: f64) -> (f64, f64) {
+        (self.distance * aspect / 2.0, self.distance / 2.0)
+    }
+}
+
+/// The table's width and depth with the walls on its closed sides, m.
+pub fn footprint(scene: &Scene) -> (f64, f64) {
+    use declutter_geom::Side;
+    let wall = |s: Side| {
+        if scene.is_open(s) {
+            0.0
+        } else {
+            WALL_THICKNESS
+        }
+    };
+    (
+        scene.width() + wall(Side::Left) + wall(Side::Right),
+        scene.depth() + wall(Side::Bottom) + wall(Side::Top),
+    )
+}
+
+/// A square grid under the table, centred on it, covering the widest view.
+struct Grid {
+    size: f64,
+    divisions: u32,
+}
+
+impl Grid {
+    /// Lines every 10 cm (every metre on views wider than [`COARSE_VIEW`]) over twice the
+    /// view's height.
+    fn for_camera(camera: Camera) -> Grid {
+        let spacing = if camera.distance > COARSE_VIEW {
+            1.0
+        } else {
+            0.1
+        };
+        let divisions = (2.0 * camera.distance / spacing).ceil().max(1.0) as u32;
+        Grid {
+            size: f64::from(divisions) * spacing,
+            divisions,
+        }
+    }
+}
+
+/// Views taller than this (m) get a coarser grid.
+const COARSE_VIEW: f64 = 5.0;
+
+/// The layout, with the 3D panel's camera at `camera`.
+pub fn layout(camera: Camera) -> Value {
+    let grid = Grid::for_camera(camera);
+    json!({
+      "configById": {
+        "3D!declutter": {
+          "cameraState": {
+            "perspective": false,
+            "distance": camera.distance,
+            "phi": 0,
+            "thetaOffset": 0,
+            "targetOffset": [0, 0, 0],
+            "target": [0, 0, 0],
+            "targetOrientation": [0, 0, 0, 1],
+            "fovy": 45,
+            "near": 0.01,
+            "far": 100
+          },
+          "followMode": "follow-pose",
+          "followTf": "table_centre",
+          "scene": {
+            "enableStats": false,
+            "backgroundColor": "#1e1e24",
+            "transforms": { "showLabel": false, "axisScale": 0.2 }
+          },
+          "transforms": {
+            "frame:table_centre": { "visible": false },
+            "frame:table": { "visible": false }
+          },
+          "topics": {
+            "/table": { "visible": true },
+            "/scene": { "visible": true },
+            "/gripper": { "visible": true },
+            "/plan": { "visible": true }
+          },
+          "layers": {
+            "grid": {
+              "visible": true,
+              "frameLocked": true,
+              "label": "Grid",
+              "instanceId": "grid",
+              "layerId": "foxglove.Grid",
+              "frameId": "table_centre",
+              "size": grid.size,
+              "divisions": grid.divisions,
+              "lineWidth": 1,
+              "color": "#248eff55",
+              "position": [0, 0, -0.001],
+              "rotation": [0, 0, 0]
+            }
+          },
+          "publish": {
+            "type": "point",
+            "poseTopic": "/move_base_simple/goal",
+            "pointTopic": "/clicked_point",
+            "poseEstimateTopic": "/initialpose"
+          },
+          "imageMode": {}
+        },
+        "Plot!declutter": {
+          "title": "A (relocated) and B (collisions)",
+          "paths": [
+            { "value": "/metrics.A", "enabled": true, "timestampMethod": "receiveTime", "label": "A relocated" },
+            { "value": "/metrics.B", "enabled": true, "timestampMethod": "receiveTime", "label": "B collisions" },
+            { "value": "/metrics.A_plus_B", "enabled": true, "timestampMethod": "receiveTime", "label": "A+B" }
+          ],
+          "showXAxisLabels": true,
+          "showYAxisLabels": true,
+          "showLegend": true,
+          "legendDisplay": "floating",
+          "isSynced": true,
+          "xAxisVal": "timestamp",
+          "sidebarDimension": 240
+        },
+        "RosOut!declutter": {
+          "searchTerms": [],
+          "minLogLevel": 1,
+          "topicToRender": "/events"
+        }
+      },
+      "globalVariables": {},
+      "userNodes": {},
+      "playbackConfig": { "speed": 1 },
+      "layout": {
+        "first": "3D!declutter",
+        "second": {
+          "first": "Plot!declutter",
+          "second": "RosOut!declutter",
+          "direction": "column",
+          "splitPercentage": 50
+        },
+        "direction": "row",
+        "splitPercentage": 62
+      }
+    })
+}
+
+/// [`layout`] as the text written to a file (pretty JSON, a final newline).
+pub fn layout_text(camera: Camera) -> String {
+    let mut s = serde_json::to_string_pretty(&layout(camera)).expect("a layout serializes");
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(w: f64, d: f64, open: &str) -> Scene {
+        Scene::from_json(&format!(
+            r#"{{ "name": "t", "table": {{ "width": {w}, "depth": {d}, "open": [{open}] }},
+                 "gripper": {{ "radius": 0.02, "home": [{}, -0.05] }},
+                 "objects": [ {{ "id": "t", "pos": [{}, {}], "radius": 0.02, "target": true }} ] }}"#,
+            w / 2.0,
+            w / 2.0,
+            d / 2.0
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn the_fitted_view_holds_the_table_and_walls_and_fills_the_panel() {
+        for (w, d) in [
+            (0.5, 0.5),
+            (1.0, 1.0),
+            (0.565, 0.51),
+            (3.0, 0.4),
+            (0.3, 2.0),
+            (25.0, 25.0),
+        ] {
+            let s = scene(w, d, r#""bottom""#);
+            let cam = Camera::for_scene(&s);
+            let (fw, fd) = footprint(&s);
+            for aspect in [MIN_ASPECT, 1.3, 1.8, 2.5] {
+                let (hw, hh) = cam.half_extent(aspect);
+                assert!(fw / 2.0 <= hw && fd / 2.0 <= hh, "{w}x{d} at {aspect}");
+            }
+            // Tight in the limiting direction at the narrowest panel.
+            let (hw, hh) = cam.half_extent(MIN_ASPECT);
+            let fill = (fw / (2.0 * hw)).max(fd / (2.0 * hh));
+            assert!(fill > 0.8, "{w}x{d}: the table fills {fill} of the view");
+        }
+    }
+}

@@ -1,0 +1,232 @@
+//! Recordings under the viewer's seek rule: after a seek, a viewer shows per topic only the
+//! last message at or before that time. Every entity topic must then show exactly what
+//! playing from the start shows, and the last frame must be the episode's end.
+
+use declutter_geom::Scene;
+use declutter_plan::{Planner, PlannerKind};
+use declutter_record::{RecordOptions, Recorder};
+use declutter_sim::{run_episode, Episode, Motion, SimConfig};
+use foxglove::messages::{FrameTransforms, SceneEntity, SceneUpdate};
+use foxglove::Decode;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+fn committed(name: &str) -> Scene {
+    Scene::from_path(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// What a viewer shows of one `SceneUpdate` topic: entities by id.
+type Entities = BTreeMap<String, SceneEntity>;
+
+/// Apply `up` the way a viewer does: deletions first, then entities replace by id.
+fn apply(state: &mut Entities, up: &SceneUpdate) {
+    for del in &up.deletions {
+        if del.r#type == 1 {
+            state.clear();
+        } else {
+            state.remove(&del.id);
+        }
+    }
+    for e in &up.entities {
+        state.insert(e.id.clone(), e.clone());
+    }
+}
+
+/// Every message of the recording, by topic, in log-time order.
+fn messages(bytes: &[u8]) -> BTreeMap<String, Vec<(u64, Vec<u8>)>> {
+    let mut out: BTreeMap<String, Vec<(u64, Vec<u8>)>> = BTreeMap::new();
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let m = m.unwrap();
+        out.entry(m.channel.topic.clone())
+            .or_default()
+            .push((m.log_time, m.data.to_vec()));
+    }
+    for v in out.values_mut() {
+        v.sort_by_key(|(t, _)| *t);
+    }
+    out
+}
+
+/// Times to seek to: every message time, the midpoints between consecutive ones, and past
+/// the end.
+fn seek_times(all: &BTreeMap<String, Vec<(u64, Vec<u8>)>>) -> Vec<u64> {
+    let mut ts: Vec<u64> = all.values().flatten().map(|(t, _)| *t).collect();
+    ts.sort_unstable();
+    ts.dedup();
+    let mids: Vec<u64> = ts.windows(2).map(|w| w[0] + (w[1] - w[0]) / 2).collect();
+    let end = ts.last().copied().unwrap_or(0) + 1_000_000_000;
+    ts.extend(mids);
+    ts.push(end);
+    ts.sort_unstable();
+    ts
+}
+
+/// Check the seek rule on every entity topic of `bytes` at every seek time; returns how many
+/// (topic, time) pairs were compared.
+fn check_seek_rule(bytes: &[u8], what: &str) -> usize {
+    let all = messages(bytes);
+    let times = seek_times(&all);
+    let mut compared = 0;
+    for topic in ["/table", "/scene", "/gripper", "/plan"] {
+        let msgs: Vec<(u64, SceneUpdate)> = all[topic]
+            .iter()
+            .map(|(t, d)| (*t, SceneUpdate::decode(&d[..]).unwrap()))
+            .collect();
+        // Play from the start, one message at a time, and compare at every seek time with
+        // the last message alone.
+        let (mut played, mut next) = (Entities::new(), 0);
+        for &t in &times {
+            while next < msgs.len() && msgs[next].0 <= t {
+                apply(&mut played, &msgs[next].1);
+                next += 1;
+            }
+            let mut seeked = Entities::new();
+            if next > 0 {
+                apply(&mut seeked, &msgs[next - 1].1);
+            }
+            assert_eq!(
+                played.keys().collect::<Vec<_>>(),
+                seeked.keys().collect::<Vec<_>>(),
+                "{what}: {topic} at {t} ns shows other entities after a seek"
+            );
+            assert!(
+                played == seeked,
+                "{what}: {topic} at {t} ns differs after a seek"
+            );
+            compared += 1;
+        }
+    }
+    // Transforms: the last message at or before any time names every frame an earlier one did.
+    let tf: Vec<(u64, Vec<String>)> = all["/tf"]
+        .iter()
+        .map(|(t, d)| {
+            let mut f: Vec<String> = FrameTransforms::decode(&d[..])
+                .unwrap()
+                .transforms
+                .into_iter()
+                .map(|x| x.child_frame_id)
+                .collect();
+            f.sort();
+            (*t, f)
+        })
+        .collect();
+    let mut seen: Vec<String> = Vec::new();
+    for (_, frames) in &tf {
+        seen.extend(frames.iter().cloned());
+        seen.sort();
+        seen.dedup();
+        assert_eq!(&seen, frames, "{what}: /tf");
+    }
+    compared
+}
+
+fn record(scene: &Scene, kind: PlannerKind, cfg: &SimConfig, rings: bool) -> (Episode, Vec<u8>) {
+    let dir = std::env::temp_dir().join(format!("declutter-seek-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{}-{}-{rings}.mcap", scene.name(), kind.name()));
+    let plan = kind.plan(scene).unwrap();
+    let opts = RecordOptions {
+        cspace_rings: rings,
+        ..RecordOptions::default()
+    };
+    let mut rec = Recorder::create(&path, scene, &plan, cfg, opts).unwrap();
+    let ep = run_episode(scene, &plan, cfg, &mut rec);
+    rec.finish(&ep).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    (ep, bytes)
+}
+
+#[test]
+fn every_entity_topic_is_whole_after_any_seek() {
+    let paper = SimConfig {
+        motion: Motion::Paper,
+        replan: true,
+        ..SimConfig::default()
+    };
+    let cases = [
+        (
+            "paper-fig2.json",
+            PlannerKind::MinRearrange,
+            SimConfig::default(),
+            true,
+        ),
+        (
+            "paper-fig2.json",
+            PlannerKind::Baseline,
+            SimConfig::default(),
+            false,
+        ),
+        (
+            "paper-fig1-shelf.json",
+            PlannerKind::MinRearrange,
+            SimConfig::default(),
+            false,
+        ),
+        ("paper-fig2.json", PlannerKind::MinRearrange, paper, false),
+        (
+            "gen-s1-n9.json",
+            PlannerKind::Baseline,
+            SimConfig::default(),
+            false,
+        ),
+    ];
+    let mut compared = 0;
+    for (name, kind, cfg, rings) in cases {
+        let scene = committed(name);
+        let (_, bytes) = record(&scene, kind, &cfg, rings);
+        compared += check_seek_rule(&bytes, &format!("{name} {kind}"));
+    }
+    assert!(compared > 5_000, "only {compared} seeks compared");
+}
+
+/// The objects the last `/scene` message shows and the entities the last `/gripper` one
+/// does, with the time of the later.
+fn last_scene(bytes: &[u8]) -> (u64, Entities, Entities) {
+    let all = messages(bytes);
+    let last = |topic: &str| {
+        let (t, data) = all[topic].last().unwrap();
+        let mut state = Entities::new();
+        apply(&mut state, &SceneUpdate::decode(&data[..]).unwrap());
+        (*t, state)
+    };
+    let ((ts, lying), (tg, hand)) = (last("/scene"), last("/gripper"));
+    assert_eq!(ts, tg, "both parts are sent at the end");
+    (ts, lying, hand)
+}
+
+#[test]
+fn the_last_frame_is_the_end_of_the_episode() {
+    // Success: the target has gone into the bin at the last event's time.
+    let scene = committed("paper-fig2.json");
+    let (ep, bytes) = record(
+        &scene,
+        PlannerKind::MinRearrange,
+        &SimConfig::default(),
+        false,
+    );
+    assert!(ep.metrics.success);
+    let (t, lying, hand) = last_scene(&bytes);
+    let end = ep.events.last().unwrap().t;
+    assert_eq!(t, (end * 1e9).round() as u64);
+    assert!(!lying.contains_key("object/target") && !hand.contains_key("object/target"));
+    let kept = scene.len() - 1 - ep.metrics.relocated - ep.metrics.pushed_off;
+    assert_eq!(lying.len(), kept, "the kept objects");
+    assert_eq!(hand.keys().collect::<Vec<_>>(), ["gripper"]);
+    // Failure: the state at the failure, with the target still on the table.
+    let cfg = SimConfig {
+        time_limit: 20.0,
+        ..SimConfig::default()
+    };
+    let (ep, bytes) = record(&scene, PlannerKind::MinRearrange, &cfg, false);
+    assert!(!ep.metrics.success);
+    let (t, lying, hand) = last_scene(&bytes);
+    assert_eq!(t, (ep.metrics.task_time * 1e9).round() as u64);
+    assert!(lying.contains_key("object/target") || hand.contains_key("object/target"));
+    assert!(hand.contains_key("gripper"));
+}

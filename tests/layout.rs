@@ -1,0 +1,120 @@
+//! The Foxglove layout: the committed file is what `declutter layout` prints, and the
+//! camera of the committed layout and of each scene's fitted layout shows that table whole
+//! (its view bounds checked against the table and walls for panels of several shapes).
+
+mod common;
+
+use common::{committed_scene_files, load_scene, root, tmpdir};
+use declutter::record::layout::{footprint, Camera, GENERIC_VIEW, MIN_ASPECT};
+use serde_json::Value;
+use std::process::Command;
+
+fn declutter(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_declutter"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// The 3D panel's camera and display frame in a layout.
+fn camera_of(layout: &Value) -> (f64, &str, bool) {
+    let panel = &layout["configById"]["3D!declutter"];
+    let cam = &panel["cameraState"];
+    assert_eq!(cam["targetOffset"], serde_json::json!([0, 0, 0]));
+    assert_eq!(cam["thetaOffset"], 0);
+    (
+        cam["distance"].as_f64().unwrap(),
+        panel["followTf"].as_str().unwrap(),
+        cam["perspective"].as_bool().unwrap(),
+    )
+}
+
+/// Whether a top-down view `distance` tall, centred on the table, shows its table and walls
+/// whole in panels of every shape from [`MIN_ASPECT`] to 2.5.
+fn holds(distance: f64, footprint: (f64, f64)) -> bool {
+    [MIN_ASPECT, 1.3, 1.8, 2.5].iter().all(|&aspect| {
+        let (hw, hh) = Camera { distance }.half_extent(aspect);
+        footprint.0 / 2.0 <= hw && footprint.1 / 2.0 <= hh
+    })
+}
+
+#[test]
+fn the_committed_layout_is_the_generated_one_and_frames_every_committed_scene() {
+    let out = declutter(&["layout"]);
+    assert!(out.status.success());
+    let committed = std::fs::read_to_string(root().join("foxglove/declutter-layout.json"))
+        .expect("the committed layout");
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        committed,
+        "regenerate with: cargo run --release -- layout --out foxglove/declutter-layout.json"
+    );
+    let layout: Value = serde_json::from_str(&committed).unwrap();
+    let (distance, frame, perspective) = camera_of(&layout);
+    assert_eq!(
+        (distance, frame, perspective),
+        (GENERIC_VIEW, "table_centre", false)
+    );
+    // Frame axes and labels are hidden.
+    let panel = &layout["configById"]["3D!declutter"];
+    assert_eq!(panel["scene"]["transforms"]["showLabel"], false);
+    for f in ["frame:table", "frame:table_centre"] {
+        assert_eq!(panel["transforms"][f]["visible"], false, "{f}");
+    }
+    for topic in ["/table", "/scene", "/gripper", "/plan"] {
+        assert_eq!(panel["topics"][topic]["visible"], true, "{topic}");
+    }
+    for name in committed_scene_files() {
+        let s = load_scene(&name);
+        assert!(
+            holds(distance, footprint(&s)),
+            "{name} does not fit the committed view"
+        );
+    }
+}
+
+#[test]
+fn a_fitted_layout_frames_its_table() {
+    let dir = tmpdir("layout");
+    for name in committed_scene_files() {
+        let out = dir.join(format!("{name}.layout.json"));
+        let scene = root().join("scenes").join(&name);
+        let o = declutter(&[
+            "layout",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let layout: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let (distance, frame, _) = camera_of(&layout);
+        assert_eq!(frame, "table_centre");
+        let fp = footprint(&load_scene(&name));
+        assert!(
+            holds(distance, fp),
+            "{name}: the view misses part of the table"
+        );
+        // Not lost in the panel: at the narrowest panel the table spans most of the view.
+        let (hw, hh) = Camera { distance }.half_extent(MIN_ASPECT);
+        let fill = (fp.0 / (2.0 * hw)).max(fp.1 / (2.0 * hh));
+        assert!(
+            fill > 0.8,
+            "{name}: the table fills only {fill:.2} of the view"
+        );
+    }
+    // A missing scene is a clear error with exit code 2 and no file.
+    let out = dir.join("none.json");
+    let o = declutter(&[
+        "layout",
+        "no-such-scene.json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
