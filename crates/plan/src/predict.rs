@@ -285,15 +285,10 @@ mod tests {
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
     /// the `removed` objects gone — whether `o` could slide out through an open side.
     fn escapes(scene: &Scene, removed: &[bool], o: ObjIdx) -> bool {
-        let r = scene.object(o).radius;
-        let (cs, pin) = CSpace::with_dilation(scene, r).with_goal(Disc {
-            c: scene.centre(o),
-            r: PIN_RADIUS,
-        });
-        let mut gone = removed.to_vec();
-        gone[o.index()] = true;
-        gone.push(false);
-        reachability(&cs, &gone).is_reachable(pin)
+        let carry = Carry::new(scene, removed, o);
+        let mut gone = carry.gone.clone();
+        gone[carry.pin.index()] = false;
+        reachability(&carry.cs, &gone).is_reachable(carry.pin)
     }
 
     /// A generated scene of `n` obstacles on a table grown so that they fit (as the
