@@ -12,6 +12,7 @@
 //! The `declutter` binary is the command-line front end (see the README).
 
 pub use declutter_geom as geom;
+pub use declutter_lab as lab;
 pub use declutter_plan as plan;
 pub use declutter_record as record;
 pub use declutter_sim as sim;

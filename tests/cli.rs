@@ -648,3 +648,70 @@ fn clearance_option_reaches_the_planner_and_is_validated() {
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(v["metrics"]["min_clearance"].as_f64().unwrap() <= 0.001);
 }
+
+#[test]
+fn experiment_writes_rows_and_a_summary_and_refuses_bad_arguments() {
+    let d = tmpdir("experiment");
+    let out = d.join("run");
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..6",
+        "--jobs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("paper Table IIb"), "{}", stdout(&o));
+    let csv = std::fs::read_to_string(out.join("episodes.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 12);
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["planners"][0]["episodes"], 6);
+    assert!(out.join("summary.md").exists());
+    // Run again: everything is there already, the files do not change.
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    assert_eq!(
+        std::fs::read_to_string(out.join("episodes.csv")).unwrap(),
+        csv
+    );
+    // Other arguments into the same directory, and bad arguments: exit 2, nothing written.
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..7",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("other arguments (seed_end)"),
+        "{}",
+        stderr(&o)
+    );
+    let fresh = d.join("fresh");
+    for bad in [
+        &["--seeds", "5..5"][..],
+        &["--seeds", "9..3"],
+        &["--shard", "0/2"],
+        &["--shard", "3/2"],
+        &["--planners", "nope"],
+        &["--preset", "nope"],
+    ] {
+        let mut args = vec!["experiment", "--out", fresh.to_str().unwrap()];
+        args.extend_from_slice(bad);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert_eq!(stderr(&o).trim().lines().count().min(1), 1);
+        assert!(!fresh.exists(), "{bad:?} wrote something");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

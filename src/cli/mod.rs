@@ -1,5 +1,6 @@
 //! Subcommands, one file each.
 
+mod experiment;
 mod gen;
 mod layout;
 mod output;
@@ -36,6 +37,11 @@ enum Command {
     Schema,
     /// Print (or write) the Foxglove layout, its camera fitted to a scene's table.
     Layout(layout::Args),
+    /// Sweep generated scenes × planners in the simulator (parallel, resumable, shardable)
+    /// and print the Table II summary with 95 % intervals.
+    Experiment(experiment::Args),
+    /// Merge the shard directories of one experiment into the files a single run writes.
+    Merge(experiment::MergeArgs),
 }
 
 /// An error caused by the user's input (exit code 2), as opposed to a failure (exit 1).
@@ -78,6 +84,8 @@ pub fn main() -> ExitCode {
         Command::Validate(a) => validate::run(a),
         Command::Schema => schema::run(),
         Command::Layout(a) => layout::run(a),
+        Command::Experiment(a) => experiment::run(a),
+        Command::Merge(a) => experiment::merge(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

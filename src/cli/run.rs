@@ -68,7 +68,7 @@ fn seed_of(scene: &Scene) -> Option<u64> {
 }
 
 /// Parse `--motion` for clap (a usage error, exit 2, when unknown).
-fn parse_motion(s: &str) -> std::result::Result<Motion, String> {
+pub(super) fn parse_motion(s: &str) -> std::result::Result<Motion, String> {
     [Motion::Routed, Motion::Paper]
         .into_iter()
         .find(|m| m.name() == s)

@@ -1,0 +1,24 @@
+//! # declutter-lab
+//!
+//! Experiments at scale: a [`Spec`] names a sweep (preset, obstacles, seeds, planners,
+//! simulation config, shard); [`run`] generates each seed's scene, runs every planner on it
+//! in the simulator in parallel (rayon), and streams one [`Row`] per episode to
+//! `episodes.csv` and `episodes.jsonl` in a fixed order, so the files are the same bytes for
+//! any number of jobs; a killed run restarted with the same arguments resumes. [`merge`]
+//! combines shards; [`Summary`] is the Table II-style summary with 95 % intervals.
+//!
+//! Cargo features: none.
+
+mod error;
+mod merge;
+mod row;
+mod stats;
+mod summary;
+mod sweep;
+
+pub use error::{Error, Result};
+pub use merge::merge;
+pub use row::{fnv1a, Row, COLUMNS};
+pub use stats::{Accumulator, Estimate, CONFIDENCE};
+pub use summary::{Paired, PlannerSummary, Summary, SummaryBuilder, PAPER_TABLE_IIB};
+pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec, PRESETS};

@@ -1,0 +1,208 @@
+//! One episode of a sweep as a row: the same fields in `episodes.csv` and `episodes.jsonl`.
+//!
+//! Every field is a function of the sweep's arguments and the seed, so rows are the same
+//! bytes on every run and for every `--jobs`. Planning wall time is not a row field for that
+//! reason (it is measured by the planner bench).
+
+use declutter_sim::Metrics;
+use serde::{Deserialize, Serialize};
+
+/// One episode: which scene and planner, and what happened.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Generator seed of the scene.
+    pub seed: u64,
+    /// Scene preset.
+    pub preset: String,
+    /// Obstacles in the scene (the target not counted).
+    pub obstacles: usize,
+    /// Planner name.
+    pub planner: String,
+    /// Motion mode (`paper` or `routed`).
+    pub motion: String,
+    /// Whether the planner ran again after each relocation.
+    pub replan: bool,
+    /// A: obstacles relocated.
+    pub a: usize,
+    /// B: collisions that moved an object.
+    pub b: usize,
+    /// B while approaching obstacles.
+    pub b_approach: usize,
+    /// B while carrying obstacles out.
+    pub b_carry_out: usize,
+    /// B while fetching the target.
+    pub b_final_fetch: usize,
+    /// A + B.
+    pub a_plus_b: usize,
+    /// Simulated task time, s.
+    pub task_time: f64,
+    /// Whether the target reached the bin.
+    pub success: bool,
+    /// Failure kind (`time_limit`, `not_on_table`, `fell_off`, `short_of`), empty on success.
+    pub failure_kind: String,
+    /// Failure text, empty on success.
+    pub failure: String,
+    /// Distinct objects moved by a collision.
+    pub disturbed: usize,
+    /// Objects pushed off the table.
+    pub pushed_off: usize,
+    /// Gripper travel, m.
+    pub travel: f64,
+    /// Physics steps.
+    pub steps: u64,
+    /// The episode's determinism digest.
+    pub digest: String,
+    /// FNV-1a of the scene's JSON, hex.
+    pub scene_digest: String,
+}
+
+/// The column names, in order.
+pub const COLUMNS: [&str; 22] = [
+    "seed",
+    "preset",
+    "obstacles",
+    "planner",
+    "motion",
+    "replan",
+    "a",
+    "b",
+    "b_approach",
+    "b_carry_out",
+    "b_final_fetch",
+    "a_plus_b",
+    "task_time",
+    "success",
+    "failure_kind",
+    "failure",
+    "disturbed",
+    "pushed_off",
+    "travel",
+    "steps",
+    "digest",
+    "scene_digest",
+];
+
+impl Row {
+    /// The row of an episode with `m` on scene `seed` (`scene_digest` of its JSON), run
+    /// with replanning or not.
+    pub fn new(
+        seed: u64,
+        preset: &str,
+        obstacles: usize,
+        replan: bool,
+        m: &Metrics,
+        scene_digest: u64,
+    ) -> Row {
+        let by = m.collisions_by_stage;
+        Row {
+            seed,
+            preset: preset.to_string(),
+            obstacles,
+            planner: m.planner.name().to_string(),
+            motion: m.motion.name().to_string(),
+            replan,
+            a: m.relocated,
+            b: m.collisions,
+            b_approach: by.approach,
+            b_carry_out: by.carry_out,
+            b_final_fetch: by.final_fetch,
+            a_plus_b: m.a_plus_b,
+            task_time: m.task_time,
+            success: m.success,
+            failure_kind: m
+                .failure
+                .as_ref()
+                .map(|f| f.kind().to_string())
+                .unwrap_or_default(),
+            failure: m
+                .failure
+                .as_ref()
+                .map(|f| f.to_string())
+                .unwrap_or_default(),
+            disturbed: m.disturbed,
+            pushed_off: m.pushed_off,
+            travel: m.travel,
+            steps: m.steps,
+            digest: m.digest.clone(),
+            scene_digest: format!("{scene_digest:016x}"),
+        }
+    }
+
+    /// The CSV header line (with its newline).
+    pub fn csv_header() -> String {
+        let mut s = COLUMNS.join(",");
+        s.push('\n');
+        s
+    }
+
+    /// The row as one CSV line (with its newline); text fields are quoted when they hold a
+    /// comma, a quote or a line break.
+    pub fn csv_line(&self) -> String {
+        let f = |x: &dyn std::fmt::Display| x.to_string();
+        let cells = [
+            f(&self.seed),
+            quote(&self.preset),
+            f(&self.obstacles),
+            quote(&self.planner),
+            quote(&self.motion),
+            f(&self.replan),
+            f(&self.a),
+            f(&self.b),
+            f(&self.b_approach),
+            f(&self.b_carry_out),
+            f(&self.b_final_fetch),
+            f(&self.a_plus_b),
+            f(&self.task_time),
+            f(&self.success),
+            quote(&self.failure_kind),
+            quote(&self.failure),
+            f(&self.disturbed),
+            f(&self.pushed_off),
+            f(&self.travel),
+            f(&self.steps),
+            quote(&self.digest),
+            quote(&self.scene_digest),
+        ];
+        let mut s = cells.join(",");
+        s.push('\n');
+        s
+    }
+
+    /// The row as one JSON line (with its newline).
+    pub fn json_line(&self) -> String {
+        let mut s = serde_json::to_string(self).expect("a row serializes");
+        s.push('\n');
+        s
+    }
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// FNV-1a over bytes (the scene digest).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_quotes_only_what_needs_it_and_has_every_column() {
+        assert_eq!(quote("a,b"), "\"a,b\"");
+        assert_eq!(quote("say \"hi\""), "\"say \"\"hi\"\"\"");
+        assert_eq!(quote("plain"), "plain");
+        assert_eq!(
+            Row::csv_header().trim_end().split(',').count(),
+            COLUMNS.len()
+        );
+    }
+}

@@ -1,0 +1,219 @@
+//! A Table II-style summary of a sweep's rows: per planner the mean, standard deviation and
+//! 95 % interval of A, B, A+B and task time, the success rate and the failure kinds; each
+//! planner's paired difference against the baseline on the same seeds; the paper's Table IIb
+//! beside it.
+
+use crate::row::Row;
+use crate::stats::{Accumulator, Estimate};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One planner's results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannerSummary {
+    /// The planner.
+    pub planner: String,
+    /// Episodes.
+    pub episodes: usize,
+    /// A.
+    pub a: Estimate,
+    /// B.
+    pub b: Estimate,
+    /// A + B.
+    pub a_plus_b: Estimate,
+    /// Task time, s.
+    pub task_time: Estimate,
+    /// Share of episodes that succeeded.
+    pub success_rate: f64,
+    /// Failures by kind.
+    pub failures: BTreeMap<String, usize>,
+    /// Paired against the baseline on the same seeds (absent for the baseline itself or
+    /// without one): task time difference in % of the baseline's, and A+B difference.
+    pub vs_baseline: Option<Paired>,
+}
+
+/// Paired differences against the baseline, seed by seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Paired {
+    /// `100 · (t − t_baseline) / t_baseline`, %.
+    pub task_time_percent: Estimate,
+    /// `(A+B) − (A+B)_baseline`.
+    pub a_plus_b: Estimate,
+}
+
+/// The whole summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Per planner, in the order they first appear in the rows.
+    pub planners: Vec<PlannerSummary>,
+}
+
+/// The paper's Table IIb (N = 9): planner, A, B, A+B, task time (s).
+pub const PAPER_TABLE_IIB: [(&str, f64, f64, f64, f64); 2] = [
+    ("proposed (min-rearrange)", 1.9, 0.6, 2.5, 87.0),
+    ("baseline", 4.4, 0.3, 4.7, 142.7),
+];
+
+impl Summary {
+    /// The summary of `rows` (seed-major, as a sweep writes them).
+    pub fn of(rows: &[Row]) -> Summary {
+        let mut b = SummaryBuilder::default();
+        for r in rows {
+            b.push(r.clone());
+        }
+        b.finish()
+    }
+
+    /// As a Markdown table (with the paper's beside), for `summary.md` and the terminal.
+    pub fn markdown(&self) -> String {
+        let mut s = String::from(
+            "| planner | episodes | A | B | A+B | task time (s) | success | vs baseline: time | vs baseline: A+B |\n|---|---|---|---|---|---|---|---|---|\n",
+        );
+        let ci = |e: &Estimate, digits: usize| {
+            format!(
+                "{:.d$} ± {:.d$} [{:.d$}, {:.d$}]",
+                e.mean,
+                e.sd,
+                e.lo,
+                e.hi,
+                d = digits
+            )
+        };
+        for p in &self.planners {
+            let (dt, dab) = match &p.vs_baseline {
+                Some(v) => (
+                    format!(
+                        "{:+.1} % [{:+.1}, {:+.1}]",
+                        v.task_time_percent.mean, v.task_time_percent.lo, v.task_time_percent.hi
+                    ),
+                    format!(
+                        "{:+.2} [{:+.2}, {:+.2}]",
+                        v.a_plus_b.mean, v.a_plus_b.lo, v.a_plus_b.hi
+                    ),
+                ),
+                None => ("–".into(), "–".into()),
+            };
+            s += &format!(
+                "| {} | {} | {} | {} | {} | {} | {:.1} % | {dt} | {dab} |\n",
+                p.planner,
+                p.episodes,
+                ci(&p.a, 2),
+                ci(&p.b, 2),
+                ci(&p.a_plus_b, 2),
+                ci(&p.task_time, 1),
+                100.0 * p.success_rate
+            );
+        }
+        for (name, a, b, ab, t) in PAPER_TABLE_IIB {
+            s +=
+                &format!("| paper Table IIb, {name} | 10 | {a} | {b} | {ab} | {t} | – | – | – |\n");
+        }
+        s += "\nmean ± sd [95 % interval of the mean]; differences are paired by seed.\n";
+        s
+    }
+}
+
+/// Builds a [`Summary`] from rows streamed seed by seed (each seed's rows together), keeping
+/// only running sums and the current seed's rows.
+#[derive(Debug, Default)]
+pub struct SummaryBuilder {
+    planners: Vec<Acc>,
+    seed_rows: Vec<Row>,
+}
+
+/// One planner's running sums.
+#[derive(Debug)]
+struct Acc {
+    planner: String,
+    a: Accumulator,
+    b: Accumulator,
+    a_plus_b: Accumulator,
+    task_time: Accumulator,
+    successes: usize,
+    failures: BTreeMap<String, usize>,
+    vs_time: Accumulator,
+    vs_a_plus_b: Accumulator,
+}
+
+impl SummaryBuilder {
+    /// Add the next row.
+    pub fn push(&mut self, row: Row) {
+        if self.seed_rows.first().is_some_and(|r| r.seed != row.seed) {
+            self.flush_seed();
+        }
+        self.seed_rows.push(row);
+    }
+
+    fn flush_seed(&mut self) {
+        let rows = std::mem::take(&mut self.seed_rows);
+        let baseline = rows.iter().find(|r| r.planner == "baseline").cloned();
+        for r in rows {
+            let k = match self.planners.iter().position(|p| p.planner == r.planner) {
+                Some(k) => k,
+                None => {
+                    self.planners.push(Acc::new(&r.planner));
+                    self.planners.len() - 1
+                }
+            };
+            let acc = &mut self.planners[k];
+            acc.a.push(r.a as f64);
+            acc.b.push(r.b as f64);
+            acc.a_plus_b.push(r.a_plus_b as f64);
+            acc.task_time.push(r.task_time);
+            if r.success {
+                acc.successes += 1;
+            } else {
+                *acc.failures.entry(r.failure_kind.clone()).or_insert(0) += 1;
+            }
+            if let Some(b) = baseline.as_ref().filter(|_| r.planner != "baseline") {
+                acc.vs_time
+                    .push(100.0 * (r.task_time - b.task_time) / b.task_time);
+                acc.vs_a_plus_b.push(r.a_plus_b as f64 - b.a_plus_b as f64);
+            }
+        }
+    }
+
+    /// The summary of every row pushed.
+    pub fn finish(mut self) -> Summary {
+        self.flush_seed();
+        Summary {
+            planners: self.planners.into_iter().map(Acc::summary).collect(),
+        }
+    }
+}
+
+impl Acc {
+    fn new(planner: &str) -> Acc {
+        Acc {
+            planner: planner.to_string(),
+            a: Accumulator::default(),
+            b: Accumulator::default(),
+            a_plus_b: Accumulator::default(),
+            task_time: Accumulator::default(),
+            successes: 0,
+            failures: BTreeMap::new(),
+            vs_time: Accumulator::default(),
+            vs_a_plus_b: Accumulator::default(),
+        }
+    }
+
+    fn summary(self) -> PlannerSummary {
+        let est = |a: &Accumulator| a.estimate().expect("a planner has rows");
+        let episodes = est(&self.a).n;
+        let vs_baseline = self.vs_time.estimate().map(|t| Paired {
+            task_time_percent: t,
+            a_plus_b: est(&self.vs_a_plus_b),
+        });
+        PlannerSummary {
+            episodes,
+            a: est(&self.a),
+            b: est(&self.b),
+            a_plus_b: est(&self.a_plus_b),
+            task_time: est(&self.task_time),
+            success_rate: self.successes as f64 / episodes as f64,
+            failures: self.failures,
+            vs_baseline,
+            planner: self.planner,
+        }
+    }
+}

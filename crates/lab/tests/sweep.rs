@@ -1,0 +1,164 @@
+//! Sweeps: the same bytes for any number of jobs, resumed after a kill without losing or
+//! repeating a row, shards merged into exactly a single run's files, bad arguments refused
+//! before anything is written.
+
+use declutter_lab::{merge, run, Error, Spec, Summary};
+use declutter_plan::PlannerKind;
+use declutter_sim::SimConfig;
+use std::path::{Path, PathBuf};
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("declutter-lab-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn spec(seeds: std::ops::Range<u64>) -> Spec {
+    Spec {
+        preset: "ring".into(),
+        obstacles: 9,
+        seed_start: seeds.start,
+        seed_end: seeds.end,
+        planners: PlannerKind::ALL.to_vec(),
+        config: SimConfig::default(),
+        shard: None,
+    }
+}
+
+fn files(dir: &Path) -> [String; 3] {
+    ["manifest.json", "episodes.csv", "episodes.jsonl"]
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}")))
+}
+
+const QUIET: &(dyn Fn(usize, usize) + Sync) = &|_, _| {};
+
+#[test]
+fn rows_are_the_same_bytes_for_any_number_of_jobs() {
+    let (a, b) = (tmp("jobs1"), tmp("jobs3"));
+    let s = spec(0..10);
+    let out = run(&s, &a, 1, None, QUIET).unwrap();
+    let out3 = run(&s, &b, 3, None, QUIET).unwrap();
+    assert_eq!(out.episodes, 20);
+    assert!(files(&a) == files(&b));
+    assert_eq!(out.summary, out3.summary);
+    let (rows, _) = declutter_lab::read_rows(&a.join("episodes.jsonl")).unwrap();
+    assert_eq!(Summary::of(&rows), out.summary);
+    // Seed-major, planners in the given order.
+    let order: Vec<(u64, &str)> = rows.iter().map(|r| (r.seed, r.planner.as_str())).collect();
+    assert_eq!(
+        order[..3],
+        [(0, "min-rearrange"), (0, "baseline"), (1, "min-rearrange")]
+    );
+    let summary = out.summary;
+    assert_eq!(summary.planners.len(), 2);
+    assert!(summary.planners[0].vs_baseline.is_some() && summary.planners[1].vs_baseline.is_none());
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn a_killed_run_resumes_without_losing_or_repeating_a_row() {
+    let (whole, cut) = (tmp("whole"), tmp("cut"));
+    let s = spec(0..8);
+    run(&s, &whole, 2, None, QUIET).unwrap();
+    let want = files(&whole);
+    // A kill leaves some complete rows and a row cut short in each file (at different
+    // places, as the two files are written one after the other).
+    for (csv_keep, jsonl_keep) in [(5, 4), (0, 0), (9, 9), (15, 16)] {
+        run(&s, &cut, 2, None, QUIET).unwrap();
+        let [_, csv, jsonl] = files(&cut);
+        let cut_at = |text: &str, lines: usize| {
+            let bytes = text.as_bytes();
+            let ends: Vec<usize> = bytes
+                .iter()
+                .enumerate()
+                .filter(|(_, &b)| b == b'\n')
+                .map(|(i, _)| i + 1)
+                .collect();
+            let at = if lines == 0 { 0 } else { ends[lines - 1] };
+            // Half of the next line too.
+            let next = ends.get(lines).copied().unwrap_or(bytes.len());
+            bytes[..at + (next - at) / 2].to_vec()
+        };
+        std::fs::write(cut.join("episodes.csv"), cut_at(&csv, csv_keep + 1)).unwrap();
+        assert_ne!(files(&cut)[1], want[1]);
+        std::fs::write(cut.join("episodes.jsonl"), cut_at(&jsonl, jsonl_keep)).unwrap();
+        let out = run(&s, &cut, 2, None, QUIET).unwrap();
+        assert_eq!(out.episodes, 16);
+        assert!(
+            files(&cut) == want,
+            "after a cut at {csv_keep}/{jsonl_keep} rows"
+        );
+    }
+    // Another sweep into the same directory is refused and changes nothing.
+    let other = spec(0..9);
+    match run(&other, &cut, 2, None, QUIET) {
+        Err(Error::OtherRun { what, .. }) => assert_eq!(what, "seed_end"),
+        r => panic!("expected a refusal, got {:?}", r.map(|v| v.episodes)),
+    }
+    assert!(files(&cut) == want);
+    for d in [whole, cut] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn merged_shards_are_exactly_a_single_run() {
+    let single = tmp("single");
+    let s = spec(3..14);
+    run(&s, &single, 2, None, QUIET).unwrap();
+    let dirs: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("shard{k}"))).collect();
+    for (k, d) in dirs.iter().enumerate() {
+        let sh = Spec {
+            shard: Some((k as u64 + 1, 3)),
+            ..s.clone()
+        };
+        run(&sh, d, 1, None, QUIET).unwrap();
+    }
+    let out = tmp("merged");
+    let shards: Vec<&Path> = dirs.iter().rev().map(PathBuf::as_path).collect();
+    let rows = merge(&shards, &out).unwrap();
+    assert_eq!(rows.len(), 22);
+    assert!(files(&out) == files(&single));
+    // A missing shard is an error.
+    let partial = tmp("partial");
+    assert!(matches!(merge(&shards[..2], &partial), Err(Error::Spec(_))));
+    assert!(!partial.join("episodes.csv").exists());
+    for d in dirs.iter().chain([&single, &out, &partial]) {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn bad_arguments_are_refused_before_anything_is_written() {
+    let dir = tmp("bad");
+    let cases = [
+        Spec {
+            seed_end: 5,
+            ..spec(5..6)
+        },
+        Spec {
+            shard: Some((0, 2)),
+            ..spec(0..4)
+        },
+        Spec {
+            shard: Some((3, 2)),
+            ..spec(0..4)
+        },
+        Spec {
+            preset: "dense".into(),
+            ..spec(0..4)
+        },
+        Spec {
+            planners: vec![],
+            ..spec(0..4)
+        },
+    ];
+    for s in cases {
+        let e = run(&s, &dir, 1, None, QUIET).unwrap_err();
+        assert!(matches!(e, Error::Spec(_)), "{e}");
+        assert!(!e.to_string().contains('\n'));
+        assert!(!dir.exists(), "{e}: something was written");
+    }
+}
