@@ -1,7 +1,9 @@
 //! Golden regression tables of simulated episodes: (scene, planner) → (A, B, task time,
 //! success, digest) for every scene in `scenes/` and 20 generated paper-sized seeds, one
 //! table per motion mode (`tests/golden/sim.tsv` for `paper`, `sim-routed.tsv` for
-//! `routed`, whose rows also give B by stage approach/carry-out/final fetch).
+//! `routed`, whose rows also give B by stage approach/carry-out/final fetch); and the
+//! collision-count table of an experiment (`experiment.tsv`: seeds 0..50, N = 9, every
+//! planner and motion mode → A, B, success), run through `declutter experiment`'s library.
 //!
 //! A change fails with a diff naming the rows that moved. After a deliberate change,
 //! regenerate the tables with:
@@ -105,5 +107,40 @@ fn routed_episodes_match_their_golden_table() {
         "sim-routed.tsv",
         &format!("{HEADER}\tB_by_stage"),
         &rows(Motion::Routed),
+    );
+}
+
+#[test]
+fn experiment_collision_counts_match_their_golden_table() {
+    let mut got = Vec::new();
+    for motion in [Motion::Paper, Motion::Routed] {
+        let spec = declutter::lab::Spec {
+            preset: "ring".into(),
+            obstacles: 9,
+            seed_start: 0,
+            seed_end: 50,
+            planners: PlannerKind::ALL.to_vec(),
+            config: SimConfig {
+                motion,
+                ..SimConfig::default()
+            },
+            shard: None,
+        };
+        let dir = common::tmpdir(&format!("golden-experiment-{}", motion.name()));
+        declutter::lab::run(&spec, &dir, 2, None, &|_, _| {}).unwrap();
+        let (rows, _) = declutter::lab::read_rows(&dir.join("episodes.jsonl")).unwrap();
+        got.extend(rows.iter().map(|r| {
+            format!(
+                "{}\t{}\t{}\t{}\t{}\t{}",
+                r.seed, r.planner, r.motion, r.a, r.b, r.success
+            )
+        }));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert_eq!(got.len(), 200);
+    check_golden(
+        "experiment.tsv",
+        "seed\tplanner\tmotion\tA\tB\tsuccess",
+        &got,
     );
 }
