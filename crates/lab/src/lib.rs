@@ -20,5 +20,7 @@ pub use error::{Error, Result};
 pub use merge::merge;
 pub use row::{fnv1a, Row, COLUMNS};
 pub use stats::{Accumulator, Estimate, CONFIDENCE};
-pub use summary::{Paired, PlannerSummary, Summary, SummaryBuilder, PAPER_TABLE_IIB};
+pub use summary::{
+    Paired, PlannerSummary, Summary, SummaryBuilder, PAPER_TABLE_IIA, PAPER_TABLE_IIB,
+};
 pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec, PRESETS};

@@ -27,6 +27,9 @@ pub struct PlannerSummary {
     pub success_rate: f64,
     /// Failures by kind.
     pub failures: BTreeMap<String, usize>,
+    /// Episodes by A (how many relocations), for the distribution beside the paper's
+    /// Table IIa.
+    pub a_counts: BTreeMap<usize, usize>,
     /// Paired against the baseline on the same seeds (absent for the baseline itself or
     /// without one): task time difference in % of the baseline's, and A+B difference.
     pub vs_baseline: Option<Paired>,
@@ -47,6 +50,10 @@ pub struct Summary {
     /// Per planner, in the order they first appear in the rows.
     pub planners: Vec<PlannerSummary>,
 }
+
+/// The paper's Table IIa relocation counts, as it reports them.
+pub const PAPER_TABLE_IIA: &str =
+    "the baseline relocates 3 to 6 obstacles (mean 4.4, sd 0.97), the proposed method 1 to 2 (mean 1.9)";
 
 /// The paper's Table IIb (N = 9): planner, A, B, A+B, task time (s).
 pub const PAPER_TABLE_IIB: [(&str, f64, f64, f64, f64); 2] = [
@@ -109,6 +116,28 @@ impl Summary {
                 &format!("| paper Table IIb, {name} | 10 | {a} | {b} | {ab} | {t} | – | – | – |\n");
         }
         s += "\nmean ± sd [95 % interval of the mean]; differences are paired by seed.\n";
+        s += "\nRelocations (A) per episode, share of episodes:\n\n| planner |";
+        let most = self
+            .planners
+            .iter()
+            .filter_map(|p| p.a_counts.keys().max().copied())
+            .max()
+            .unwrap_or(0);
+        for a in 0..=most {
+            s += &format!(" A = {a} |");
+        }
+        s += "\n|---|";
+        s += &"---|".repeat(most + 1);
+        s += "\n";
+        for p in &self.planners {
+            s += &format!("| {} |", p.planner);
+            for a in 0..=most {
+                let n = p.a_counts.get(&a).copied().unwrap_or(0);
+                s += &format!(" {:.1} % |", 100.0 * n as f64 / p.episodes as f64);
+            }
+            s += "\n";
+        }
+        s += &format!("\nThe paper's Table IIa (10 scenes, N = 9): {PAPER_TABLE_IIA}.\n");
         s
     }
 }
@@ -131,6 +160,7 @@ struct Acc {
     task_time: Accumulator,
     successes: usize,
     failures: BTreeMap<String, usize>,
+    a_counts: BTreeMap<usize, usize>,
     vs_time: Accumulator,
     vs_a_plus_b: Accumulator,
 }
@@ -157,6 +187,7 @@ impl SummaryBuilder {
             };
             let acc = &mut self.planners[k];
             acc.a.push(r.a as f64);
+            *acc.a_counts.entry(r.a).or_insert(0) += 1;
             acc.b.push(r.b as f64);
             acc.a_plus_b.push(r.a_plus_b as f64);
             acc.task_time.push(r.task_time);
@@ -192,6 +223,7 @@ impl Acc {
             task_time: Accumulator::default(),
             successes: 0,
             failures: BTreeMap::new(),
+            a_counts: BTreeMap::new(),
             vs_time: Accumulator::default(),
             vs_a_plus_b: Accumulator::default(),
         }
@@ -212,6 +244,7 @@ impl Acc {
             task_time: est(&self.task_time),
             success_rate: self.successes as f64 / episodes as f64,
             failures: self.failures,
+            a_counts: self.a_counts,
             vs_baseline,
             planner: self.planner,
         }
