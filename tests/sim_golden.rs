@@ -128,7 +128,7 @@ fn experiment_collision_counts_match_their_golden_table() {
         };
         let dir = common::tmpdir(&format!("golden-experiment-{}", motion.name()));
         declutter::lab::run(&spec, &dir, 2, None, &|_, _| {}).unwrap();
-        let (rows, _) = declutter::lab::read_rows(&dir.join("episodes.jsonl")).unwrap();
+        let rows = declutter::lab::read_rows(&dir.join("episodes.jsonl")).unwrap();
         got.extend(rows.iter().map(|r| {
             format!(
                 "{}\t{}\t{}\t{}\t{}\t{}",

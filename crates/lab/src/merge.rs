@@ -39,7 +39,7 @@ pub fn merge(shards: &[&Path], out: &Path) -> Result<Vec<Row>> {
             }
             Some(_) => {}
         }
-        let (mine, _) = read_rows(&files.jsonl)?;
+        let mine = read_rows(&files.jsonl)?;
         let expected = Spec { shard, ..s }.episodes();
         if mine.len() != expected {
             return Err(Error::Spec(format!(

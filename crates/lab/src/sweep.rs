@@ -146,62 +146,65 @@ impl RunFiles {
     }
 }
 
-/// Read the complete rows of `path` (a JSONL file); a last line without its newline (cut
-/// short by a kill) is not a row. Returns the rows and the byte length they take.
-///
-/// # Errors
-/// [`Error::Io`], or [`Error::BadRow`] for a complete line that is not a row.
-pub fn read_rows(path: &Path) -> Result<(Vec<Row>, u64)> {
-    let f = File::open(path).map_err(io("read", path))?;
-    let mut r = BufReader::new(f);
-    let (mut rows, mut len, mut line) = (Vec::new(), 0u64, String::new());
-    loop {
+/// Walk the first `limit` complete (newline-ended) lines of `path`, calling `f` with each
+/// line's 1-based number and text; a last line without its newline (cut short by a kill)
+/// is not a line. Returns how many lines were walked and the bytes they take.
+fn walk_lines(
+    path: &Path,
+    limit: usize,
+    mut f: impl FnMut(usize, &str) -> Result<()>,
+) -> Result<(usize, u64)> {
+    let mut r = BufReader::new(File::open(path).map_err(io("read", path))?);
+    let (mut count, mut len, mut line) = (0, 0u64, String::new());
+    while count < limit {
         line.clear();
         let n = r.read_line(&mut line).map_err(io("read", path))?;
         if n == 0 || !line.ends_with('\n') {
             break;
         }
-        let row: Row = serde_json::from_str(&line).map_err(|e| Error::BadRow {
+        count += 1;
+        len += n as u64;
+        f(count, &line)?;
+    }
+    Ok((count, len))
+}
+
+/// Call `f` with each of the first `limit` complete rows of `path` (a JSONL file).
+fn for_each_row(path: &Path, limit: usize, mut f: impl FnMut(Row)) -> Result<()> {
+    if limit == 0 {
+        return Ok(());
+    }
+    walk_lines(path, limit, |k, line| {
+        let row: Row = serde_json::from_str(line).map_err(|e| Error::BadRow {
             path: path.display().to_string(),
-            line: rows.len() + 1,
+            line: k,
             why: e.to_string(),
         })?;
-        rows.push(row);
-        len += n as u64;
-    }
-    Ok((rows, len))
+        f(row);
+        Ok(())
+    })?;
+    Ok(())
 }
 
-/// The byte length of the header and the first `rows` lines of a CSV file.
-fn csv_prefix(path: &Path, rows: usize) -> Result<u64> {
-    lines_prefix(path, rows + 1)
+/// Read the complete rows of `path` (a JSONL file); a last line without its newline (cut
+/// short by a kill) is not a row.
+///
+/// # Errors
+/// [`Error::Io`], or [`Error::BadRow`] for a complete line that is not a row.
+pub fn read_rows(path: &Path) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    for_each_row(path, usize::MAX, |r| rows.push(r))?;
+    Ok(rows)
 }
 
-/// The byte length of the first `rows` lines of a JSONL file.
-fn jsonl_prefix(path: &Path, rows: usize) -> Result<u64> {
-    lines_prefix(path, rows)
-}
-
-/// The number of complete (newline-ended) lines of `path`.
+/// The number of complete lines of `path`.
 fn complete_lines(path: &Path) -> Result<usize> {
-    let bytes = std::fs::read(path).map_err(io("read", path))?;
-    Ok(bytes.iter().filter(|&&b| b == b'\n').count())
+    Ok(walk_lines(path, usize::MAX, |_, _| Ok(()))?.0)
 }
 
 /// The byte length of the first `lines` complete lines of `path`.
 fn lines_prefix(path: &Path, lines: usize) -> Result<u64> {
-    let f = File::open(path).map_err(io("read", path))?;
-    let mut r = BufReader::new(f);
-    let (mut len, mut line) = (0u64, String::new());
-    for _ in 0..lines {
-        line.clear();
-        let n = r.read_line(&mut line).map_err(io("read", path))?;
-        if n == 0 || !line.ends_with('\n') {
-            break;
-        }
-        len += n as u64;
-    }
-    Ok(len)
+    Ok(walk_lines(path, lines, |_, _| Ok(()))?.1)
 }
 
 /// Open `path` for appending after cutting it to `len` bytes.
@@ -290,24 +293,6 @@ pub fn run(
     })
 }
 
-/// Call `f` with each of the first `limit` rows of `path` (if it exists).
-fn for_each_row(path: &Path, limit: usize, mut f: impl FnMut(Row)) -> Result<()> {
-    if limit == 0 {
-        return Ok(());
-    }
-    let r = BufReader::new(File::open(path).map_err(io("read", path))?);
-    for (k, line) in r.lines().take(limit).enumerate() {
-        let line = line.map_err(io("read", path))?;
-        let row: Row = serde_json::from_str(&line).map_err(|e| Error::BadRow {
-            path: path.display().to_string(),
-            line: k + 1,
-            why: e.to_string(),
-        })?;
-        f(row);
-    }
-    Ok(())
-}
-
 /// Make `dir` ready: a new run writes the manifest and the CSV header; a run with the same
 /// manifest resumes with its complete rows (their number is returned); anything else is
 /// refused.
@@ -382,7 +367,7 @@ fn open_for_append(files: &RunFiles, rows: usize) -> Result<(File, File)> {
     let csv_len = if new {
         0
     } else {
-        csv_prefix(&files.csv, rows)?
+        lines_prefix(&files.csv, rows + 1)?
     };
     let mut csv = append_after(&files.csv, csv_len)?;
     if csv_len == 0 {
@@ -390,7 +375,7 @@ fn open_for_append(files: &RunFiles, rows: usize) -> Result<(File, File)> {
             .map_err(io("write", &files.csv))?;
     }
     let jsonl_len = if files.jsonl.exists() {
-        jsonl_prefix(&files.jsonl, rows)?
+        lines_prefix(&files.jsonl, rows)?
     } else {
         0
     };

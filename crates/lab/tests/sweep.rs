@@ -41,7 +41,7 @@ fn rows_are_the_same_bytes_for_any_number_of_jobs() {
     assert_eq!(out.episodes, 20);
     assert!(files(&a) == files(&b));
     assert_eq!(out.summary, out3.summary);
-    let (rows, _) = declutter_lab::read_rows(&a.join("episodes.jsonl")).unwrap();
+    let rows = declutter_lab::read_rows(&a.join("episodes.jsonl")).unwrap();
     assert_eq!(Summary::of(&rows), out.summary);
     // Seed-major, planners in the given order.
     let order: Vec<(u64, &str)> = rows.iter().map(|r| (r.seed, r.planner.as_str())).collect();
