@@ -1,5 +1,7 @@
 //! Write → read back with the `mcap` crate → compare with the simulation.
 
+mod common;
+
 use declutter_geom::{generate, GenParams, ObjIdx, Scene};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{summarize, RecordOptions, Recorder};
@@ -105,8 +107,7 @@ fn round_trip_schemas_counts_and_poses() {
     let mut last_scene_time = 0u64;
     // What a viewer playing from the start shows on each entity topic, and the world state
     // at the time of each batch of `/scene`/`/gripper` messages.
-    let mut state: BTreeMap<&str, BTreeMap<String, foxglove::messages::SceneEntity>> =
-        BTreeMap::new();
+    let mut state: BTreeMap<&str, common::Entities> = BTreeMap::new();
     let mut by_time: BTreeMap<u64, Vec<(String, Vec<u8>)>> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
@@ -144,16 +145,7 @@ fn round_trip_schemas_counts_and_poses() {
                     "/gripper"
                 })
                 .or_default();
-            for del in &up.deletions {
-                if del.r#type == 1 {
-                    st.clear();
-                } else {
-                    st.remove(&del.id);
-                }
-            }
-            for e in &up.entities {
-                st.insert(e.id.clone(), e.clone());
-            }
+            common::apply(st, &up);
         }
         let sim = poses
             .get(t)

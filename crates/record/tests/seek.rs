@@ -2,11 +2,14 @@
 //! last message at or before that time. Every entity topic must then show exactly what
 //! playing from the start shows, and the last frame must be the episode's end.
 
+mod common;
+
+use common::{apply, Entities};
 use declutter_geom::Scene;
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, Episode, Motion, SimConfig};
-use foxglove::messages::{FrameTransforms, SceneEntity, SceneUpdate};
+use foxglove::messages::{FrameTransforms, SceneUpdate};
 use foxglove::Decode;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -18,23 +21,6 @@ fn committed(name: &str) -> Scene {
             .join(name),
     )
     .unwrap()
-}
-
-/// What a viewer shows of one `SceneUpdate` topic: entities by id.
-type Entities = BTreeMap<String, SceneEntity>;
-
-/// Apply `up` the way a viewer does: deletions first, then entities replace by id.
-fn apply(state: &mut Entities, up: &SceneUpdate) {
-    for del in &up.deletions {
-        if del.r#type == 1 {
-            state.clear();
-        } else {
-            state.remove(&del.id);
-        }
-    }
-    for e in &up.entities {
-        state.insert(e.id.clone(), e.clone());
-    }
 }
 
 /// Every message of the recording, by topic, in log-time order.
