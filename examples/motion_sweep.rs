@@ -4,8 +4,8 @@
 //! them), and the failures.
 //!
 //! `cargo run --release --example motion_sweep -- N SEEDS` runs seeds `0..SEEDS` of
-//! `declutter gen --obstacles N` with paper and routed motion, without and with
-//! `--replan`. (A stopgap until `declutter experiment` exists; the README's motion table
+//! `declutter gen --preset ring --obstacles N` with paper and routed motion, without and with
+//! `--replan`. (`declutter experiment` sweeps one motion mode at a time; the README's motion table
 //! was made with `-- 9 1000` and `-- 30 200`.)
 
 use declutter::geom::{generate, GenParams, Scene};
@@ -22,7 +22,7 @@ fn arg(k: usize, default: u64) -> u64 {
 fn main() {
     let (n, seeds) = (arg(1, 9) as usize, arg(2, 200));
     let scenes: Vec<Scene> = (0..seeds)
-        .map(|seed| Scene::new(generate(&GenParams::paper(seed, n)).expect("gen")).expect("valid"))
+        .map(|seed| Scene::new(generate(&GenParams::ring(seed, n)).expect("gen")).expect("valid"))
         .collect();
     println!("N = {n}, seeds 0..{seeds}");
     println!(

@@ -329,14 +329,14 @@ fn validate_prints_one_line() {
 #[test]
 fn gen_is_deterministic_and_matches_committed_scenes() {
     for (seed, n, file) in [("1", "9", "gen-s1-n9.json"), ("5", "30", "gen-s5-n30.json")] {
-        let a = run(&["gen", "--seed", seed, "--obstacles", n]);
-        let b = run(&["gen", "--seed", seed, "--obstacles", n]);
+        let args = ["gen", "--preset", "ring", "--seed", seed, "--obstacles", n];
+        let (a, b) = (run(&args), run(&args));
         assert!(a.status.success());
         assert_eq!(a.stdout, b.stdout);
         let committed = std::fs::read(root().join("scenes").join(file)).unwrap();
         assert_eq!(
             a.stdout, committed,
-            "{file} drifted: regenerate with declutter gen --seed {seed} --obstacles {n}"
+            "{file} drifted: regenerate with declutter gen --preset ring --seed {seed} --obstacles {n}"
         );
     }
 }
@@ -382,6 +382,8 @@ fn gen_writes_atomically_and_reports_unwritable_paths() {
         "3",
         "--obstacles",
         "2000",
+        "--preset",
+        "ring",
         "--out",
         out.to_str().unwrap(),
     ]);

@@ -15,7 +15,7 @@
 mod common;
 
 use common::{committed_scene_files, load_scene};
-use declutter::geom::{generate, GenParams, Scene};
+use declutter::geom::{generate, GenParams, Preset, Scene};
 use declutter::plan::{Planner, PlannerKind};
 use declutter::sim::{run_episode, Motion, NoObserver, SimConfig};
 
@@ -30,7 +30,7 @@ fn rows(motion: Motion) -> Vec<String> {
         })
         .collect();
     for seed in 1..=20u64 {
-        let doc = generate(&GenParams::paper(seed + 1000, 9)).unwrap();
+        let doc = generate(&GenParams::ring(seed + 1000, 9)).unwrap();
         scenes.push((format!("gen:{}:9", seed + 1000), Scene::new(doc).unwrap()));
     }
     let cfg = SimConfig {
@@ -115,7 +115,7 @@ fn experiment_collision_counts_match_their_golden_table() {
     let mut got = Vec::new();
     for motion in [Motion::Paper, Motion::Routed] {
         let spec = declutter::lab::Spec {
-            preset: "ring".into(),
+            preset: Preset::Paper,
             obstacles: 9,
             seed_start: 0,
             seed_end: 50,
@@ -125,6 +125,7 @@ fn experiment_collision_counts_match_their_golden_table() {
                 ..SimConfig::default()
             },
             shard: None,
+            time_plans: false,
         };
         let dir = common::tmpdir(&format!("golden-experiment-{}", motion.name()));
         declutter::lab::run(&spec, &dir, 2, None, &|_, _| {}).unwrap();

@@ -6,6 +6,7 @@ use super::output::write_atomic;
 use super::run::load_config;
 use super::InputError;
 use anyhow::Result;
+use declutter_geom::Preset;
 use declutter_lab::{FailureRecordings, Spec, Summary};
 use declutter_plan::PlannerKind;
 use declutter_sim::Motion;
@@ -21,9 +22,10 @@ pub struct Args {
     /// Seeds `A..B` (B excluded).
     #[arg(long, value_parser = parse_seeds, default_value = "0..100")]
     seeds: (u64, u64),
-    /// Scene sampler: `ring` (the `gen` generator: obstacles grown outward from the target).
-    #[arg(long, default_value = "ring")]
-    preset: String,
+    /// Scene preset: `paper` (Table IIa's density: the target at the back of a shelf) or
+    /// `ring` (clutter grown around a target near the centre of a 0.5 m table).
+    #[arg(long, value_parser = super::gen::parse_preset, default_value = "paper")]
+    preset: Preset,
     /// Planners, comma-separated, or `all`.
     #[arg(long, value_parser = parse_planners, default_value = "all")]
     planners: Planners,
@@ -49,6 +51,10 @@ pub struct Args {
     /// `--mcap-collisions-over`, to this directory.
     #[arg(long)]
     mcap_failures: Option<PathBuf>,
+    /// Measure each plan's wall time into the `plan_time_us` column (rows then differ from
+    /// run to run in that column only).
+    #[arg(long)]
+    time_plans: bool,
     /// With `--mcap-failures`: also record episodes with more collisions than this.
     #[arg(long, default_value_t = 0)]
     mcap_collisions_over: usize,
@@ -118,6 +124,7 @@ pub fn run(a: Args) -> Result<()> {
         planners: a.planners.0,
         config,
         shard: a.shard,
+        time_plans: a.time_plans,
     };
     spec.validate().map_err(lab_error)?;
     let jobs = a.jobs.unwrap_or_else(|| {
@@ -186,6 +193,6 @@ pub struct MergeArgs {
 
 pub fn merge(a: MergeArgs) -> Result<()> {
     let shards: Vec<&Path> = a.shards.iter().map(PathBuf::as_path).collect();
-    let rows = declutter_lab::merge(&shards, &a.out).map_err(lab_error)?;
-    report(&Summary::of(&rows), rows.len(), &a.out)
+    let merged = declutter_lab::merge(&shards, &a.out).map_err(lab_error)?;
+    report(&merged.summary, merged.episodes, &a.out)
 }

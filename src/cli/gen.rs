@@ -2,7 +2,7 @@
 
 use super::{output::write_atomic, InputError};
 use anyhow::Result;
-use declutter_geom::{generate, GenParams};
+use declutter_geom::{generate, GenParams, Preset};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -13,15 +13,30 @@ pub struct Args {
     /// Number of obstacles (the target comes on top).
     #[arg(long)]
     obstacles: usize,
-    /// Table size `W,D` in metres.
-    #[arg(long, value_parser = parse_table, default_value = "0.5,0.5")]
-    table: (f64, f64),
+    /// Layout: `paper` (Table IIa's density: the target at the back of a shelf 0.17 m x
+    /// 0.5 m for 9 obstacles, both sides scaled by sqrt(N/9) above) or `ring` (clutter
+    /// grown around a target near the centre of a 0.5 m x 0.5 m table).
+    #[arg(long, value_parser = parse_preset, default_value = "paper")]
+    preset: Preset,
+    /// Table size `W,D` in metres (default: the preset's).
+    #[arg(long, value_parser = parse_table)]
+    table: Option<(f64, f64)>,
     /// Gripper radius in metres (the C-space dilation).
     #[arg(long, default_value_t = 0.02)]
     gripper_radius: f64,
     /// Write here (atomically) instead of standard output.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+pub(super) fn parse_preset(s: &str) -> std::result::Result<Preset, String> {
+    Preset::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+        format!(
+            "unknown preset '{s}' (expected one of: {})",
+            names.join(", ")
+        )
+    })
 }
 
 fn parse_table(s: &str) -> std::result::Result<(f64, f64), String> {
@@ -41,8 +56,10 @@ fn parse_table(s: &str) -> std::result::Result<(f64, f64), String> {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let mut p = GenParams::paper(a.seed, a.obstacles);
-    (p.width, p.depth) = a.table;
+    let mut p = GenParams::new(a.preset, a.seed, a.obstacles);
+    if let Some(t) = a.table {
+        (p.width, p.depth) = t;
+    }
     if !(a.gripper_radius.is_finite() && a.gripper_radius > 0.0) {
         return Err(InputError(format!(
             "--gripper-radius must be > 0, got {}",

@@ -384,7 +384,7 @@ mod tests {
         let mut checked = 0;
         for seed in 0..40u64 {
             let n = [9usize, 40, 200, 1000][seed as usize % 4];
-            let mut p = GenParams::paper(seed, n);
+            let mut p = GenParams::ring(seed, n);
             let side = (0.078 * (n as f64).sqrt()).max(0.5);
             (p.width, p.depth) = (side, side);
             let cs = CSpace::new(&Scene::new(generate(&p).unwrap()).unwrap());

@@ -14,9 +14,62 @@ use rand_core::{RngCore, SeedableRng};
 /// Squared length below which a rejection-sampled direction is drawn again.
 const MIN_SQUARED_NORM: f64 = 1e-6;
 
-/// Parameters of [`generate`]; [`GenParams::paper`] gives the paper's setting.
+/// How the clutter is laid out: the named presets of `declutter gen --preset`.
+///
+/// Both grow the clutter outward from the target, each new object a gap in
+/// [`GenParams::gap`] from an anchor object; the gap's upper bound (2 cm) is below the
+/// smallest target diameter (3.5 cm), so neighbours satisfy the paper's density condition
+/// (Eq. 1, `d_ij < r`), and every accepted scene is checked to have no collision-free way to
+/// the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Preset {
+    /// The paper's Section V.B setting (Fig. 4, Table IIa): a shelf [`PAPER_SHELF`] deep,
+    /// walled at the back and the sides, open at the bottom, the target at the back with a
+    /// wall gap behind it in [`GenParams::gap`] (too narrow for the gripper), the clutter
+    /// grown towards the gripper. The paper reaches its 0.5 m table "only through the bottom
+    /// half" with "the left and right sides not accessible" (Sections IV, V.B); side walls
+    /// are our scene model's way to say so, and the shelf's width was chosen so the
+    /// baseline relocates as many objects as in Table IIa (README, "Scene presets"). Larger
+    /// N scales both sides by `sqrt(N / 9)`.
+    Paper,
+    /// Clutter grown freely around a target near the table's centre (the generator of
+    /// earlier releases, byte for byte).
+    Ring,
+}
+
+impl Preset {
+    /// Every preset, in the order they are documented.
+    pub const ALL: [Preset; 2] = [Preset::Paper, Preset::Ring];
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper",
+            Preset::Ring => "ring",
+        }
+    }
+
+    /// The preset called `name`.
+    pub fn from_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
+impl std::fmt::Display for Preset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The paper preset's shelf for N = 9, `(width, depth)` in metres.
+pub const PAPER_SHELF: (f64, f64) = (0.17, 0.5);
+
+/// Parameters of [`generate`]; [`GenParams::new`] gives a preset's setting.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenParams {
+    /// The layout.
+    pub preset: Preset,
     /// RNG seed.
     pub seed: u64,
     /// Number of obstacles (the target comes on top).
@@ -34,18 +87,36 @@ pub struct GenParams {
 }
 
 impl GenParams {
-    /// The paper's setting: diameters in [3.5, 5] cm, gripper radius 2 cm, a 0.5 m × 0.5 m
-    /// table open at the bottom.
-    pub fn paper(seed: u64, obstacles: usize) -> GenParams {
+    /// `preset` in the paper's setting: diameters in [3.5, 5] cm, gripper radius 2 cm, a
+    /// table open at the bottom: 0.5 m × 0.5 m (ring) or the [`PAPER_SHELF`] (paper).
+    pub fn new(preset: Preset, seed: u64, obstacles: usize) -> GenParams {
+        let (width, depth) = match preset {
+            Preset::Ring => (0.5, 0.5),
+            Preset::Paper => {
+                let s = (obstacles as f64 / 9.0).sqrt().max(1.0);
+                (q(PAPER_SHELF.0 * s), q(PAPER_SHELF.1 * s))
+            }
+        };
         GenParams {
+            preset,
             seed,
             obstacles,
-            width: 0.5,
-            depth: 0.5,
+            width,
+            depth,
             diameter: (0.035, 0.05),
             gripper_radius: 0.02,
             gap: (0.001, 0.02),
         }
+    }
+
+    /// [`Preset::Paper`] in the paper's setting.
+    pub fn paper(seed: u64, obstacles: usize) -> GenParams {
+        GenParams::new(Preset::Paper, seed, obstacles)
+    }
+
+    /// [`Preset::Ring`] in the paper's setting.
+    pub fn ring(seed: u64, obstacles: usize) -> GenParams {
+        GenParams::new(Preset::Ring, seed, obstacles)
     }
 }
 
@@ -137,6 +208,22 @@ pub fn generate(p: &GenParams) -> Result<SceneDoc> {
     ))
 }
 
+/// The target's centre for `preset`: near the table's centre (ring), or at the back with a
+/// wall gap in [`GenParams::gap`] behind it (paper).
+fn target_position(p: &GenParams, r0: f64, rng: &mut Uniform) -> [f64; 2] {
+    let (w, d) = (p.width, p.depth);
+    match p.preset {
+        Preset::Ring => [
+            q(rng.range(0.4 * w, 0.6 * w)),
+            q(rng.range(0.4 * d, 0.6 * d)),
+        ],
+        Preset::Paper => {
+            let x = q(rng.range(0.4 * w, 0.6 * w));
+            [x, q(d - r0 - rng.range(p.gap.0, p.gap.1))]
+        }
+    }
+}
+
 fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, String> {
     let n = p.obstacles + 1;
     let (w, d) = (p.width, p.depth);
@@ -159,10 +246,7 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     let mut rad: Vec<f64> = Vec::with_capacity(n);
 
     let r0 = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
-    let t = [
-        q(rng.range(0.4 * w, 0.6 * w)),
-        q(rng.range(0.4 * d, 0.6 * d)),
-    ];
+    let t = target_position(p, r0, rng);
     pos.push(t);
     rad.push(r0);
     cells[cell_of(t[0], t[1])].push(0);
@@ -230,7 +314,10 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
         });
     }
     let doc = SceneDoc {
-        name: format!("gen-s{}-n{}", p.seed, p.obstacles),
+        name: match p.preset {
+            Preset::Ring => format!("gen-s{}-n{}", p.seed, p.obstacles),
+            Preset::Paper => format!("gen-paper-s{}-n{}", p.seed, p.obstacles),
+        },
         table: Table {
             width: w,
             depth: d,

@@ -37,7 +37,7 @@ mod union_find;
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
-pub use generate::{generate, GenParams};
+pub use generate::{generate, GenParams, Preset, PAPER_SHELF};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};

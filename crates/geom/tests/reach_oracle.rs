@@ -305,7 +305,7 @@ fn generated_dense_scenes_need_no_fallback_links() {
     let mut pieces = 0;
     for seed in 0..60u64 {
         let n = 5 + (seed as usize * 7) % 60;
-        let mut p = GenParams::paper(seed, n);
+        let mut p = GenParams::ring(seed, n);
         let side = (0.078 * (n as f64).sqrt()).max(0.5);
         (p.width, p.depth) = (side, side);
         let scene = Scene::new(generate(&p).expect("generator")).expect("valid scene");

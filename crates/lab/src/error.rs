@@ -24,6 +24,10 @@ pub enum Error {
         /// Why.
         source: std::io::Error,
     },
+    /// Writing a file atomically or recording an episode failed (the message names the
+    /// file).
+    #[error(transparent)]
+    Record(#[from] declutter_record::Error),
     /// A row file is malformed.
     #[error("{path} line {line}: {why}")]
     BadRow {

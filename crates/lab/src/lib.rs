@@ -17,10 +17,10 @@ mod summary;
 mod sweep;
 
 pub use error::{Error, Result};
-pub use merge::merge;
+pub use merge::{merge, Merged};
 pub use row::{fnv1a, Row, COLUMNS};
 pub use stats::{Accumulator, Estimate, CONFIDENCE};
 pub use summary::{
     Paired, PlannerSummary, Summary, SummaryBuilder, PAPER_TABLE_IIA, PAPER_TABLE_IIB,
 };
-pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec, PRESETS};
+pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec};

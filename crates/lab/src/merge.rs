@@ -1,26 +1,54 @@
 //! Combine the shards of one sweep into exactly the files a single run writes.
+//!
+//! Streaming: the shards are checked from their manifests and line counts, then their rows
+//! are copied in seed order into the merged files and the summary, one row at a time, so a
+//! merge of millions of episodes needs no more memory than a run does.
 
 use crate::error::{io, Error, Result};
 use crate::row::Row;
-use crate::sweep::{read_rows, RunFiles, Spec};
+use crate::summary::{Summary, SummaryBuilder};
+use crate::sweep::{complete_lines, for_each_row, RunFiles, Spec};
+use declutter_record::AtomicFile;
+use std::io::{BufWriter, Write};
+use std::ops::Range;
 use std::path::Path;
 
+/// One shard directory, checked.
+struct Shard<'a> {
+    dir: &'a Path,
+    seeds: Range<u64>,
+    episodes: usize,
+}
+
+/// What a merge wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Merged {
+    /// Episodes in the merged files.
+    pub episodes: usize,
+    /// Their summary.
+    pub summary: Summary,
+}
+
 /// Merge the shard directories `shards` into `out`: their manifests must be the same sweep
-/// (all but the shard), together they must cover its seeds exactly once, and every row must
-/// be complete. Writes `manifest.json`, `episodes.csv` and `episodes.jsonl` as the unsharded
-/// run would; returns the rows.
+/// (all but the shard), together they must cover its seeds exactly once, and every shard
+/// must be finished. Writes `manifest.json`, `episodes.csv` and `episodes.jsonl` as the
+/// unsharded run would (each atomically).
 ///
 /// # Errors
-/// [`Error::Spec`] for shards of different sweeps, missing or doubled seeds; I/O errors.
-pub fn merge(shards: &[&Path], out: &Path) -> Result<Vec<Row>> {
-    if shards.is_empty() {
-        return Err(Error::Spec(
-            "merge needs at least one shard directory".into(),
-        ));
-    }
+/// [`Error::Spec`] for shards of different sweeps, unfinished shards, missing or doubled
+/// seeds; [`Error::OtherRun`] if `out` holds a run; I/O errors; [`Error::BadRow`].
+pub fn merge(shards: &[&Path], out: &Path) -> Result<Merged> {
+    let (spec, mut parts) = read_shards(shards)?;
+    parts.sort_by_key(|s| (s.seeds.start, s.seeds.end));
+    check_cover(&spec, &parts)?;
+    write(out, &spec, &parts)
+}
+
+/// Every shard's manifest, checked to be one sweep; the sweep without its shard.
+fn read_shards<'a>(shards: &[&'a Path]) -> Result<(Spec, Vec<Shard<'a>>)> {
     let mut spec: Option<Spec> = None;
-    let mut rows: Vec<Row> = Vec::new();
-    for dir in shards {
+    let mut parts = Vec::with_capacity(shards.len());
+    for &dir in shards {
         let files = RunFiles::in_dir(dir);
         let text = std::fs::read_to_string(&files.manifest).map_err(io("read", &files.manifest))?;
         let mut s: Spec = serde_json::from_str(&text).map_err(|e| Error::BadRow {
@@ -28,9 +56,12 @@ pub fn merge(shards: &[&Path], out: &Path) -> Result<Vec<Row>> {
             line: e.line(),
             why: e.to_string(),
         })?;
-        let shard = s.shard.take();
+        let mine = Spec {
+            shard: s.shard.take(),
+            ..s.clone()
+        };
         match &spec {
-            None => spec = Some(s.clone()),
+            None => spec = Some(s),
             Some(first) if *first != s => {
                 return Err(Error::Spec(format!(
                     "{} is a shard of another sweep",
@@ -39,42 +70,56 @@ pub fn merge(shards: &[&Path], out: &Path) -> Result<Vec<Row>> {
             }
             Some(_) => {}
         }
-        let mine = read_rows(&files.jsonl)?;
-        let expected = Spec { shard, ..s }.episodes();
-        if mine.len() != expected {
+        let episodes = mine.episodes();
+        let held = complete_lines(&files.jsonl)?.min(complete_lines(&files.csv)?.saturating_sub(1));
+        if held != episodes {
             return Err(Error::Spec(format!(
-                "{} has {} of its {expected} episodes (finish it first)",
-                dir.display(),
-                mine.len()
+                "{} has {held} of its {episodes} episodes (finish it first)",
+                dir.display()
             )));
         }
-        rows.extend(mine);
+        parts.push(Shard {
+            dir,
+            seeds: mine.seeds(),
+            episodes,
+        });
     }
-    let spec = spec.expect("at least one shard");
-    let order = |r: &Row| {
-        let k = spec
-            .planners
-            .iter()
-            .position(|p| p.name() == r.planner)
-            .unwrap_or(usize::MAX);
-        (r.seed, k)
-    };
-    rows.sort_by_key(order);
-    let want = spec.episodes();
-    let distinct = rows.windows(2).all(|w| order(&w[0]) != order(&w[1]));
-    if rows.len() != want || !distinct {
-        return Err(Error::Spec(format!(
-            "the shards hold {} episodes with{} repeats; the sweep has {want}",
-            rows.len(),
-            if distinct { "out" } else { "" }
-        )));
-    }
-    write(out, &spec, &rows)?;
-    Ok(rows)
+    let spec =
+        spec.ok_or_else(|| Error::Spec("merge needs at least one shard directory".into()))?;
+    Ok((spec, parts))
 }
 
-/// Write a finished run's files.
-fn write(out: &Path, spec: &Spec, rows: &[Row]) -> Result<()> {
+/// The shards, sorted by their seeds, must tile the sweep's seeds.
+fn check_cover(spec: &Spec, parts: &[Shard<'_>]) -> Result<()> {
+    let mut next = spec.seed_start;
+    for s in parts {
+        if s.seeds.start > next {
+            return Err(Error::Spec(format!(
+                "seeds {next}..{} are in no shard",
+                s.seeds.start
+            )));
+        }
+        if s.seeds.start < next {
+            return Err(Error::Spec(format!(
+                "seeds {}..{} are in two shards ({} among them)",
+                s.seeds.start,
+                next.min(s.seeds.end),
+                s.dir.display()
+            )));
+        }
+        next = s.seeds.end;
+    }
+    if next < spec.seed_end {
+        return Err(Error::Spec(format!(
+            "seeds {next}..{} are in no shard",
+            spec.seed_end
+        )));
+    }
+    Ok(())
+}
+
+/// Stream the shards' rows, in order, into `out`'s files and the summary.
+fn write(out: &Path, spec: &Spec, parts: &[Shard<'_>]) -> Result<Merged> {
     std::fs::create_dir_all(out).map_err(io("create", out))?;
     let files = RunFiles::in_dir(out);
     for f in [&files.manifest, &files.csv, &files.jsonl] {
@@ -85,21 +130,60 @@ fn write(out: &Path, spec: &Spec, rows: &[Row]) -> Result<()> {
             });
         }
     }
-    let manifest = serde_json::to_string_pretty(spec).expect("a spec serializes") + "\n";
-    let csv: String = std::iter::once(Row::csv_header())
-        .chain(rows.iter().map(Row::csv_line))
-        .collect();
-    let jsonl: String = rows.iter().map(Row::json_line).collect();
-    for (path, text) in [
-        (&files.manifest, manifest),
-        (&files.csv, csv),
-        (&files.jsonl, jsonl),
-    ] {
-        declutter_record::write_atomic(path, text.as_bytes()).map_err(|e| Error::Io {
-            what: "write",
-            path: path.display().to_string(),
-            source: std::io::Error::other(e.to_string()),
+    let (csv_file, mut csv) = atomic_writer(&files.csv)?;
+    let (jsonl_file, mut jsonl) = atomic_writer(&files.jsonl)?;
+    csv.write_all(Row::csv_header().as_bytes())
+        .map_err(io("write", &files.csv))?;
+    let mut summary = SummaryBuilder::default();
+    let mut episodes = 0;
+    let mut failed: Option<Error> = None;
+    for s in parts {
+        let jsonl_in = RunFiles::in_dir(s.dir).jsonl;
+        for_each_row(&jsonl_in, s.episodes, |row| {
+            if failed.is_some() {
+                return;
+            }
+            let res = csv
+                .write_all(row.csv_line().as_bytes())
+                .map_err(io("write", &files.csv))
+                .and_then(|()| {
+                    jsonl
+                        .write_all(row.json_line().as_bytes())
+                        .map_err(io("write", &files.jsonl))
+                });
+            match res {
+                Ok(()) => {
+                    summary.push(row);
+                    episodes += 1;
+                }
+                Err(e) => failed = Some(e),
+            }
         })?;
+        if let Some(e) = failed.take() {
+            return Err(e);
+        }
     }
+    finish(csv, csv_file, &files.csv)?;
+    finish(jsonl, jsonl_file, &files.jsonl)?;
+    let manifest = serde_json::to_string_pretty(spec).expect("a spec serializes") + "\n";
+    declutter_record::write_atomic(&files.manifest, manifest.as_bytes())?;
+    Ok(Merged {
+        episodes,
+        summary: summary.finish(),
+    })
+}
+
+/// A temporary file for `path` and a buffered writer on it.
+fn atomic_writer(path: &Path) -> Result<(AtomicFile, BufWriter<std::fs::File>)> {
+    let f = AtomicFile::create(path)?;
+    let w = f.try_clone_file()?;
+    Ok((f, BufWriter::new(w)))
+}
+
+/// Flush `w` and move its file into place.
+fn finish(w: BufWriter<std::fs::File>, f: AtomicFile, path: &Path) -> Result<()> {
+    w.into_inner()
+        .map_err(|e| io("write", path)(e.into_error()))?;
+    f.commit()?;
     Ok(())
 }

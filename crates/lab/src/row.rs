@@ -1,9 +1,10 @@
 //! One episode of a sweep as a row: the same fields in `episodes.csv` and `episodes.jsonl`.
 //!
 //! Every field is a function of the sweep's arguments and the seed, so rows are the same
-//! bytes on every run and for every `--jobs`. Planning wall time is not a row field for that
-//! reason (it is measured by the planner bench).
+//! bytes on every run and for every `--jobs` — except `plan_time_us`, the planner's wall
+//! time, which is empty unless the sweep was asked to time plans (`--time-plans`).
 
+use declutter_geom::Preset;
 use declutter_sim::Metrics;
 use serde::{Deserialize, Serialize};
 
@@ -13,7 +14,7 @@ pub struct Row {
     /// Generator seed of the scene.
     pub seed: u64,
     /// Scene preset.
-    pub preset: String,
+    pub preset: Preset,
     /// Obstacles in the scene (the target not counted).
     pub obstacles: usize,
     /// Planner name.
@@ -50,6 +51,9 @@ pub struct Row {
     pub travel: f64,
     /// Physics steps.
     pub steps: u64,
+    /// The first plan's wall time, µs, if the sweep timed plans.
+    #[serde(default)]
+    pub plan_time_us: Option<f64>,
     /// The episode's determinism digest.
     pub digest: String,
     /// FNV-1a of the scene's JSON, hex.
@@ -57,7 +61,7 @@ pub struct Row {
 }
 
 /// The column names, in order.
-pub const COLUMNS: [&str; 22] = [
+pub const COLUMNS: [&str; 23] = [
     "seed",
     "preset",
     "obstacles",
@@ -78,6 +82,7 @@ pub const COLUMNS: [&str; 22] = [
     "pushed_off",
     "travel",
     "steps",
+    "plan_time_us",
     "digest",
     "scene_digest",
 ];
@@ -87,7 +92,7 @@ impl Row {
     /// with replanning or not.
     pub fn new(
         seed: u64,
-        preset: &str,
+        preset: Preset,
         obstacles: usize,
         replan: bool,
         m: &Metrics,
@@ -96,7 +101,7 @@ impl Row {
         let by = m.collisions_by_stage;
         Row {
             seed,
-            preset: preset.to_string(),
+            preset,
             obstacles,
             planner: m.planner.name().to_string(),
             motion: m.motion.name().to_string(),
@@ -123,6 +128,7 @@ impl Row {
             pushed_off: m.pushed_off,
             travel: m.travel,
             steps: m.steps,
+            plan_time_us: None,
             digest: m.digest.clone(),
             scene_digest: format!("{scene_digest:016x}"),
         }
@@ -141,7 +147,7 @@ impl Row {
         let f = |x: &dyn std::fmt::Display| x.to_string();
         let cells = [
             f(&self.seed),
-            quote(&self.preset),
+            quote(self.preset.name()),
             f(&self.obstacles),
             quote(&self.planner),
             quote(&self.motion),
@@ -160,6 +166,8 @@ impl Row {
             f(&self.pushed_off),
             f(&self.travel),
             f(&self.steps),
+            self.plan_time_us
+                .map_or_else(String::new, |t| format!("{t:.1}")),
             quote(&self.digest),
             quote(&self.scene_digest),
         ];

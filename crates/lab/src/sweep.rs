@@ -11,7 +11,7 @@
 use crate::error::{io, Error, Result};
 use crate::row::{fnv1a, Row};
 use crate::summary::{Summary, SummaryBuilder};
-use declutter_geom::{generate, GenParams, Scene};
+use declutter_geom::{generate, GenParams, Preset, Scene};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, NoObserver, SimConfig};
@@ -21,17 +21,14 @@ use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
-/// The scene samplers a sweep can use.
-pub const PRESETS: [&str; 1] = ["ring"];
-
 /// Seeds computed in parallel before their rows are written.
 const CHUNK: usize = 32;
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Spec {
-    /// Scene preset ([`PRESETS`]).
-    pub preset: String,
+    /// Scene preset.
+    pub preset: Preset,
     /// Obstacles per scene.
     pub obstacles: usize,
     /// First seed.
@@ -45,6 +42,10 @@ pub struct Spec {
     /// This run's slice `(k, n)`: the k-th (1-based) of n near-equal consecutive slices of
     /// the seeds.
     pub shard: Option<(u64, u64)>,
+    /// Measure each plan's wall time into the rows' `plan_time_us` (off by default: wall
+    /// time differs from run to run, so timed rows are not reproducible bytes).
+    #[serde(default)]
+    pub time_plans: bool,
 }
 
 impl Spec {
@@ -53,13 +54,6 @@ impl Spec {
     /// # Errors
     /// [`Error::Spec`].
     pub fn validate(&self) -> Result<()> {
-        if !PRESETS.contains(&self.preset.as_str()) {
-            return Err(Error::Spec(format!(
-                "unknown preset '{}' (expected one of: {})",
-                self.preset,
-                PRESETS.join(", ")
-            )));
-        }
         if self.seed_end <= self.seed_start {
             return Err(Error::Spec(format!(
                 "--seeds {}..{} is empty",
@@ -104,11 +98,12 @@ impl Spec {
     /// # Errors
     /// [`Error::Episode`] if the generator fails.
     pub fn scene(&self, seed: u64) -> Result<Scene> {
-        let doc =
-            generate(&GenParams::paper(seed, self.obstacles)).map_err(|e| Error::Episode {
+        let doc = generate(&GenParams::new(self.preset, seed, self.obstacles)).map_err(|e| {
+            Error::Episode {
                 seed,
                 why: e.to_string(),
-            })?;
+            }
+        })?;
         Scene::new(doc).map_err(|e| Error::Episode {
             seed,
             why: e.to_string(),
@@ -170,7 +165,7 @@ fn walk_lines(
 }
 
 /// Call `f` with each of the first `limit` complete rows of `path` (a JSONL file).
-fn for_each_row(path: &Path, limit: usize, mut f: impl FnMut(Row)) -> Result<()> {
+pub(crate) fn for_each_row(path: &Path, limit: usize, mut f: impl FnMut(Row)) -> Result<()> {
     if limit == 0 {
         return Ok(());
     }
@@ -198,7 +193,7 @@ pub fn read_rows(path: &Path) -> Result<Vec<Row>> {
 }
 
 /// The number of complete lines of `path`.
-fn complete_lines(path: &Path) -> Result<usize> {
+pub(crate) fn complete_lines(path: &Path) -> Result<usize> {
     Ok(walk_lines(path, usize::MAX, |_, _| Ok(()))?.0)
 }
 
@@ -325,13 +320,7 @@ fn prepare(spec: &Spec, dir: &Path, files: &RunFiles) -> Result<usize> {
                     what: "episode files without a manifest".into(),
                 });
             }
-            declutter_record::write_atomic(&files.manifest, manifest.as_bytes()).map_err(|e| {
-                Error::Io {
-                    what: "write",
-                    path: files.manifest.display().to_string(),
-                    source: std::io::Error::other(e.to_string()),
-                }
-            })?;
+            declutter_record::write_atomic(&files.manifest, manifest.as_bytes())?;
             Ok(0)
         }
         Err(e) => Err(io("read", &files.manifest)(e)),
@@ -354,6 +343,7 @@ fn first_difference(a: &str, b: &str) -> String {
         "planners",
         "config",
         "shard",
+        "time_plans",
     ];
     keys.iter()
         .find(|k| a.get(**k) != b.get(**k))
@@ -391,19 +381,22 @@ fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Re
     spec.planners
         .iter()
         .map(|&k| {
+            let started = spec.time_plans.then(std::time::Instant::now);
             let plan = k.plan(&scene).map_err(|e| Error::Episode {
                 seed,
                 why: format!("{}: {e}", k.name()),
             })?;
+            let plan_time = started.map(|t| t.elapsed().as_secs_f64() * 1e6);
             let ep = run_episode(&scene, &plan, cfg, &mut NoObserver);
-            let row = Row::new(
+            let mut row = Row::new(
                 seed,
-                &spec.preset,
+                spec.preset,
                 spec.obstacles,
                 cfg.replan,
                 &ep.metrics,
                 digest,
             );
+            row.plan_time_us = plan_time;
             if let Some(f) = failures {
                 if !row.success || row.b > f.collisions_over {
                     let path = f.dir.join(format!("seed{seed}-{}.mcap", k.name()));
@@ -428,13 +421,8 @@ fn record(
         writer_thread: false,
         ..RecordOptions::default()
     };
-    let fail = |e: declutter_record::Error| Error::Io {
-        what: "record",
-        path: path.display().to_string(),
-        source: std::io::Error::other(e.to_string()),
-    };
-    let mut rec = Recorder::create(path, scene, plan, cfg, opts).map_err(fail)?;
+    let mut rec = Recorder::create(path, scene, plan, cfg, opts)?;
     let ep = run_episode(scene, plan, cfg, &mut rec);
-    rec.finish(&ep).map_err(fail)?;
+    rec.finish(&ep)?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! repeating a row, shards merged into exactly a single run's files, bad arguments refused
 //! before anything is written.
 
+use declutter_geom::Preset;
 use declutter_lab::{merge, run, Error, Spec, Summary};
 use declutter_plan::PlannerKind;
 use declutter_sim::SimConfig;
@@ -15,13 +16,14 @@ fn tmp(tag: &str) -> PathBuf {
 
 fn spec(seeds: std::ops::Range<u64>) -> Spec {
     Spec {
-        preset: "ring".into(),
+        preset: Preset::Ring,
         obstacles: 9,
         seed_start: seeds.start,
         seed_end: seeds.end,
         planners: PlannerKind::ALL.to_vec(),
         config: SimConfig::default(),
         shard: None,
+        time_plans: false,
     }
 }
 
@@ -107,7 +109,7 @@ fn a_killed_run_resumes_without_losing_or_repeating_a_row() {
 fn merged_shards_are_exactly_a_single_run() {
     let single = tmp("single");
     let s = spec(3..14);
-    run(&s, &single, 2, None, QUIET).unwrap();
+    let whole = run(&s, &single, 2, None, QUIET).unwrap();
     let dirs: Vec<PathBuf> = (1..=3).map(|k| tmp(&format!("shard{k}"))).collect();
     for (k, d) in dirs.iter().enumerate() {
         let sh = Spec {
@@ -118,13 +120,20 @@ fn merged_shards_are_exactly_a_single_run() {
     }
     let out = tmp("merged");
     let shards: Vec<&Path> = dirs.iter().rev().map(PathBuf::as_path).collect();
-    let rows = merge(&shards, &out).unwrap();
-    assert_eq!(rows.len(), 22);
+    let merged = merge(&shards, &out).unwrap();
+    assert_eq!(merged.episodes, 22);
+    assert_eq!(merged.summary, whole.summary);
     assert!(files(&out) == files(&single));
-    // A missing shard is an error.
+    // A missing or a doubled shard is an error, and writes nothing.
     let partial = tmp("partial");
-    assert!(matches!(merge(&shards[..2], &partial), Err(Error::Spec(_))));
+    let missing = merge(&shards[..2], &partial).unwrap_err();
+    assert!(missing.to_string().contains("in no shard"), "{missing}");
+    let doubled = [shards[0], shards[0], shards[1], shards[2]];
+    let twice = merge(&doubled, &partial).unwrap_err();
+    assert!(twice.to_string().contains("in two shards"), "{twice}");
+    assert!(matches!(twice, Error::Spec(_)));
     assert!(!partial.join("episodes.csv").exists());
+    assert!(!partial.join("manifest.json").exists());
     for d in dirs.iter().chain([&single, &out, &partial]) {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -144,10 +153,6 @@ fn bad_arguments_are_refused_before_anything_is_written() {
         },
         Spec {
             shard: Some((3, 2)),
-            ..spec(0..4)
-        },
-        Spec {
-            preset: "dense".into(),
             ..spec(0..4)
         },
         Spec {

@@ -294,7 +294,7 @@ mod tests {
     /// A generated scene of `n` obstacles on a table grown so that they fit (as the
     /// benches do).
     fn grown(seed: u64, n: usize) -> Scene {
-        let mut p = GenParams::paper(seed, n);
+        let mut p = GenParams::ring(seed, n);
         let side = (0.078 * (n as f64).sqrt()).max(0.5);
         (p.width, p.depth) = (side, side);
         Scene::new(generate(&p).unwrap()).unwrap()

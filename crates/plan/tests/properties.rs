@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 const SEED: u64 = 0x91A4;
 
 fn dense_scene(seed: u64, n: usize) -> Scene {
-    Scene::new(generate(&GenParams::paper(seed, n)).expect("generator succeeds")).expect("valid")
+    Scene::new(generate(&GenParams::ring(seed, n)).expect("generator succeeds")).expect("valid")
 }
 
 /// Hop distances (and BFS parents) from `s` by plain BFS.

@@ -714,7 +714,7 @@ mod tests {
 
     #[test]
     fn streamed_frames_equal_built_messages() {
-        let scene = Scene::new(generate(&GenParams::paper(3, 9)).unwrap()).unwrap();
+        let scene = Scene::new(generate(&GenParams::ring(3, 9)).unwrap()).unwrap();
         let plan = PlannerKind::Baseline.plan(&scene).unwrap();
         for rings in [false, true] {
             let mut c = Check {

@@ -266,7 +266,7 @@ fn recordings_are_byte_identical_and_match_the_golden_hash() {
 #[test]
 fn a_dropped_recorder_leaves_no_file_and_bad_paths_are_errors() {
     let d = tmpdir("drop");
-    let scene = Scene::new(generate(&GenParams::paper(3, 9)).unwrap()).unwrap();
+    let scene = Scene::new(generate(&GenParams::ring(3, 9)).unwrap()).unwrap();
     let plan = PlannerKind::Baseline.plan(&scene).unwrap();
     let cfg = SimConfig::default();
     {

@@ -8,7 +8,7 @@ use declutter_sim::{run_episode, NoObserver, SimConfig};
 fn repeated_runs_are_bit_identical() {
     let cfg = SimConfig::default();
     for seed in [1u64, 2, 3] {
-        let s = Scene::new(generate(&GenParams::paper(seed, 9)).unwrap()).unwrap();
+        let s = Scene::new(generate(&GenParams::ring(seed, 9)).unwrap()).unwrap();
         for k in PlannerKind::ALL {
             let plan = k.plan(&s).unwrap();
             let a = run_episode(&s, &plan, &cfg, &mut NoObserver);
@@ -20,7 +20,7 @@ fn repeated_runs_are_bit_identical() {
 
 #[test]
 fn config_changes_change_the_digest() {
-    let s = Scene::new(generate(&GenParams::paper(4, 9)).unwrap()).unwrap();
+    let s = Scene::new(generate(&GenParams::ring(4, 9)).unwrap()).unwrap();
     let plan = PlannerKind::Baseline.plan(&s).unwrap();
     let a = run_episode(&s, &plan, &SimConfig::default(), &mut NoObserver);
     let cfg = SimConfig {

@@ -43,7 +43,7 @@ fn routed_motion_removes_the_carry_out_collisions_of_fig2() {
 #[test]
 fn the_stages_add_up_to_b() {
     for seed in 0..12u64 {
-        let s = Scene::new(generate(&GenParams::paper(seed, 9)).unwrap()).unwrap();
+        let s = Scene::new(generate(&GenParams::ring(seed, 9)).unwrap()).unwrap();
         for motion in [Motion::Paper, Motion::Routed] {
             let (m, events) = run(&s, PlannerKind::MinRearrange, motion, false);
             let by = m.collisions_by_stage;
@@ -81,7 +81,7 @@ fn routed_moves_keep_the_clearance_when_there_is_room() {
 fn routed_baseline_succeeds_and_collides_no_more_than_paper_motion() {
     let (mut paper_b, mut routed_b) = (0, 0);
     for seed in 0..30u64 {
-        let s = Scene::new(generate(&GenParams::paper(seed, 9)).unwrap()).unwrap();
+        let s = Scene::new(generate(&GenParams::ring(seed, 9)).unwrap()).unwrap();
         let (p, _) = run(&s, PlannerKind::Baseline, Motion::Paper, false);
         let (r, _) = run(&s, PlannerKind::Baseline, Motion::Routed, false);
         assert!(r.success, "seed {seed}: {:?}", r.failure);
@@ -99,7 +99,7 @@ fn replanning_runs_after_every_relocation_and_says_whether_the_plan_changed() {
     let mut changed_seen = 0;
     // Dense scenes, where objects pushed by earlier moves change later plans.
     for seed in 40..46u64 {
-        let s = Scene::new(generate(&GenParams::paper(seed, 30)).unwrap()).unwrap();
+        let s = Scene::new(generate(&GenParams::ring(seed, 30)).unwrap()).unwrap();
         for motion in [Motion::Paper, Motion::Routed] {
             let (m, events) = run(&s, PlannerKind::MinRearrange, motion, true);
             let replans: Vec<bool> = events
@@ -131,7 +131,7 @@ fn replanning_runs_after_every_relocation_and_says_whether_the_plan_changed() {
 
 #[test]
 fn routed_episodes_are_deterministic() {
-    let s = Scene::new(generate(&GenParams::paper(154, 9)).unwrap()).unwrap();
+    let s = Scene::new(generate(&GenParams::ring(154, 9)).unwrap()).unwrap();
     let a = run(&s, PlannerKind::MinRearrange, Motion::Routed, true);
     let b = run(&s, PlannerKind::MinRearrange, Motion::Routed, true);
     assert_eq!(a.0, b.0);
@@ -142,7 +142,7 @@ fn routed_episodes_are_deterministic() {
 /// recycled contacts in Rapier, now off). Both motions finish, with and without replanning.
 #[test]
 fn issue_9_seed_154_succeeds() {
-    let s = Scene::new(generate(&GenParams::paper(154, 9)).unwrap()).unwrap();
+    let s = Scene::new(generate(&GenParams::ring(154, 9)).unwrap()).unwrap();
     for (motion, replan) in [
         (Motion::Paper, false),
         (Motion::Routed, false),
@@ -160,7 +160,7 @@ fn issue_9_seed_154_succeeds() {
 /// and grasps it instead of stopping short.
 #[test]
 fn a_pushed_object_is_re_approached_and_grasped() {
-    let s = Scene::new(generate(&GenParams::paper(72, 30)).unwrap()).unwrap();
+    let s = Scene::new(generate(&GenParams::ring(72, 30)).unwrap()).unwrap();
     let (m, events) = run(&s, PlannerKind::MinRearrange, Motion::Routed, false);
     assert!(m.success, "{:?}", m.failure);
     assert!(m.reapproaches >= 1, "nothing was re-approached");
@@ -218,7 +218,7 @@ fn routed_motion_never_overlaps_a_kept_object_where_it_kept_clearance() {
     let (mut checked, mut episodes) = (0, 0);
     for (n, seeds) in [(9, 0..24u64), (30, 0..6u64)] {
         for seed in seeds {
-            let s = Scene::new(generate(&GenParams::paper(seed, n)).unwrap()).unwrap();
+            let s = Scene::new(generate(&GenParams::ring(seed, n)).unwrap()).unwrap();
             for k in PlannerKind::ALL {
                 let mut obs = Overlap::default();
                 let m = run_episode(&s, &k.plan(&s).unwrap(), &cfg, &mut obs).metrics;
