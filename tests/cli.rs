@@ -715,5 +715,65 @@ fn experiment_writes_rows_and_a_summary_and_refuses_bad_arguments() {
         assert_eq!(stderr(&o).trim().lines().count().min(1), 1);
         assert!(!fresh.exists(), "{bad:?} wrote something");
     }
+    // The rows name their preset; plan times are filled in only when asked for.
+    let rows = std::fs::read_to_string(out.join("episodes.jsonl")).unwrap();
+    let first: Value = serde_json::from_str(rows.lines().next().unwrap()).unwrap();
+    assert_eq!(first["preset"], "paper");
+    assert_eq!(first["plan_time_us"], Value::Null);
+    let timed = d.join("timed");
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..2",
+        "--preset",
+        "ring",
+        "--time-plans",
+        "--out",
+        timed.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = std::fs::read_to_string(timed.join("episodes.jsonl")).unwrap();
+    for line in rows.lines() {
+        let r: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(r["preset"], "ring");
+        assert!(
+            r["plan_time_us"].as_f64().is_some_and(|t| t > 0.0),
+            "{line}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn gen_presets_are_named_and_checked() {
+    let paper = run(&["gen", "--seed", "4", "--obstacles", "9"]);
+    assert!(paper.status.success(), "{}", stderr(&paper));
+    let doc: Value = serde_json::from_str(&stdout(&paper)).unwrap();
+    assert_eq!(doc["name"], "gen-paper-s4-n9");
+    assert_eq!(doc["table"]["width"], json!(0.17));
+    let explicit = run(&[
+        "gen",
+        "--seed",
+        "4",
+        "--obstacles",
+        "9",
+        "--preset",
+        "paper",
+    ]);
+    assert_eq!(explicit.stdout, paper.stdout);
+    let o = run(&[
+        "gen",
+        "--seed",
+        "4",
+        "--obstacles",
+        "9",
+        "--preset",
+        "dense",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown preset 'dense' (expected one of: paper, ring)"),
+        "{}",
+        stderr(&o)
+    );
 }
