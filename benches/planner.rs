@@ -12,9 +12,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn scene(n: usize) -> Scene {
-    let mut p = GenParams::ring(n as u64, n);
-    let side = (0.078 * (n as f64).sqrt()).max(0.5);
-    (p.width, p.depth) = (side, side);
+    let p = GenParams::ring_scaled(n as u64, n);
     Scene::new(generate(&p).expect("generator")).expect("valid scene")
 }
 

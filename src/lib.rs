@@ -16,3 +16,4 @@ pub use declutter_lab as lab;
 pub use declutter_plan as plan;
 pub use declutter_record as record;
 pub use declutter_sim as sim;
+pub use declutter_viz as viz;

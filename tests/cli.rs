@@ -777,3 +777,76 @@ fn gen_presets_are_named_and_checked() {
         stderr(&o)
     );
 }
+
+#[test]
+fn render_writes_the_committed_figure_and_refuses_bad_arguments() {
+    let d = tmpdir("render");
+    let out = d.join("fig2.svg");
+    let o = run(&[
+        "render",
+        &scene("paper-fig2.json"),
+        "--planner",
+        "all",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(root().join("docs/figures/paper-fig2.svg")).unwrap(),
+        "regenerate with: declutter render scenes/paper-fig2.json --planner all -o docs/figures/paper-fig2.svg"
+    );
+    // An unknown planner or an unwritable path: exit 2, one line, no file.
+    let bad = d.join("no/such/dir/fig.svg");
+    for (args, want) in [
+        (
+            vec!["--planner", "magic", "-o", out.to_str().unwrap()],
+            "unknown planner 'magic'",
+        ),
+        (vec!["-o", bad.to_str().unwrap()], "cannot write"),
+    ] {
+        let fig2 = scene("paper-fig2.json");
+        let mut all = vec!["render", fig2.as_str()];
+        all.extend(args);
+        let o = run(&all);
+        assert_eq!(o.status.code(), Some(2), "{all:?}");
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    }
+    assert!(!bad.exists());
+    let names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "left behind: {names:?}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn sweep_planner_writes_a_csv_and_a_plot() {
+    let d = tmpdir("sweep-planner");
+    let o = run(&[
+        "sweep-planner",
+        "--sizes",
+        "10,20",
+        "--reps",
+        "2",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(d.join("planner-times.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 2 * 2, "{csv}");
+    let svg = std::fs::read_to_string(d.join("planner-times.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("paper, Table I"));
+    for bad in [
+        &["--sizes", "10,x"][..],
+        &["--sizes", "0"],
+        &["--reps", "0"],
+    ] {
+        let mut args = vec!["sweep-planner", "--out", d.to_str().unwrap()];
+        args.extend_from_slice(bad);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -5,6 +5,7 @@ mod gen;
 mod layout;
 mod output;
 mod plan;
+mod render;
 mod replay;
 mod run;
 mod schema;
@@ -42,6 +43,11 @@ enum Command {
     Experiment(experiment::Args),
     /// Merge the shard directories of one experiment into the files a single run writes.
     Merge(experiment::MergeArgs),
+    /// Draw a scene and its plans like the paper's Fig. 2 (SVG, to scale).
+    Render(render::Args),
+    /// Time every planner on generated scenes of growing size; CSV and a log-log plot
+    /// against the paper's Table I (Fig. 3).
+    SweepPlanner(render::SweepArgs),
 }
 
 /// An error caused by the user's input (exit code 2), as opposed to a failure (exit 1).
@@ -86,6 +92,8 @@ pub fn main() -> ExitCode {
         Command::Layout(a) => layout::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Merge(a) => experiment::merge(a),
+        Command::Render(a) => render::run(a),
+        Command::SweepPlanner(a) => render::sweep(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -65,6 +65,10 @@ impl std::fmt::Display for Preset {
 /// The paper preset's shelf for N = 9, `(width, depth)` in metres.
 pub const PAPER_SHELF: (f64, f64) = (0.17, 0.5);
 
+/// [`GenParams::ring_scaled`]'s table side per `sqrt(N)`, metres: about 1.35 times the
+/// side of a square holding N average discs, so the outward growth never fills it.
+pub const RING_SCALED_SIDE: f64 = 0.078;
+
 /// Parameters of [`generate`]; [`GenParams::new`] gives a preset's setting.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GenParams {
@@ -117,6 +121,17 @@ impl GenParams {
     /// [`Preset::Ring`] in the paper's setting.
     pub fn ring(seed: u64, obstacles: usize) -> GenParams {
         GenParams::new(Preset::Ring, seed, obstacles)
+    }
+
+    /// The benches' dense scenes: [`Preset::Ring`] on a square table of side
+    /// `max(0.5, 0.078·sqrt(N))` m, large enough for the obstacles at any N.
+    pub fn ring_scaled(seed: u64, obstacles: usize) -> GenParams {
+        let side = q((RING_SCALED_SIDE * (obstacles as f64).sqrt()).max(0.5));
+        GenParams {
+            width: side,
+            depth: side,
+            ..GenParams::ring(seed, obstacles)
+        }
     }
 }
 

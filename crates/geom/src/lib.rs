@@ -33,15 +33,17 @@ mod route;
 mod scene;
 pub mod tol;
 mod union_find;
+mod voronoi;
 
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
-pub use generate::{generate, GenParams, Preset, PAPER_SHELF};
+pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};
 pub use tol::INTERIOR_TOL;
+pub use voronoi::voronoi_cells;
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

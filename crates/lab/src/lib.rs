@@ -15,12 +15,14 @@ mod row;
 mod stats;
 mod summary;
 mod sweep;
+pub mod timing;
 
 pub use error::{Error, Result};
 pub use merge::{merge, Merged};
 pub use row::{fnv1a, Row, COLUMNS};
 pub use stats::{Accumulator, Estimate, CONFIDENCE};
 pub use summary::{
-    Paired, PlannerSummary, Summary, SummaryBuilder, PAPER_TABLE_IIA, PAPER_TABLE_IIB,
+    Paired, PlannerSummary, Summary, SummaryBuilder, PAIRED_BIN_PERCENT, PAPER_TABLE_IIA,
+    PAPER_TABLE_IIB,
 };
 pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec};

@@ -30,6 +30,11 @@ pub struct PlannerSummary {
     /// Episodes by A (how many relocations), for the distribution beside the paper's
     /// Table IIa.
     pub a_counts: BTreeMap<usize, usize>,
+    /// Episodes by B (how many collisions).
+    pub b_counts: BTreeMap<usize, usize>,
+    /// The paired task-time differences against the baseline (`vs_baseline`'s), binned:
+    /// bin `k` counts differences in `[k, k + 1) · PAIRED_BIN_PERCENT` %.
+    pub task_time_percent_bins: BTreeMap<i64, usize>,
     /// Paired against the baseline on the same seeds (absent for the baseline itself or
     /// without one): task time difference in % of the baseline's, and A+B difference.
     pub vs_baseline: Option<Paired>,
@@ -50,6 +55,9 @@ pub struct Summary {
     /// Per planner, in the order they first appear in the rows.
     pub planners: Vec<PlannerSummary>,
 }
+
+/// Width of the bins of [`PlannerSummary::task_time_percent_bins`], percent.
+pub const PAIRED_BIN_PERCENT: f64 = 5.0;
 
 /// The paper's Table IIa relocation counts, as it reports them.
 pub const PAPER_TABLE_IIA: &str =
@@ -161,6 +169,8 @@ struct Acc {
     successes: usize,
     failures: BTreeMap<String, usize>,
     a_counts: BTreeMap<usize, usize>,
+    b_counts: BTreeMap<usize, usize>,
+    vs_time_bins: BTreeMap<i64, usize>,
     vs_time: Accumulator,
     vs_a_plus_b: Accumulator,
 }
@@ -189,6 +199,7 @@ impl SummaryBuilder {
             acc.a.push(r.a as f64);
             *acc.a_counts.entry(r.a).or_insert(0) += 1;
             acc.b.push(r.b as f64);
+            *acc.b_counts.entry(r.b).or_insert(0) += 1;
             acc.a_plus_b.push(r.a_plus_b as f64);
             acc.task_time.push(r.task_time);
             if r.success {
@@ -197,8 +208,10 @@ impl SummaryBuilder {
                 *acc.failures.entry(r.failure_kind.clone()).or_insert(0) += 1;
             }
             if let Some(b) = baseline.as_ref().filter(|_| r.planner != "baseline") {
-                acc.vs_time
-                    .push(100.0 * (r.task_time - b.task_time) / b.task_time);
+                let percent = 100.0 * (r.task_time - b.task_time) / b.task_time;
+                acc.vs_time.push(percent);
+                let bin = (percent / PAIRED_BIN_PERCENT).floor() as i64;
+                *acc.vs_time_bins.entry(bin).or_insert(0) += 1;
                 acc.vs_a_plus_b.push(r.a_plus_b as f64 - b.a_plus_b as f64);
             }
         }
@@ -224,6 +237,8 @@ impl Acc {
             successes: 0,
             failures: BTreeMap::new(),
             a_counts: BTreeMap::new(),
+            b_counts: BTreeMap::new(),
+            vs_time_bins: BTreeMap::new(),
             vs_time: Accumulator::default(),
             vs_a_plus_b: Accumulator::default(),
         }
@@ -245,6 +260,8 @@ impl Acc {
             success_rate: self.successes as f64 / episodes as f64,
             failures: self.failures,
             a_counts: self.a_counts,
+            b_counts: self.b_counts,
+            task_time_percent_bins: self.vs_time_bins,
             vs_baseline,
             planner: self.planner,
         }

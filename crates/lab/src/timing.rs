@@ -1,0 +1,166 @@
+//! The planner-time sweep (the paper's Table I and Fig. 3): every planner timed on
+//! generated dense scenes of growing size, one scene per repetition.
+//!
+//! Wall time is measured here and nowhere else in the lab; its rows are the one output of
+//! declutter that is not reproducible bytes (the scenes and the plans are). The criterion
+//! benches in `benches/planner.rs` remain the reference for single numbers.
+
+use crate::error::{Error, Result};
+use declutter_geom::{generate, GenParams, Scene};
+use declutter_plan::{Planner, PlannerKind};
+use serde::Serialize;
+use std::time::Instant;
+
+/// The paper's Table I: Algorithm 1's mean running time (s) in MATLAB R2017b on an Intel
+/// Core i5 2.7 GHz, 20 instances per N.
+pub const PAPER_TABLE_I: [(usize, f64); 10] = [
+    (10, 0.016),
+    (20, 0.025),
+    (30, 0.0409),
+    (40, 0.0611),
+    (50, 0.0768),
+    (60, 0.1023),
+    (70, 0.1325),
+    (80, 0.1686),
+    (90, 0.2050),
+    (100, 0.2471),
+];
+
+/// The default sizes of `declutter sweep-planner`.
+pub const DEFAULT_SIZES: [usize; 13] = [
+    10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 1_000, 10_000, 100_000,
+];
+
+/// One planner at one size: the plan times of its repetitions, seconds, in seed order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Timing {
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Obstacles.
+    pub n: usize,
+    /// One time per repetition (scene seed 0, 1, …).
+    pub seconds: Vec<f64>,
+}
+
+impl Timing {
+    /// The median, smallest and largest time.
+    pub fn median_min_max(&self) -> (f64, f64, f64) {
+        let mut s = self.seconds.clone();
+        s.sort_by(f64::total_cmp);
+        let k = s.len();
+        let median = if k % 2 == 1 {
+            s[k / 2]
+        } else {
+            (s[k / 2 - 1] + s[k / 2]) / 2.0
+        };
+        (median, s[0], s[k - 1])
+    }
+}
+
+/// Time every planner of `planners` on `reps` scenes ([`GenParams::ring_scaled`], seeds
+/// `0..reps`) of each size in `sizes`, calling `progress` after each size. Each planner
+/// plans every scene once untimed first (warming caches and the allocator), then timed.
+///
+/// # Errors
+/// [`Error::Spec`] for no sizes, a zero size or no repetitions; [`Error::Episode`] if a scene
+/// cannot be generated or planned.
+pub fn time_planners(
+    sizes: &[usize],
+    reps: usize,
+    planners: &[PlannerKind],
+    progress: &dyn Fn(usize),
+) -> Result<Vec<Timing>> {
+    if sizes.is_empty() || sizes.contains(&0) {
+        return Err(Error::Spec(
+            "--sizes must list at least one size, each at least 1".into(),
+        ));
+    }
+    if reps == 0 {
+        return Err(Error::Spec("--reps must be at least 1".into()));
+    }
+    let mut out = Vec::with_capacity(sizes.len() * planners.len());
+    for &n in sizes {
+        let mut rows: Vec<Timing> = planners
+            .iter()
+            .map(|&planner| Timing {
+                planner,
+                n,
+                seconds: Vec::with_capacity(reps),
+            })
+            .collect();
+        for seed in 0..reps as u64 {
+            let scene = scene(seed, n)?;
+            for row in &mut rows {
+                row.seconds.push(time_one(row.planner, &scene, seed)?);
+            }
+        }
+        out.extend(rows);
+        progress(n);
+    }
+    Ok(out)
+}
+
+fn scene(seed: u64, n: usize) -> Result<Scene> {
+    let why = |e: declutter_geom::Error| Error::Episode {
+        seed,
+        why: e.to_string(),
+    };
+    Scene::new(generate(&GenParams::ring_scaled(seed, n)).map_err(why)?).map_err(why)
+}
+
+/// One untimed plan, then one timed.
+fn time_one(k: PlannerKind, scene: &Scene, seed: u64) -> Result<f64> {
+    let fail = |e: declutter_plan::Error| Error::Episode {
+        seed,
+        why: format!("{}: {e}", k.name()),
+    };
+    std::hint::black_box(k.plan(scene).map_err(fail)?);
+    let t = Instant::now();
+    std::hint::black_box(k.plan(scene).map_err(fail)?);
+    Ok(t.elapsed().as_secs_f64())
+}
+
+/// The timings as CSV: `planner,n,rep,seconds`, one line per plan.
+pub fn timings_csv(t: &[Timing]) -> String {
+    let mut s = String::from("planner,n,rep,seconds\n");
+    for row in t {
+        for (rep, secs) in row.seconds.iter().enumerate() {
+            s += &format!("{},{},{rep},{secs:e}\n", row.planner.name(), row.n);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn medians_whiskers_and_csv() {
+        let t = Timing {
+            planner: PlannerKind::Baseline,
+            n: 10,
+            seconds: vec![3.0, 1.0, 2.0, 10.0],
+        };
+        assert_eq!(t.median_min_max(), (2.5, 1.0, 10.0));
+        let csv = timings_csv(&[t]);
+        assert_eq!(csv.lines().count(), 5);
+        assert!(csv.contains("baseline,10,3,1e1\n"), "{csv}");
+    }
+
+    #[test]
+    fn every_planner_is_timed_on_every_size_and_bad_sizes_are_refused() {
+        let t = time_planners(&[10, 30], 3, &PlannerKind::ALL, &|_| {}).unwrap();
+        assert_eq!(t.len(), 2 * PlannerKind::ALL.len());
+        assert!(t
+            .iter()
+            .all(|r| r.seconds.len() == 3 && r.seconds.iter().all(|s| *s > 0.0)));
+        for bad in [&[][..], &[0, 10]] {
+            assert!(matches!(
+                time_planners(bad, 3, &PlannerKind::ALL, &|_| {}),
+                Err(Error::Spec(_))
+            ));
+        }
+        assert!(time_planners(&[10], 0, &PlannerKind::ALL, &|_| {}).is_err());
+    }
+}

@@ -1,0 +1,348 @@
+//! Plots in pixels: the planner-time sweep against the paper's Table I (Fig. 3) and an
+//! experiment's histograms.
+
+use crate::axes::{frame, label, Axis};
+use crate::style::{colour, r};
+use declutter_lab::timing::{Timing, PAPER_TABLE_I};
+use declutter_lab::{PlannerSummary, Summary, PAIRED_BIN_PERCENT};
+use declutter_plan::PlannerKind;
+use std::collections::BTreeMap;
+use svg::node::element::{Circle, Group, Line, Polyline, Rectangle};
+use svg::Document;
+
+/// Plot size and margins, pixels.
+const W: f64 = 720.0;
+const H: f64 = 480.0;
+const LEFT: f64 = 80.0;
+const RIGHT: f64 = 20.0;
+const TOP: f64 = 40.0;
+const BOTTOM: f64 = 56.0;
+
+fn planner_colour(k: PlannerKind) -> &'static str {
+    let i = PlannerKind::ALL.iter().position(|p| *p == k).unwrap_or(0);
+    colour::SERIES[i % colour::SERIES.len()]
+}
+
+/// A time in s as a short label (`1 µs`, `10 ms`, `1 s`).
+fn seconds_label(v: f64) -> String {
+    let (x, unit) = if v < 1e-3 {
+        (v * 1e6, "µs")
+    } else if v < 1.0 {
+        (v * 1e3, "ms")
+    } else {
+        (v, "s")
+    };
+    format!("{} {unit}", r(x))
+}
+
+/// A power of ten as `10`, `100`, `1000`, `10⁴`, …
+fn count_label(v: f64) -> String {
+    let k = v.log10().round() as i32;
+    if k <= 3 {
+        format!("{}", v.round())
+    } else {
+        let sup: String = k
+            .to_string()
+            .chars()
+            .map(|c| {
+                "⁰¹²³⁴⁵⁶⁷⁸⁹"
+                    .chars()
+                    .nth(c.to_digit(10).unwrap_or(0) as usize)
+                    .unwrap_or(c)
+            })
+            .collect();
+        format!("10{sup}")
+    }
+}
+
+fn document(w: f64, h: f64) -> Document {
+    Document::new()
+        .set("viewBox", (0, 0, w, h))
+        .set("width", w)
+        .set("height", h)
+        .add(
+            Rectangle::new()
+                .set("width", w)
+                .set("height", h)
+                .set("fill", "#ffffff"),
+        )
+}
+
+/// Median plan time against N on log–log axes, min–max whiskers, one series per planner,
+/// the paper's MATLAB times (Table I) overlaid.
+pub fn planner_time_plot(timings: &[Timing]) -> Document {
+    let stats: Vec<(PlannerKind, usize, (f64, f64, f64))> = timings
+        .iter()
+        .filter(|t| !t.seconds.is_empty())
+        .map(|t| (t.planner, t.n, t.median_min_max()))
+        .collect();
+    let ns = stats
+        .iter()
+        .map(|s| s.1 as f64)
+        .chain(PAPER_TABLE_I.iter().map(|p| p.0 as f64));
+    let ts = stats
+        .iter()
+        .flat_map(|s| [s.2 .1, s.2 .2])
+        .chain(PAPER_TABLE_I.iter().map(|p| p.1))
+        .filter(|t| *t > 0.0);
+    let (nlo, nhi) = ns.fold((f64::INFINITY, 0.0f64), |(a, b), n| (a.min(n), b.max(n)));
+    let (tlo, thi) = ts.fold((f64::INFINITY, 0.0f64), |(a, b), t| (a.min(t), b.max(t)));
+    let x = Axis {
+        lo: nlo / 1.5,
+        hi: nhi * 1.5,
+        log: true,
+        from: LEFT,
+        to: W - RIGHT,
+    };
+    let y = Axis {
+        lo: tlo / 2.0,
+        hi: thi * 2.0,
+        log: true,
+        from: H - BOTTOM,
+        to: TOP,
+    };
+    let mut doc = document(W, H).add(frame(
+        &x,
+        &y,
+        [
+            "Planning time against N (median, min–max over scenes)",
+            "obstacles N",
+            "planning time",
+        ],
+        &count_label,
+        &seconds_label,
+    ));
+    let mut planners: Vec<PlannerKind> = stats.iter().map(|s| s.0).collect();
+    planners.dedup();
+    planners.sort();
+    planners.dedup();
+    let mut entries: Vec<(String, &str, bool)> = Vec::new();
+    for k in planners {
+        let c = planner_colour(k);
+        let mine: Vec<_> = stats.iter().filter(|s| s.0 == k).collect();
+        let pts: Vec<String> = mine
+            .iter()
+            .map(|s| format!("{},{}", r(x.map(s.1 as f64)), r(y.map(s.2 .0))))
+            .collect();
+        let mut g = Group::new().add(
+            Polyline::new()
+                .set("points", pts.join(" "))
+                .set("fill", "none")
+                .set("stroke", c)
+                .set("stroke-width", 2),
+        );
+        for s in mine {
+            let (px, (med, lo, hi)) = (x.map(s.1 as f64), s.2);
+            g = g
+                .add(vline(px, y.map(lo), y.map(hi), c))
+                .add(hline(px, y.map(lo), c))
+                .add(hline(px, y.map(hi), c))
+                .add(dot(px, y.map(med), c));
+        }
+        doc = doc.add(g);
+        entries.push((format!("declutter {}", k.name()), c, false));
+    }
+    let paper: Vec<String> = PAPER_TABLE_I
+        .iter()
+        .map(|(n, t)| format!("{},{}", r(x.map(*n as f64)), r(y.map(*t))))
+        .collect();
+    let mut g = Group::new().add(
+        Polyline::new()
+            .set("points", paper.join(" "))
+            .set("fill", "none")
+            .set("stroke", colour::PAPER)
+            .set("stroke-width", 1.5)
+            .set("stroke-dasharray", "5 3"),
+    );
+    for (n, t) in PAPER_TABLE_I {
+        let (px, py) = (x.map(n as f64), y.map(t));
+        g = g.add(
+            Rectangle::new()
+                .set("x", r(px - 3.0))
+                .set("y", r(py - 3.0))
+                .set("width", 6)
+                .set("height", 6)
+                .set("fill", colour::PAPER),
+        );
+    }
+    entries.push(("paper, Table I (MATLAB, mean)".into(), colour::PAPER, true));
+    doc.add(g)
+        .add(series_legend(LEFT + 12.0, TOP + 18.0, &entries))
+}
+
+fn vline(x: f64, y1: f64, y2: f64, c: &str) -> Line {
+    Line::new()
+        .set("x1", r(x))
+        .set("y1", r(y1))
+        .set("x2", r(x))
+        .set("y2", r(y2))
+        .set("stroke", c)
+        .set("stroke-width", 1.2)
+}
+
+fn hline(x: f64, y: f64, c: &str) -> Line {
+    Line::new()
+        .set("x1", r(x - 4.0))
+        .set("y1", r(y))
+        .set("x2", r(x + 4.0))
+        .set("y2", r(y))
+        .set("stroke", c)
+        .set("stroke-width", 1.2)
+}
+
+fn dot(x: f64, y: f64, c: &str) -> Circle {
+    Circle::new()
+        .set("cx", r(x))
+        .set("cy", r(y))
+        .set("r", 3.5)
+        .set("fill", c)
+}
+
+/// A legend of line series at `(x, y)`, one per row.
+fn series_legend(x: f64, y: f64, entries: &[(String, &str, bool)]) -> Group {
+    let mut g = Group::new();
+    for (k, (name, c, dashed)) in entries.iter().enumerate() {
+        let yy = y + 18.0 * k as f64;
+        let mut l = Line::new()
+            .set("x1", r(x))
+            .set("y1", r(yy))
+            .set("x2", r(x + 24.0))
+            .set("y2", r(yy))
+            .set("stroke", *c)
+            .set("stroke-width", 2);
+        if *dashed {
+            l = l.set("stroke-dasharray", "5 3");
+        }
+        g = g.add(l).add(label(x + 30.0, yy + 4.0, 12.0, "start", name));
+    }
+    g
+}
+
+/// Histogram cell size, pixels.
+const CELL_W: f64 = 300.0;
+const CELL_H: f64 = 210.0;
+
+/// Per planner (a row each): histograms of A and of B, and of the paired task-time
+/// differences against the baseline (in [`PAIRED_BIN_PERCENT`] % bins).
+pub fn experiment_plots(summary: &Summary) -> Document {
+    let rows = summary.planners.len().max(1) as f64;
+    let mut doc = document(3.0 * CELL_W, rows * CELL_H);
+    for (k, p) in summary.planners.iter().enumerate() {
+        let oy = k as f64 * CELL_H;
+        let c = PlannerKind::ALL
+            .iter()
+            .find(|q| q.name() == p.planner)
+            .map_or(colour::SERIES[0], |q| planner_colour(*q));
+        let as_i64 = |m: &BTreeMap<usize, usize>| -> BTreeMap<i64, usize> {
+            m.iter().map(|(a, n)| (*a as i64, *n)).collect()
+        };
+        doc = doc
+            .add(histogram(
+                0.0,
+                oy,
+                &as_i64(&p.a_counts),
+                1.0,
+                c,
+                [&format!("{}: relocations A", p.planner), "A"],
+            ))
+            .add(histogram(
+                CELL_W,
+                oy,
+                &as_i64(&p.b_counts),
+                1.0,
+                c,
+                [&format!("{}: collisions B", p.planner), "B"],
+            ));
+        doc = doc.add(paired_cell(p, oy, c));
+    }
+    doc
+}
+
+fn paired_cell(p: &PlannerSummary, oy: f64, c: &str) -> Group {
+    if p.task_time_percent_bins.is_empty() {
+        return Group::new().add(label(
+            2.5 * CELL_W,
+            oy + CELL_H / 2.0,
+            12.0,
+            "middle",
+            &format!("{}: no paired baseline", p.planner),
+        ));
+    }
+    histogram(
+        2.0 * CELL_W,
+        oy,
+        &p.task_time_percent_bins,
+        PAIRED_BIN_PERCENT,
+        c,
+        [
+            &format!("{}: task time vs baseline", p.planner),
+            "difference, % of the baseline's time",
+        ],
+    )
+}
+
+/// A histogram in the cell at `(ox, oy)`: bar `k` covers `[k, k + 1) · width` and holds
+/// `bins[k]` episodes; the y axis is the share of episodes in %.
+fn histogram(
+    ox: f64,
+    oy: f64,
+    bins: &BTreeMap<i64, usize>,
+    width: f64,
+    c: &str,
+    titles: [&str; 2],
+) -> Group {
+    let total: usize = bins.values().sum();
+    let (lo, hi) = (
+        *bins.keys().next().unwrap_or(&0),
+        *bins.keys().last().unwrap_or(&0),
+    );
+    let integer = width == 1.0;
+    // Integer counts are centred on their value; percent bins start at theirs.
+    let shift = if integer { -0.5 } else { 0.0 };
+    let x = Axis {
+        lo: (lo as f64 + shift) * width - 0.5 * width,
+        hi: (hi as f64 + 1.0 + shift) * width + 0.5 * width,
+        log: false,
+        from: ox + 56.0,
+        to: ox + CELL_W - 12.0,
+    };
+    let most = bins.values().copied().max().unwrap_or(0) as f64;
+    let y = Axis {
+        lo: 0.0,
+        hi: (100.0 * most / total.max(1) as f64 * 1.1).max(1.0),
+        log: false,
+        from: oy + CELL_H - 44.0,
+        to: oy + 30.0,
+    };
+    let fx = move |v: f64| {
+        if integer {
+            format!("{}", v.round())
+        } else {
+            format!("{}", r(v))
+        }
+    };
+    let mut g = Group::new().add(frame(
+        &x,
+        &y,
+        [titles[0], titles[1], "% of episodes"],
+        &fx,
+        &|v| format!("{}", r(v)),
+    ));
+    for (k, n) in bins {
+        let share = 100.0 * *n as f64 / total.max(1) as f64;
+        let (x0, x1) = (
+            x.map((*k as f64 + shift) * width),
+            x.map((*k as f64 + 1.0 + shift) * width),
+        );
+        g = g.add(
+            Rectangle::new()
+                .set("x", r(x0 + 1.0))
+                .set("y", r(y.map(share)))
+                .set("width", r((x1 - x0 - 2.0).max(0.5)))
+                .set("height", r(y.map(0.0) - y.map(share)))
+                .set("fill", c)
+                .set("fill-opacity", 0.8),
+        );
+    }
+    g
+}
