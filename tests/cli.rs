@@ -850,3 +850,81 @@ fn sweep_planner_writes_a_csv_and_a_plot() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_missing_scene_file_names_its_cause_once() {
+    let o = run(&["validate", "/nonexistent/scene.json"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(e.contains("/nonexistent/scene.json"), "{e}");
+    assert_eq!(e.matches("os error 2").count(), 1, "{e}");
+}
+
+#[test]
+fn strict_runs_exit_3_when_an_episode_fails() {
+    let d = tmpdir("strict");
+    let cfg = d.join("short.json");
+    std::fs::write(&cfg, r#"{ "time_limit": 5 }"#).unwrap();
+    let s = scene("gen-s1-n9.json");
+    let base = ["run", s.as_str(), "--config", cfg.to_str().unwrap()];
+    let o = run(&base);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("FAILED"), "{}", stdout(&o));
+    let o = run(&[&base[..], &["--strict"]].concat());
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stdout(&o).contains("FAILED"), "the table is still printed");
+    assert!(
+        stderr(&o).contains("--strict: 1 of 1 episodes failed"),
+        "{}",
+        stderr(&o)
+    );
+    let ok = run(&["run", s.as_str(), "--strict"]);
+    assert!(ok.status.success(), "{}", stderr(&ok));
+    let out = d.join("exp");
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..2",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--strict",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        out.join("summary.md").exists(),
+        "the files are still written"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn gen_table_auto_grows_the_ring_table_and_full_tables_say_so() {
+    let o = run(&[
+        "gen",
+        "--preset",
+        "ring",
+        "--seed",
+        "1",
+        "--obstacles",
+        "200",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`gen --table auto`"), "{}", stderr(&o));
+    let o = run(&[
+        "gen",
+        "--preset",
+        "ring",
+        "--seed",
+        "1",
+        "--obstacles",
+        "200",
+        "--table",
+        "auto",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(doc["table"]["width"].as_f64().unwrap() > 1.0);
+}

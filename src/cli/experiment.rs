@@ -51,6 +51,10 @@ pub struct Args {
     /// `--mcap-collisions-over`, to this directory.
     #[arg(long)]
     mcap_failures: Option<PathBuf>,
+    /// Exit with code 3 if any episode failed to retrieve the target (after writing every
+    /// file and printing the summary), for CI.
+    #[arg(long)]
+    strict: bool,
     /// Measure each plan's wall time into the `plan_time_us` column (rows then differ from
     /// run to run in that column only).
     #[arg(long)]
@@ -149,7 +153,14 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    report(&out.summary, out.episodes, &a.out)
+    report(&out.summary, out.episodes, &a.out)?;
+    let failed: usize = out
+        .summary
+        .planners
+        .iter()
+        .map(|p| p.failures.values().sum::<usize>())
+        .sum();
+    super::strict_check(a.strict, failed, out.episodes)
 }
 
 /// A progress bar on a terminal (episodes per second and time left); none otherwise.

@@ -18,9 +18,10 @@ pub struct Args {
     /// grown around a target near the centre of a 0.5 m x 0.5 m table).
     #[arg(long, value_parser = parse_preset, default_value = "paper")]
     preset: Preset,
-    /// Table size `W,D` in metres (default: the preset's).
+    /// Table size `W,D` in metres, or `auto`: a square of side max(0.5, 0.078·sqrt(N)) m
+    /// for `ring` (room for any N), the preset's own for `paper` (default: the preset's).
     #[arg(long, value_parser = parse_table)]
-    table: Option<(f64, f64)>,
+    table: Option<TableSize>,
     /// Gripper radius in metres (the C-space dilation).
     #[arg(long, default_value_t = 0.02)]
     gripper_radius: f64,
@@ -39,9 +40,25 @@ pub(super) fn parse_preset(s: &str) -> std::result::Result<Preset, String> {
     })
 }
 
-fn parse_table(s: &str) -> std::result::Result<(f64, f64), String> {
+/// `--table`.
+#[derive(Debug, Clone, Copy)]
+enum TableSize {
+    /// Grown with N.
+    Auto,
+    /// `W,D` metres.
+    Fixed(f64, f64),
+}
+
+fn parse_table(s: &str) -> std::result::Result<TableSize, String> {
+    if s == "auto" {
+        return Ok(TableSize::Auto);
+    }
+    parse_sides(s).map(|(w, d)| TableSize::Fixed(w, d))
+}
+
+fn parse_sides(s: &str) -> std::result::Result<(f64, f64), String> {
     let parts: Vec<&str> = s.split(',').collect();
-    let bad = || format!("expected W,D in metres (e.g. 0.5,0.5), got '{s}'");
+    let bad = || format!("expected W,D in metres (e.g. 0.5,0.5) or auto, got '{s}'");
     if parts.len() != 2 {
         return Err(bad());
     }
@@ -57,8 +74,10 @@ fn parse_table(s: &str) -> std::result::Result<(f64, f64), String> {
 
 pub fn run(a: Args) -> Result<()> {
     let mut p = GenParams::new(a.preset, a.seed, a.obstacles);
-    if let Some(t) = a.table {
-        (p.width, p.depth) = t;
+    match (a.table, a.preset) {
+        (Some(TableSize::Fixed(w, d)), _) => (p.width, p.depth) = (w, d),
+        (Some(TableSize::Auto), Preset::Ring) => p = GenParams::ring_scaled(a.seed, a.obstacles),
+        (Some(TableSize::Auto), Preset::Paper) | (None, _) => {}
     }
     if !(a.gripper_radius.is_finite() && a.gripper_radius > 0.0) {
         return Err(InputError(format!(

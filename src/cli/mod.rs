@@ -62,8 +62,42 @@ impl std::fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-/// Exit code for an error: 2 for bad input, 1 otherwise.
+/// With `--strict`, episodes that did not retrieve the target (exit code 3): everything
+/// was still written and printed.
+#[derive(Debug)]
+pub struct EpisodesFailed {
+    /// Failed episodes.
+    pub failed: usize,
+    /// Episodes run.
+    pub total: usize,
+}
+
+impl std::fmt::Display for EpisodesFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "--strict: {} of {} episodes failed to retrieve the target",
+            self.failed, self.total
+        )
+    }
+}
+
+impl std::error::Error for EpisodesFailed {}
+
+/// `Ok` unless `strict` and some of `total` episodes failed.
+pub fn strict_check(strict: bool, failed: usize, total: usize) -> anyhow::Result<()> {
+    if strict && failed > 0 {
+        return Err(EpisodesFailed { failed, total }.into());
+    }
+    Ok(())
+}
+
+/// Exit code for an error: 3 for failed episodes under `--strict`, 2 for bad input, 1
+/// otherwise.
 fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.downcast_ref::<EpisodesFailed>().is_some() {
+        return 3;
+    }
     if e.downcast_ref::<declutter_geom::Error>().is_some()
         || e.downcast_ref::<InputError>().is_some()
     {
@@ -71,6 +105,22 @@ fn exit_code(e: &anyhow::Error) -> u8 {
     } else {
         1
     }
+}
+
+/// The error and its causes on one line, each cause once: errors that already print their
+/// source (`cannot read FILE: CAUSE`) are not followed by the cause again.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut s = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if !s.contains(&c) {
+            if !s.is_empty() {
+                s += ": ";
+            }
+            s += &c;
+        }
+    }
+    s
 }
 
 pub fn main() -> ExitCode {
@@ -98,7 +148,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", one_line(&e));
             ExitCode::from(exit_code(&e))
         }
     }

@@ -38,6 +38,10 @@ pub struct Args {
     /// Draw C-space rings in the recording.
     #[arg(long)]
     cspace_rings: bool,
+    /// Exit with code 3 if any episode fails to retrieve the target (after printing and
+    /// recording everything), for CI.
+    #[arg(long)]
+    strict: bool,
 }
 
 /// Where the recording of `planner` goes.
@@ -136,6 +140,8 @@ pub fn run(a: Args) -> Result<()> {
         };
         out.push((ep, us));
     }
+    let failed = out.iter().filter(|(e, _)| !e.metrics.success).count();
+    let strict = super::strict_check(a.strict, failed, out.len());
     if a.json {
         let js: Vec<Timed<NamedEpisode>> = out
             .iter()
@@ -148,7 +154,7 @@ pub fn run(a: Args) -> Result<()> {
         for w in &written {
             eprintln!("recorded {}", w.display());
         }
-        return Ok(());
+        return strict;
     }
     println!(
         "scene '{}': {} obstacles + target '{}'",
@@ -192,5 +198,5 @@ pub fn run(a: Args) -> Result<()> {
             m.digest
         );
     }
-    Ok(())
+    strict
 }

@@ -86,7 +86,7 @@ pub enum Error {
         depth: f64,
     },
     /// Two objects' physical discs overlap.
-    #[error("objects '{a}' and '{b}' overlap physically (centre distance {distance:.6} < radii sum {sum:.6})")]
+    #[error("objects '{a}' and '{b}' overlap physically (centre distance {distance} < radii sum {sum}, by more than the contact tolerance {tol} m)", tol = crate::tol::TOUCH)]
     Overlap {
         /// First object id.
         a: String,

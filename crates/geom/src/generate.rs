@@ -268,8 +268,9 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     let mut active: Vec<u32> = vec![0];
     while pos.len() < n {
         if active.is_empty() {
+            let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
             return Err(format!(
-                "table {w} x {d} is full after {} of {} obstacles",
+                "table {w} x {d} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
                 pos.len() - 1,
                 p.obstacles
             ));

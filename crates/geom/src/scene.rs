@@ -454,10 +454,11 @@ fn validate_objects(doc: &SceneDoc) -> Result<usize> {
         finite(|| name("pos[1]"), o.pos[1])?;
         positive(|| name("radius"), o.radius)?;
         let [x, y] = o.pos;
-        if x - o.radius < 0.0
-            || x + o.radius > t.width
-            || y - o.radius < 0.0
-            || y + o.radius > t.depth
+        let slack = crate::tol::TOUCH;
+        if x - o.radius < -slack
+            || x + o.radius > t.width + slack
+            || y - o.radius < -slack
+            || y + o.radius > t.depth + slack
         {
             return Err(Error::OffTable {
                 id: o.id.clone(),
@@ -495,7 +496,7 @@ fn check_overlaps(doc: &SceneDoc) -> Result<()> {
     let mut worst: Option<(usize, usize)> = None;
     grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
         let d = (centres[i] - centres[j]).norm();
-        if d < radii[i] + radii[j] {
+        if d < radii[i] + radii[j] - crate::tol::TOUCH {
             let key = (i.min(j), i.max(j));
             if worst.is_none_or(|w| key < w) {
                 worst = Some(key);
@@ -535,7 +536,7 @@ fn check_home(doc: &SceneDoc, open: [bool; 4]) -> Result<()> {
     }
     for o in &doc.objects {
         let c = Point2::new(o.pos[0], o.pos[1]);
-        if (home - c).norm() < o.radius + g.radius {
+        if (home - c).norm() < o.radius + g.radius - crate::tol::TOUCH {
             return Err(Error::HomeInCollision {
                 x: hx,
                 y: hy,
@@ -581,5 +582,37 @@ mod tests {
         // The target gone, or the wrong number of poses: no scene.
         assert!(s.perceived(&[Some(moved), None, Some(moved)]).is_none());
         assert!(s.perceived(&[None]).is_none());
+    }
+
+    fn two_discs(x2: f64, r2: f64) -> Result<Scene> {
+        Scene::from_json(&format!(
+            r#"{{ "name": "touch", "table": {{ "width": 0.5, "depth": 0.5, "open": ["bottom"] }},
+                 "gripper": {{ "radius": 0.02, "home": [0.25, -0.05] }},
+                 "objects": [ {{ "id": "target", "pos": [0.25, 0.25], "radius": 0.02, "target": true }},
+                              {{ "id": "o2", "pos": [{x2}, 0.25], "radius": {r2} }} ] }}"#
+        ))
+    }
+
+    #[test]
+    fn touching_objects_and_edges_are_valid_and_overlaps_name_distinct_numbers() {
+        // The decimals touch exactly; in f64 the centre distance is 0.03999999999999998.
+        two_discs(0.29, 0.02).expect("touching discs are valid");
+        // Touching the table's right edge: 0.47 + 0.03 is 0.5 in decimals.
+        two_discs(0.47, 0.03).expect("an object touching the right wall is on the table");
+        let edge = Scene::from_json(
+            r#"{ "name": "edge", "table": { "width": 0.3, "depth": 0.5, "open": ["bottom"] },
+                 "gripper": { "radius": 0.02, "home": [0.15, -0.05] },
+                 "objects": [ { "id": "t", "pos": [0.1, 0.25], "radius": 0.02, "target": true },
+                              { "id": "w", "pos": [0.27, 0.47], "radius": 0.03 } ] }"#,
+        );
+        edge.expect("an object touching two walls is on the table");
+        // A real overlap is refused, with numbers that differ in print.
+        let e = two_discs(0.2899999, 0.02).unwrap_err().to_string();
+        assert!(e.contains("overlap physically"), "{e}");
+        let nums: Vec<&str> = e
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+            .filter(|t| t.starts_with("0.0"))
+            .collect();
+        assert!(nums.len() >= 2 && nums[0] != nums[1], "{e}");
     }
 }

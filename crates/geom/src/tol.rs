@@ -3,6 +3,12 @@
 //! Every comparison that is not exact names one of these. Lengths are metres; the relative
 //! ones are multiplied by the scale stated on each.
 
+/// Scene validation's contact tolerance (m): two objects that overlap by at most this touch
+/// (allowed), an object may overhang the table's edge (or press into a wall) by at most
+/// this, and `home` may reach this far into a C-space disc. Decimal inputs that touch
+/// exactly differ in f64 by ~1e-17 m; perception rounds to far more than 1 nm.
+pub const TOUCH: f64 = 1e-9;
+
 /// Below this a path grazes rather than enters a C-space disc: paths that run tangent to a
 /// disc or along its boundary touch it; they enter it only when they come closer than
 /// `radius - INTERIOR_TOL` to its centre.
