@@ -9,6 +9,9 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// The planners `--planner all` runs.
+const PLANNERS: usize = declutter::plan::PlannerKind::ALL.len();
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_declutter"))
 }
@@ -251,7 +254,7 @@ fn plan_json_has_the_documented_keys() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let arr = v.as_array().expect("an array for all");
-    assert_eq!(arr.len(), 2);
+    assert_eq!(arr.len(), PLANNERS);
     let keys = [
         "planner",
         "relocations",
@@ -272,11 +275,14 @@ fn plan_json_has_the_documented_keys() {
         let path = p["path"].as_array().unwrap();
         assert_eq!(path[0], json!([0.5, -0.05]), "path starts at home");
         assert!(p["path_length"].as_f64().unwrap() > 0.0);
-        assert_eq!(
-            p["clearance"],
-            json!(0.003),
-            "Fig. 2 has room for the default"
-        );
+        // The paper's planners keep the default on Fig. 2; the exact planner's minimum set
+        // may leave only a narrower gap (it takes the ladder's largest that fits).
+        let c = p["clearance"].as_f64().unwrap();
+        if ["min-rearrange", "baseline"].contains(&p["planner"].as_str().unwrap()) {
+            assert_eq!(c, 0.003, "Fig. 2 has room for the default");
+        } else {
+            assert!((0.0..=0.003).contains(&c), "{c}");
+        }
         for c in p["predicted_collisions"].as_array().unwrap() {
             assert!(c["id"].is_string(), "{c}");
             let stage = c["stage"].as_str().unwrap();
@@ -430,7 +436,7 @@ fn run_prints_table_two_rows_and_is_deterministic_across_processes() {
         serde_json::from_str(&stdout(&b)).unwrap(),
     );
     let arr = va.as_array().unwrap();
-    assert_eq!(arr.len(), 2);
+    assert_eq!(arr.len(), PLANNERS);
     for (x, y) in arr.iter().zip(vb.as_array().unwrap()) {
         assert_eq!(
             x["metrics"], y["metrics"],
@@ -546,7 +552,7 @@ fn run_motion_modes_and_replanning() {
     let s = stdout(&o);
     assert!(s.contains("B in/out/fetch"), "{s}");
     assert!(
-        s.lines().filter(|l| l.contains(" routed ")).count() == 2,
+        s.lines().filter(|l| l.contains(" routed ")).count() == PLANNERS,
         "{s}"
     );
 }
@@ -568,10 +574,12 @@ fn run_records_mcap_and_replay_summarises_it() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(
-        names,
-        ["gen-s2-n9-baseline.mcap", "gen-s2-n9-min-rearrange.mcap"]
-    );
+    let mut want: Vec<String> = declutter::plan::PlannerKind::ALL
+        .iter()
+        .map(|k| format!("gen-s2-n9-{}.mcap", k.name()))
+        .collect();
+    want.sort();
+    assert_eq!(names, want);
     let f = d.join("gen-s2-n9-baseline.mcap");
     let r = run(&["replay", f.to_str().unwrap()]);
     assert!(r.status.success(), "{}", stderr(&r));
@@ -667,7 +675,7 @@ fn experiment_writes_rows_and_a_summary_and_refuses_bad_arguments() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("paper Table IIb"), "{}", stdout(&o));
     let csv = std::fs::read_to_string(out.join("episodes.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 12);
+    assert_eq!(csv.lines().count(), 1 + 6 * PLANNERS);
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["planners"][0]["episodes"], 6);
@@ -835,7 +843,7 @@ fn sweep_planner_writes_a_csv_and_a_plot() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(d.join("planner-times.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 2 * 2 * 2, "{csv}");
+    assert_eq!(csv.lines().count(), 1 + 2 * 2 * PLANNERS, "{csv}");
     let svg = std::fs::read_to_string(d.join("planner-times.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("paper, Table I"));
     for bad in [

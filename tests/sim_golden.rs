@@ -138,7 +138,7 @@ fn experiment_collision_counts_match_their_golden_table() {
         }));
         let _ = std::fs::remove_dir_all(&dir);
     }
-    assert_eq!(got.len(), 200);
+    assert_eq!(got.len(), 50 * PlannerKind::ALL.len() * 2);
     check_golden(
         "experiment.tsv",
         "seed\tplanner\tmotion\tA\tB\tsuccess",

@@ -20,7 +20,7 @@ fn spec(seeds: std::ops::Range<u64>) -> Spec {
         obstacles: 9,
         seed_start: seeds.start,
         seed_end: seeds.end,
-        planners: PlannerKind::ALL.to_vec(),
+        planners: vec![PlannerKind::MinRearrange, PlannerKind::Baseline],
         config: SimConfig::default(),
         shard: None,
         time_plans: false,

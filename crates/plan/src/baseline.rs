@@ -57,7 +57,7 @@ impl Planner for Baseline {
 }
 
 /// The smallest gap between segment `a → b` and the kept (not `gone`) C-space discs.
-fn segment_clearance(cs: &CSpace, gone: &[bool], a: Point2<f64>, b: Point2<f64>) -> f64 {
+pub(crate) fn segment_clearance(cs: &CSpace, gone: &[bool], a: Point2<f64>, b: Point2<f64>) -> f64 {
     cs.discs()
         .iter()
         .enumerate()

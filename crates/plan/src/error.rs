@@ -5,7 +5,7 @@
 #[non_exhaustive]
 pub enum Error {
     /// The planner name is not known.
-    #[error("unknown planner '{0}' (expected min-rearrange, baseline or all)")]
+    #[error("unknown planner '{0}' (expected min-rearrange, baseline, exact, resilient or all)")]
     UnknownPlanner(String),
     /// No obstacle can be touched from an open side and the target cannot either.
     #[error("no obstacle is reachable from an open side, so nothing can be relocated first")]
@@ -16,6 +16,9 @@ pub enum Error {
     /// The baseline's straight segment from home to the target crosses a wall.
     #[error("the straight segment from home to the target crosses the {0} wall")]
     CrossesWall(String),
+    /// The exact planner examined its limit of removal sets without proving a minimum.
+    #[error("the exact search examined {0} removal sets without finding a minimum one; use another planner for this scene")]
+    SearchLimit(usize),
 }
 
 /// `Result` with this crate's [`Error`].

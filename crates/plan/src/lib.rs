@@ -7,6 +7,10 @@
 //!   adjacency (Delaunay) graph from the target to a reachable obstacle, ties by length.
 //! - [`Baseline`] — the distance-optimal straight line from `home` to the target,
 //!   relocating everything it cuts.
+//! - [`Exact`] — a minimum-cardinality relocation set (Minimum Constraint Removal on
+//!   discs), by a breadth-first search over removal sets with exact reachability.
+//! - [`Resilient`] — Nam et al. 2020: minimum-hop paths in the swept-disc graph of all
+//!   object pairs, relocating the first object and replanning.
 //!
 //! ```
 //! use declutter_geom::Scene;
@@ -27,17 +31,21 @@
 
 mod baseline;
 mod error;
+mod exact;
 mod min_rearrange;
 mod plan;
 mod predict;
+mod resilient;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
+pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS};
 pub use min_rearrange::{min_hop_path, MinRearrange};
 pub use plan::{
     path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, DEFAULT_CLEARANCE,
 };
 pub use predict::{NamedPrediction, PredictedCollision, Stage};
+pub use resilient::{Resilient, SweptRadius};
 
 use declutter_geom::Scene;
 
@@ -62,7 +70,7 @@ pub trait Planner {
 }
 
 /// The planners by name, for command lines and configuration: serialized (and, with the
-/// `clap` feature, parsed by clap) as `min-rearrange`, `baseline`.
+/// `clap` feature, parsed by clap) as `min-rearrange`, `baseline`, `exact`, `resilient`.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
 )]
@@ -73,17 +81,28 @@ pub enum PlannerKind {
     MinRearrange,
     /// [`Baseline`].
     Baseline,
+    /// [`Exact`].
+    Exact,
+    /// [`Resilient`].
+    Resilient,
 }
 
 impl PlannerKind {
     /// Every planner, in the order `--planner all` runs them.
-    pub const ALL: [PlannerKind; 2] = [PlannerKind::MinRearrange, PlannerKind::Baseline];
+    pub const ALL: [PlannerKind; 4] = [
+        PlannerKind::MinRearrange,
+        PlannerKind::Baseline,
+        PlannerKind::Exact,
+        PlannerKind::Resilient,
+    ];
 
     /// The name used on the command line and in files.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::MinRearrange => "min-rearrange",
             PlannerKind::Baseline => "baseline",
+            PlannerKind::Exact => "exact",
+            PlannerKind::Resilient => "resilient",
         }
     }
 }
@@ -101,7 +120,7 @@ impl std::str::FromStr for PlannerKind {
     /// Parse a planner name.
     ///
     /// # Errors
-    /// [`Error::UnknownPlanner`] for anything but `min-rearrange` or `baseline`.
+    /// [`Error::UnknownPlanner`] for a name not in [`PlannerKind::ALL`].
     fn from_str(name: &str) -> Result<PlannerKind> {
         PlannerKind::ALL
             .into_iter()
@@ -119,6 +138,8 @@ impl Planner for PlannerKind {
         match self {
             PlannerKind::MinRearrange => MinRearrange.plan_with(scene, opts),
             PlannerKind::Baseline => Baseline.plan_with(scene, opts),
+            PlannerKind::Exact => Exact.plan_with(scene, opts),
+            PlannerKind::Resilient => Resilient::default().plan_with(scene, opts),
         }
     }
 }

@@ -62,7 +62,9 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
     let doc = parse(&text);
     let svg = doc.root_element();
     assert!(svg.has_tag_name("svg"));
-    // User units are metres: two panels side by side, each wider than the 1 m table.
+    // User units are metres: a panel per planner side by side, each wider than the 1 m table.
+    let k = PlannerKind::ALL.len() as f64;
+    let panels = PlannerKind::ALL.len();
     let vb: Vec<f64> = svg
         .attribute("viewBox")
         .unwrap()
@@ -70,18 +72,18 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert!(
-        vb[2] > 2.0 * scene.width() && vb[2] < 3.0 * scene.width(),
+        vb[2] > k * scene.width() && vb[2] < (k + 1.0) * scene.width(),
         "{vb:?}"
     );
     let n = scene.len();
     // Per panel: a physical and a C-space disc per object, the home disc.
     assert!(
-        count(&doc, "circle") >= 2 * (2 * n + 1),
+        count(&doc, "circle") >= panels * (2 * n + 1),
         "{}",
         count(&doc, "circle")
     );
     // A Voronoi cell per object per panel.
-    assert_eq!(count(&doc, "polygon"), 2 * n);
+    assert_eq!(count(&doc, "polygon"), panels * n);
     let texts: Vec<&str> = doc
         .descendants()
         .filter(|t| t.has_tag_name("text"))

@@ -1,0 +1,203 @@
+//! The exact planner: a minimum-cardinality set of obstacles whose removal lets the gripper
+//! touch the target's C-space disc — Minimum Constraint Removal restricted to discs (Hauser
+//! 2014) — decided with the exact reachability routine.
+//!
+//! **Why a search over removal sets is complete.** Take any path from an open side to the
+//! target disc and order the discs it enters by first entry. Before entering the first, the
+//! path runs in free space, so that disc is reachable with nothing removed; before entering
+//! the `i`-th it runs only through free space and the discs before it, so that disc is
+//! reachable once those are removed. Hence every removal set that frees the target can be
+//! built one *reachable* disc at a time, and a breadth-first search over sets by size —
+//! children of `S` are `S ∪ {d}` for each disc `d` reachable with `S` removed — meets a
+//! minimum set first. Sets are deduplicated; each costs one exact reachability.
+//!
+//! **Which minimum set.** Every minimum set found at the optimal size, up to
+//! [`MAX_CANDIDATES`] in the search's (deterministic) order, is made into a plan: the
+//! router's path from `home` to the target with the set removed (the largest clearance of
+//! the ladder that admits one), the relocations in the order that path first enters them —
+//! which is a valid order by the argument above, since a minimum set is minimal so every
+//! such path crosses each of its discs. The plan whose predicted collisions are fewest wins,
+//! then the shorter path. The search is exponential in the optimum in the worst case
+//! (MCR is NP-hard); the README gives measured times.
+
+use crate::error::{Error, Result};
+use crate::plan::{Plan, PlanOptions};
+use crate::{Planner, PlannerKind};
+use declutter_geom::{
+    clearance_ladder, reachability, route_to_disc_in, CSpace, ObjIdx, Reachability, Route, Scene,
+};
+use nalgebra::Point2;
+use std::collections::BTreeSet;
+
+/// Minimum sets made into plans to choose among (the first found, in search order).
+pub const MAX_CANDIDATES: usize = 16;
+
+/// Removal sets examined before the search gives up (it then reports
+/// [`Error::SearchLimit`] rather than a set it cannot prove minimum).
+pub const MAX_SETS: usize = 2_000_000;
+
+/// The exact minimum-relocation planner.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Exact;
+
+/// A removal set (ascending indices) and the reachability with it removed.
+struct Node {
+    set: Vec<u32>,
+    reach: Reachability,
+}
+
+/// Minimum removal sets of `cs` freeing `target` (up to `limit` of them, all of the same,
+/// minimum size), or an error when none exists or the search is too large.
+///
+/// # Errors
+/// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past
+/// [`MAX_SETS`] sets.
+pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
+    let n = cs.len();
+    let removed_of = |set: &[u32]| {
+        let mut r = vec![false; n];
+        for &i in set {
+            r[i as usize] = true;
+        }
+        r
+    };
+    let root = Node {
+        set: Vec::new(),
+        reach: reachability(cs, &[]),
+    };
+    if root.reach.is_reachable(target) {
+        return Ok(vec![Vec::new()]);
+    }
+    let mut level = vec![root];
+    let mut seen: BTreeSet<Vec<u32>> = BTreeSet::new();
+    while !level.is_empty() {
+        let mut next = Vec::new();
+        let mut found: Vec<Vec<ObjIdx>> = Vec::new();
+        for node in &level {
+            for d in node.reach.reachable() {
+                if d == target || node.set.binary_search(&d.0).is_ok() {
+                    continue;
+                }
+                let mut set = node.set.clone();
+                let at = set.binary_search(&d.0).unwrap_err();
+                set.insert(at, d.0);
+                if !seen.insert(set.clone()) {
+                    continue;
+                }
+                if seen.len() > MAX_SETS {
+                    return Err(Error::SearchLimit(MAX_SETS));
+                }
+                let reach = reachability(cs, &removed_of(&set));
+                if reach.is_reachable(target) {
+                    found.push(set.iter().map(|&i| ObjIdx(i)).collect());
+                    if found.len() >= limit {
+                        return Ok(found);
+                    }
+                } else if found.is_empty() {
+                    next.push(Node { set, reach });
+                }
+            }
+        }
+        if !found.is_empty() {
+            return Ok(found);
+        }
+        level = next;
+    }
+    Err(Error::NoFrontier)
+}
+
+impl Planner for Exact {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Exact
+    }
+
+    /// A minimum set of relocations (see the module doc), ordered along the router's path
+    /// to the target with the set removed; among minimum sets the one with the fewest
+    /// predicted collisions, then the shortest path.
+    ///
+    /// # Errors
+    /// [`Error::NoFrontier`] when no relocation frees the target; [`Error::SearchLimit`] for
+    /// a search too large; [`Error::Unroutable`] if the router finds no path with a minimum
+    /// set removed (which reachability says exists).
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        let cs = CSpace::new(scene);
+        let target = scene.target();
+        let sets = minimum_sets(&cs, target, MAX_CANDIDATES)?;
+        let mut best: Option<Plan> = None;
+        for set in sets {
+            let plan = plan_for(scene, &cs, &set, opts.clearance)?;
+            let better = best.as_ref().is_none_or(|b| {
+                (plan.predicted_collisions.len(), plan.path_length)
+                    < (b.predicted_collisions.len(), b.path_length)
+            });
+            if better {
+                best = Some(plan);
+            }
+        }
+        best.ok_or(Error::NoFrontier)
+    }
+}
+
+/// The plan relocating `set`: the routed path to the target with `set` removed, the set in
+/// the order the path first enters it.
+fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> Result<Plan> {
+    let target = scene.target();
+    let mut removed = vec![false; cs.len()];
+    for o in set {
+        removed[o.index()] = true;
+    }
+    let (route, clearance) = route_with(cs, &removed, scene.home(), target, max_clearance)
+        .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
+    let relocations = entry_order(cs, &route.points, set);
+    Ok(Plan::new(
+        PlannerKind::Exact,
+        scene,
+        relocations,
+        route.points,
+        clearance,
+    ))
+}
+
+/// The router's path from `home` to contact with `goal`, `removed` gone, keeping the
+/// largest clearance of the ladder up to `max` that admits one.
+fn route_with(
+    cs: &CSpace,
+    removed: &[bool],
+    home: Point2<f64>,
+    goal: ObjIdx,
+    max: f64,
+) -> Option<(Route, f64)> {
+    clearance_ladder(max).into_iter().find_map(|c| {
+        let grown = if c > 0.0 {
+            cs.dilated(c, Some(goal))
+        } else {
+            cs.clone()
+        };
+        let reach = reachability(&grown, removed);
+        if !reach.is_reachable(goal) {
+            return None;
+        }
+        route_to_disc_in(&grown, removed, &reach, home, goal).map(|r| (r, c))
+    })
+}
+
+/// `set` in the order `path` first enters each disc (by arc length; discs it never enters,
+/// which a minimum set does not have, last by index).
+fn entry_order(cs: &CSpace, path: &[Point2<f64>], set: &[ObjIdx]) -> Vec<ObjIdx> {
+    let mut first: Vec<(f64, ObjIdx)> = set
+        .iter()
+        .map(|&o| {
+            let d = cs.disc(o);
+            let mut along = 0.0;
+            for w in path.windows(2) {
+                if let Some(t) = d.segment_entry(&w[0], &w[1]) {
+                    return (along + t * (w[1] - w[0]).norm(), o);
+                }
+                along += (w[1] - w[0]).norm();
+            }
+            (f64::INFINITY, o)
+        })
+        .collect();
+    first.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    first.into_iter().map(|(_, o)| o).collect()
+}

@@ -1,0 +1,359 @@
+//! The resilient planner of Nam, Lee, Lee, Cheong, Kim and Song (ICRA 2020, "Fast and
+//! resilient manipulation planning for target retrieval in clutter"), as a peer of
+//! MINREARRANGE.
+//!
+//! Nodes are the objects and the gripper's `home`. An edge joins any two nodes — not only
+//! Voronoi neighbours — when a disc of the [`SweptRadius`] can travel the straight segment
+//! between them with both ends removed and every other object and the walls kept (they
+//! used a VFH+ check; here the swept-disc test is exact: the segment must not enter any
+//! other object's disc grown by that radius, and must stay that far from every wall).
+//!
+//! The default swept disc is the gripper's. A disc as large as the largest object (the
+//! issue's reading, [`SweptRadius::LargestObject`]) passes almost no gap of our dense
+//! scenes: on `scenes/gen-s1-n9.json` the target then has no edge at all and no plan
+//! exists in Nam et al.'s graph (tested), while the gripper's disc gives the target two
+//! neighbours. Where the graph of free edges does not connect `home` to the target at all
+//! (a gripper too large for every gap, as in `scenes/paper-fig2.json`), the planner falls
+//! back to edges through kept objects, each object an edge's sweep cuts costing a hop and
+//! relocated before the edge's end — the baseline's rule applied to each leg. Carrying an
+//! object out is the executor's business (its routed carry-out checks the carried size).
+//! The test covers the part of the segment between the two end objects' footprints: the
+//! space an end object occupied is free once it is removed, and in dense clutter a disc as
+//! large as the largest object centred where a smaller one stood would already overlap
+//! that object's neighbours, so no edge would ever leave it (our reading of the method;
+//! the paper does not say how its check treats the end poses).
+//! The plan takes the minimum-hop path from `home` to the target, ties by Euclidean length,
+//! relocates its first object, and plans again on the state without it, until the path
+//! relocates nothing. A relocated object's place stays a node, a free waypoint (no hop): the
+//! gripper can pass where it stood, so the next path may go through it and each replan's
+//! hop count falls by one.
+//!
+//! Edges are tested lazily inside a lexicographic (hops, length) Dijkstra over the complete
+//! graph, each test a [`DiscIndex`] segment query in time proportional to the segment's
+//! length: `O(N²)` tests per replan in the worst case, none beyond the settled target.
+
+use crate::baseline::segment_clearance;
+use crate::error::{Error, Result};
+use crate::plan::{Plan, PlanOptions};
+use crate::{Planner, PlannerKind};
+use declutter_geom::{CSpace, DiscIndex, ObjIdx, Scene, Side, WALL_THICKNESS};
+use nalgebra::{Point2, Vector2};
+
+/// The resilient planner.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Resilient {
+    /// The disc whose sweep decides an edge.
+    pub swept: SweptRadius,
+}
+
+/// The radius of the disc swept along a candidate edge.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum SweptRadius {
+    /// The gripper's radius (the end effector, as the VFH+ check of Nam et al.).
+    #[default]
+    Gripper,
+    /// The largest object's radius.
+    LargestObject,
+}
+
+/// The swept-disc graph of one state: which objects are gone, and how to test an edge.
+struct SweptGraph<'a> {
+    scene: &'a Scene,
+    /// Objects grown by the swept radius.
+    index: DiscIndex<'a>,
+    /// The swept radius: the largest object's.
+    radius: f64,
+    /// Wall boxes (closed sides): centre and half extents.
+    walls: Vec<(Point2<f64>, Vector2<f64>)>,
+}
+
+/// A node: `home` or an object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Node {
+    Home,
+    Object(ObjIdx),
+}
+
+impl SweptRadius {
+    /// The scene's objects grown by this radius (the swept disc's C-space).
+    fn cspace(self, scene: &Scene) -> CSpace {
+        let radius = match self {
+            SweptRadius::Gripper => scene.gripper_radius(),
+            SweptRadius::LargestObject => scene
+                .indices()
+                .map(|i| scene.object(i).radius)
+                .fold(0.0, f64::max),
+        };
+        CSpace::with_dilation(scene, radius)
+    }
+}
+
+impl<'a> SweptGraph<'a> {
+    /// The graph of `scene` for the disc whose C-space is `swept`.
+    fn new(scene: &'a Scene, swept: &'a CSpace) -> SweptGraph<'a> {
+        let (w, d) = (scene.width(), scene.depth());
+        let i = scene.target();
+        SweptGraph {
+            scene,
+            index: swept.index(),
+            radius: swept.disc(i).r - scene.object(i).radius,
+            walls: Side::ALL
+                .into_iter()
+                .filter(|s| !scene.is_open(*s))
+                .map(|s| s.wall_box(w, d, WALL_THICKNESS))
+                .collect(),
+        }
+    }
+
+    fn position(&self, n: Node) -> Point2<f64> {
+        match n {
+            Node::Home => self.scene.home(),
+            Node::Object(i) => self.scene.centre(i),
+        }
+    }
+
+    /// How far along a segment from node `n` its footprint reaches (0 for `home`).
+    fn footprint(&self, n: Node) -> f64 {
+        match n {
+            Node::Home => 0.0,
+            Node::Object(i) => self.scene.object(i).radius,
+        }
+    }
+
+    /// The kept objects (not `gone`, not an end) the swept disc cuts travelling `a → b`,
+    /// in order along it; `None` when it would cut a wall.
+    fn cuts(&self, a: Node, b: Node, gone: &[bool]) -> Option<Vec<ObjIdx>> {
+        let (pa, pb) = (self.position(a), self.position(b));
+        if self
+            .walls
+            .iter()
+            .any(|&(c, h)| segment_box_distance(pa, pb, c, h) < self.radius)
+        {
+            return None;
+        }
+        let mut skip = gone.to_vec();
+        for n in [a, b] {
+            if let Node::Object(i) = n {
+                skip[i.index()] = true;
+            }
+        }
+        let len = (pb - pa).norm();
+        let (ra, rb) = (self.footprint(a), self.footprint(b));
+        if len <= ra + rb {
+            return Some(Vec::new());
+        }
+        let u = (pb - pa) / len;
+        let (qa, qb) = (pa + u * ra, pb - u * rb);
+        Some(
+            self.index
+                .segment_hits(&qa, &qb, &skip)
+                .into_iter()
+                .map(|(_, i)| i)
+                .collect(),
+        )
+    }
+
+    /// The cheapest path from `home` to the target, as nodes and the objects cut on the way
+    /// to each: cost (hops, length), a hop per kept object entered (none for the places of
+    /// `gone` ones) and, if `through` is set, a hop per kept object an edge's sweep cuts
+    /// (otherwise such edges do not exist). The relocations it implies, in order.
+    fn path(&self, gone: &[bool], through: bool) -> Option<Vec<ObjIdx>> {
+        let n = self.scene.len();
+        let target = self.scene.target().index();
+        // Node k < n is object k; node n is home.
+        let node = |k: usize| {
+            if k == n {
+                Node::Home
+            } else {
+                Node::Object(ObjIdx(k as u32))
+            }
+        };
+        let mut best: Vec<Option<(usize, f64)>> = vec![None; n + 1];
+        let mut prev: Vec<(usize, Vec<ObjIdx>)> = vec![(usize::MAX, Vec::new()); n + 1];
+        let mut done = vec![false; n + 1];
+        best[n] = Some((0, 0.0));
+        loop {
+            let u = (0..=n)
+                .filter(|&k| !done[k] && best[k].is_some())
+                .min_by(|&x, &y| {
+                    let (a, b) = (best[x].unwrap_or_default(), best[y].unwrap_or_default());
+                    a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(x.cmp(&y))
+                })?;
+            done[u] = true;
+            if u == target {
+                break;
+            }
+            let (hops, len) = best[u].unwrap_or_default();
+            let pu = self.position(node(u));
+            for v in (0..n).filter(|&v| !done[v]) {
+                let hop = usize::from(!gone[v]);
+                let step = len + (self.scene.centre(ObjIdx(v as u32)) - pu).norm();
+                let better = |c: (usize, f64)| {
+                    best[v].is_none_or(|b| c.0 < b.0 || (c.0 == b.0 && c.1 < b.1))
+                };
+                if !better((hops + hop, step)) {
+                    continue;
+                }
+                match self.cuts(node(u), node(v), gone) {
+                    Some(cut) if cut.is_empty() || through => {
+                        let cand = (hops + hop + cut.len(), step);
+                        if better(cand) {
+                            best[v] = Some(cand);
+                            prev[v] = (u, cut);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        // Walk back, collecting each node's cuts and the node itself, then reverse.
+        let mut order = Vec::new();
+        let mut k = target;
+        while k != n {
+            let (p, cut) = &prev[k];
+            if k != target && !gone[k] {
+                order.push(ObjIdx(k as u32));
+            }
+            order.extend(cut.iter().rev());
+            k = *p;
+        }
+        order.reverse();
+        Some(order)
+    }
+}
+
+/// The distance between segment `a → b` and the box with centre `c` and half extents `h`
+/// (0 when they meet).
+fn segment_box_distance(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>, h: Vector2<f64>) -> f64 {
+    let inside = |p: Point2<f64>| (p.x - c.x).abs() <= h.x && (p.y - c.y).abs() <= h.y;
+    if inside(a) || inside(b) {
+        return 0.0;
+    }
+    let corners = [
+        Point2::new(c.x - h.x, c.y - h.y),
+        Point2::new(c.x + h.x, c.y - h.y),
+        Point2::new(c.x + h.x, c.y + h.y),
+        Point2::new(c.x - h.x, c.y + h.y),
+    ];
+    (0..4)
+        .map(|k| segment_distance(a, b, corners[k], corners[(k + 1) % 4]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The distance between segments `p → q` and `r → s`.
+fn segment_distance(p: Point2<f64>, q: Point2<f64>, r: Point2<f64>, s: Point2<f64>) -> f64 {
+    let cross = |u: Vector2<f64>, v: Vector2<f64>| u.x * v.y - u.y * v.x;
+    let (d1, d2) = (q - p, s - r);
+    let o1 = cross(d1, r - p).signum() * cross(d1, s - p).signum();
+    let o2 = cross(d2, p - r).signum() * cross(d2, q - r).signum();
+    if o1 < 0.0 && o2 < 0.0 {
+        return 0.0;
+    }
+    let to_segment = |x: Point2<f64>, a: Point2<f64>, b: Point2<f64>| {
+        let ab = b - a;
+        let t = if ab.norm_squared() > 0.0 {
+            ((x - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a + ab * t - x).norm()
+    };
+    [
+        to_segment(p, r, s),
+        to_segment(q, r, s),
+        to_segment(r, p, q),
+        to_segment(s, p, q),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+}
+
+impl Planner for Resilient {
+    fn kind(&self) -> PlannerKind {
+        PlannerKind::Resilient
+    }
+
+    /// Relocations are the first objects of the successive minimum-hop paths (see the
+    /// module doc), in order. The path visits `home`, the relocated centroids in order and
+    /// the target's centroid (straight legs, as in the paper's experiment); its clearance is
+    /// the one the first leg keeps from the kept objects, capped at the option's.
+    ///
+    /// # Errors
+    /// [`Error::Unroutable`] when no swept-disc path from `home` reaches the target even
+    /// as objects are relocated (walls in the way).
+    fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        let swept = self.swept.cspace(scene);
+        let graph = SweptGraph::new(scene, &swept);
+        let target = scene.target();
+        let mut gone = vec![false; scene.len()];
+        let mut relocations = Vec::new();
+        // Nam et al.'s graph (free edges only) while it connects; where it does not (a
+        // disc that fits no gap), edges through kept objects, each cut object a hop.
+        let through = graph.path(&gone, false).is_none();
+        loop {
+            let order = graph
+                .path(&gone, through)
+                .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
+            match order.first() {
+                Some(&i) => {
+                    relocations.push(i);
+                    gone[i.index()] = true;
+                }
+                None => break,
+            }
+        }
+        let mut path = vec![scene.home()];
+        path.extend(relocations.iter().map(|&o| scene.centre(o)));
+        path.push(scene.centre(target));
+        let cs = CSpace::new(scene);
+        let mut kept_gone = gone.clone();
+        kept_gone[target.index()] = true;
+        let clearance = segment_clearance(&cs, &kept_gone, path[0], path[1]).min(opts.clearance);
+        Ok(Plan::new(self.kind(), scene, relocations, path, clearance))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_and_box_distances() {
+        let p = |x, y| Point2::new(x, y);
+        assert_eq!(
+            segment_distance(p(0., 0.), p(2., 0.), p(1., -1.), p(1., 1.)),
+            0.0
+        );
+        assert!(
+            (segment_distance(p(0., 0.), p(2., 0.), p(3., 1.), p(3., 2.)) - 2f64.sqrt()).abs()
+                < 1e-12
+        );
+        let (c, h) = (p(0.0, 0.0), Vector2::new(1.0, 1.0));
+        assert_eq!(segment_box_distance(p(-3., 0.), p(3., 0.), c, h), 0.0);
+        assert!((segment_box_distance(p(-3., 2.), p(3., 2.), c, h) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_largest_object_disc_finds_no_way_through_dense_clutter() {
+        let s = Scene::from_path(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/gen-s1-n9.json"
+        ))
+        .unwrap();
+        let gone = vec![false; s.len()];
+        let wide = SweptRadius::LargestObject.cspace(&s);
+        assert_eq!(SweptGraph::new(&s, &wide).path(&gone, false), None);
+        // Through kept objects it still plans (the fallback).
+        let planned = Resilient {
+            swept: SweptRadius::LargestObject,
+        }
+        .plan(&s)
+        .unwrap();
+        assert!(planned.check(&s).feasible());
+        let narrow = SweptRadius::Gripper.cspace(&s);
+        assert!(SweptGraph::new(&s, &narrow).path(&gone, false).is_some());
+        let plan = Resilient::default().plan(&s).unwrap();
+        assert!(!plan.relocations.is_empty());
+        assert!(plan.check(&s).feasible());
+    }
+}
