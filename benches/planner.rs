@@ -6,7 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use declutter::geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, Scene};
-use declutter::plan::{min_hop_path, Baseline, MinRearrange, Planner};
+use declutter::plan::{min_hop_path, Baseline, Exact, MinRearrange, Planner, Resilient};
 use nalgebra::Point2;
 use std::hint::black_box;
 use std::time::Duration;
@@ -78,5 +78,34 @@ fn large(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, table_one, large);
+/// The exact and resilient planners: the paper-preset N = 9 scenes (seeds 0..4) and the
+/// benches' dense N = 30 and N = 100 scenes.
+fn peers(c: &mut Criterion) {
+    let mut g = c.benchmark_group("peers");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(300));
+    let mut cases: Vec<(String, Scene)> = (0..4u64)
+        .map(|seed| {
+            let p = GenParams::paper(seed, 9);
+            (
+                format!("paper9-s{seed}"),
+                Scene::new(generate(&p).expect("generator")).expect("valid"),
+            )
+        })
+        .collect();
+    cases.push(("dense30".into(), scene(30)));
+    cases.push(("dense100".into(), scene(100)));
+    for (name, s) in &cases {
+        g.bench_with_input(BenchmarkId::new("exact_plan", name), s, |b, s| {
+            b.iter(|| Exact.plan(black_box(s)).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("resilient_plan", name), s, |b, s| {
+            b.iter(|| Resilient::default().plan(black_box(s)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, table_one, large, peers);
 criterion_main!(benches);

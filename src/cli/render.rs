@@ -29,13 +29,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let plans = kinds.iter().map(|&k| plan(k)).collect::<Result<Vec<_>>>()?;
     let baseline = plan(PlannerKind::Baseline)?;
-    let panels: Vec<Panel<'_>> = plans
-        .iter()
-        .map(|p| Panel {
-            plan: p,
-            baseline: Some(&baseline),
-        })
-        .collect();
+    let panels = Panel::each(&plans, &baseline);
     let text = to_text(&scene_figure(&scene, &panels));
     write_atomic(&a.out, text.as_bytes())?;
     println!(

@@ -31,6 +31,17 @@ pub const DEFAULT_SIZES: [usize; 13] = [
     10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 1_000, 10_000, 100_000,
 ];
 
+/// The largest N a planner is timed at by default: the exact search grows exponentially
+/// with the optimum (seconds at N = 100 dense), the resilient planner quadratically per
+/// replan; the others run to 10⁵.
+pub fn size_limit(k: PlannerKind) -> usize {
+    match k {
+        PlannerKind::Exact => 100,
+        PlannerKind::Resilient => 1_000,
+        PlannerKind::MinRearrange | PlannerKind::Baseline => usize::MAX,
+    }
+}
+
 /// One planner at one size: the plan times of its repetitions, seconds, in seed order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Timing {
@@ -58,8 +69,9 @@ impl Timing {
 }
 
 /// Time every planner of `planners` on `reps` scenes ([`GenParams::ring_scaled`], seeds
-/// `0..reps`) of each size in `sizes`, calling `progress` after each size. Each planner
-/// plans every scene once untimed first (warming caches and the allocator), then timed.
+/// `0..reps`) of each size in `sizes` up to its [`size_limit`], calling `progress` after
+/// each size. Each planner plans every scene once untimed first (warming caches and the
+/// allocator), then timed.
 ///
 /// # Errors
 /// [`Error::Spec`] for no sizes, a zero size or no repetitions; [`Error::Episode`] if a scene
@@ -82,6 +94,7 @@ pub fn time_planners(
     for &n in sizes {
         let mut rows: Vec<Timing> = planners
             .iter()
+            .filter(|&&k| n <= size_limit(k))
             .map(|&planner| Timing {
                 planner,
                 n,
@@ -152,6 +165,9 @@ mod tests {
     fn every_planner_is_timed_on_every_size_and_bad_sizes_are_refused() {
         let t = time_planners(&[10, 30], 3, &PlannerKind::ALL, &|_| {}).unwrap();
         assert_eq!(t.len(), 2 * PlannerKind::ALL.len());
+        let big = time_planners(&[200], 1, &PlannerKind::ALL, &|_| {}).unwrap();
+        assert!(big.iter().all(|t| t.planner != PlannerKind::Exact));
+        assert_eq!(big.len(), PlannerKind::ALL.len() - 1);
         assert!(t
             .iter()
             .all(|r| r.seconds.len() == 3 && r.seconds.iter().all(|s| *s > 0.0)));

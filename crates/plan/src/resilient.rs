@@ -120,14 +120,21 @@ impl<'a> SweptGraph<'a> {
         }
     }
 
-    /// The kept objects (not `gone`, not an end) the swept disc cuts travelling `a → b`,
-    /// in order along it; `None` when it would cut a wall.
+    /// The kept objects (not `gone`, not an end) the swept disc cuts travelling `a → b`
+    /// between the ends' footprints, in order along it; `None` when it would cut a wall.
     fn cuts(&self, a: Node, b: Node, gone: &[bool]) -> Option<Vec<ObjIdx>> {
         let (pa, pb) = (self.position(a), self.position(b));
+        let len = (pb - pa).norm();
+        let (ra, rb) = (self.footprint(a), self.footprint(b));
+        if len <= ra + rb {
+            return Some(Vec::new());
+        }
+        let u = (pb - pa) / len;
+        let (qa, qb) = (pa + u * ra, pb - u * rb);
         if self
             .walls
             .iter()
-            .any(|&(c, h)| segment_box_distance(pa, pb, c, h) < self.radius)
+            .any(|&(c, h)| segment_box_distance(qa, qb, c, h) < self.radius)
         {
             return None;
         }
@@ -137,13 +144,6 @@ impl<'a> SweptGraph<'a> {
                 skip[i.index()] = true;
             }
         }
-        let len = (pb - pa).norm();
-        let (ra, rb) = (self.footprint(a), self.footprint(b));
-        if len <= ra + rb {
-            return Some(Vec::new());
-        }
-        let u = (pb - pa) / len;
-        let (qa, qb) = (pa + u * ra, pb - u * rb);
         Some(
             self.index
                 .segment_hits(&qa, &qb, &skip)

@@ -119,29 +119,47 @@ pub fn planner_time_plot(timings: &[Timing]) -> Document {
     let mut entries: Vec<(String, &str, bool)> = Vec::new();
     for k in planners {
         let c = planner_colour(k);
-        let mine: Vec<_> = stats.iter().filter(|s| s.0 == k).collect();
-        let pts: Vec<String> = mine
-            .iter()
-            .map(|s| format!("{},{}", r(x.map(s.1 as f64)), r(y.map(s.2 .0))))
-            .collect();
-        let mut g = Group::new().add(
-            Polyline::new()
-                .set("points", pts.join(" "))
-                .set("fill", "none")
-                .set("stroke", c)
-                .set("stroke-width", 2),
-        );
-        for s in mine {
-            let (px, (med, lo, hi)) = (x.map(s.1 as f64), s.2);
-            g = g
-                .add(vline(px, y.map(lo), y.map(hi), c))
-                .add(hline(px, y.map(lo), c))
-                .add(hline(px, y.map(hi), c))
-                .add(dot(px, y.map(med), c));
-        }
-        doc = doc.add(g);
+        let mine: Vec<_> = stats.iter().filter(|s| s.0 == k).copied().collect();
+        doc = doc.add(planner_series(&mine, &x, &y, c));
         entries.push((format!("declutter {}", k.name()), c, false));
     }
+    let g = paper_series(&x, &y);
+    entries.push(("paper, Table I (MATLAB, mean)".into(), colour::PAPER, true));
+    doc.add(g)
+        .add(series_legend(LEFT + 12.0, TOP + 18.0, &entries))
+}
+
+/// One planner's medians joined by a line, with min–max whiskers.
+fn planner_series(
+    mine: &[(PlannerKind, usize, (f64, f64, f64))],
+    x: &Axis,
+    y: &Axis,
+    c: &str,
+) -> Group {
+    let pts: Vec<String> = mine
+        .iter()
+        .map(|s| format!("{},{}", r(x.map(s.1 as f64)), r(y.map(s.2 .0))))
+        .collect();
+    let mut g = Group::new().add(
+        Polyline::new()
+            .set("points", pts.join(" "))
+            .set("fill", "none")
+            .set("stroke", c)
+            .set("stroke-width", 2),
+    );
+    for s in mine {
+        let (px, (med, lo, hi)) = (x.map(s.1 as f64), s.2);
+        g = g
+            .add(vline(px, y.map(lo), y.map(hi), c))
+            .add(hline(px, y.map(lo), c))
+            .add(hline(px, y.map(hi), c))
+            .add(dot(px, y.map(med), c));
+    }
+    g
+}
+
+/// The paper's Table I: squares joined by a dashed line.
+fn paper_series(x: &Axis, y: &Axis) -> Group {
     let paper: Vec<String> = PAPER_TABLE_I
         .iter()
         .map(|(n, t)| format!("{},{}", r(x.map(*n as f64)), r(y.map(*t))))
@@ -165,9 +183,7 @@ pub fn planner_time_plot(timings: &[Timing]) -> Document {
                 .set("fill", colour::PAPER),
         );
     }
-    entries.push(("paper, Table I (MATLAB, mean)".into(), colour::PAPER, true));
-    doc.add(g)
-        .add(series_legend(LEFT + 12.0, TOP + 18.0, &entries))
+    g
 }
 
 fn vline(x: f64, y1: f64, y2: f64, c: &str) -> Line {

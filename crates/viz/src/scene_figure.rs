@@ -27,6 +27,19 @@ pub struct Panel<'a> {
     pub baseline: Option<&'a Plan>,
 }
 
+impl<'a> Panel<'a> {
+    /// A panel per plan of `plans`, each with `baseline` beside.
+    pub fn each(plans: &'a [Plan], baseline: &'a Plan) -> Vec<Panel<'a>> {
+        plans
+            .iter()
+            .map(|plan| Panel {
+                plan,
+                baseline: Some(baseline),
+            })
+            .collect()
+    }
+}
+
 /// The scene's extent drawn in a panel: the table, its walls and `home`, with a margin.
 struct Extent {
     x0: f64,

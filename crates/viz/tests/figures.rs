@@ -31,13 +31,7 @@ fn fig2() -> (Scene, String) {
         .map(|k| k.plan(&scene).unwrap())
         .collect();
     let baseline = PlannerKind::Baseline.plan(&scene).unwrap();
-    let panels: Vec<Panel<'_>> = plans
-        .iter()
-        .map(|p| Panel {
-            plan: p,
-            baseline: Some(&baseline),
-        })
-        .collect();
+    let panels = Panel::each(&plans, &baseline);
     let text = to_text(&scene_figure(&scene, &panels));
     (scene, text)
 }
