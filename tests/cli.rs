@@ -936,3 +936,39 @@ fn gen_table_auto_grows_the_ring_table_and_full_tables_say_so() {
     let doc: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(doc["table"]["width"].as_f64().unwrap() > 1.0);
 }
+
+#[test]
+fn a_planner_that_cannot_plan_does_not_stop_the_others() {
+    let d = tmpdir("too-large");
+    let s = d.join("big.json");
+    let o = run(&[
+        "gen",
+        "--preset",
+        "ring",
+        "--table",
+        "auto",
+        "--seed",
+        "2",
+        "--obstacles",
+        "2000",
+        "--out",
+        s.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["plan", s.to_str().unwrap(), "--planner", "all"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let out = stdout(&o);
+    for k in ["min-rearrange", "baseline"] {
+        assert!(
+            out.lines()
+                .any(|l| l.starts_with(k) && l.contains("relocate")),
+            "{out}"
+        );
+    }
+    let err = stderr(&o);
+    assert!(
+        err.contains("exact          no plan: ") && err.contains("past its budget"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -109,7 +109,7 @@ fn exit_code(e: &anyhow::Error) -> u8 {
 
 /// The error and its causes on one line, each cause once: errors that already print their
 /// source (`cannot read FILE: CAUSE`) are not followed by the cause again.
-fn one_line(e: &anyhow::Error) -> String {
+pub(crate) fn one_line(e: &anyhow::Error) -> String {
     let mut s = String::new();
     for cause in e.chain() {
         let c = cause.to_string();

@@ -79,6 +79,20 @@ impl Target {
         }
     }
 
+    /// Plan `scene` with every planner of `kinds`, each result kept: one planner's failure
+    /// (a scene too large for the exact search, say) does not stop the others.
+    pub fn plan_each(
+        &self,
+        kinds: &[PlannerKind],
+        scene: &Scene,
+        opts: &PlanOptions,
+    ) -> Vec<(PlannerKind, Result<(Plan, u64)>)> {
+        kinds
+            .iter()
+            .map(|&k| (k, self.plan_timed(k, scene, opts)))
+            .collect()
+    }
+
     /// Plan `scene` with `k`, returning the plan and the wall-clock planning time in µs.
     pub fn plan_timed(
         &self,
@@ -106,10 +120,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
-    let mut results = Vec::new();
-    for k in kinds {
-        results.push(a.target.plan_timed(k, &scene, &opts)?);
-    }
+    let (results, failed) = split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
     if a.json {
         let js: Vec<Timed<NamedPlan>> = results
             .iter()
@@ -118,7 +129,8 @@ pub fn run(a: Args) -> Result<()> {
                 plan_time_us: *us,
             })
             .collect();
-        return print_json(&js, a.target.all());
+        print_json(&js, a.target.all())?;
+        return failed.map_or(Ok(()), Err);
     }
     println!(
         "scene '{}': {} obstacles + target '{}', table {} x {} m",
@@ -161,5 +173,34 @@ pub fn run(a: Args) -> Result<()> {
             us
         );
     }
-    Ok(())
+    failed.map_or(Ok(()), Err)
+}
+
+/// The plans that were made (with their planning time, µs) and the first planner's failure.
+pub type Planned = (Vec<(Plan, u64)>, Option<anyhow::Error>);
+
+/// The planners that planned, and the first failure (each failure is also printed on
+/// standard error, one line per planner). With one planner, its failure is the error.
+///
+/// # Errors
+/// When every planner failed: the first failure.
+pub fn split_failures(results: Vec<(PlannerKind, Result<(Plan, u64)>)>) -> Result<Planned> {
+    let mut ok = Vec::new();
+    let mut first: Option<anyhow::Error> = None;
+    let several = results.len() > 1;
+    for (k, r) in results {
+        match r {
+            Ok(p) => ok.push(p),
+            Err(e) => {
+                if several {
+                    eprintln!("{:<14} no plan: {}", k.name(), super::one_line(&e));
+                }
+                first.get_or_insert(e);
+            }
+        }
+    }
+    match first {
+        Some(e) if ok.is_empty() => Err(e),
+        f => Ok((ok, f)),
+    }
 }

@@ -119,8 +119,10 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut out = Vec::new();
     let mut written = Vec::new();
-    for k in kinds {
-        let (plan, us) = a.target.plan_timed(k, &scene, &opts)?;
+    let (plans, plan_failure) =
+        super::plan::split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
+    for (plan, us) in plans {
+        let k = plan.planner;
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {
@@ -141,7 +143,11 @@ pub fn run(a: Args) -> Result<()> {
         out.push((ep, us));
     }
     let failed = out.iter().filter(|(e, _)| !e.metrics.success).count();
-    let strict = super::strict_check(a.strict, failed, out.len());
+    // A planner that could not plan is a failure (exit 1) after the others are shown.
+    let strict = match plan_failure {
+        Some(e) => Err(e),
+        None => super::strict_check(a.strict, failed, out.len()),
+    };
     if a.json {
         let js: Vec<Timed<NamedEpisode>> = out
             .iter()

@@ -37,7 +37,7 @@ pub const DEFAULT_SIZES: [usize; 13] = [
 pub fn size_limit(k: PlannerKind) -> usize {
     match k {
         PlannerKind::Exact => 100,
-        PlannerKind::Resilient => 1_000,
+        PlannerKind::Resilient => 300,
         PlannerKind::MinRearrange | PlannerKind::Baseline => usize::MAX,
     }
 }

@@ -16,9 +16,14 @@ pub enum Error {
     /// The baseline's straight segment from home to the target crosses a wall.
     #[error("the straight segment from home to the target crosses the {0} wall")]
     CrossesWall(String),
-    /// The exact planner examined its limit of removal sets without proving a minimum.
-    #[error("the exact search examined {0} removal sets without finding a minimum one; use another planner for this scene")]
-    SearchLimit(usize),
+    /// A planner's search exceeded its budget (the scene is too large for it).
+    #[error("gave up after {steps} search steps, past its budget for a scene of this size; use min-rearrange or baseline here")]
+    SearchLimit {
+        /// The planner.
+        planner: &'static str,
+        /// Steps taken (removal sets for exact, edge relaxations for resilient).
+        steps: usize,
+    },
 }
 
 /// `Result` with this crate's [`Error`].

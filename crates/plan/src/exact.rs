@@ -11,14 +11,16 @@
 //! children of `S` are `S ∪ {d}` for each disc `d` reachable with `S` removed — meets a
 //! minimum set first. Sets are deduplicated; each costs one exact reachability.
 //!
-//! **Which minimum set.** Every minimum set found at the optimal size, up to
-//! [`MAX_CANDIDATES`] in the search's (deterministic) order, is made into a plan: the
+//! **Which minimum set.** The minimum sets found at the optimal size — up to
+//! [`MAX_CANDIDATES`], among the first [`MORE_CANDIDATE_SETS`] sets examined after the
+//! first one, in the search's (deterministic) order — are made into plans: the
 //! router's path from `home` to the target with the set removed (the largest clearance of
 //! the ladder that admits one), the relocations in the order that path first enters them —
 //! which is a valid order by the argument above, since a minimum set is minimal so every
 //! such path crosses each of its discs. The plan whose predicted collisions are fewest wins,
 //! then the shorter path. The search is exponential in the optimum in the worst case
-//! (MCR is NP-hard); the README gives measured times.
+//! (MCR is NP-hard): it gives up past a budget ([`MAX_SETS`]); the README gives measured
+//! times.
 
 use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
@@ -32,8 +34,16 @@ use std::collections::BTreeSet;
 /// Minimum sets made into plans to choose among (the first found, in search order).
 pub const MAX_CANDIDATES: usize = 16;
 
-/// Removal sets examined before the search gives up (it then reports
-/// [`Error::SearchLimit`] rather than a set it cannot prove minimum).
+/// Sets examined after the first minimum one is found, looking for more to choose among:
+/// the count is exact either way; this bounds the search for alternatives (without it,
+/// proving there are no more costs the whole optimal level — 1.2 s instead of 0.1 s on the
+/// dense N = 100 scene).
+pub const MORE_CANDIDATE_SETS: usize = 256;
+
+/// The search's budget: removal sets examined times discs in the scene (each set costs one
+/// exact reachability, linear-ish in the discs). Past it the search gives up with
+/// [`Error::SearchLimit`] rather than return a set it cannot prove minimum: 2·10⁴ sets (about
+/// 2 s) at N = 100, 200 at N = 10⁴, so a huge scene fails in seconds instead of hanging.
 pub const MAX_SETS: usize = 2_000_000;
 
 /// The exact minimum-relocation planner.
@@ -47,11 +57,12 @@ struct Node {
 }
 
 /// Minimum removal sets of `cs` freeing `target` (up to `limit` of them, all of the same,
-/// minimum size), or an error when none exists or the search is too large.
+/// minimum size, found among the first [`MORE_CANDIDATE_SETS`] sets examined after the
+/// first), or an error when none exists or the search is too large.
 ///
 /// # Errors
-/// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past
-/// [`MAX_SETS`] sets.
+/// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past the
+/// [`MAX_SETS`] budget (sets × discs).
 pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
     let n = cs.len();
     let removed_of = |set: &[u32]| {
@@ -73,6 +84,7 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
     while !level.is_empty() {
         let mut next = Vec::new();
         let mut found: Vec<Vec<ObjIdx>> = Vec::new();
+        let mut after_first = 0usize;
         for node in &level {
             for d in node.reach.reachable() {
                 if d == target || node.set.binary_search(&d.0).is_ok() {
@@ -84,8 +96,17 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
                 if !seen.insert(set.clone()) {
                     continue;
                 }
-                if seen.len() > MAX_SETS {
-                    return Err(Error::SearchLimit(MAX_SETS));
+                if seen.len().saturating_mul(n.max(1)) > MAX_SETS {
+                    return Err(Error::SearchLimit {
+                        planner: "exact",
+                        steps: seen.len(),
+                    });
+                }
+                if !found.is_empty() {
+                    after_first += 1;
+                    if after_first > MORE_CANDIDATE_SETS {
+                        return Ok(found);
+                    }
                 }
                 let reach = reachability(cs, &removed_of(&set));
                 if reach.is_reachable(target) {

@@ -39,13 +39,13 @@ mod resilient;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
-pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS};
+pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS, MORE_CANDIDATE_SETS};
 pub use min_rearrange::{min_hop_path, MinRearrange};
 pub use plan::{
     path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, DEFAULT_CLEARANCE,
 };
 pub use predict::{NamedPrediction, PredictedCollision, Stage};
-pub use resilient::{Resilient, SweptRadius};
+pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};
 
 use declutter_geom::Scene;
 

@@ -65,7 +65,18 @@ struct SweptGraph<'a> {
     radius: f64,
     /// Wall boxes (closed sides): centre and half extents.
     walls: Vec<(Point2<f64>, Vector2<f64>)>,
+    /// Edge relaxations so far, against [`MAX_RELAXATIONS`].
+    work: std::cell::Cell<usize>,
 }
+
+/// The planner's work budget over all its replans: a unit per node scanned or relaxed, and
+/// [`SWEEP_COST`] plus the segment's length in swept radii per swept-disc test (a grid walk
+/// along it). About N = 300 dense fits (1 s); N = 10³ does not. A huge scene fails in seconds with
+/// [`Error::SearchLimit`] instead of running for hours.
+pub const MAX_RELAXATIONS: usize = 30_000_000;
+
+/// Work units charged for one swept-disc test (a grid walk along the segment).
+pub const SWEEP_COST: usize = 20;
 
 /// A node: `home` or an object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,7 +113,24 @@ impl<'a> SweptGraph<'a> {
                 .filter(|s| !scene.is_open(*s))
                 .map(|s| s.wall_box(w, d, WALL_THICKNESS))
                 .collect(),
+            work: std::cell::Cell::new(0),
         }
+    }
+
+    /// Add `units` to the work done.
+    ///
+    /// # Errors
+    /// [`Error::SearchLimit`] past [`MAX_RELAXATIONS`].
+    fn charge(&self, units: usize) -> Result<()> {
+        let w = self.work.get() + units;
+        self.work.set(w);
+        if w > MAX_RELAXATIONS {
+            return Err(Error::SearchLimit {
+                planner: "resilient",
+                steps: w,
+            });
+        }
+        Ok(())
     }
 
     fn position(&self, n: Node) -> Point2<f64> {
@@ -157,7 +185,10 @@ impl<'a> SweptGraph<'a> {
     /// to each: cost (hops, length), a hop per kept object entered (none for the places of
     /// `gone` ones) and, if `through` is set, a hop per kept object an edge's sweep cuts
     /// (otherwise such edges do not exist). The relocations it implies, in order.
-    fn path(&self, gone: &[bool], through: bool) -> Option<Vec<ObjIdx>> {
+    ///
+    /// # Errors
+    /// [`Error::SearchLimit`] past [`MAX_RELAXATIONS`].
+    fn path(&self, gone: &[bool], through: bool) -> Result<Option<Vec<ObjIdx>>> {
         let n = self.scene.len();
         let target = self.scene.target().index();
         // Node k < n is object k; node n is home.
@@ -173,12 +204,16 @@ impl<'a> SweptGraph<'a> {
         let mut done = vec![false; n + 1];
         best[n] = Some((0, 0.0));
         loop {
-            let u = (0..=n)
+            let Some(u) = (0..=n)
                 .filter(|&k| !done[k] && best[k].is_some())
                 .min_by(|&x, &y| {
                     let (a, b) = (best[x].unwrap_or_default(), best[y].unwrap_or_default());
                     a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(x.cmp(&y))
-                })?;
+                })
+            else {
+                return Ok(None);
+            };
+            self.charge(n + 1)?;
             done[u] = true;
             if u == target {
                 break;
@@ -194,6 +229,8 @@ impl<'a> SweptGraph<'a> {
                 if !better((hops + hop, step)) {
                     continue;
                 }
+                let reach = (self.scene.centre(ObjIdx(v as u32)) - pu).norm() / self.radius;
+                self.charge(SWEEP_COST + reach as usize)?;
                 match self.cuts(node(u), node(v), gone) {
                     Some(cut) if cut.is_empty() || through => {
                         let cand = (hops + hop + cut.len(), step);
@@ -218,7 +255,7 @@ impl<'a> SweptGraph<'a> {
             k = *p;
         }
         order.reverse();
-        Some(order)
+        Ok(Some(order))
     }
 }
 
@@ -289,10 +326,10 @@ impl Planner for Resilient {
         let mut relocations = Vec::new();
         // Nam et al.'s graph (free edges only) while it connects; where it does not (a
         // disc that fits no gap), edges through kept objects, each cut object a hop.
-        let through = graph.path(&gone, false).is_none();
+        let through = graph.path(&gone, false)?.is_none();
         loop {
             let order = graph
-                .path(&gone, through)
+                .path(&gone, through)?
                 .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
             match order.first() {
                 Some(&i) => {
@@ -342,7 +379,7 @@ mod tests {
         .unwrap();
         let gone = vec![false; s.len()];
         let wide = SweptRadius::LargestObject.cspace(&s);
-        assert_eq!(SweptGraph::new(&s, &wide).path(&gone, false), None);
+        assert_eq!(SweptGraph::new(&s, &wide).path(&gone, false).unwrap(), None);
         // Through kept objects it still plans (the fallback).
         let planned = Resilient {
             swept: SweptRadius::LargestObject,
@@ -351,7 +388,10 @@ mod tests {
         .unwrap();
         assert!(planned.check(&s).feasible());
         let narrow = SweptRadius::Gripper.cspace(&s);
-        assert!(SweptGraph::new(&s, &narrow).path(&gone, false).is_some());
+        assert!(SweptGraph::new(&s, &narrow)
+            .path(&gone, false)
+            .unwrap()
+            .is_some());
         let plan = Resilient::default().plan(&s).unwrap();
         assert!(!plan.relocations.is_empty());
         assert!(plan.check(&s).feasible());

@@ -77,7 +77,8 @@ impl fmt::Display for Failure {
                     // The release dwell is reported as part of carrying the object.
                     Phase::CarryOut | Phase::Release => write!(f, "while carrying '{id}'"),
                     Phase::ReturnHome => write!(f, "returning home"),
-                }
+                }?;
+                write!(f, " (raise `time_limit` with --config)")
             }
             Failure::NotOnTable { id } => write!(f, "object '{id}' is no longer on the table"),
             Failure::FellOff { id, phase } => {
@@ -115,7 +116,7 @@ mod tests {
                     phase: Phase::Approach,
                     id: Some(id()),
                 },
-                "time limit of 900 s reached while approaching 'o1'",
+                "time limit of 900 s reached while approaching 'o1' (raise `time_limit` with --config)",
             ),
             (
                 Failure::TimeLimit {
@@ -123,7 +124,7 @@ mod tests {
                     phase: Phase::Release,
                     id: Some(id()),
                 },
-                "time limit of 900 s reached while carrying 'o1'",
+                "time limit of 900 s reached while carrying 'o1' (raise `time_limit` with --config)",
             ),
             (
                 Failure::TimeLimit {
@@ -131,7 +132,7 @@ mod tests {
                     phase: Phase::ReturnHome,
                     id: None,
                 },
-                "time limit of 12.5 s reached returning home",
+                "time limit of 12.5 s reached returning home (raise `time_limit` with --config)",
             ),
             (
                 Failure::NotOnTable { id: id() },
