@@ -12,8 +12,8 @@
 //! minimum set first. Sets are deduplicated; each costs one exact reachability.
 //!
 //! **Which minimum set.** The minimum sets found at the optimal size — up to
-//! [`MAX_CANDIDATES`], among the first [`MORE_CANDIDATE_SETS`] sets examined after the
-//! first one, in the search's (deterministic) order — are made into plans: the
+//! [`MAX_CANDIDATES`], found within the [`MORE_CANDIDATE_SETS`] budget after the first
+//! one, in the search's (deterministic) order — are made into plans: the
 //! router's path from `home` to the target with the set removed (the largest clearance of
 //! the ladder that admits one), the relocations in the order that path first enters them —
 //! which is a valid order by the argument above, since a minimum set is minimal so every
@@ -34,11 +34,11 @@ use std::collections::BTreeSet;
 /// Minimum sets made into plans to choose among (the first found, in search order).
 pub const MAX_CANDIDATES: usize = 16;
 
-/// Sets examined after the first minimum one is found, looking for more to choose among:
-/// the count is exact either way; this bounds the search for alternatives (without it,
-/// proving there are no more costs the whole optimal level — 1.2 s instead of 0.1 s on the
-/// dense N = 100 scene).
-pub const MORE_CANDIDATE_SETS: usize = 256;
+/// Budget (sets × discs) for the sets examined after the first minimum one is found,
+/// looking for more to choose among: the count is exact either way; this bounds the search
+/// for alternatives (proving there are no more costs the whole optimal level — 1.2 s instead
+/// of 0.15 s on the dense N = 100 scene). 500 sets at N = 100, 1,666 at N = 30.
+pub const MORE_CANDIDATE_SETS: usize = 50_000;
 
 /// The search's budget: removal sets examined times discs in the scene (each set costs one
 /// exact reachability, linear-ish in the discs). Past it the search gives up with
@@ -57,8 +57,8 @@ struct Node {
 }
 
 /// Minimum removal sets of `cs` freeing `target` (up to `limit` of them, all of the same,
-/// minimum size, found among the first [`MORE_CANDIDATE_SETS`] sets examined after the
-/// first), or an error when none exists or the search is too large.
+/// minimum size, found within the [`MORE_CANDIDATE_SETS`] budget after the first), or an
+/// error when none exists or the search is too large.
 ///
 /// # Errors
 /// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past the
@@ -104,7 +104,7 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
                 }
                 if !found.is_empty() {
                     after_first += 1;
-                    if after_first > MORE_CANDIDATE_SETS {
+                    if after_first.saturating_mul(n.max(1)) > MORE_CANDIDATE_SETS {
                         return Ok(found);
                     }
                 }
