@@ -972,3 +972,62 @@ fn a_planner_that_cannot_plan_does_not_stop_the_others() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn an_experiment_killed_with_sigkill_resumes_to_the_uninterrupted_files() {
+    let d = tmpdir("sigkill");
+    let (cut, whole) = (d.join("cut"), d.join("whole"));
+    let args = |out: &std::path::Path| -> Vec<String> {
+        [
+            "experiment",
+            "--seeds",
+            "0..100",
+            "--planners",
+            "min-rearrange,baseline",
+            "--jobs",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let mut child = bin()
+        .args(args(&cut))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait for some rows (and not all of them), then SIGKILL.
+    let rows = || {
+        std::fs::read_to_string(cut.join("episodes.jsonl"))
+            .map(|s| s.lines().count())
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while rows() < 64 && start.elapsed() < std::time::Duration::from_secs(120) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    let at_kill = rows();
+    assert!(at_kill >= 64, "no rows were written before the kill");
+    let resumed = bin().args(args(&cut)).output().unwrap();
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let fresh = bin().args(args(&whole)).output().unwrap();
+    assert!(fresh.status.success(), "{}", stderr(&fresh));
+    for f in [
+        "episodes.csv",
+        "episodes.jsonl",
+        "manifest.json",
+        "summary.json",
+    ] {
+        assert_eq!(
+            std::fs::read(cut.join(f)).unwrap(),
+            std::fs::read(whole.join(f)).unwrap(),
+            "{f} differs after a kill at {at_kill} rows"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -86,6 +86,8 @@ struct Run<'a> {
     /// The carried object and its offset from the gripper.
     held: Option<(ObjIdx, Vector2<f64>)>,
     relocated: usize,
+    /// Objects dropped into the bin (the relocated ones and, at the end, the target).
+    in_bin: usize,
     collisions: usize,
     disturbed: Vec<bool>,
     pushed_off: usize,
@@ -134,6 +136,7 @@ impl<'a> Run<'a> {
             busy: None,
             held: None,
             relocated: 0,
+            in_bin: 0,
             collisions: 0,
             disturbed: vec![false; n],
             pushed_off: 0,
@@ -416,6 +419,7 @@ impl<'a> Run<'a> {
             return Err(self.time_limit(Phase::Release, Some(o)));
         }
         self.world.remove(o);
+        self.in_bin += 1;
         self.held = None;
         self.busy = None;
         self.event(EventKind::Release { object: o });
@@ -460,7 +464,60 @@ impl<'a> Run<'a> {
             self.event(EventKind::PushedOff { object: i });
         }
         self.account();
+        #[cfg(debug_assertions)]
+        self.sanity_check();
         self.obs.on_step(self.t, &self.world);
+    }
+
+    /// The invariants of a step (checked after every step in debug builds): every object is
+    /// on the table, held, in the bin or fallen off, and nowhere else; the held one is in
+    /// the world; every pose is finite and within the world's bounds (the table, `home` and
+    /// the bin, with a metre to spare).
+    ///
+    /// # Panics
+    /// When an invariant is broken.
+    #[cfg(debug_assertions)]
+    fn sanity_check(&self) {
+        let n = self.scene.len();
+        let alive = self
+            .scene
+            .indices()
+            .filter(|&i| self.world.alive(i))
+            .count();
+        assert_eq!(
+            alive + self.in_bin + self.pushed_off,
+            n,
+            "objects lost: {alive} on the table or held, {} in the bin, {} fallen off, of {n}",
+            self.in_bin,
+            self.pushed_off
+        );
+        if let Some((h, _)) = self.held {
+            assert!(self.world.alive(h), "the held object {h:?} left the world");
+        }
+        let home = self.scene.home();
+        let lo_x = home.x.min(self.bin.x).min(0.0) - 1.0;
+        let lo_y = home.y.min(self.bin.y).min(0.0) - 1.0;
+        let hi_x = home.x.max(self.bin.x).max(self.scene.width()) + 1.0;
+        let hi_y = home.y.max(self.bin.y).max(self.scene.depth()) + 1.0;
+        let inside = |p: Point2<f64>| {
+            p.x.is_finite()
+                && p.y.is_finite()
+                && (lo_x..=hi_x).contains(&p.x)
+                && (lo_y..=hi_y).contains(&p.y)
+        };
+        assert!(
+            inside(self.world.gripper()),
+            "gripper at {}",
+            self.world.gripper()
+        );
+        for i in self.scene.indices() {
+            if let Some((p, a)) = self.world.pose(i) {
+                assert!(
+                    inside(p) && a.is_finite(),
+                    "object {i:?} at {p}, heading {a}"
+                );
+            }
+        }
     }
 
     /// Count a contact that began in `stage` and displaced `i` by `displacement` (`None`:
