@@ -1,0 +1,192 @@
+//! Hostile but valid scenes: every planner plans them (or gives up with a clear error past
+//! its budget), plans are finite and replay as feasible (MINREARRANGE's may not: its chain is
+//! a proxy), and executing them neither panics nor produces a non-finite number.
+
+use declutter::geom::{generate, GenParams, Scene};
+use declutter::plan::{Error, Planner, PlannerKind};
+use declutter::sim::{run_episode, NoObserver, SimConfig};
+
+fn scene(
+    table: (f64, f64),
+    open: &str,
+    g: f64,
+    home: (f64, f64),
+    objects: &[(f64, f64, f64)],
+) -> Scene {
+    let objs: Vec<String> = objects
+        .iter()
+        .enumerate()
+        .map(|(i, (x, y, r))| {
+            let (id, t) = if i == 0 {
+                ("t".to_string(), true)
+            } else {
+                (format!("o{i}"), false)
+            };
+            format!(r#"{{"id":"{id}","pos":[{x},{y}],"radius":{r},"target":{t}}}"#)
+        })
+        .collect();
+    let json = format!(
+        r#"{{"name":"hostile","table":{{"width":{},"depth":{},"open":[{open}]}},"gripper":{{"radius":{g},"home":[{},{}]}},"objects":[{}]}}"#,
+        table.0,
+        table.1,
+        home.0,
+        home.1,
+        objs.join(",")
+    );
+    Scene::from_json(&json).unwrap_or_else(|e| panic!("{e}: {json}"))
+}
+
+/// Plan with every planner and run each plan; everything finite, nothing panics.
+fn survives(name: &str, s: &Scene, run: bool) {
+    for k in PlannerKind::ALL {
+        let plan = match k.plan(s) {
+            Ok(p) => p,
+            Err(Error::SearchLimit { .. }) => continue,
+            Err(e) => panic!("{name}: {} failed: {e}", k.name()),
+        };
+        assert!(
+            plan.path.iter().all(|p| p.x.is_finite() && p.y.is_finite()),
+            "{name} {k}"
+        );
+        assert!(
+            plan.path_length.is_finite() && plan.clearance.is_finite(),
+            "{name} {k}"
+        );
+        if k != PlannerKind::MinRearrange {
+            assert!(
+                plan.check(s).feasible(),
+                "{name}: {} plan infeasible",
+                k.name()
+            );
+        }
+        if run {
+            let m = run_episode(s, &plan, &SimConfig::default(), &mut NoObserver).metrics;
+            assert!(
+                m.task_time.is_finite() && m.travel.is_finite(),
+                "{name} {k}"
+            );
+            assert!(m.min_clearance.is_none_or(f64::is_finite), "{name} {k}");
+        }
+    }
+}
+
+const BOTTOM: &str = r#""bottom""#;
+
+#[test]
+fn a_target_already_free_is_fetched_without_relocations() {
+    let s = scene(
+        (0.5, 0.5),
+        BOTTOM,
+        0.02,
+        (0.25, -0.05),
+        &[(0.25, 0.25, 0.02), (0.1, 0.4, 0.02)],
+    );
+    for k in PlannerKind::ALL {
+        assert!(k.plan(&s).unwrap().relocations.is_empty(), "{}", k.name());
+    }
+    survives("free", &s, true);
+}
+
+#[test]
+fn objects_touching_each_other_and_the_walls_exactly() {
+    // Decimal centres exactly a radii sum apart, and discs flush with the side walls.
+    let s = scene(
+        (0.2, 0.3),
+        BOTTOM,
+        0.02,
+        (0.1, -0.05),
+        &[
+            (0.1, 0.2, 0.02),
+            (0.06, 0.2, 0.02),
+            (0.14, 0.2, 0.02),
+            (0.1, 0.16, 0.02),
+            (0.02, 0.2, 0.02),
+            (0.18, 0.2, 0.02),
+            (0.1, 0.28, 0.02),
+        ],
+    );
+    survives("touching", &s, true);
+}
+
+#[test]
+fn cocircular_and_collinear_centroids() {
+    let (c, r) = (0.25, 0.07);
+    let d = r / 2f64.sqrt();
+    let ring = [
+        (c, c, 0.02),
+        (c + r, c, 0.02),
+        (c - r, c, 0.02),
+        (c, c + r, 0.02),
+        (c, c - r, 0.02),
+        (c + d, c + d, 0.02),
+        (c - d, c - d, 0.02),
+        (c - d, c + d, 0.02),
+        (c + d, c - d, 0.02),
+    ];
+    survives(
+        "cocircular",
+        &scene((0.5, 0.5), BOTTOM, 0.02, (0.25, -0.05), &ring),
+        true,
+    );
+    let line: Vec<(f64, f64, f64)> = (0..7)
+        .map(|i| (0.25, 0.05 + 0.045 * i as f64, 0.02))
+        .collect();
+    let mut line = line;
+    line.swap(0, 6); // the target at the far end
+    survives(
+        "collinear",
+        &scene((0.5, 0.4), BOTTOM, 0.02, (0.25, -0.05), &line),
+        true,
+    );
+}
+
+#[test]
+fn every_object_on_the_frontier_and_every_side_open() {
+    let spread = [
+        (0.15, 0.15, 0.02),
+        (0.15, 0.21, 0.025),
+        (0.15, 0.09, 0.025),
+        (0.09, 0.15, 0.025),
+        (0.21, 0.15, 0.025),
+    ];
+    let all = r#""bottom","top","left","right""#;
+    survives(
+        "all open",
+        &scene((0.3, 0.3), all, 0.02, (0.15, -0.05), &spread),
+        true,
+    );
+}
+
+#[test]
+fn huge_tiny_and_far_away() {
+    let far = scene(
+        (0.5, 0.5),
+        BOTTOM,
+        0.02,
+        (0.25, -1000.0),
+        &[(0.25, 0.25, 0.02), (0.25, 0.2, 0.028)],
+    );
+    survives("home 1 km away", &far, true);
+    let tiny = scene(
+        (0.001, 0.001),
+        BOTTOM,
+        1e-5,
+        (0.0005, -1e-4),
+        &[(0.0005, 0.0005, 1e-5), (0.0005, 0.00047, 1e-5)],
+    );
+    survives("1 mm table", &tiny, true);
+    let huge = scene(
+        (1000.0, 1000.0),
+        BOTTOM,
+        20.0,
+        (500.0, -50.0),
+        &[(500.0, 500.0, 20.0), (500.0, 450.0, 25.0)],
+    );
+    survives("1 km table", &huge, false);
+}
+
+#[test]
+fn ten_thousand_objects_plan_or_give_up_within_budget() {
+    let s = Scene::new(generate(&GenParams::ring_scaled(3, 10_000)).unwrap()).unwrap();
+    survives("N = 10^4", &s, false);
+}
