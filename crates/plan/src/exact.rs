@@ -23,11 +23,9 @@
 //! times.
 
 use crate::error::{Error, Result};
-use crate::plan::{Plan, PlanOptions};
+use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{
-    clearance_ladder, reachability, route_to_disc_in, CSpace, ObjIdx, Reachability, Route, Scene,
-};
+use declutter_geom::{reachability, CSpace, ObjIdx, Reachability, Scene};
 use nalgebra::Point2;
 use std::collections::BTreeSet;
 
@@ -167,7 +165,8 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     for o in set {
         removed[o.index()] = true;
     }
-    let (route, clearance) = route_with(cs, &removed, scene.home(), target, max_clearance)
+    let reach = reachability(cs, &removed);
+    let (route, clearance) = routed(cs, &removed, &reach, scene.home(), target, max_clearance)
         .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
     let relocations = entry_order(cs, &route.points, set);
     Ok(Plan::new(
@@ -177,29 +176,6 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
         route.points,
         clearance,
     ))
-}
-
-/// The router's path from `home` to contact with `goal`, `removed` gone, keeping the
-/// largest clearance of the ladder up to `max` that admits one.
-fn route_with(
-    cs: &CSpace,
-    removed: &[bool],
-    home: Point2<f64>,
-    goal: ObjIdx,
-    max: f64,
-) -> Option<(Route, f64)> {
-    clearance_ladder(max).into_iter().find_map(|c| {
-        let grown = if c > 0.0 {
-            cs.dilated(c, Some(goal))
-        } else {
-            cs.clone()
-        };
-        let reach = reachability(&grown, removed);
-        if !reach.is_reachable(goal) {
-            return None;
-        }
-        route_to_disc_in(&grown, removed, &reach, home, goal).map(|r| (r, c))
-    })
 }
 
 /// `set` in the order `path` first enters each disc (by arc length; discs it never enters,

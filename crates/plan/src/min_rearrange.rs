@@ -10,12 +10,9 @@
 //! happens to return, so its `P*` is never longer than the paper's.
 
 use crate::error::{Error, Result};
-use crate::plan::{Plan, PlanOptions};
+use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{
-    clearance_ladder, reachability, route_to_disc_in, CSpace, DelaunayGraph, ObjIdx, Reachability,
-    Route, Scene,
-};
+use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -126,7 +123,7 @@ impl Planner for MinRearrange {
         let reach = reachability(&cs, &[]);
         let home = scene.home();
         let route = |goal: ObjIdx| {
-            routed(&cs, &reach, home, goal, opts.clearance)
+            routed(&cs, &[], &reach, home, goal, opts.clearance)
                 .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
@@ -145,31 +142,4 @@ impl Planner for MinRearrange {
         path.push(points[target.index()]);
         Ok(Plan::new(self.kind(), scene, relocations, path, c))
     }
-}
-
-/// The router's shortest path from `home` to contact with `goal` keeping the largest
-/// clearance of the ladder up to `max` (the kept discs grown by it) that admits one, and
-/// that clearance. Without clearance the reachability at hand serves; with it the grown
-/// C-space has its own.
-fn routed(
-    cs: &CSpace,
-    reach: &Reachability,
-    home: Point2<f64>,
-    goal: ObjIdx,
-    max: f64,
-) -> Option<(Route, f64)> {
-    clearance_ladder(max).into_iter().find_map(|c| {
-        let route = if c > 0.0 {
-            // An unreachable goal has no route: skip the search that would prove it.
-            let grown = cs.dilated(c, Some(goal));
-            let reach = reachability(&grown, &[]);
-            reach
-                .is_reachable(goal)
-                .then(|| route_to_disc_in(&grown, &[], &reach, home, goal))
-                .flatten()
-        } else {
-            route_to_disc_in(cs, &[], reach, home, goal)
-        };
-        route.map(|r| (r, c))
-    })
 }

@@ -2,7 +2,9 @@
 
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::PlannerKind;
-use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
+use declutter_geom::{
+    clearance_ladder, reachability, route_to_disc_in, CSpace, ObjIdx, Reachability, Route, Scene,
+};
 use nalgebra::Point2;
 
 /// The default clearance margin (m) a planner's router keeps from kept objects, and the
@@ -188,4 +190,33 @@ pub(crate) fn path_hits_at(
         }
     }
     out
+}
+
+/// The router's shortest path from `home` to contact with `goal` keeping the largest
+/// clearance of the ladder up to `max` (the kept discs grown by it) that admits one, and
+/// that clearance, the `removed` discs gone. Without clearance `reach` (the reachability of
+/// `cs` under `removed`) serves; with it the grown C-space has its own. Shared by the
+/// planners that route (min-rearrange to its first relocation, exact to the target).
+pub(crate) fn routed(
+    cs: &CSpace,
+    removed: &[bool],
+    reach: &Reachability,
+    home: Point2<f64>,
+    goal: ObjIdx,
+    max: f64,
+) -> Option<(Route, f64)> {
+    clearance_ladder(max).into_iter().find_map(|c| {
+        let route = if c > 0.0 {
+            // An unreachable goal has no route: skip the search that would prove it.
+            let grown = cs.dilated(c, Some(goal));
+            let reach = reachability(&grown, removed);
+            reach
+                .is_reachable(goal)
+                .then(|| route_to_disc_in(&grown, removed, &reach, home, goal))
+                .flatten()
+        } else {
+            route_to_disc_in(cs, removed, reach, home, goal)
+        };
+        route.map(|r| (r, c))
+    })
 }
