@@ -31,6 +31,7 @@ mod grid;
 mod reach;
 mod route;
 mod scene;
+mod segment;
 pub mod tol;
 mod union_find;
 mod voronoi;
@@ -42,6 +43,7 @@ pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};
+pub use segment::{segment_box_distance, segment_distance};
 pub use tol::INTERIOR_TOL;
 pub use voronoi::voronoi_cells;
 
