@@ -28,7 +28,11 @@ pub fn run(a: Args) -> Result<()> {
             .with_context(|| format!("{} on {}", k.name(), a.target.scene.display()))
     };
     let plans = kinds.iter().map(|&k| plan(k)).collect::<Result<Vec<_>>>()?;
-    let baseline = plan(PlannerKind::Baseline)?;
+    // The baseline's plan is drawn beside the others: reuse it if it was asked for.
+    let baseline = match plans.iter().find(|p| p.planner == PlannerKind::Baseline) {
+        Some(b) => b.clone(),
+        None => plan(PlannerKind::Baseline)?,
+    };
     let panels = Panel::each(&plans, &baseline);
     let text = to_text(&scene_figure(&scene, &panels));
     write_atomic(&a.out, text.as_bytes())?;

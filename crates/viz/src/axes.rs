@@ -49,6 +49,17 @@ fn nice_step(raw: f64) -> f64 {
         .unwrap_or(10.0 * p)
 }
 
+/// A straight line from `(x1, y1)` to `(x2, y2)` of colour `c` and width `w` (pixels).
+pub(crate) fn line(x1: f64, y1: f64, x2: f64, y2: f64, c: &str, w: f64) -> Line {
+    Line::new()
+        .set("x1", r(x1))
+        .set("y1", r(y1))
+        .set("x2", r(x2))
+        .set("y2", r(y2))
+        .set("stroke", c)
+        .set("stroke-width", w)
+}
+
 /// A label at `(x, y)`.
 pub(crate) fn label(x: f64, y: f64, size: f64, anchor: &str, text: &str) -> Text {
     Text::new(text)
@@ -71,15 +82,7 @@ pub(crate) fn frame(
 ) -> Group {
     let [title, xt, yt] = titles;
     let mut g = Group::new();
-    let line = |x1: f64, y1: f64, x2: f64, y2: f64, c: &str| {
-        Line::new()
-            .set("x1", r(x1))
-            .set("y1", r(y1))
-            .set("x2", r(x2))
-            .set("y2", r(y2))
-            .set("stroke", c)
-            .set("stroke-width", 1)
-    };
+    let line = |x1: f64, y1: f64, x2: f64, y2: f64, c: &str| line(x1, y1, x2, y2, c, 1.0);
     for v in x.ticks() {
         let px = x.map(v);
         g = g.add(line(px, y.from, px, y.to, colour::GRID)).add(label(

@@ -1,7 +1,7 @@
 //! Plots in pixels: the planner-time sweep against the paper's Table I (Fig. 3) and an
 //! experiment's histograms.
 
-use crate::axes::{frame, label, Axis};
+use crate::axes::{frame, label, line, Axis};
 use crate::style::{colour, r};
 use declutter_lab::timing::{Timing, PAPER_TABLE_I};
 use declutter_lab::{PlannerSummary, Summary, PAIRED_BIN_PERCENT};
@@ -186,24 +186,14 @@ fn paper_series(x: &Axis, y: &Axis) -> Group {
     g
 }
 
+/// A whisker's stem.
 fn vline(x: f64, y1: f64, y2: f64, c: &str) -> Line {
-    Line::new()
-        .set("x1", r(x))
-        .set("y1", r(y1))
-        .set("x2", r(x))
-        .set("y2", r(y2))
-        .set("stroke", c)
-        .set("stroke-width", 1.2)
+    line(x, y1, x, y2, c, 1.2)
 }
 
+/// A whisker's cap.
 fn hline(x: f64, y: f64, c: &str) -> Line {
-    Line::new()
-        .set("x1", r(x - 4.0))
-        .set("y1", r(y))
-        .set("x2", r(x + 4.0))
-        .set("y2", r(y))
-        .set("stroke", c)
-        .set("stroke-width", 1.2)
+    line(x - 4.0, y, x + 4.0, y, c, 1.2)
 }
 
 fn dot(x: f64, y: f64, c: &str) -> Circle {
