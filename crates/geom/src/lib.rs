@@ -22,6 +22,7 @@
 //!
 //! Cargo features: none.
 
+mod carry;
 mod cspace;
 mod csr;
 mod delaunay;
@@ -36,6 +37,7 @@ pub mod tol;
 mod union_find;
 mod voronoi;
 
+pub use carry::{extraction, pair_discs};
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};

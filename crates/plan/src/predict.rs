@@ -2,17 +2,25 @@
 //! way in, and the kept objects a carry-out will sweep where the carried object has no way
 //! out. Shared by every planner, so each plan's `predicted_collisions` means the same.
 //!
-//! The carry-out check is the planner's model, coarser than the simulator's: the carried
-//! object is a disc of its radius centred on the object (the gripper assumed inside it),
-//! which must find a way among the kept objects from where it lies to `home` (beyond an open
-//! side). A route that keeps a clearance exists only where one without it does, so this is
-//! decided without clearance. Where there is none, the carry-out is predicted to go back
-//! along the plan's own approach to the object (as the paper's execution does), and the kept
-//! objects that way brings the object into are the ones it sweeps.
+//! The carry-out check models what the routed executor moves: the gripper holding the
+//! object where the plan's path first reaches it (the grasp), the pair leaving through an
+//! open side among the kept objects in either of the executor's two ways — translating
+//! rigidly (the gripper's centre in [`pair_discs`]' C-space), or towed (the object first
+//! slides into the gripper's place, then both follow one path for a disc of the larger
+//! radius). A route that keeps a clearance exists only where one without it does, so this
+//! is decided without clearance, and exactly (reachability). Approximations, said here
+//! once: the grasp is taken on the plan's path (the executor routes its approach afresh in
+//! the state it finds, and first backs the pair 5 mm away from what it touches), and the
+//! state is the plan's (earlier relocations gone, nothing pushed). Where the pair has no way
+//! out, the carry-out is predicted to go back along the plan's own approach to the object
+//! (as the paper's execution does), and the kept objects that way brings the object into
+//! are the ones it sweeps.
 
 use crate::plan::path_hits_at;
-use declutter_geom::{reachability, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side};
-use nalgebra::Point2;
+use declutter_geom::{
+    extraction, pair_discs, reachability, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side,
+};
+use nalgebra::{Point2, Vector2};
 use serde::Serialize;
 
 /// Where a move happens, for predictions and for the breakdown of collisions: on the way in
@@ -91,11 +99,11 @@ pub(crate) fn predict(
             },
         })
         .collect();
-    // One index for every carried object's C-space: the widest dilation.
+    // One index for every carried disc's C-space: the widest dilation.
     let rmax = scene
         .indices()
         .map(|i| scene.object(i).radius)
-        .fold(0.0, f64::max);
+        .fold(scene.gripper_radius(), f64::max);
     let widest = CSpace::with_dilation(scene, rmax);
     let index = widest.index();
     let mut removed = vec![false; cs.len()];
@@ -105,9 +113,10 @@ pub(crate) fn predict(
         } else {
             Stage::CarryOut
         };
-        let carry = Carry::new(scene, &removed, o);
         let back = way_back(scene, &cs.disc(o), path);
-        if !carry.gets_out(&index, &back) {
+        let grasp = grasp_point(&cs.disc(o), path);
+        if !pair_gets_out(scene, &removed, o, grasp, &back, &index) {
+            let carry = Carry::disc(scene, &removed, o, scene.object(o).radius, back[0]);
             for object in carry.sweeps(&index, &back) {
                 let p = PredictedCollision { object, stage };
                 if !out.contains(&p) {
@@ -120,6 +129,23 @@ pub(crate) fn predict(
     out
 }
 
+/// How close (m) to a C-space disc's boundary a path must end to touch it: the router's
+/// routes end on the boundary of the disc they go to, up to rounding.
+const CONTACT: f64 = 1e-6;
+
+/// Where the gripper grasps the object whose gripper C-space disc is `disc`, coming along
+/// `path`: where the path first enters the disc, or its end if it ends on the disc (a route
+/// to contact). `None` when it never reaches it.
+fn grasp_point(disc: &Disc, path: &[Point2<f64>]) -> Option<Point2<f64>> {
+    match first_entry(disc, path) {
+        Some((k, t)) => Some(path[k] + (path[k + 1] - path[k]) * t),
+        None => path
+            .last()
+            .filter(|p| (*p - disc.c).norm() <= disc.r + CONTACT)
+            .copied(),
+    }
+}
+
 /// Where along `path` (segment index plus parameter) it first enters `disc`'s interior.
 fn first_entry(disc: &Disc, path: &[Point2<f64>]) -> Option<(usize, f64)> {
     path.windows(2)
@@ -127,31 +153,119 @@ fn first_entry(disc: &Disc, path: &[Point2<f64>]) -> Option<(usize, f64)> {
         .find_map(|(k, w)| disc.segment_entry(&w[0], &w[1]).map(|t| (k, t)))
 }
 
-/// One carried object and its own C-space: the other objects dilated by its radius, with
-/// the `removed` ones and itself gone and a pin-point disc at its centre.
+/// Whether the gripper holding `o` can take it out among the kept objects (`removed` and
+/// `o` gone) from the `grasp` (the gripper's centre, `back[1]`), given the plan's way
+/// `back` from the object's centre: towed (the object's slide into the gripper's place clear, then a disc of
+/// the larger radius gets out from there) or rigidly translating (see the module doc).
+/// Without a grasp (a path that never reaches the object) the object alone from its centre.
+fn pair_gets_out(
+    scene: &Scene,
+    removed: &[bool],
+    o: ObjIdx,
+    grasp: Option<Point2<f64>>,
+    back: &[Point2<f64>],
+    index: &DiscIndex,
+) -> bool {
+    let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+    let centre = scene.centre(o);
+    let alone = Carry::disc(scene, removed, o, r, centre);
+    let Some(grasp) = grasp else {
+        return alone.gets_out(index, back);
+    };
+    let step = extraction_step(scene, removed, o, grasp);
+    let from = grasp + step;
+    let way: Vec<Point2<f64>> = std::iter::once(from)
+        .chain(back[1..].iter().copied())
+        .collect();
+    if alone.sweeps(index, &[centre + step, from]).is_empty()
+        && Carry::disc(scene, removed, o, g.max(r), from).gets_out(index, &way)
+    {
+        return true;
+    }
+    let pair = Carry::pair(scene, removed, o, from, centre - grasp);
+    pair.gets_out(&pair.cs.index(), &way)
+}
+
+/// The executor's first leg of the carry-out of `o` grasped at `grasp`, in the plan's state
+/// (`removed` gone): backing the pair out of contact ([`extraction`]), or not moving.
+fn extraction_step(scene: &Scene, removed: &[bool], o: ObjIdx, grasp: Point2<f64>) -> Vector2<f64> {
+    let disc = |i: ObjIdx| Disc {
+        c: scene.centre(i),
+        r: scene.object(i).radius,
+    };
+    let others: Vec<Disc> = scene
+        .indices()
+        .filter(|&i| i != o && !removed[i.index()])
+        .map(disc)
+        .collect();
+    let gripper = Disc {
+        c: grasp,
+        r: scene.gripper_radius(),
+    };
+    extraction(&others, gripper, disc(o)).unwrap_or_else(Vector2::zeros)
+}
+
+/// One carried thing and its own C-space — the kept objects as obstacles for one point of
+/// it, with the `removed` objects and the carried one gone — and a pin-point disc at that
+/// point's start.
 struct Carry<'s> {
     scene: &'s Scene,
-    radius: f64,
+    /// How far the carried thing reaches from the point the C-space is for, m.
+    reach: f64,
     /// The C-space; the pin is its last disc.
     cs: CSpace,
     pin: ObjIdx,
-    /// Removed objects, the carried one and the pin.
+    /// Removed objects (every copy of them), the carried one and the pin.
     gone: Vec<bool>,
 }
 
 impl<'s> Carry<'s> {
-    fn new(scene: &'s Scene, removed: &[bool], o: ObjIdx) -> Self {
-        let radius = scene.object(o).radius;
-        let (cs, pin) = CSpace::with_dilation(scene, radius).with_goal(Disc {
-            c: scene.centre(o),
-            r: PIN_RADIUS,
-        });
+    /// A disc of `radius` centred at `at` (the carried object alone, or towed with the
+    /// gripper), carrying `o`.
+    fn disc(scene: &'s Scene, removed: &[bool], o: ObjIdx, radius: f64, at: Point2<f64>) -> Self {
+        let cs = CSpace::with_dilation(scene, radius);
         let mut gone = removed.to_vec();
         gone[o.index()] = true;
+        Carry::pinned(scene, radius, cs, gone, at)
+    }
+
+    /// The gripper at `at` holding `o` at `offset` from it, translating: the C-space of
+    /// [`pair_discs`] (whose first discs are the gripper's C-space's, so the gripper's
+    /// index serves its sweeps only up to them — use the pair's own index).
+    fn pair(
+        scene: &'s Scene,
+        removed: &[bool],
+        o: ObjIdx,
+        at: Point2<f64>,
+        offset: Vector2<f64>,
+    ) -> Self {
+        let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+        let objects: Vec<Disc> = scene
+            .indices()
+            .map(|i| Disc {
+                c: scene.centre(i),
+                r: scene.object(i).radius,
+            })
+            .collect();
+        let open = Side::ALL.map(|s| scene.is_open(s));
+        let discs = pair_discs(&objects, offset, g, Some(r));
+        let cs = CSpace::from_parts(discs, scene.width(), scene.depth(), open, scene.target());
+        let mut gone = removed.to_vec();
+        gone[o.index()] = true;
+        gone.extend_from_within(..);
+        Carry::pinned(scene, offset.norm() + r, cs, gone, at)
+    }
+
+    fn pinned(scene: &'s Scene, reach: f64, cs: CSpace, gone: Vec<bool>, at: Point2<f64>) -> Self {
+        let (cs, pin) = cs.with_goal(Disc {
+            c: at,
+            r: PIN_RADIUS,
+        });
+        let mut gone = gone;
         gone.push(true);
         Carry {
             scene,
-            radius,
+            reach,
             cs,
             pin,
             gone,
@@ -170,8 +284,7 @@ impl<'s> Carry<'s> {
             .into_iter()
             .filter(|&side| scene.is_open(side))
             .map(|side| {
-                let beyond =
-                    side.inside_distance(&from, scene.width(), scene.depth()) + self.radius;
+                let beyond = side.inside_distance(&from, scene.width(), scene.depth()) + self.reach;
                 vec![from, from + side.outward_normal() * beyond]
             })
             .chain([vec![from, scene.home()]]);
@@ -181,7 +294,7 @@ impl<'s> Carry<'s> {
         }
         let mut gone = self.gone.clone();
         gone[self.pin.index()] = false;
-        let mut half = CROP_START * self.radius;
+        let mut half = CROP_START * self.reach;
         while half < scene.width().max(scene.depth()) {
             if let Some(out) = self.crop_verdict(index, &gone, half) {
                 return out;
@@ -285,10 +398,57 @@ mod tests {
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
     /// the `removed` objects gone — whether `o` could slide out through an open side.
     fn escapes(scene: &Scene, removed: &[bool], o: ObjIdx) -> bool {
-        let carry = Carry::new(scene, removed, o);
+        let carry = Carry::disc(scene, removed, o, scene.object(o).radius, scene.centre(o));
+        reaches_out(&carry)
+    }
+
+    /// Exact reachability of `carry`'s pin on the whole table, nothing else.
+    fn reaches_out(carry: &Carry) -> bool {
         let mut gone = carry.gone.clone();
         gone[carry.pin.index()] = false;
         reachability(&carry.cs, &gone).is_reachable(carry.pin)
+    }
+
+    #[test]
+    fn the_pair_is_predicted_out_exactly_when_towed_or_rigid_reachability_says_so() {
+        let (mut towed, mut rigid, mut stuck) = (0, 0, 0);
+        for (n, seeds) in [(9, 0..60u64), (30, 0..15), (200, 0..3)] {
+            for seed in seeds {
+                let scene = grown(seed, n);
+                let cs = CSpace::new(&scene);
+                let widest = CSpace::with_dilation(&scene, 0.025);
+                let index = widest.index();
+                // (The exact search gives up on the dense N = 200 scenes.)
+                let k = [PlannerKind::Exact, PlannerKind::MinRearrange][usize::from(n > 30)];
+                let plan = k.plan(&scene).unwrap();
+                let mut removed = vec![false; scene.len()];
+                for &o in plan.relocations.iter().chain([&scene.target()]) {
+                    let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+                    let centre = scene.centre(o);
+                    let grasp = grasp_point(&cs.disc(o), &plan.path).unwrap();
+                    let step = extraction_step(&scene, &removed, o, grasp);
+                    let from = grasp + step;
+                    let leg = Carry::disc(&scene, &removed, o, r, centre)
+                        .sweeps(&index, &[centre + step, from])
+                        .is_empty();
+                    let t = leg && reaches_out(&Carry::disc(&scene, &removed, o, g.max(r), from));
+                    let p = reaches_out(&Carry::pair(&scene, &removed, o, from, centre - grasp));
+                    let back = way_back(&scene, &cs.disc(o), &plan.path);
+                    let got = pair_gets_out(&scene, &removed, o, Some(grasp), &back, &index);
+                    assert_eq!(got, t || p, "N {n} seed {seed}: {o:?}");
+                    match (t, p) {
+                        (true, _) => towed += 1,
+                        (false, true) => rigid += 1,
+                        (false, false) => stuck += 1,
+                    }
+                    removed[o.index()] = true;
+                }
+            }
+        }
+        assert!(
+            towed > 20 && rigid > 5 && stuck > 10,
+            "towed {towed}, rigid only {rigid}, stuck {stuck}: the test checks little"
+        );
     }
 
     /// A generated scene of `n` obstacles on a table grown so that they fit (as the
@@ -320,7 +480,8 @@ mod tests {
                     let mut removed = vec![false; scene.len()];
                     for &o in plan.relocations.iter().chain([&scene.target()]) {
                         let out = escapes(&scene, &removed, o);
-                        let carry = Carry::new(&scene, &removed, o);
+                        let r = scene.object(o).radius;
+                        let carry = Carry::disc(&scene, &removed, o, r, scene.centre(o));
                         let back = way_back(&scene, &cs.disc(o), &plan.path);
                         assert_eq!(
                             carry.gets_out(&index, &back),
@@ -330,7 +491,7 @@ mod tests {
                         // Every crop that claims an answer claims the right one.
                         let mut gone = carry.gone.clone();
                         gone[carry.pin.index()] = false;
-                        let mut half = CROP_START * carry.radius;
+                        let mut half = CROP_START * carry.reach;
                         while half < scene.width() {
                             if let Some(v) = carry.crop_verdict(&index, &gone, half) {
                                 assert_eq!(v, out, "N {n} seed {seed} {k}: {o:?} at {half}");

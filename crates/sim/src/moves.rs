@@ -12,7 +12,7 @@
 
 use crate::world::TableWorld;
 use declutter_geom::{
-    clearance_ladder, route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene,
+    clearance_ladder, pair_discs, route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene,
 };
 use nalgebra::{Point2, Vector2};
 
@@ -200,13 +200,10 @@ fn pair_cspace(
     object: Option<f64>,
     bin: Point2<f64>,
 ) -> PairSpace {
-    let (mut discs, mut removed) = perceived(scene, world, Some(held), |_| gripper);
-    if let Some(o) = object {
-        let (shifted, gone) = perceived(scene, world, Some(held), |_| o);
-        discs.extend(shifted.into_iter().map(|d| Disc {
-            c: d.c - offset,
-            r: d.r,
-        }));
+    let (objects, gone) = perceived(scene, world, Some(held), |_| 0.0);
+    let mut discs = pair_discs(&objects, offset, gripper, object);
+    let mut removed = gone.clone();
+    if object.is_some() {
         removed.extend(gone);
     }
     let goal = ObjIdx(discs.len() as u32);
@@ -229,19 +226,9 @@ fn moved(r: Route, clearance: f64) -> RoutedMove {
     }
 }
 
-/// How far (m) the gripper and the object it just grasped are first translated together,
-/// away from the objects they touch, before the carry-out proper.
-const EXTRACT: f64 = 0.005;
-
-/// Objects closer than this (m) to the grasped object or the gripper count as touching
-/// for the extraction direction.
-const TOUCHING: f64 = 0.005;
-
-/// The first leg of a carry-out: a short translation of the gripper at `g` holding `held`
-/// (centre `c`) straight away from every object either of them touches, so the object
-/// does not drag its neighbours along as it leaves the packing. `None` when nothing is
-/// touched, no direction separates from all of them, or the translation would hit
-/// something.
+/// The first leg of a carry-out ([`declutter_geom::extraction`]) for the gripper at `g`
+/// holding `held` (centre `c`), among the objects still on the table where the world says
+/// they are.
 pub(crate) fn extraction(
     scene: &Scene,
     world: &TableWorld,
@@ -249,35 +236,26 @@ pub(crate) fn extraction(
     g: Point2<f64>,
     c: Point2<f64>,
 ) -> Option<Vector2<f64>> {
-    let (rg, ro) = (world.gripper_radius(), world.radius(held));
-    let others = || {
-        scene
-            .indices()
-            .filter(move |&i| i != held)
-            .filter_map(move |i| world.position(i).map(|p| (p, world.radius(i))))
+    let others: Vec<Disc> = scene
+        .indices()
+        .filter(|&i| i != held)
+        .filter_map(|i| {
+            world.position(i).map(|p| Disc {
+                c: p,
+                r: world.radius(i),
+            })
+        })
+        .collect();
+    let gripper = Disc {
+        c: g,
+        r: world.gripper_radius(),
     };
-    let mut normals = Vec::new();
-    for (p, r) in others() {
-        for (q, rq) in [(c, ro), (g, rg)] {
-            let v = q - p;
-            if v.norm() - r - rq < TOUCHING && v.norm() > 0.0 {
-                normals.push(v.normalize());
-            }
-        }
-    }
-    let away: Vector2<f64> = normals.iter().sum();
-    if normals.is_empty() || away.norm() < f64::EPSILON {
-        return None;
-    }
-    let u = away.normalize();
-    // Every touched object must fall behind: the move may not slide along any of them.
-    if normals.iter().any(|n| n.dot(&u) <= 0.0) {
-        return None;
-    }
-    let step = u * EXTRACT;
-    let clear = others().all(|(p, r)| {
-        (c + step - p).norm() >= ro + r && (g + step - p).norm() >= rg + r
-            || ((c - p).norm() < (c + step - p).norm() && (g - p).norm() < (g + step - p).norm())
-    });
-    clear.then_some(step)
+    declutter_geom::extraction(
+        &others,
+        gripper,
+        Disc {
+            c,
+            r: world.radius(held),
+        },
+    )
 }
