@@ -3,7 +3,8 @@
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::PlannerKind;
 use declutter_geom::{
-    clearance_ladder, reachability, route_to_disc_in, CSpace, ObjIdx, Reachability, Route, Scene,
+    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, ObjIdx,
+    Reachability, Route, Scene,
 };
 use nalgebra::Point2;
 
@@ -28,6 +29,10 @@ impl Default for PlanOptions {
         }
     }
 }
+
+/// Half-size of the first crop [`Plan::check`] decides a step on, in the object's C-space
+/// radii.
+const CHECK_CROP: f64 = 3.0;
 
 /// A rearrangement plan: which obstacles to relocate, in order, and the gripper's path.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,18 +117,24 @@ impl Plan {
     }
 
     /// Replay the relocations with exact reachability: each must be touchable with the ones
-    /// before it removed, and the target at the end.
+    /// before it removed, and the target at the end. Each step is decided on the smallest
+    /// crop of the table round the object that proves it ([`reachable_by_crops`]), so a
+    /// long plan on a huge scene costs about as much as making it.
     pub fn check(&self, scene: &Scene) -> Check {
         let cs = CSpace::new(scene);
+        let index = cs.index();
         let mut removed = vec![false; cs.len()];
+        let reachable = |o: ObjIdx, removed: &[bool]| {
+            reachable_by_crops(&cs, &index, removed, o, CHECK_CROP * cs.disc(o).r)
+        };
         let mut unreachable_steps = Vec::new();
         for (k, &o) in self.relocations.iter().enumerate() {
-            if !reachability(&cs, &removed).is_reachable(o) {
+            if !reachable(o, &removed) {
                 unreachable_steps.push(k);
             }
             removed[o.index()] = true;
         }
-        let target_reachable = reachability(&cs, &removed).is_reachable(scene.target());
+        let target_reachable = reachable(scene.target(), &removed);
         Check {
             unreachable_steps,
             target_reachable,
@@ -219,4 +230,48 @@ pub(crate) fn routed(
         };
         route.map(|r| (r, c))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Planner;
+    use declutter_geom::{generate, GenParams};
+
+    /// The replay with a whole-table reachability per step.
+    fn check_by_full_replay(plan: &Plan, scene: &Scene) -> Check {
+        let cs = CSpace::new(scene);
+        let mut removed = vec![false; cs.len()];
+        let mut unreachable_steps = Vec::new();
+        for (k, &o) in plan.relocations.iter().enumerate() {
+            if !reachability(&cs, &removed).is_reachable(o) {
+                unreachable_steps.push(k);
+            }
+            removed[o.index()] = true;
+        }
+        Check {
+            unreachable_steps,
+            target_reachable: reachability(&cs, &removed).is_reachable(scene.target()),
+        }
+    }
+
+    #[test]
+    fn the_cropped_check_equals_a_whole_table_replay() {
+        let (mut steps, mut infeasible) = (0, 0);
+        for seed in 0..40u64 {
+            let n = [9usize, 30, 100, 400][seed as usize % 4];
+            let scene = Scene::new(generate(&GenParams::ring_scaled(seed, n)).unwrap()).unwrap();
+            for k in [PlannerKind::MinRearrange, PlannerKind::Baseline] {
+                let mut plan = k.plan(&scene).unwrap();
+                assert_eq!(plan.check(&scene), check_by_full_replay(&plan, &scene));
+                // The same relocations reversed: mostly unreachable steps.
+                plan.relocations.reverse();
+                let check = plan.check(&scene);
+                assert_eq!(check, check_by_full_replay(&plan, &scene));
+                infeasible += usize::from(!check.feasible());
+                steps += plan.relocations.len();
+            }
+        }
+        assert!(steps > 200 && infeasible > 20, "{steps} steps, {infeasible} infeasible");
+    }
 }

@@ -18,7 +18,7 @@
 
 use crate::plan::path_hits_at;
 use declutter_geom::{
-    extraction, pair_discs, reachability, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side,
+    extraction, pair_discs, reachable_by_crops, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side,
 };
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
@@ -276,7 +276,7 @@ impl<'s> Carry<'s> {
     /// given the plan's way `back` for it. Exact, and as cheap as the answer allows: a
     /// clear way back, straight out through an open side or straight to `home` is a way
     /// out; otherwise exact reachability of the pin decides, on growing crops of the table
-    /// first (see [`Carry::crop_verdict`]), on the whole table last.
+    /// first (see [`reachable_by_crops`]), on the whole table last.
     fn gets_out(&self, index: &DiscIndex, back: &[Point2<f64>]) -> bool {
         let scene = self.scene;
         let from = self.cs.disc(self.pin).c;
@@ -294,44 +294,7 @@ impl<'s> Carry<'s> {
         }
         let mut gone = self.gone.clone();
         gone[self.pin.index()] = false;
-        let mut half = CROP_START * self.reach;
-        while half < scene.width().max(scene.depth()) {
-            if let Some(out) = self.crop_verdict(index, &gone, half) {
-                return out;
-            }
-            half *= CROP_GROWTH;
-        }
-        reachability(&self.cs, &gone).is_reachable(self.pin)
-    }
-
-    /// What crops of half-size `half` round the pin prove, if anything (`gone` without the
-    /// pin). The box round it with every side open that is not a real wall: if the pin is
-    /// not reachable even there, it is enclosed (the discs left out lie outside the box, and
-    /// reaching the box's edge counts as out). A strip from it to each open side with its
-    /// other sides closed: reachable there is reachable on the table (inside the strip the
-    /// free space is the table's).
-    fn crop_verdict(&self, index: &DiscIndex, gone: &[bool], half: f64) -> Option<bool> {
-        let scene = self.scene;
-        let (w, d) = (scene.width(), scene.depth());
-        let p = self.cs.disc(self.pin).c;
-        let lo = Point2::new((p.x - half).max(0.0), (p.y - half).max(0.0));
-        let hi = Point2::new((p.x + half).min(w), (p.y + half).min(d));
-        let at_edge = [lo.y <= 0.0, hi.x >= w, hi.y >= d, lo.x <= 0.0];
-        let open = Side::ALL.map(|s| !at_edge[s.index()] || scene.is_open(s));
-        let (crop, at) = index.crop_of(&self.cs, gone, lo, hi, open, self.pin);
-        if !reachability(&crop, &[]).is_reachable(at) {
-            return Some(false);
-        }
-        for side in Side::ALL.into_iter().filter(|&s| scene.is_open(s)) {
-            let (lo, hi) = strip(p, half, side, w, d);
-            let mut open = [false; 4];
-            open[side.index()] = true;
-            let (crop, at) = index.crop_of(&self.cs, gone, lo, hi, open, self.pin);
-            if reachability(&crop, &[]).is_reachable(at) {
-                return Some(true);
-            }
-        }
-        None
+        reachable_by_crops(&self.cs, index, &gone, self.pin, CROP_START * self.reach)
     }
 
     /// The kept objects that carrying the object along `way` brings it into, in order
@@ -354,24 +317,8 @@ impl<'s> Carry<'s> {
 /// whether the object can get out.
 const PIN_RADIUS: f64 = 1e-7;
 
-/// Half-size (in the carried object's radii) of the first crop [`gets_out`] tries, and
-/// the factor between one crop and the next.
+/// Half-size of the first crop [`reachable_by_crops`] tries, in the carried thing's reach.
 const CROP_START: f64 = 4.0;
-const CROP_GROWTH: f64 = 4.0;
-
-/// The box from `p` to `side` of a `w` × `d` table, `half` wide on either side of `p` and
-/// reaching `half` past it inward, clamped to the table but for `side`, which it passes by
-/// `half` (so a way out ends beyond the table).
-fn strip(p: Point2<f64>, half: f64, side: Side, w: f64, d: f64) -> (Point2<f64>, Point2<f64>) {
-    let (x0, x1) = ((p.x - half).max(0.0), (p.x + half).min(w));
-    let (y0, y1) = ((p.y - half).max(0.0), (p.y + half).min(d));
-    match side {
-        Side::Bottom => (Point2::new(x0, -half), Point2::new(x1, y1)),
-        Side::Top => (Point2::new(x0, y0), Point2::new(x1, d + half)),
-        Side::Left => (Point2::new(-half, y0), Point2::new(x1, y1)),
-        Side::Right => (Point2::new(x0, y0), Point2::new(w + half, y1)),
-    }
-}
 
 /// The plan's way back out from the object whose gripper C-space disc is `disc`: from its
 /// centre to where `path` first reaches the disc, then back along `path` to `home`.
@@ -392,7 +339,7 @@ fn way_back(scene: &Scene, disc: &Disc, path: &[Point2<f64>]) -> Vec<Point2<f64>
 mod tests {
     use super::*;
     use crate::{Planner, PlannerKind};
-    use declutter_geom::{generate, reachability, GenParams};
+    use declutter_geom::{crop_verdict, generate, reachability, GenParams, CROP_GROWTH};
 
     /// The oracle: exact reachability (the boundary-loop algorithm, not the router) of a
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
@@ -493,7 +440,8 @@ mod tests {
                         gone[carry.pin.index()] = false;
                         let mut half = CROP_START * carry.reach;
                         while half < scene.width() {
-                            if let Some(v) = carry.crop_verdict(&index, &gone, half) {
+                            if let Some(v) = crop_verdict(&carry.cs, &index, &gone, carry.pin, half)
+                            {
                                 assert_eq!(v, out, "N {n} seed {seed} {k}: {o:?} at {half}");
                                 crops += 1;
                             }

@@ -25,7 +25,10 @@ use crate::ObjIdx;
 use nalgebra::Point2;
 
 mod intervals;
+mod local;
 mod loops;
+
+pub use local::{crop_verdict, reachable_by_crops, CROP_GROWTH};
 mod pieces;
 
 use pieces::Cutter;

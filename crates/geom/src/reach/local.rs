@@ -1,0 +1,126 @@
+//! The reachability of one disc, decided on the smallest crop of the table that proves it —
+//! a box round the disc, then strips from it to each open side, growing — and on the whole
+//! table only when no crop does. Exact, like [`reachability`], and cheap where the answer
+//! is local: a disc boxed in by its neighbours, or one with a clear corridor to an open
+//! side, costs a reachability of the discs near it instead of all of them.
+
+use super::reachability;
+use crate::cspace::{CSpace, DiscIndex};
+use crate::scene::Side;
+use crate::ObjIdx;
+use nalgebra::Point2;
+
+/// The factor between one crop's half-size and the next.
+pub const CROP_GROWTH: f64 = 4.0;
+
+/// Whether disc `i` of `cs` (kept) can be touched from an open side with the `removed`
+/// discs gone — [`reachability`]`(cs, removed).is_reachable(i)` — trying crops of half-size
+/// `first_half`, then [`CROP_GROWTH`] times larger, before the whole table. `index` is
+/// that of `cs` or of a C-space of the same objects dilated at least as much (see
+/// [`DiscIndex::segment_hits_of`]); discs of `cs` beyond it (a goal) must be `i` or removed.
+pub fn reachable_by_crops(
+    cs: &CSpace,
+    index: &DiscIndex,
+    removed: &[bool],
+    i: ObjIdx,
+    first_half: f64,
+) -> bool {
+    let mut half = first_half;
+    while half > 0.0 && half < cs.width().max(cs.depth()) {
+        if let Some(out) = crop_verdict(cs, index, removed, i, half) {
+            return out;
+        }
+        half *= CROP_GROWTH;
+    }
+    reachability(cs, removed).is_reachable(i)
+}
+
+/// What crops of half-size `half` round disc `i`'s centre prove, if anything. The box
+/// round it with every side open that is not a real wall: if `i` is not reachable even
+/// there, it is enclosed (the discs left out lie outside the box, and reaching the box's
+/// edge counts as out). A strip from it to each open side with its other sides closed:
+/// reachable there is reachable on the table (inside the strip the free space is the
+/// table's).
+pub fn crop_verdict(
+    cs: &CSpace,
+    index: &DiscIndex,
+    removed: &[bool],
+    i: ObjIdx,
+    half: f64,
+) -> Option<bool> {
+    let (w, d) = (cs.width(), cs.depth());
+    let p = cs.disc(i).c;
+    let lo = Point2::new((p.x - half).max(0.0), (p.y - half).max(0.0));
+    let hi = Point2::new((p.x + half).min(w), (p.y + half).min(d));
+    let at_edge = [lo.y <= 0.0, hi.x >= w, hi.y >= d, lo.x <= 0.0];
+    let open = Side::ALL.map(|s| !at_edge[s.index()] || cs.is_open(s));
+    let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
+    if !reachability(&crop, &[]).is_reachable(at) {
+        return Some(false);
+    }
+    for side in Side::ALL.into_iter().filter(|&s| cs.is_open(s)) {
+        let (lo, hi) = strip(p, half, side, w, d);
+        let mut open = [false; 4];
+        open[side.index()] = true;
+        let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
+        if reachability(&crop, &[]).is_reachable(at) {
+            return Some(true);
+        }
+    }
+    None
+}
+
+/// The box from `p` to `side` of a `w` × `d` table, `half` wide on either side of `p` and
+/// reaching `half` past it inward, clamped to the table but for `side`, which it passes by
+/// `half` (so a way out ends beyond the table).
+fn strip(p: Point2<f64>, half: f64, side: Side, w: f64, d: f64) -> (Point2<f64>, Point2<f64>) {
+    let (x0, x1) = ((p.x - half).max(0.0), (p.x + half).min(w));
+    let (y0, y1) = ((p.y - half).max(0.0), (p.y + half).min(d));
+    match side {
+        Side::Bottom => (Point2::new(x0, -half), Point2::new(x1, y1)),
+        Side::Top => (Point2::new(x0, y0), Point2::new(x1, d + half)),
+        Side::Left => (Point2::new(-half, y0), Point2::new(x1, y1)),
+        Side::Right => (Point2::new(x0, y0), Point2::new(w + half, y1)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{generate, GenParams, Scene};
+
+    #[test]
+    fn every_crop_verdict_and_the_ladder_agree_with_reachability_on_the_whole_table() {
+        let (mut checked, mut verdicts) = (0, [0usize; 2]);
+        for seed in 0..24u64 {
+            let n = [9usize, 40, 200, 600][seed as usize % 4];
+            let scene = Scene::new(generate(&GenParams::ring_scaled(seed, n)).unwrap()).unwrap();
+            let cs = CSpace::new(&scene);
+            let index = cs.index();
+            // Removed sets: none, every seventh, every third.
+            for step in [0usize, 7, 3] {
+                let removed: Vec<bool> = (0..cs.len()).map(|k| step > 0 && k % step == 1).collect();
+                let full = reachability(&cs, &removed);
+                for k in (0..cs.len()).filter(|&k| !removed[k]).step_by(1 + n / 40) {
+                    let i = ObjIdx(k as u32);
+                    let r = cs.disc(i).r;
+                    let truth = full.is_reachable(i);
+                    assert_eq!(reachable_by_crops(&cs, &index, &removed, i, 2.0 * r), truth);
+                    let mut half = 2.0 * r;
+                    while half < cs.width() {
+                        if let Some(v) = crop_verdict(&cs, &index, &removed, i, half) {
+                            assert_eq!(v, truth, "seed {seed} disc {k} half {half}");
+                            verdicts[usize::from(v)] += 1;
+                        }
+                        half *= CROP_GROWTH;
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(
+            checked > 300 && verdicts[0] > 30 && verdicts[1] > 30,
+            "{checked} discs, verdicts {verdicts:?}: the test checks little"
+        );
+    }
+}
