@@ -36,8 +36,10 @@ fn scene(
     Scene::from_json(&json).unwrap_or_else(|e| panic!("{e}: {json}"))
 }
 
-/// Plan with every planner and run each plan; everything finite, nothing panics.
-fn survives(name: &str, s: &Scene, run: bool) {
+/// Plan with every planner and run each plan; everything finite, nothing panics. Returns
+/// whether every run succeeded.
+fn survives(name: &str, s: &Scene, run: bool) -> bool {
+    let mut all_succeeded = true;
     for k in PlannerKind::ALL {
         let plan = match k.plan(s) {
             Ok(p) => p,
@@ -66,8 +68,10 @@ fn survives(name: &str, s: &Scene, run: bool) {
                 "{name} {k}"
             );
             assert!(m.min_clearance.is_none_or(f64::is_finite), "{name} {k}");
+            all_succeeded &= m.success;
         }
     }
+    all_succeeded
 }
 
 const BOTTOM: &str = r#""bottom""#;
@@ -163,10 +167,15 @@ fn huge_tiny_and_far_away() {
         (0.5, 0.5),
         BOTTOM,
         0.02,
-        (0.25, -1000.0),
+        (0.25, -100.0),
         &[(0.25, 0.25, 0.02), (0.25, 0.2, 0.028)],
     );
-    survives("home 1 km away", &far, true);
+    // The time limit scales with the way to `home` (a fixed 900 s would end every episode
+    // on the way in; `declutter run` with `home` 1 km away succeeds too, in 15 s).
+    assert!(
+        survives("home 100 m away", &far, true),
+        "every episode succeeds"
+    );
     let tiny = scene(
         (0.001, 0.001),
         BOTTOM,

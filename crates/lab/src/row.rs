@@ -5,7 +5,8 @@
 //! time, which is empty unless the sweep was asked to time plans (`--time-plans`).
 
 use declutter_geom::Preset;
-use declutter_sim::Metrics;
+use declutter_plan::PlannerKind;
+use declutter_sim::{Metrics, SimConfig};
 use serde::{Deserialize, Serialize};
 
 /// One episode: which scene and planner, and what happened.
@@ -59,6 +60,9 @@ pub struct Row {
     /// FNV-1a of the scene's JSON, hex.
     pub scene_digest: String,
 }
+
+/// The `failure_kind` of a row whose planner found no plan for the seed.
+pub const NO_PLAN: &str = "no_plan";
 
 /// The column names, in order.
 pub const COLUMNS: [&str; 23] = [
@@ -132,6 +136,50 @@ impl Row {
             digest: m.digest.clone(),
             scene_digest: format!("{scene_digest:016x}"),
         }
+    }
+
+    /// The row of an episode that never started because `planner` found no plan: failed
+    /// (kind [`NO_PLAN`], the planner's error as the text), nothing relocated, no
+    /// collisions, no time, no steps, an empty digest.
+    pub fn no_plan(
+        seed: u64,
+        preset: Preset,
+        obstacles: usize,
+        planner: PlannerKind,
+        cfg: &SimConfig,
+        error: &dyn std::fmt::Display,
+        scene_digest: u64,
+    ) -> Row {
+        Row {
+            seed,
+            preset,
+            obstacles,
+            planner: planner.name().to_string(),
+            motion: cfg.motion.name().to_string(),
+            replan: cfg.replan,
+            a: 0,
+            b: 0,
+            b_approach: 0,
+            b_carry_out: 0,
+            b_final_fetch: 0,
+            a_plus_b: 0,
+            task_time: 0.0,
+            success: false,
+            failure_kind: NO_PLAN.to_string(),
+            failure: error.to_string(),
+            disturbed: 0,
+            pushed_off: 0,
+            travel: 0.0,
+            steps: 0,
+            plan_time_us: None,
+            digest: String::new(),
+            scene_digest: format!("{scene_digest:016x}"),
+        }
+    }
+
+    /// Whether the planner found a plan (the episode ran).
+    pub fn planned(&self) -> bool {
+        self.failure_kind != NO_PLAN
     }
 
     /// The CSV header line (with its newline).

@@ -186,7 +186,11 @@ impl SummaryBuilder {
 
     fn flush_seed(&mut self) {
         let rows = std::mem::take(&mut self.seed_rows);
-        let baseline = rows.iter().find(|r| r.planner == "baseline").cloned();
+        // Paired differences only between episodes that ran.
+        let baseline = rows
+            .iter()
+            .find(|r| r.planner == "baseline" && r.planned())
+            .cloned();
         for r in rows {
             let k = match self.planners.iter().position(|p| p.planner == r.planner) {
                 Some(k) => k,
@@ -207,7 +211,10 @@ impl SummaryBuilder {
             } else {
                 *acc.failures.entry(r.failure_kind.clone()).or_insert(0) += 1;
             }
-            if let Some(b) = baseline.as_ref().filter(|_| r.planner != "baseline") {
+            if let Some(b) = baseline
+                .as_ref()
+                .filter(|_| r.planner != "baseline" && r.planned())
+            {
                 let percent = 100.0 * (r.task_time - b.task_time) / b.task_time;
                 acc.vs_time.push(percent);
                 let bin = (percent / PAIRED_BIN_PERCENT).floor() as i64;

@@ -382,10 +382,13 @@ fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Re
         .iter()
         .map(|&k| {
             let started = spec.time_plans.then(std::time::Instant::now);
-            let plan = k.plan(&scene).map_err(|e| Error::Episode {
-                seed,
-                why: format!("{}: {e}", k.name()),
-            })?;
+            let plan = match k.plan(&scene) {
+                Ok(plan) => plan,
+                Err(e) => {
+                    let (preset, obstacles) = (spec.preset, spec.obstacles);
+                    return Ok(Row::no_plan(seed, preset, obstacles, k, cfg, &e, digest));
+                }
+            };
             let plan_time = started.map(|t| t.elapsed().as_secs_f64() * 1e6);
             let ep = run_episode(&scene, &plan, cfg, &mut NoObserver);
             let mut row = Row::new(

@@ -167,3 +167,27 @@ fn bad_arguments_are_refused_before_anything_is_written() {
         assert!(!dir.exists(), "{e}: something was written");
     }
 }
+
+#[test]
+fn a_seed_a_planner_cannot_plan_becomes_a_failed_row_and_the_sweep_goes_on() {
+    let d = tmp("noplan");
+    // The exact search gives up on 2,000 obstacles (past its budget) in about a second.
+    let s = Spec {
+        obstacles: 2000,
+        planners: vec![PlannerKind::Exact],
+        preset: Preset::Paper,
+        ..spec(0..1)
+    };
+    let out = run(&s, &d, 1, None, QUIET).unwrap();
+    assert_eq!(out.episodes, 1);
+    let rows = declutter_lab::read_rows(&d.join("episodes.jsonl")).unwrap();
+    let r = &rows[0];
+    assert!(!r.success && !r.planned(), "{r:?}");
+    assert_eq!(r.failure_kind, declutter_lab::NO_PLAN);
+    assert!(r.failure.contains("gave up"), "{}", r.failure);
+    assert_eq!((r.a, r.b, r.steps), (0, 0, 0));
+    let p = &out.summary.planners[0];
+    assert_eq!(p.success_rate, 0.0);
+    assert_eq!(p.failures.get(declutter_lab::NO_PLAN), Some(&1));
+    let _ = std::fs::remove_dir_all(d);
+}

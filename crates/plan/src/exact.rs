@@ -25,7 +25,7 @@
 use crate::error::{Error, Result};
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{reachability, CSpace, ObjIdx, Reachability, Scene};
+use declutter_geom::{reachability, reachable_by_crops, CSpace, ObjIdx, Reachability, Scene};
 use nalgebra::Point2;
 use std::collections::BTreeSet;
 
@@ -168,7 +168,7 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     let reach = reachability(cs, &removed);
     let (route, clearance) = routed(cs, &removed, &reach, scene.home(), target, max_clearance)
         .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
-    let relocations = entry_order(cs, &route.points, set);
+    let relocations = feasible_order(cs, entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,
         scene,
@@ -177,6 +177,33 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
         clearance,
     ))
 }
+
+/// `preferred` (a removal set that frees the target, in the order the route enters it)
+/// as an order in which each is reachable when its turn comes: at each turn the first of
+/// those left that is reachable now. The entry order is such an order by the module doc's
+/// argument wherever the router and reachability agree on the way in; where they do not
+/// (a route that reaches a disc past a closed side's wall line, which reachability does not
+/// count — found by the fuzzer with a gripper wider than half the table), this repairs it.
+/// Some set member is always reachable: the breadth-first search built the set one
+/// reachable disc at a time, and removing more never makes a disc unreachable.
+fn feasible_order(cs: &CSpace, preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
+    let index = cs.index();
+    let mut removed = vec![false; cs.len()];
+    let mut left = preferred;
+    let mut order = Vec::with_capacity(left.len());
+    while !left.is_empty() {
+        let reachable =
+            |o: &ObjIdx| reachable_by_crops(cs, &index, &removed, *o, ORDER_CROP * cs.disc(*o).r);
+        let k = left.iter().position(reachable).unwrap_or(0);
+        let o = left.remove(k);
+        removed[o.index()] = true;
+        order.push(o);
+    }
+    order
+}
+
+/// Half-size of the first crop [`feasible_order`] decides a step on, in C-space radii.
+const ORDER_CROP: f64 = 3.0;
 
 /// `set` in the order `path` first enters each disc (by arc length; discs it never enters,
 /// which a minimum set does not have, last by index).

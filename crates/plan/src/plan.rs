@@ -272,6 +272,9 @@ mod tests {
                 steps += plan.relocations.len();
             }
         }
-        assert!(steps > 200 && infeasible > 20, "{steps} steps, {infeasible} infeasible");
+        assert!(
+            steps > 200 && infeasible > 20,
+            "{steps} steps, {infeasible} infeasible"
+        );
     }
 }

@@ -6,7 +6,9 @@
 //! Voronoi neighbours — when a disc of the [`SweptRadius`] can travel the straight segment
 //! between them with both ends removed and every other object and the walls kept (they
 //! used a VFH+ check; here the swept-disc test is exact: the segment must not enter any
-//! other object's disc grown by that radius, and must stay that far from every wall).
+//! other object's disc grown by that radius, and must stay that far from every wall — or,
+//! where that leaves no path at all, keep only its centre out of the walls, as the other
+//! planners' C-space does). An edge never passes through the target.
 //!
 //! The default swept disc is the gripper's. A disc as large as the largest object (the
 //! issue's reading, [`SweptRadius::LargestObject`]) passes almost no gap of our dense
@@ -37,7 +39,7 @@ use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{
-    segment_box_distance, CSpace, DiscIndex, ObjIdx, Scene, Side, WALL_THICKNESS,
+    segment_box_distance, tol::TOUCH, CSpace, DiscIndex, ObjIdx, Scene, Side, WALL_THICKNESS,
 };
 use nalgebra::{Point2, Vector2};
 
@@ -67,6 +69,9 @@ struct SweptGraph<'a> {
     radius: f64,
     /// Wall boxes (closed sides): centre and half extents.
     walls: Vec<(Point2<f64>, Vector2<f64>)>,
+    /// How close a segment may come to a wall: the swept radius, or (the fallback where
+    /// no path keeps it) none, as for the other planners' gripper point.
+    wall_margin: f64,
     /// Edge relaxations so far, against [`MAX_RELAXATIONS`].
     work: std::cell::Cell<usize>,
 }
@@ -102,14 +107,17 @@ impl SweptRadius {
 }
 
 impl<'a> SweptGraph<'a> {
-    /// The graph of `scene` for the disc whose C-space is `swept`.
-    fn new(scene: &'a Scene, swept: &'a CSpace) -> SweptGraph<'a> {
+    /// The graph of `scene` for the disc whose C-space is `swept`; the disc keeps its
+    /// radius from the walls, or (`thin_walls`) only its centre out of them.
+    fn new(scene: &'a Scene, swept: &'a CSpace, thin_walls: bool) -> SweptGraph<'a> {
         let (w, d) = (scene.width(), scene.depth());
         let i = scene.target();
+        let radius = swept.disc(i).r - scene.object(i).radius;
         SweptGraph {
             scene,
             index: swept.index(),
-            radius: swept.disc(i).r - scene.object(i).radius,
+            radius,
+            wall_margin: if thin_walls { TOUCH } else { radius },
             walls: Side::ALL
                 .into_iter()
                 .filter(|s| !scene.is_open(*s))
@@ -151,7 +159,8 @@ impl<'a> SweptGraph<'a> {
     }
 
     /// The kept objects (not `gone`, not an end) the swept disc cuts travelling `a → b`
-    /// between the ends' footprints, in order along it; `None` when it would cut a wall.
+    /// between the ends' footprints, in order along it; `None` when it would cut a wall or
+    /// the target.
     fn cuts(&self, a: Node, b: Node, gone: &[bool]) -> Option<Vec<ObjIdx>> {
         let (pa, pb) = (self.position(a), self.position(b));
         let len = (pb - pa).norm();
@@ -164,7 +173,7 @@ impl<'a> SweptGraph<'a> {
         if self
             .walls
             .iter()
-            .any(|&(c, h)| segment_box_distance(qa, qb, c, h) < self.radius)
+            .any(|&(c, h)| segment_box_distance(qa, qb, c, h) < self.wall_margin)
         {
             return None;
         }
@@ -174,13 +183,15 @@ impl<'a> SweptGraph<'a> {
                 skip[i.index()] = true;
             }
         }
-        Some(
-            self.index
-                .segment_hits(&qa, &qb, &skip)
-                .into_iter()
-                .map(|(_, i)| i)
-                .collect(),
-        )
+        let cut: Vec<ObjIdx> = self
+            .index
+            .segment_hits(&qa, &qb, &skip)
+            .into_iter()
+            .map(|(_, i)| i)
+            .collect();
+        // A sweep through the target is no edge: the target is fetched, never relocated
+        // (the path can end at it instead).
+        (!cut.contains(&self.scene.target())).then_some(cut)
     }
 
     /// The cheapest path from `home` to the target, as nodes and the objects cut on the way
@@ -276,13 +287,18 @@ impl Planner for Resilient {
     /// as objects are relocated (walls in the way).
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         let swept = self.swept.cspace(scene);
-        let graph = SweptGraph::new(scene, &swept);
         let target = scene.target();
         let mut gone = vec![false; scene.len()];
         let mut relocations = Vec::new();
         // Nam et al.'s graph (free edges only) while it connects; where it does not (a
-        // disc that fits no gap), edges through kept objects, each cut object a hop.
+        // disc that fits no gap), edges through kept objects, each cut object a hop; where
+        // even those find no way past the walls (a gripper nearly as wide as the table),
+        // walls that stop only the disc's centre, as in every other planner's C-space.
+        let mut graph = SweptGraph::new(scene, &swept, false);
         let through = graph.path(&gone, false)?.is_none();
+        if through && graph.path(&gone, true)?.is_none() {
+            graph = SweptGraph::new(scene, &swept, true);
+        }
         loop {
             let order = graph
                 .path(&gone, through)?
@@ -319,7 +335,12 @@ mod tests {
         .unwrap();
         let gone = vec![false; s.len()];
         let wide = SweptRadius::LargestObject.cspace(&s);
-        assert_eq!(SweptGraph::new(&s, &wide).path(&gone, false).unwrap(), None);
+        assert_eq!(
+            SweptGraph::new(&s, &wide, false)
+                .path(&gone, false)
+                .unwrap(),
+            None
+        );
         // Through kept objects it still plans (the fallback).
         let planned = Resilient {
             swept: SweptRadius::LargestObject,
@@ -328,7 +349,7 @@ mod tests {
         .unwrap();
         assert!(planned.check(&s).feasible());
         let narrow = SweptRadius::Gripper.cspace(&s);
-        assert!(SweptGraph::new(&s, &narrow)
+        assert!(SweptGraph::new(&s, &narrow, false)
             .path(&gone, false)
             .unwrap()
             .is_some());

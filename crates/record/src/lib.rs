@@ -43,4 +43,4 @@ pub use recorder::{
     plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_GRIPPER,
     TOPIC_METRICS, TOPIC_PLAN, TOPIC_SCENE, TOPIC_TABLE, TOPIC_TF,
 };
-pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary};
+pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary, MAX_CHUNK_BYTES};

@@ -32,6 +32,86 @@ pub struct RecordingSummary {
     pub final_metrics: Option<serde_json::Value>,
 }
 
+/// The largest uncompressed chunk (bytes) a recording may declare. The mcap reader
+/// allocates what a chunk header declares before decompressing; a corrupt header must get an
+/// error, not an allocation of exabytes. Our recorder's chunks are well under 1 MiB.
+pub const MAX_CHUNK_BYTES: u64 = 256 << 20;
+
+/// MCAP's leading magic and the chunk record's opcode.
+const MAGIC_LEN: usize = 8;
+const OP_CHUNK: u8 = 0x06;
+
+/// Every record of an MCAP file in order, chunks unpacked (with their CRCs checked), no
+/// record longer than [`MAX_CHUNK_BYTES`]. (mcap 0.26's `MessageStream` sets no such limit
+/// for the records inside a chunk and allocates whatever length a corrupt one declares.)
+struct Records<'a> {
+    buf: &'a [u8],
+    reader: mcap::sans_io::LinearReader,
+}
+
+impl<'a> Records<'a> {
+    fn new(buf: &'a [u8]) -> Self {
+        let limit = usize::try_from(MAX_CHUNK_BYTES).unwrap_or(usize::MAX);
+        let opts = mcap::sans_io::LinearReaderOptions::default()
+            .with_record_length_limit(limit)
+            .with_validate_chunk_crcs(true);
+        Records {
+            buf,
+            reader: mcap::sans_io::LinearReader::new_with_options(opts),
+        }
+    }
+}
+
+impl Iterator for Records<'_> {
+    type Item = Result<mcap::records::Record<'static>>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        use mcap::sans_io::LinearReadEvent;
+        while let Some(event) = self.reader.next_event() {
+            match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    let len = need.min(self.buf.len());
+                    self.reader.insert(len).copy_from_slice(&self.buf[..len]);
+                    self.reader.notify_read(len);
+                    self.buf = &self.buf[len..];
+                }
+                Ok(LinearReadEvent::Record { data, opcode }) => {
+                    let rec = mcap::parse_record(opcode, data).map(|r| r.into_owned());
+                    return Some(rec.map_err(Error::from));
+                }
+                Err(e) => return Some(Err(e.into())),
+            }
+        }
+        None
+    }
+}
+
+/// Walk the top-level records and refuse any chunk declaring more than
+/// [`MAX_CHUNK_BYTES`] uncompressed. Anything else malformed is left to the mcap reader.
+fn check_chunk_sizes(buf: &[u8]) -> Result<()> {
+    let u64_at = |at: usize| -> Option<u64> {
+        let b = buf.get(at..at.checked_add(8)?)?;
+        Some(u64::from_le_bytes(b.try_into().ok()?))
+    };
+    let mut at = MAGIC_LEN;
+    while let (Some(&op), Some(len)) = (buf.get(at), u64_at(at + 1)) {
+        let body = at + 9;
+        if op == OP_CHUNK {
+            // Chunk: message start time, end time, then the uncompressed size.
+            if let Some(size) = u64_at(body + 16).filter(|&s| s > MAX_CHUNK_BYTES) {
+                return Err(Error::Mcap(format!(
+                    "chunk at byte {at} declares {size} uncompressed bytes (more than {MAX_CHUNK_BYTES})"
+                )));
+            }
+        }
+        let Some(next) = usize::try_from(len).ok().and_then(|l| body.checked_add(l)) else {
+            break;
+        };
+        at = next;
+    }
+    Ok(())
+}
+
 /// Read the recording at `path`.
 ///
 /// # Errors
@@ -50,39 +130,54 @@ pub fn summarize(path: &Path) -> Result<RecordingSummary> {
 /// # Errors
 /// [`Error::Mcap`] if they are not a valid MCAP file.
 pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
-    let mut counts: BTreeMap<String, TopicSummary> = BTreeMap::new();
+    use mcap::records::Record;
+    check_chunk_sizes(buf)?;
+    let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
+    let mut channels: BTreeMap<u16, TopicSummary> = BTreeMap::new();
     let (mut first, mut last) = (u64::MAX, 0u64);
     let mut final_metrics = None;
-    for m in mcap::MessageStream::new(buf)? {
-        let m = m?;
-        let e = counts
-            .entry(m.channel.topic.clone())
-            .or_insert_with(|| TopicSummary {
-                topic: m.channel.topic.clone(),
-                schema: m
-                    .channel
-                    .schema
-                    .as_ref()
-                    .map(|s| s.name.clone())
-                    .unwrap_or_default(),
-                encoding: m.channel.message_encoding.clone(),
-                count: 0,
-            });
-        e.count += 1;
-        first = first.min(m.log_time);
-        last = last.max(m.log_time);
-        if m.channel.topic == crate::TOPIC_METRICS {
-            final_metrics = serde_json::from_slice(&m.data).ok();
-        }
-    }
     let mut metadata = BTreeMap::new();
     let mut attachments = Vec::new();
-    for rec in mcap::read::LinearReader::new(buf)? {
+    for rec in Records::new(buf) {
         match rec? {
-            mcap::records::Record::Metadata(md) if md.name == "declutter" => metadata = md.metadata,
-            mcap::records::Record::Attachment { header, .. } => attachments.push(header.name),
+            Record::Schema { header, .. } => {
+                schemas.insert(header.id, header.name);
+            }
+            Record::Channel(c) => {
+                let schema = schemas.get(&c.schema_id).cloned().unwrap_or_default();
+                channels.entry(c.id).or_insert(TopicSummary {
+                    topic: c.topic,
+                    schema,
+                    encoding: c.message_encoding,
+                    count: 0,
+                });
+            }
+            Record::Message { header, data } => {
+                let Some(c) = channels.get_mut(&header.channel_id) else {
+                    return Err(Error::Mcap(format!(
+                        "message on channel {} before its channel record",
+                        header.channel_id
+                    )));
+                };
+                c.count += 1;
+                first = first.min(header.log_time);
+                last = last.max(header.log_time);
+                if c.topic == crate::TOPIC_METRICS {
+                    final_metrics = serde_json::from_slice(&data).ok();
+                }
+            }
+            Record::Metadata(md) if md.name == "declutter" => metadata = md.metadata,
+            Record::Attachment { header, .. } => attachments.push(header.name),
             _ => {}
         }
+    }
+    let mut counts: BTreeMap<String, TopicSummary> = BTreeMap::new();
+    for c in channels.into_values() {
+        let e = counts.entry(c.topic.clone()).or_insert(TopicSummary {
+            count: 0,
+            ..c.clone()
+        });
+        e.count += c.count;
     }
     let duration = if first == u64::MAX {
         0.0

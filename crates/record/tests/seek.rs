@@ -207,6 +207,7 @@ fn the_last_frame_is_the_end_of_the_episode() {
     // Failure: the state at the failure, with the target still on the table.
     let cfg = SimConfig {
         time_limit: 20.0,
+        time_limit_fixed: true,
         ..SimConfig::default()
     };
     let (ep, bytes) = record(&scene, PlannerKind::MinRearrange, &cfg, false);

@@ -1,7 +1,8 @@
 //! Every simulation parameter, with documented defaults.
 
 use crate::error::{Error, Result};
-use declutter_plan::DEFAULT_CLEARANCE;
+use declutter_geom::Scene;
+use declutter_plan::{Plan, DEFAULT_CLEARANCE};
 use serde::{Deserialize, Serialize};
 
 /// How the gripper moves between grasps.
@@ -70,8 +71,12 @@ pub struct SimConfig {
     /// A contact ends only when the gap grows beyond this, m (default 0.005), so a push that
     /// chatters on and off counts once.
     pub contact_release: f64,
-    /// An episode fails when simulated time exceeds this, s (default 900).
+    /// An episode fails when simulated time exceeds this, s (default 900) — plus, unless
+    /// `time_limit_fixed`, an allowance for each object the plan fetches (see
+    /// [`SimConfig::episode_time_limit`]).
     pub time_limit: f64,
+    /// Use `time_limit` as it is, not scaled with the plan (default false).
+    pub time_limit_fixed: bool,
     /// How the gripper moves (default `routed`, every move planned in the perceived state;
     /// `paper` reproduces the paper's experiment).
     pub motion: Motion,
@@ -101,6 +106,7 @@ impl Default for SimConfig {
             contact_tolerance: 0.0005,
             contact_release: 0.005,
             time_limit: 900.0,
+            time_limit_fixed: false,
             motion: Motion::Routed,
             clearance: DEFAULT_CLEARANCE,
             replan: false,
@@ -108,7 +114,34 @@ impl Default for SimConfig {
     }
 }
 
+/// How many times its unhindered duration a fetch cycle may take before the episode's
+/// time limit ends it (see [`SimConfig::episode_time_limit`]).
+pub const CYCLE_ALLOWANCE: f64 = 4.0;
+
 impl SimConfig {
+    /// The simulated time (s) after which an episode of `plan` on `scene` fails:
+    /// `time_limit`, plus (unless `time_limit_fixed`) [`CYCLE_ALLOWANCE`] times the
+    /// unhindered duration of each fetch cycle the plan has — the relocations and the
+    /// target: grasp and release dwells and the straight way from `home` to the object,
+    /// to the bin and back at cruise speed. So a plan of many relocations, or a scene whose
+    /// `home` is far away, gets time in proportion (with `replan`, the first plan's cycles).
+    pub fn episode_time_limit(&self, scene: &Scene, plan: &Plan) -> f64 {
+        if self.time_limit_fixed {
+            return self.time_limit;
+        }
+        let home = scene.home();
+        let cycles: f64 = plan
+            .relocations
+            .iter()
+            .chain([&scene.target()])
+            .map(|&o| {
+                let way = 2.0 * (scene.centre(o) - home).norm() + 2.0 * self.bin_offset;
+                self.grasp_time + self.release_time + way / self.gripper_speed
+            })
+            .sum();
+        self.time_limit + CYCLE_ALLOWANCE * cycles
+    }
+
     /// Parse a JSON override (any subset of the fields).
     ///
     /// # Errors
@@ -187,5 +220,49 @@ impl SimConfig {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use declutter_plan::{Planner, PlannerKind};
+
+    fn scene(home_y: f64) -> Scene {
+        Scene::from_json(&format!(
+            r#"{{ "name": "t", "table": {{ "width": 0.5, "depth": 0.5, "open": ["bottom"] }},
+                 "gripper": {{ "radius": 0.02, "home": [0.25, {home_y}] }},
+                 "objects": [ {{ "id": "t", "pos": [0.25, 0.4], "radius": 0.02, "target": true }},
+                              {{ "id": "a", "pos": [0.25, 0.3], "radius": 0.04 }},
+                              {{ "id": "b", "pos": [0.15, 0.3], "radius": 0.04 }},
+                              {{ "id": "c", "pos": [0.35, 0.3], "radius": 0.04 }} ] }}"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn the_time_limit_grows_with_each_fetch_cycle_and_the_way_home() {
+        let cfg = SimConfig::default();
+        let near = scene(-0.05);
+        let plan = PlannerKind::Baseline.plan(&near).unwrap();
+        assert_eq!(plan.relocations.len(), 1);
+        // Two cycles (a, then the target): dwells 20 s each plus the way there and back.
+        let cycle = |o: &str| {
+            let d = (near.centre(near.find(o).unwrap()) - near.home()).norm();
+            20.0 + (2.0 * d + 0.5) / 0.1
+        };
+        let want = 900.0 + CYCLE_ALLOWANCE * (cycle("a") + cycle("t"));
+        assert!((cfg.episode_time_limit(&near, &plan) - want).abs() < 1e-9);
+        // A kilometre away: the limit covers the 4 km of travel.
+        let far = scene(-1000.0);
+        let plan = PlannerKind::Baseline.plan(&far).unwrap();
+        assert!(cfg.episode_time_limit(&far, &plan) > 4.0 * 4000.0 / 0.1);
+        // Fixed: as given.
+        let fixed = SimConfig {
+            time_limit: 5.0,
+            time_limit_fixed: true,
+            ..cfg
+        };
+        assert_eq!(fixed.episode_time_limit(&far, &plan), 5.0);
     }
 }

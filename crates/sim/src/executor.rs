@@ -63,6 +63,8 @@ struct Run<'a> {
     obs: &'a mut dyn Observer,
     world: TableWorld,
     bin: Point2<f64>,
+    /// The episode's time limit (s), scaled with the plan.
+    limit: f64,
     t: f64,
     steps: u64,
     travel: f64,
@@ -120,6 +122,7 @@ impl<'a> Run<'a> {
             obs,
             world: TableWorld::new(scene, cfg),
             bin: bin_position(scene, cfg),
+            limit: cfg.episode_time_limit(scene, plan),
             t: 0.0,
             steps: 0,
             travel: 0.0,
@@ -216,7 +219,7 @@ impl<'a> Run<'a> {
 
     fn time_limit(&self, phase: Phase, o: Option<ObjIdx>) -> Failure {
         Failure::TimeLimit {
-            limit: self.cfg.time_limit,
+            limit: self.limit,
             phase,
             id: o.map(|o| self.id(o)),
         }
@@ -441,7 +444,7 @@ impl<'a> Run<'a> {
     }
 
     fn over_time(&self) -> bool {
-        self.t > self.cfg.time_limit
+        self.t > self.limit
     }
 
     /// One physics step with the gripper commanded to `p`.

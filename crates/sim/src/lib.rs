@@ -26,7 +26,7 @@ mod motion;
 mod moves;
 mod world;
 
-pub use config::{Motion, SimConfig};
+pub use config::{Motion, SimConfig, CYCLE_ALLOWANCE};
 pub use declutter_plan::Stage;
 pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, StageCounts};
 pub use error::{Error, Result};
