@@ -1031,3 +1031,97 @@ fn an_experiment_killed_with_sigkill_resumes_to_the_uninterrupted_files() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Run the binary with its files limited to `kib` KiB each (`ulimit -f`, with SIGXFSZ
+/// ignored so that a write past the limit fails with EFBIG, as on a full disk).
+fn run_with_file_limit(kib: u64, args: &[&str]) -> Output {
+    Command::new("bash")
+        .arg("-c")
+        .arg(format!("trap '' XFSZ; ulimit -f {kib}; exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_declutter"))
+        .args(args)
+        .output()
+        .expect("bash runs")
+}
+
+/// The names in `dir`, sorted.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_full_disk_leaves_no_partial_file_and_prints_one_line() {
+    let d = tmpdir("full");
+    let (s9, fig2) = (scene("gen-s1-n9.json"), scene("paper-fig2.json"));
+    let out = |name: &str| d.join(name).display().to_string();
+    let (scene_out, mcap_out, svg_out) = (out("big.json"), out("run.mcap"), out("fig.svg"));
+    let cases: [Vec<&str>; 3] = [
+        vec![
+            "gen",
+            "--seed",
+            "1",
+            "--obstacles",
+            "400",
+            "--table",
+            "auto",
+            "--out",
+            &scene_out,
+        ],
+        vec!["run", &s9, "--planner", "baseline", "--mcap", &mcap_out],
+        vec!["render", &fig2, "--planner", "all", "-o", &svg_out],
+    ];
+    for args in &cases {
+        let o = run_with_file_limit(4, args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert_eq!(e.trim().lines().count(), 1, "{args:?}: {e}");
+        assert!(e.contains("cannot") && e.contains("File too large"), "{e}");
+        assert!(names_in(&d).is_empty(), "{args:?} left {:?}", names_in(&d));
+        // With room, the same command writes its file.
+        assert!(run(args).status.success(), "{args:?}");
+        assert_eq!(names_in(&d).len(), 1, "{:?}", names_in(&d));
+        for n in names_in(&d) {
+            std::fs::remove_file(d.join(n)).unwrap();
+        }
+    }
+    // An experiment that runs out of room stops with one line; run again with room it
+    // resumes, and its files equal an uninterrupted run's.
+    let (cut, whole) = (out("cut"), out("whole"));
+    let exp = |dir: &str| {
+        vec![
+            "experiment",
+            "--seeds",
+            "0..40",
+            "--planners",
+            "baseline",
+            "--out",
+            dir.to_string().leak(),
+        ]
+    };
+    let o = run_with_file_limit(4, &exp(&cut));
+    assert_ne!(o.status.code(), Some(0), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(e.contains("File too large"), "{e}");
+    assert!(run(&exp(&cut)).status.success());
+    assert!(run(&exp(&whole)).status.success());
+    for f in [
+        "episodes.csv",
+        "episodes.jsonl",
+        "summary.json",
+        "summary.md",
+        "manifest.json",
+    ] {
+        let (a, b) = (Path::new(&cut).join(f), Path::new(&whole).join(f));
+        assert!(
+            std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+            "{f} differs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

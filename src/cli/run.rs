@@ -136,7 +136,10 @@ pub fn run(a: Args) -> Result<()> {
                 let mut rec = Recorder::create(&path, &scene, &plan, &cfg, opts)
                     .map_err(|e| InputError(e.to_string()))?;
                 let ep = run_episode(&scene, &plan, &cfg, &mut rec);
-                written.push(rec.finish(&ep)?);
+                let done = rec
+                    .finish(&ep)
+                    .map_err(|e| InputError(format!("cannot write {}: {e}", path.display())))?;
+                written.push(done);
                 ep
             }
         };

@@ -32,8 +32,13 @@ pub enum Error {
 }
 
 impl From<mcap::McapError> for Error {
+    /// The mcap error with its cause (an I/O error's own text: "File too large", "No
+    /// space left on device").
     fn from(e: mcap::McapError) -> Self {
-        Error::Mcap(e.to_string())
+        match std::error::Error::source(&e) {
+            Some(cause) => Error::Mcap(format!("{e}: {cause}")),
+            None => Error::Mcap(e.to_string()),
+        }
     }
 }
 

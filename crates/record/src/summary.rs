@@ -103,11 +103,49 @@ fn check_chunk_sizes(buf: &[u8]) -> Result<()> {
                     "chunk at byte {at} declares {size} uncompressed bytes (more than {MAX_CHUNK_BYTES})"
                 )));
             }
+            check_uncompressed_chunk(buf, at, body)?;
         }
         let Some(next) = usize::try_from(len).ok().and_then(|l| body.checked_add(l)) else {
             break;
         };
         at = next;
+    }
+    Ok(())
+}
+
+/// In a chunk stored without compression, every record must end inside the chunk (mcap
+/// 0.26 subtracts past zero otherwise). Chunk body: start and end time, uncompressed size
+/// and CRC, the compression name (u32 length, bytes), the records' length (u64), records.
+fn check_uncompressed_chunk(buf: &[u8], at: usize, body: usize) -> Result<()> {
+    let read = |from: usize, n: usize| buf.get(from..from.checked_add(n)?);
+    let name_at = body + 28;
+    let Some(name_len) = read(name_at, 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    else {
+        return Ok(());
+    };
+    if name_len != 0 {
+        return Ok(());
+    }
+    let Some(len) = read(name_at + 4, 8)
+        .and_then(|b| b.try_into().ok())
+        .map(u64::from_le_bytes)
+    else {
+        return Ok(());
+    };
+    let (start, mut k) = (name_at + 12, 0u64);
+    while k < len {
+        let rec = start.saturating_add(usize::try_from(k).unwrap_or(usize::MAX));
+        let inner = read(rec + 1, 8)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .and_then(|l| l.checked_add(9))
+            .filter(|&l| l <= len - k);
+        let Some(step) = inner else {
+            return Err(Error::Mcap(format!(
+                "chunk at byte {at}: the record at byte {rec} runs past the chunk's end"
+            )));
+        };
+        k += step;
     }
     Ok(())
 }
