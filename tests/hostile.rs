@@ -199,3 +199,34 @@ fn ten_thousand_objects_plan_or_give_up_within_budget() {
     let s = Scene::new(generate(&GenParams::ring_scaled(3, 10_000)).unwrap()).unwrap();
     survives("N = 10^4", &s, false);
 }
+
+/// 10⁴ and 10⁵ objects: the fast planners plan (the others give up within budget, as
+/// above), and the plans run — for a few simulated seconds only: the physics of 10⁴ bodies
+/// costs about 2 ms a step and of 10⁵ about 50 ms (rapier reconciles every contact pair
+/// each step, asleep or not), so a whole episode there takes hours (the README says so).
+/// The run must end on its time limit with everything finite and nothing lost.
+#[test]
+fn huge_scenes_plan_and_run_without_panic() {
+    let short = SimConfig {
+        time_limit: 2.0,
+        time_limit_fixed: true,
+        ..SimConfig::default()
+    };
+    for n in [10_000usize, 100_000] {
+        let s = Scene::new(generate(&GenParams::ring_scaled(1, n)).unwrap()).unwrap();
+        for k in [PlannerKind::MinRearrange, PlannerKind::Baseline] {
+            let plan = k.plan(&s).unwrap_or_else(|e| panic!("N = {n} {k}: {e}"));
+            assert!(!plan.relocations.is_empty() && plan.path_length.is_finite());
+            let m = run_episode(&s, &plan, &short, &mut NoObserver).metrics;
+            assert!(
+                !m.success && m.task_time.is_finite() && m.travel.is_finite(),
+                "{n} {k}"
+            );
+            assert_eq!(
+                m.failure.map(|f| f.kind()),
+                Some("time_limit"),
+                "N = {n} {k}"
+            );
+        }
+    }
+}
