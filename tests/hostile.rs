@@ -230,3 +230,43 @@ fn huge_scenes_plan_and_run_without_panic() {
         }
     }
 }
+
+/// A target that no relocation can free cannot be built in this scene model: some side is
+/// open (the validator refuses a table with every side closed, exit 2) and walls stop the
+/// gripper's centre only, so with every obstacle removed the target is always reachable.
+/// Checked on generated scenes of both presets and on the fuzzers' awkward shapes.
+#[test]
+fn with_every_obstacle_removed_the_target_is_reachable() {
+    use declutter::geom::{reachability, CSpace, Preset};
+    let closed = r#"{"name":"c","table":{"width":0.5,"depth":0.5,"open":[]},
+        "gripper":{"radius":0.02,"home":[0.25,-0.05]},
+        "objects":[{"id":"t","pos":[0.25,0.25],"radius":0.02,"target":true}]}"#;
+    let e = Scene::from_json(closed).unwrap_err().to_string();
+    assert!(e.contains("table.open"), "{e}");
+    let mut scenes: Vec<Scene> = Vec::new();
+    for seed in 0..30u64 {
+        for preset in [Preset::Paper, Preset::Ring] {
+            scenes.push(
+                Scene::new(generate(&GenParams::new(preset, seed, 9 + seed as usize)).unwrap())
+                    .unwrap(),
+            );
+        }
+    }
+    // A gripper wider than the table, the target in a corner, one side open.
+    scenes.push(scene(
+        (0.1, 0.1),
+        r#""left""#,
+        0.3,
+        (-0.5, 0.05),
+        &[(0.09, 0.09, 0.01), (0.05, 0.05, 0.01)],
+    ));
+    for s in &scenes {
+        let cs = CSpace::new(s);
+        let all: Vec<bool> = s.indices().map(|i| i != s.target()).collect();
+        assert!(
+            reachability(&cs, &all).is_reachable(s.target()),
+            "{}",
+            s.name()
+        );
+    }
+}
