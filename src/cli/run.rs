@@ -5,8 +5,9 @@ use super::plan::Target;
 use super::InputError;
 use anyhow::Result;
 use declutter_geom::Scene;
+use declutter_plan::Plan;
 use declutter_record::{RecordOptions, Recorder};
-use declutter_sim::{run_episode, Motion, NamedEpisode, NoObserver, SimConfig};
+use declutter_sim::{run_episode, Episode, Motion, NamedEpisode, NoObserver, SimConfig};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -94,51 +95,24 @@ pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
     parsed.map_err(|e| InputError(format!("{}: {e}", p.display())).into())
 }
 
+/// Run every chosen planner's plan on the scene (recording each if asked), then print the
+/// table or JSON: load, plan, execute, report.
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
-    let mut cfg = load_config(a.config.as_deref())?;
-    if let Some(m) = a.motion {
-        cfg.motion = m;
-    }
-    cfg.replan |= a.replan;
-    let opts = a.target.options(cfg.clearance);
-    cfg.clearance = opts.clearance;
+    let cfg = run_config(&a)?;
     let all = kinds.len() > 1;
-    if let Some(m) = &a.mcap {
-        if all {
-            std::fs::create_dir_all(m).map_err(|e| {
-                InputError(format!(
-                    "cannot create recording directory {}: {e}",
-                    m.display()
-                ))
-            })?;
-        }
-    }
-    if !(a.scene_rate.is_finite() && a.scene_rate > 0.0) {
-        return Err(InputError(format!("--scene-rate must be > 0, got {}", a.scene_rate)).into());
-    }
-    let mut out = Vec::new();
-    let mut written = Vec::new();
+    prepare_recordings(&a, all)?;
+    let opts = a.target.options(cfg.clearance);
     let (plans, plan_failure) =
         super::plan::split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
+    let mut out = Vec::new();
+    let mut written = Vec::new();
     for (plan, us) in plans {
-        let k = plan.planner;
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {
-                let path = mcap_path(m, all, &scene, k.name());
-                let opts = RecordOptions {
-                    scene_rate_hz: a.scene_rate,
-                    cspace_rings: a.cspace_rings,
-                    seed: seed_of(&scene),
-                    ..RecordOptions::default()
-                };
-                let mut rec = Recorder::create(&path, &scene, &plan, &cfg, opts)
-                    .map_err(|e| InputError(e.to_string()))?;
-                let ep = run_episode(&scene, &plan, &cfg, &mut rec);
-                let done = rec
-                    .finish(&ep)
-                    .map_err(|e| InputError(format!("cannot write {}: {e}", path.display())))?;
+                let path = mcap_path(m, all, &scene, plan.planner.name());
+                let (ep, done) = recorded_episode(&a, &scene, &plan, &cfg, &path)?;
                 written.push(done);
                 ep
             }
@@ -163,8 +137,65 @@ pub fn run(a: Args) -> Result<()> {
         for w in &written {
             eprintln!("recorded {}", w.display());
         }
-        return strict;
+    } else {
+        print_table(&scene, &out);
     }
+    strict
+}
+
+/// The simulation config: `--config`, then `--motion`, `--replan` and `--clearance` over it.
+fn run_config(a: &Args) -> Result<SimConfig> {
+    let mut cfg = load_config(a.config.as_deref())?;
+    if let Some(m) = a.motion {
+        cfg.motion = m;
+    }
+    cfg.replan |= a.replan;
+    cfg.clearance = a.target.options(cfg.clearance).clearance;
+    if !(a.scene_rate.is_finite() && a.scene_rate > 0.0) {
+        return Err(InputError(format!("--scene-rate must be > 0, got {}", a.scene_rate)).into());
+    }
+    Ok(cfg)
+}
+
+/// With `--mcap` and several planners, create the recordings' directory.
+fn prepare_recordings(a: &Args, all: bool) -> Result<()> {
+    match &a.mcap {
+        Some(m) if all => std::fs::create_dir_all(m).map_err(|e| {
+            InputError(format!(
+                "cannot create recording directory {}: {e}",
+                m.display()
+            ))
+            .into()
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Run `plan` recording it to `path`; the episode and the file written.
+fn recorded_episode(
+    a: &Args,
+    scene: &Scene,
+    plan: &Plan,
+    cfg: &SimConfig,
+    path: &Path,
+) -> Result<(Episode, PathBuf)> {
+    let opts = RecordOptions {
+        scene_rate_hz: a.scene_rate,
+        cspace_rings: a.cspace_rings,
+        seed: seed_of(scene),
+        ..RecordOptions::default()
+    };
+    let mut rec =
+        Recorder::create(path, scene, plan, cfg, opts).map_err(|e| InputError(e.to_string()))?;
+    let ep = run_episode(scene, plan, cfg, &mut rec);
+    let done = rec
+        .finish(&ep)
+        .map_err(|e| InputError(format!("cannot write {}: {e}", path.display())))?;
+    Ok((ep, done))
+}
+
+/// The Table II rows, one per planner.
+fn print_table(scene: &Scene, out: &[(Episode, u64)]) {
     println!(
         "scene '{}': {} obstacles + target '{}'",
         scene.name(),
@@ -184,7 +215,7 @@ pub fn run(a: Args) -> Result<()> {
         "disturbed",
         "plan"
     );
-    for (e, us) in &out {
+    for (e, us) in out {
         let m = &e.metrics;
         let result = match &m.failure {
             None => "success".to_string(),
@@ -207,5 +238,4 @@ pub fn run(a: Args) -> Result<()> {
             m.digest
         );
     }
-    strict
 }

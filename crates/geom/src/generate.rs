@@ -239,116 +239,161 @@ fn target_position(p: &GenParams, r0: f64, rng: &mut Uniform) -> [f64; 2] {
     }
 }
 
+/// One try at a scene: grow the packing from the target, then check that it encloses it.
 fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, String> {
-    let n = p.obstacles + 1;
-    let (w, d) = (p.width, p.depth);
-    let rmax = p.diameter.1 / 2.0;
-    // Cell side ≥ the largest possible centre distance that can overlap (2 rmax).
-    let cell = 2.0 * rmax;
-    let (nx, ny) = (
-        (w / cell).ceil() as usize + 1,
-        (d / cell).ceil() as usize + 1,
-    );
-    if nx.saturating_mul(ny) > 400_000_000 {
-        return Err(format!(
-            "table {w} x {d} is too large for the generator's grid"
-        ));
-    }
-    let mut cells: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
-    let cell_of =
-        |x: f64, y: f64| ((y / cell) as usize).min(ny - 1) * nx + ((x / cell) as usize).min(nx - 1);
-    let mut pos: Vec<[f64; 2]> = Vec::with_capacity(n);
-    let mut rad: Vec<f64> = Vec::with_capacity(n);
-
+    let mut packing = Packing::new(p)?;
     let r0 = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
     let t = target_position(p, r0, rng);
-    pos.push(t);
-    rad.push(r0);
-    cells[cell_of(t[0], t[1])].push(0);
-    let mut active: Vec<u32> = vec![0];
-    while pos.len() < n {
-        if active.is_empty() {
-            let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
-            return Err(format!(
-                "table {w} x {d} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
-                pos.len() - 1,
-                p.obstacles
-            ));
-        }
-        let k = (rng.unit() * active.len() as f64) as usize % active.len();
-        let a = active[k] as usize;
-        let r = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
-        let mut placed = false;
-        for _ in 0..TRIES_PER_ANCHOR {
-            let (ux, uy) = rng.direction();
-            let dist = rad[a] + r + rng.range(p.gap.0, p.gap.1);
-            let c = [q(pos[a][0] + ux * dist), q(pos[a][1] + uy * dist)];
-            if c[0] - r < 0.0 || c[0] + r > w || c[1] - r < 0.0 || c[1] + r > d {
-                continue;
-            }
-            let (cx, cy) = ((c[0] / cell) as usize, (c[1] / cell) as usize);
-            let mut ok = true;
-            'scan: for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
-                    for &j in &cells[gy * nx + gx] {
-                        let o = pos[j as usize];
-                        let (dx, dy) = (o[0] - c[0], o[1] - c[1]);
-                        let s = rad[j as usize] + r + p.gap.0;
-                        if dx * dx + dy * dy < s * s {
-                            ok = false;
-                            break 'scan;
-                        }
-                    }
-                }
-            }
-            if ok {
-                let id = pos.len() as u32;
-                pos.push(c);
-                rad.push(r);
-                cells[cell_of(c[0], c[1])].push(id);
-                active.push(id);
-                placed = true;
-                break;
-            }
-        }
-        if !placed {
-            active.swap_remove(k);
-        }
-    }
-    let g = p.gripper_radius;
-    let mut objects = Vec::with_capacity(n);
-    for i in 0..n {
-        objects.push(Object {
-            id: if i == 0 {
-                "target".to_string()
-            } else {
-                format!("o{i}")
-            },
-            pos: pos[i],
-            radius: rad[i],
-            target: i == 0,
-        });
-    }
-    let doc = SceneDoc {
-        name: match p.preset {
-            Preset::Ring => format!("gen-s{}-n{}", p.seed, p.obstacles),
-            Preset::Paper => format!("gen-paper-s{}-n{}", p.seed, p.obstacles),
-        },
-        table: Table {
-            width: w,
-            depth: d,
-            open: vec![Side::Bottom],
-        },
-        gripper: Gripper {
-            radius: g,
-            home: [q(w / 2.0), q(-(g + 0.01))],
-        },
-        objects,
-    };
+    packing.add(t, r0);
+    packing.grow(p, rng)?;
+    let doc = packing.into_doc(p);
     let scene = Scene::new(doc.clone()).map_err(|e| format!("generated an invalid scene ({e})"))?;
     let cs = CSpace::new(&scene);
     if reachability(&cs, &[]).is_reachable(scene.target()) {
         return Err("could not enclose the target".into());
     }
     Ok(doc)
+}
+
+/// The discs placed so far (the target first), bucketed in a grid of cells as wide as the
+/// largest possible overlapping centre distance, and the ones still used as anchors.
+struct Packing {
+    pos: Vec<[f64; 2]>,
+    rad: Vec<f64>,
+    cells: Vec<Vec<u32>>,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    active: Vec<u32>,
+}
+
+impl Packing {
+    fn new(p: &GenParams) -> std::result::Result<Packing, String> {
+        let (w, d) = (p.width, p.depth);
+        // Cell side ≥ the largest possible centre distance that can overlap (2 rmax).
+        let cell = p.diameter.1;
+        let (nx, ny) = (
+            (w / cell).ceil() as usize + 1,
+            (d / cell).ceil() as usize + 1,
+        );
+        if nx.saturating_mul(ny) > 400_000_000 {
+            return Err(format!(
+                "table {w} x {d} is too large for the generator's grid"
+            ));
+        }
+        Ok(Packing {
+            pos: Vec::with_capacity(p.obstacles + 1),
+            rad: Vec::with_capacity(p.obstacles + 1),
+            cells: vec![Vec::new(); nx * ny],
+            cell,
+            nx,
+            ny,
+            active: Vec::new(),
+        })
+    }
+
+    fn cell_of(&self, x: f64, y: f64) -> usize {
+        let (nx, ny) = (self.nx, self.ny);
+        ((y / self.cell) as usize).min(ny - 1) * nx + ((x / self.cell) as usize).min(nx - 1)
+    }
+
+    /// Place a disc and make it an anchor.
+    fn add(&mut self, c: [f64; 2], r: f64) {
+        let id = self.pos.len() as u32;
+        self.pos.push(c);
+        self.rad.push(r);
+        let k = self.cell_of(c[0], c[1]);
+        self.cells[k].push(id);
+        self.active.push(id);
+    }
+
+    /// Place obstacles next to random anchors until there are `p.obstacles`; an anchor
+    /// that takes none in [`TRIES_PER_ANCHOR`] tries retires.
+    fn grow(&mut self, p: &GenParams, rng: &mut Uniform) -> std::result::Result<(), String> {
+        while self.pos.len() < p.obstacles + 1 {
+            if self.active.is_empty() {
+                let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
+                return Err(format!(
+                    "table {} x {} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
+                    p.width,
+                    p.depth,
+                    self.pos.len() - 1,
+                    p.obstacles
+                ));
+            }
+            let k = (rng.unit() * self.active.len() as f64) as usize % self.active.len();
+            let a = self.active[k] as usize;
+            let r = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
+            let placed = (0..TRIES_PER_ANCHOR).find_map(|_| {
+                let (ux, uy) = rng.direction();
+                let dist = self.rad[a] + r + rng.range(p.gap.0, p.gap.1);
+                let c = [q(self.pos[a][0] + ux * dist), q(self.pos[a][1] + uy * dist)];
+                self.fits(p, c, r).then_some(c)
+            });
+            match placed {
+                Some(c) => self.add(c, r),
+                None => {
+                    self.active.swap_remove(k);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether a disc of radius `r` at `c` lies on the table at least the minimum gap from
+    /// every disc placed.
+    fn fits(&self, p: &GenParams, c: [f64; 2], r: f64) -> bool {
+        if c[0] - r < 0.0 || c[0] + r > p.width || c[1] - r < 0.0 || c[1] + r > p.depth {
+            return false;
+        }
+        let (cx, cy) = ((c[0] / self.cell) as usize, (c[1] / self.cell) as usize);
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
+                for &j in &self.cells[gy * self.nx + gx] {
+                    let o = self.pos[j as usize];
+                    let (dx, dy) = (o[0] - c[0], o[1] - c[1]);
+                    let s = self.rad[j as usize] + r + p.gap.0;
+                    if dx * dx + dy * dy < s * s {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The scene document: the target first, the table open at the bottom, `home` just
+    /// below its middle.
+    fn into_doc(self, p: &GenParams) -> SceneDoc {
+        let g = p.gripper_radius;
+        let objects = (self.pos.into_iter().zip(self.rad))
+            .enumerate()
+            .map(|(i, (pos, radius))| Object {
+                id: if i == 0 {
+                    "target".to_string()
+                } else {
+                    format!("o{i}")
+                },
+                pos,
+                radius,
+                target: i == 0,
+            })
+            .collect();
+        SceneDoc {
+            name: match p.preset {
+                Preset::Ring => format!("gen-s{}-n{}", p.seed, p.obstacles),
+                Preset::Paper => format!("gen-paper-s{}-n{}", p.seed, p.obstacles),
+            },
+            table: Table {
+                width: p.width,
+                depth: p.depth,
+                open: vec![Side::Bottom],
+            },
+            gripper: Gripper {
+                radius: g,
+                home: [q(p.width / 2.0), q(-(g + 0.01))],
+            },
+            objects,
+        }
+    }
 }
