@@ -397,6 +397,68 @@ const METRICS_EVERY: u32 = 60;
 /// times are sums of `dt` and carry rounding).
 const FRAME_TIME_SLACK: f64 = 1e-9;
 
+impl Sink {
+    /// The MCAP writer on `file` (zstd level 1, single-threaded so that the bytes do not
+    /// depend on the machine) with every channel declared, in [`Topic::ALL`] order.
+    fn open(file: File, scene: &Scene, cspace_rings: bool) -> Result<Sink> {
+        let mut w = WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
+            // Single-threaded compression: the bytes must not depend on the machine's cores.
+            .compression_threads(0)
+            .profile("")
+            .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))?;
+        let channels = declare_channels(&mut w)?;
+        Ok(Sink {
+            writer: w,
+            channels,
+            seq: [0; Topic::ALL.len()],
+            drawer: SceneDrawer::new(scene, cspace_rings),
+            bufs: [Vec::with_capacity(4096), Vec::with_capacity(512)],
+            first_error: None,
+        })
+    }
+}
+
+/// Declare the schemas and channels: table, tf, scene, gripper, plan, events, metrics.
+fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic::ALL.len()]> {
+    let add = |w: &mut mcap::Writer<BufWriter<File>>,
+               topic: &str,
+               schema: Option<foxglove::Schema>,
+               enc: &str|
+     -> Result<u16> {
+        let sid = match schema {
+            Some(s) => w.add_schema(&s.name, &s.encoding, &s.data)?,
+            None => 0,
+        };
+        Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
+    };
+    let scene_update = || SceneUpdate::get_schema();
+    let scene_enc = SceneUpdate::get_message_encoding();
+    let table_ch = add(w, TOPIC_TABLE, scene_update(), &scene_enc)?;
+    let tf_ch = add(
+        w,
+        TOPIC_TF,
+        FrameTransforms::get_schema(),
+        &FrameTransforms::get_message_encoding(),
+    )?;
+    let scene_ch = add(w, TOPIC_SCENE, scene_update(), &scene_enc)?;
+    let gripper_ch = add(w, TOPIC_GRIPPER, scene_update(), &scene_enc)?;
+    let plan_ch = add(w, TOPIC_PLAN, scene_update(), &scene_enc)?;
+    let events_ch = add(
+        w,
+        TOPIC_EVENTS,
+        Log::get_schema(),
+        &Log::get_message_encoding(),
+    )?;
+    let msid = w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
+    let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
+    Ok([
+        table_ch, tf_ch, scene_ch, gripper_ch, plan_ch, events_ch, metrics_ch,
+    ])
+}
+
 impl<'a> Recorder<'a> {
     /// Start a recording of `plan` executed on `scene` with `cfg`, to be written at `path`.
     ///
@@ -412,58 +474,7 @@ impl<'a> Recorder<'a> {
     ) -> Result<Recorder<'a>> {
         let atomic = AtomicFile::create(path)?;
         let file = atomic.try_clone_file()?;
-        let opened = (|| -> Result<Sink> {
-            let mut w = WriteOptions::new()
-                .compression(Some(mcap::Compression::Zstd))
-                .compression_level(1)
-                // Single-threaded compression: the bytes must not depend on the machine's cores.
-                .compression_threads(0)
-                .profile("")
-                .library(concat!("declutter-record ", env!("CARGO_PKG_VERSION")))
-                .create(BufWriter::new(file))?;
-            let add = |w: &mut mcap::Writer<BufWriter<File>>,
-                       topic: &str,
-                       schema: Option<foxglove::Schema>,
-                       enc: &str|
-             -> Result<u16> {
-                let sid = match schema {
-                    Some(s) => w.add_schema(&s.name, &s.encoding, &s.data)?,
-                    None => 0,
-                };
-                Ok(w.add_channel(sid, topic, enc, &BTreeMap::new())?)
-            };
-            let scene_update = || SceneUpdate::get_schema();
-            let scene_enc = SceneUpdate::get_message_encoding();
-            let table_ch = add(&mut w, TOPIC_TABLE, scene_update(), &scene_enc)?;
-            let tf_ch = add(
-                &mut w,
-                TOPIC_TF,
-                FrameTransforms::get_schema(),
-                &FrameTransforms::get_message_encoding(),
-            )?;
-            let scene_ch = add(&mut w, TOPIC_SCENE, scene_update(), &scene_enc)?;
-            let gripper_ch = add(&mut w, TOPIC_GRIPPER, scene_update(), &scene_enc)?;
-            let plan_ch = add(&mut w, TOPIC_PLAN, scene_update(), &scene_enc)?;
-            let events_ch = add(
-                &mut w,
-                TOPIC_EVENTS,
-                Log::get_schema(),
-                &Log::get_message_encoding(),
-            )?;
-            let msid =
-                w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
-            let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
-            Ok(Sink {
-                writer: w,
-                channels: [
-                    table_ch, tf_ch, scene_ch, gripper_ch, plan_ch, events_ch, metrics_ch,
-                ],
-                seq: [0; Topic::ALL.len()],
-                drawer: SceneDrawer::new(scene, opts.cspace_rings),
-                bufs: [Vec::with_capacity(4096), Vec::with_capacity(512)],
-                first_error: None,
-            })
-        })();
+        let opened = Sink::open(file, scene, opts.cspace_rings);
         // On an error the temporary file goes with `atomic`'s drop.
         let sink = opened?;
         let sink = if opts.writer_thread {

@@ -151,10 +151,36 @@ impl Shared {
     }
 }
 
+/// One planner's panel: the structure under everything, the objects and sides, the paths,
+/// the title and the scale bar.
 fn panel(scene: &Scene, sh: &Shared, p: &Panel<'_>, f: Frame, s: f64) -> Group {
+    let g = structure(Group::new(), scene, sh, f, s)
+        .add(objects(scene, sh, p.plan, f, s))
+        .add(sides(scene, f, s));
+    let g = paths(g, scene, p, f, s);
+    let names = p.plan.relocation_ids(scene).join(", ");
+    let title = format!(
+        "{}: relocate {} ({}), {} predicted collision{}",
+        p.plan.planner.name(),
+        p.plan.relocations.len(),
+        if names.is_empty() { "none" } else { &names },
+        p.plan.predicted_collisions.len(),
+        if p.plan.predicted_collisions.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
+    );
+    let top = f.y(scene.depth()) - 0.06 * s - 0.01 * s;
+    g.add(label(f.x(0.0), top, 0.03 * s, "start", &title))
+        .add(scale_bar(f, s))
+}
+
+/// `g` with the table, the Voronoi cells, the dashed C-space discs and the Delaunay edges.
+fn structure(mut g: Group, scene: &Scene, sh: &Shared, f: Frame, s: f64) -> Group {
     let lw = 0.0015 * s;
     let (w, d) = (scene.width(), scene.depth());
-    let mut g = Group::new().add(
+    g = g.add(
         Rectangle::new()
             .set("x", f.x(0.0))
             .set("y", f.y(d))
@@ -181,8 +207,13 @@ fn panel(scene: &Scene, sh: &Shared, p: &Panel<'_>, f: Frame, s: f64) -> Group {
         let (pa, pb) = (scene.centre(a), scene.centre(b));
         g = g.add(segment(f, pa, pb, colour::DELAUNAY, lw).set("stroke-opacity", 0.7));
     }
-    g = g.add(objects(scene, sh, p.plan, f, s));
-    g = g.add(sides(scene, f, s));
+    g
+}
+
+/// `g` with the baseline's segment (dashed, on other planners' panels), the plan's path and
+/// the gripper at `home`.
+fn paths(mut g: Group, scene: &Scene, p: &Panel<'_>, f: Frame, s: f64) -> Group {
+    let lw = 0.0015 * s;
     if let Some(b) = p.baseline.filter(|b| b.planner != p.plan.planner) {
         g = g.add(
             Polyline::new()
@@ -196,52 +227,24 @@ fn panel(scene: &Scene, sh: &Shared, p: &Panel<'_>, f: Frame, s: f64) -> Group {
                 ),
         );
     }
-    g = g.add(
+    let home = scene.home();
+    let g_r = scene.gripper_radius();
+    g.add(
         Polyline::new()
             .set("points", f.points(&p.plan.path))
             .set("fill", "none")
             .set("stroke", colour::PATH)
             .set("stroke-width", r(3.0 * lw))
             .set("stroke-linejoin", "round"),
-    );
-    let home = scene.home();
-    g = g
-        .add(circle(
-            f,
-            home,
-            scene.gripper_radius(),
-            "none",
-            colour::OUTLINE,
-            2.0 * lw,
-        ))
-        .add(label(
-            f.x(home.x + scene.gripper_radius() + 0.01 * s),
-            f.y(home.y) + 0.008 * s,
-            0.025 * s,
-            "start",
-            "home",
-        ));
-    let names = p.plan.relocation_ids(scene).join(", ");
-    let title = format!(
-        "{}: relocate {} ({}), {} predicted collision{}",
-        p.plan.planner.name(),
-        p.plan.relocations.len(),
-        if names.is_empty() { "none" } else { &names },
-        p.plan.predicted_collisions.len(),
-        if p.plan.predicted_collisions.len() == 1 {
-            ""
-        } else {
-            "s"
-        },
-    );
-    g = g.add(label(
-        f.x(0.0),
-        f.y(d) - 0.06 * s - 0.01 * s,
-        0.03 * s,
+    )
+    .add(circle(f, home, g_r, "none", colour::OUTLINE, 2.0 * lw))
+    .add(label(
+        f.x(home.x + g_r + 0.01 * s),
+        f.y(home.y) + 0.008 * s,
+        0.025 * s,
         "start",
-        &title,
-    ));
-    g.add(scale_bar(f, s))
+        "home",
+    ))
 }
 
 /// The objects: physical discs (frontier shaded, target blue), relocations outlined red with
