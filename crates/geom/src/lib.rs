@@ -37,14 +37,14 @@ pub mod tol;
 mod union_find;
 mod voronoi;
 
-pub use carry::{extraction, pair_discs};
+pub use carry::{extraction, pair_discs, EXTRACT, TOUCHING};
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
 pub use reach::{
     boundary_report, crop_verdict, reachability, reachable_by_crops, BoundaryReport, Reachability,
-    CROP_GROWTH,
+    CROPS_FROM, CROP_GROWTH,
 };
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};

@@ -9,7 +9,11 @@
 //! reachable once those are removed. Hence every removal set that frees the target can be
 //! built one *reachable* disc at a time, and a breadth-first search over sets by size —
 //! children of `S` are `S ∪ {d}` for each disc `d` reachable with `S` removed — meets a
-//! minimum set first. Sets are deduplicated; each costs one exact reachability.
+//! minimum set first. Sets are deduplicated. Whether a set frees the target is decided on
+//! the smallest crop round the target that proves it (`reachable_by_crops`: usually a box
+//! a few radii wide, since the target stays enclosed); only the sets that are expanded pay
+//! a whole-table reachability, for their children — so the last level, the largest, costs
+//! little (dense N = 100: 966 whole-table reachabilities instead of 3,736).
 //!
 //! **Which minimum set.** The minimum sets found at the optimal size — up to
 //! [`MAX_CANDIDATES`], found within the [`MORE_CANDIDATE_SETS`] budget after the first
@@ -25,7 +29,9 @@
 use crate::error::{Error, Result};
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{reachability, reachable_by_crops, CSpace, ObjIdx, Reachability, Scene};
+use declutter_geom::{
+    reachability, reachable_by_crops, CSpace, ObjIdx, Reachability, Scene, CROPS_FROM,
+};
 use nalgebra::Point2;
 use std::collections::BTreeSet;
 
@@ -38,8 +44,8 @@ pub const MAX_CANDIDATES: usize = 16;
 /// of 0.15 s on the dense N = 100 scene). 500 sets at N = 100, 1,666 at N = 30.
 pub const MORE_CANDIDATE_SETS: usize = 50_000;
 
-/// The search's budget: removal sets examined times discs in the scene (each set costs one
-/// exact reachability, linear-ish in the discs). Past it the search gives up with
+/// The search's budget: removal sets examined times discs in the scene (each set costs at
+/// most one exact reachability, linear-ish in the discs). Past it the search gives up with
 /// [`Error::SearchLimit`] rather than return a set it cannot prove minimum: 2·10⁴ sets (about
 /// 2 s) at N = 100, 200 at N = 10⁴, so a huge scene fails in seconds instead of hanging.
 pub const MAX_SETS: usize = 2_000_000;
@@ -48,11 +54,16 @@ pub const MAX_SETS: usize = 2_000_000;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Exact;
 
-/// A removal set (ascending indices) and the reachability with it removed.
+/// A removal set (ascending indices) and the reachability with it removed, computed when
+/// the set is expanded (most sets of the last level never are).
 struct Node {
     set: Vec<u32>,
-    reach: Reachability,
+    reach: Option<Reachability>,
 }
+
+/// Half-size of the first crop round the target whose reachability decides whether a set
+/// frees it, in the target's C-space radii.
+const TARGET_CROP: f64 = 3.0;
 
 /// Minimum removal sets of `cs` freeing `target` (up to `limit` of them, all of the same,
 /// minimum size, found within the [`MORE_CANDIDATE_SETS`] budget after the first), or an
@@ -70,21 +81,29 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
         }
         r
     };
-    let root = Node {
-        set: Vec::new(),
-        reach: reachability(cs, &[]),
-    };
-    if root.reach.is_reachable(target) {
+    let root = reachability(cs, &[]);
+    if root.is_reachable(target) {
         return Ok(vec![Vec::new()]);
     }
-    let mut level = vec![root];
+    let index = cs.index();
+    let frees = |set: &[u32]| {
+        let first = TARGET_CROP * cs.disc(target).r;
+        reachable_by_crops(cs, &index, &removed_of(set), target, first)
+    };
+    let mut level = vec![Node {
+        set: Vec::new(),
+        reach: Some(root),
+    }];
     let mut seen: BTreeSet<Vec<u32>> = BTreeSet::new();
     while !level.is_empty() {
         let mut next = Vec::new();
         let mut found: Vec<Vec<ObjIdx>> = Vec::new();
         let mut after_first = 0usize;
-        for node in &level {
-            for d in node.reach.reachable() {
+        for node in &mut level {
+            let reach = node
+                .reach
+                .get_or_insert_with(|| reachability(cs, &removed_of(&node.set)));
+            for d in reach.reachable() {
                 if d == target || node.set.binary_search(&d.0).is_ok() {
                     continue;
                 }
@@ -106,8 +125,14 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
                         return Ok(found);
                     }
                 }
-                let reach = reachability(cs, &removed_of(&set));
-                if reach.is_reachable(target) {
+                // On a small table the whole-table answer is the cheap one: keep it.
+                let (freed, reach) = if n < CROPS_FROM {
+                    let r = reachability(cs, &removed_of(&set));
+                    (r.is_reachable(target), Some(r))
+                } else {
+                    (frees(&set), None)
+                };
+                if freed {
                     found.push(set.iter().map(|&i| ObjIdx(i)).collect());
                     if found.len() >= limit {
                         return Ok(found);

@@ -13,9 +13,16 @@ use nalgebra::Point2;
 /// The factor between one crop's half-size and the next.
 pub const CROP_GROWTH: f64 = 4.0;
 
+/// Below this many discs the whole table is cheaper than crops (several crop
+/// reachabilities, often inconclusive on a small table): [`reachable_by_crops`] goes
+/// straight to it. Measured on the exact planner's paper-preset N = 9 scenes (criterion):
+/// crops there cost twice the whole-table answer.
+pub const CROPS_FROM: usize = 48;
+
 /// Whether disc `i` of `cs` (kept) can be touched from an open side with the `removed`
 /// discs gone — [`reachability`]`(cs, removed).is_reachable(i)` — trying crops of half-size
-/// `first_half`, then [`CROP_GROWTH`] times larger, before the whole table. `index` is
+/// `first_half`, then [`CROP_GROWTH`] times larger, before the whole table (at once below
+/// [`CROPS_FROM`] discs). `index` is
 /// that of `cs` or of a C-space of the same objects dilated at least as much (see
 /// [`DiscIndex::segment_hits_of`]); discs of `cs` beyond it (a goal) must be `i` or removed.
 pub fn reachable_by_crops(
@@ -26,7 +33,7 @@ pub fn reachable_by_crops(
     first_half: f64,
 ) -> bool {
     let mut half = first_half;
-    while half > 0.0 && half < cs.width().max(cs.depth()) {
+    while cs.len() >= CROPS_FROM && half > 0.0 && half < cs.width().max(cs.depth()) {
         if let Some(out) = crop_verdict(cs, index, removed, i, half) {
             return out;
         }

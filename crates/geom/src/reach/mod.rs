@@ -28,7 +28,7 @@ mod intervals;
 mod local;
 mod loops;
 
-pub use local::{crop_verdict, reachable_by_crops, CROP_GROWTH};
+pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 
 use pieces::Cutter;
