@@ -40,7 +40,7 @@ fn table_one(c: &mut Criterion) {
             })
         });
         g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
-            b.iter(|| MinRearrange.plan(black_box(&s)).unwrap())
+            b.iter(|| MinRearrange::default().plan(black_box(&s)).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("baseline_plan", n), &n, |b, _| {
             b.iter(|| Baseline.plan(black_box(&s)).unwrap())
@@ -57,7 +57,7 @@ fn large(c: &mut Criterion) {
     for n in [1_000usize, 10_000, 100_000] {
         let s = scene(n);
         g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
-            b.iter(|| MinRearrange.plan(black_box(&s)).unwrap())
+            b.iter(|| MinRearrange::default().plan(black_box(&s)).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("frontier", n), &n, |b, _| {
             b.iter(|| reachability(&CSpace::new(black_box(&s)), &[]))

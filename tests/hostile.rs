@@ -270,3 +270,20 @@ fn with_every_obstacle_removed_the_target_is_reachable() {
         );
     }
 }
+
+/// C-space discs exactly tangent: obstacles whose gaps are exactly the gripper's diameter
+/// (decimal centres 8 cm apart, radii 2 cm, gripper 2 cm), a ring of them round the target
+/// and a row across the table: the gaps are exactly as wide as the gripper, which grazes
+/// (does not enter) both sides.
+#[test]
+fn tangent_cspace_discs() {
+    let mut objs = vec![(0.25, 0.25, 0.02)];
+    for (x, y) in [(0.33, 0.25), (0.17, 0.25), (0.25, 0.33), (0.25, 0.17)] {
+        objs.push((x, y, 0.02));
+    }
+    for k in 0..6 {
+        objs.push((0.01 + 0.02 + 0.08 * f64::from(k), 0.08, 0.02));
+    }
+    let s = scene((0.5, 0.5), BOTTOM, 0.02, (0.25, -0.05), &objs);
+    survives("tangent", &s, true);
+}

@@ -14,6 +14,13 @@ pub const TOUCH: f64 = 1e-9;
 /// `radius - INTERIOR_TOL` to its centre.
 pub const INTERIOR_TOL: f64 = 1e-9;
 
+/// Where circles meet within rounding of tangency, the boundary loops can come out
+/// inconsistent (a free component with no outer loop); [`crate::reachability`] then decides
+/// on the discs shrunk by this times the table's larger side (at least 1 mm), which
+/// separates the tangencies cleanly and agrees with the paths' grazing rule
+/// ([`INTERIOR_TOL`]: a path touching a disc does not enter it).
+pub const TANGENCY_SHRINK_REL: f64 = 1e-12;
+
 /// A point this close (m) to a line, boundary or another point is on it: the table's
 /// rectangle and open half-planes, a wall's extension along its line, a sealed corner.
 pub const ON_BOUNDARY: f64 = 1e-12;

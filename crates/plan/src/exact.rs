@@ -73,15 +73,31 @@ const TARGET_CROP: f64 = 3.0;
 /// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past the
 /// [`MAX_SETS`] budget (sets × discs).
 pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
+    minimum_sets_after(cs, target, &[], limit)
+}
+
+/// [`minimum_sets`] of the discs to remove besides those flagged in `base` (already gone;
+/// may be shorter than the disc list): the fewest more that free the target.
+///
+/// # Errors
+/// As [`minimum_sets`].
+pub fn minimum_sets_after(
+    cs: &CSpace,
+    target: ObjIdx,
+    base: &[bool],
+    limit: usize,
+) -> Result<Vec<Vec<ObjIdx>>> {
     let n = cs.len();
     let removed_of = |set: &[u32]| {
-        let mut r = vec![false; n];
+        let mut r: Vec<bool> = (0..n)
+            .map(|i| base.get(i).copied().unwrap_or(false))
+            .collect();
         for &i in set {
             r[i as usize] = true;
         }
         r
     };
-    let root = reachability(cs, &[]);
+    let root = reachability(cs, &removed_of(&[]));
     if root.is_reachable(target) {
         return Ok(vec![Vec::new()]);
     }
@@ -104,6 +120,7 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
                 .reach
                 .get_or_insert_with(|| reachability(cs, &removed_of(&node.set)));
             for d in reach.reachable() {
+                // (Reachable discs are never removed ones, so never in `base`.)
                 if d == target || node.set.binary_search(&d.0).is_ok() {
                     continue;
                 }
@@ -193,7 +210,7 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     let reach = reachability(cs, &removed);
     let (route, clearance) = routed(cs, &removed, &reach, scene.home(), target, max_clearance)
         .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
-    let relocations = feasible_order(cs, entry_order(cs, &route.points, set));
+    let relocations = feasible_order(cs, &[], entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,
         scene,
@@ -203,17 +220,19 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     ))
 }
 
-/// `preferred` (a removal set that frees the target, in the order the route enters it)
-/// as an order in which each is reachable when its turn comes: at each turn the first of
+/// `preferred` (a removal set that frees the target with `base` gone, in the order the
+/// route enters it) as an order in which each is reachable when its turn comes: at each turn the first of
 /// those left that is reachable now. The entry order is such an order by the module doc's
 /// argument wherever the router and reachability agree on the way in; where they do not
 /// (a route that reaches a disc past a closed side's wall line, which reachability does not
 /// count — found by the fuzzer with a gripper wider than half the table), this repairs it.
 /// Some set member is always reachable: the breadth-first search built the set one
 /// reachable disc at a time, and removing more never makes a disc unreachable.
-fn feasible_order(cs: &CSpace, preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
+pub(crate) fn feasible_order(cs: &CSpace, base: &[bool], preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
     let index = cs.index();
-    let mut removed = vec![false; cs.len()];
+    let mut removed: Vec<bool> = (0..cs.len())
+        .map(|i| base.get(i).copied().unwrap_or(false))
+        .collect();
     let mut left = preferred;
     let mut order = Vec::with_capacity(left.len());
     while !left.is_empty() {

@@ -39,7 +39,9 @@ mod resilient;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
-pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS, MORE_CANDIDATE_SETS};
+pub use exact::{
+    minimum_sets, minimum_sets_after, Exact, MAX_CANDIDATES, MAX_SETS, MORE_CANDIDATE_SETS,
+};
 pub use min_rearrange::{min_hop_path, MinRearrange};
 pub use plan::{
     path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, DEFAULT_CLEARANCE,
@@ -136,7 +138,7 @@ impl Planner for PlannerKind {
 
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         match self {
-            PlannerKind::MinRearrange => MinRearrange.plan_with(scene, opts),
+            PlannerKind::MinRearrange => MinRearrange::default().plan_with(scene, opts),
             PlannerKind::Baseline => Baseline.plan_with(scene, opts),
             PlannerKind::Exact => Exact.plan_with(scene, opts),
             PlannerKind::Resilient => Resilient::default().plan_with(scene, opts),

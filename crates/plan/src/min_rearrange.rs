@@ -8,8 +8,18 @@
 //! cost stops at the first frontier vertex it settles, which is the optimum over all of
 //! `T` at once. Among equal-hop paths it finds the shortest, not just whichever a BFS
 //! happens to return, so its `P*` is never longer than the paper's.
+//!
+//! **Repair (beyond the paper).** Delaunay adjacency does not promise that removing one
+//! obstacle exposes the next, and on 7 % of the paper-preset scenes at N = 9 (46 % at
+//! N = 30) removing the whole chain does not free the target. There (unless
+//! [`MinRearrange::repair`] is off, [`MinRearrange::PAPER`]) the plan relocates the chain's
+//! obstacles in chain order as each becomes reachable, then the fewest more that free the
+//! target (the exact planner's search from that state), along a path of the paper's form
+//! (the router's leg to the first, then the centroids in order). Where that search is past
+//! its budget (a huge scene) the paper's plan stands.
 
 use crate::error::{Error, Result};
+use crate::exact::{feasible_order, minimum_sets_after};
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
@@ -18,8 +28,23 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// The minimum-relocation planner of the paper.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct MinRearrange;
+#[derive(Debug, Clone, Copy)]
+pub struct MinRearrange {
+    /// Make a chain that does not free the target executable (see the module doc); the
+    /// default. Off, the plan is the paper's Algorithm 1 exactly, feasible or not.
+    pub repair: bool,
+}
+
+impl MinRearrange {
+    /// The paper's Algorithm 1 as written: no repair.
+    pub const PAPER: MinRearrange = MinRearrange { repair: false };
+}
+
+impl Default for MinRearrange {
+    fn default() -> Self {
+        MinRearrange { repair: true }
+    }
+}
 
 #[derive(Clone, Copy, PartialEq)]
 struct Key {
@@ -112,7 +137,8 @@ impl Planner for MinRearrange {
     /// collision-free path from `home` to the first relocated obstacle, then the centroids
     /// of the relocated obstacles outermost first, then the target's centroid (the paper's
     /// experiment). If the target is reachable as it is, nothing is relocated and the path is
-    /// the router's path to the target.
+    /// the router's path to the target. Where that chain does not free the target, it is
+    /// repaired (see the module doc) unless `repair` is off.
     ///
     /// # Errors
     /// [`Error::NoFrontier`] when no obstacle is reachable; [`Error::Unroutable`] if the
@@ -140,6 +166,51 @@ impl Planner for MinRearrange {
         let mut path = first.points;
         path.extend(relocations.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        Ok(Plan::new(self.kind(), scene, relocations, path, c))
+        let plan = Plan::new(self.kind(), scene, relocations, path, c);
+        if !self.repair || plan.check(scene).feasible() {
+            return Ok(plan);
+        }
+        Ok(repaired(scene, &cs, &plan.relocations, opts).unwrap_or(plan))
     }
+}
+
+/// Where the paper's chain does not free the target (Delaunay adjacency does not promise
+/// that removing one obstacle exposes the next: 7 % of the paper-preset scenes at N = 9,
+/// 46 % at N = 30), the chain made executable: its obstacles in chain order as each becomes
+/// reachable, then the fewest more that free the target (the exact planner's search from
+/// that state), along a path of the paper's form (the router's leg to the first, then the
+/// centroids in order). `None` when that search is past its budget (a huge scene) or finds
+/// no route: the paper's plan stands, infeasible as it is.
+fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) -> Option<Plan> {
+    let target = scene.target();
+    let mut removed = vec![false; cs.len()];
+    let mut order = Vec::new();
+    let mut pending: Vec<ObjIdx> = chain.to_vec();
+    // Chain order, each as soon as it is reachable.
+    while let Some(k) = {
+        let reach = reachability(cs, &removed);
+        pending.iter().position(|&o| reach.is_reachable(o))
+    } {
+        let o = pending.remove(k);
+        removed[o.index()] = true;
+        order.push(o);
+    }
+    let extra = minimum_sets_after(cs, target, &removed, 1)
+        .ok()?
+        .into_iter()
+        .next()?;
+    order.extend(feasible_order(cs, &removed, extra));
+    // The paper's form of path: the router's leg to the first, then the centroids in order.
+    let first = *order.first()?;
+    let reach = reachability(cs, &[]);
+    let (leg, clearance) = routed(cs, &[], &reach, scene.home(), first, opts.clearance)?;
+    let mut path = leg.points;
+    path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));
+    Some(Plan::new(
+        PlannerKind::MinRearrange,
+        scene,
+        order,
+        path,
+        clearance,
+    ))
 }

@@ -1,8 +1,8 @@
 //! The exact planner against a brute-force search over subsets (with the exact
-//! reachability routine), and against MINREARRANGE (never more relocations where its plan
-//! is feasible); every planner's relocations are distinct objects that exist, and every
-//! plan but MINREARRANGE's replays as feasible (the paper's Voronoi chain is a proxy: on
-//! some scenes removing it does not free the target, which the exact search shows).
+//! reachability routine), and against MINREARRANGE (never more relocations); every
+//! planner's relocations are distinct objects that exist, and every plan replays as
+//! feasible (MINREARRANGE's where the paper's Voronoi chain does not free the target
+//! repaired: see `min_rearrange::repaired`).
 
 use declutter_geom::{generate, reachability, CSpace, GenParams, ObjIdx, Preset, Scene};
 use declutter_plan::{minimum_sets, Exact, Planner, PlannerKind};
@@ -117,6 +117,22 @@ fn exact_never_relocates_more_than_min_rearrange() {
 }
 
 #[test]
+fn min_rearrange_is_feasible_on_every_paper_seed_repaired_where_its_chain_is_not() {
+    let mut checked = 0;
+    for seed in 0..400u64 {
+        let s = scene(Preset::Paper, seed, 9);
+        let plan = PlannerKind::MinRearrange.plan(&s).unwrap();
+        assert!(
+            plan.check(&s).feasible(),
+            "seed {seed}: {:?}",
+            plan.check(&s)
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 400);
+}
+
+#[test]
 fn every_planner_gives_feasible_plans_of_distinct_existing_objects() {
     for seed in 0..40u64 {
         for (preset, n) in [(Preset::Paper, 9), (Preset::Ring, 9), (Preset::Ring, 30)] {
@@ -136,9 +152,7 @@ fn every_planner_gives_feasible_plans_of_distinct_existing_objects() {
                     plan.relocations.len(),
                     "{name}: repeated relocation"
                 );
-                if k != PlannerKind::MinRearrange {
-                    assert!(plan.check(&s).feasible(), "{name}: {:?}", plan.check(&s));
-                }
+                assert!(plan.check(&s).feasible(), "{name}: {:?}", plan.check(&s));
                 assert!(
                     plan.path.iter().all(|p| p.x.is_finite() && p.y.is_finite()),
                     "{name}"

@@ -222,7 +222,7 @@ fn dense_generated_scenes() {
     for case in 0..120 {
         let n = 6 + (rng.next_u32() % 50) as usize;
         let scene = dense_scene(case, n);
-        let mr = MinRearrange.plan(&scene).unwrap();
+        let mr = MinRearrange::PAPER.plan(&scene).unwrap();
         check_min_rearrange(&scene, &mr, n <= 14);
         let bl = Baseline.plan(&scene).unwrap();
         check_baseline(&scene, &bl);
@@ -266,7 +266,7 @@ fn sparse_random_scenes_including_reachable_targets() {
         let Ok(scene) = Scene::from_json(&doc.to_string()) else {
             continue;
         };
-        let mr = MinRearrange.plan(&scene).unwrap();
+        let mr = MinRearrange::PAPER.plan(&scene).unwrap();
         reachable += usize::from(mr.relocations.is_empty());
         used += 1;
         check_min_rearrange(&scene, &mr, n <= 12);

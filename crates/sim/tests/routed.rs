@@ -154,14 +154,21 @@ fn issue_9_seed_154_succeeds() {
     }
 }
 
-/// `declutter gen --seed 72 --obstacles 30`: min-rearrange's plan leaves no gripper-sized
-/// way to the target (its approach has no route and falls back to the plan's path), so the
-/// gripper pushes the target while it comes; the closed loop goes after its perceived pose
-/// and grasps it instead of stopping short.
+/// `declutter gen --seed 72 --obstacles 30`: the paper's min-rearrange plan (unrepaired)
+/// leaves no gripper-sized way to the target (its approach has no route and falls back to
+/// the plan's path), so the gripper pushes the target while it comes; the closed loop goes
+/// after its perceived pose and grasps it instead of stopping short.
 #[test]
 fn a_pushed_object_is_re_approached_and_grasped() {
     let s = Scene::new(generate(&GenParams::ring(72, 30)).unwrap()).unwrap();
-    let (m, events) = run(&s, PlannerKind::MinRearrange, Motion::Routed, false);
+    let plan = declutter_plan::MinRearrange::PAPER.plan(&s).unwrap();
+    assert!(
+        !plan.check(&s).feasible(),
+        "the scenario needs the infeasible paper plan"
+    );
+    let ep = run_episode(&s, &plan, &SimConfig::default(), &mut NoObserver);
+    let m = ep.metrics;
+    let events: Vec<EventKind> = ep.events.into_iter().map(|e| e.kind).collect();
     assert!(m.success, "{:?}", m.failure);
     assert!(m.reapproaches >= 1, "nothing was re-approached");
     assert!(m.unrouted_moves >= 1);

@@ -198,18 +198,30 @@ impl FreeBoundary {
                 );
             }
         }
-        let mut outer = vec![0u32; self.ncomp];
-        for (l, lp) in self.loops.iter().enumerate() {
-            if self.signed_area(lp) > 0.0 {
-                outer[self.component[l] as usize] += 1;
-            }
-        }
+        let outer = self.outer_loops();
         if let Some(c) = outer.iter().position(|&n| n != 1) {
             panic!(
                 "component {c} has {} counter-clockwise loops, not one",
                 outer[c]
             );
         }
+    }
+
+    /// The number of counter-clockwise (outer) loops of each component.
+    fn outer_loops(&self) -> Vec<u32> {
+        let mut outer = vec![0u32; self.ncomp];
+        for (l, lp) in self.loops.iter().enumerate() {
+            if self.signed_area(lp) > 0.0 {
+                outer[self.component[l] as usize] += 1;
+            }
+        }
+        outer
+    }
+
+    /// Whether every free component has exactly one outer loop (false only where circles
+    /// meet within rounding of tangency).
+    fn has_one_outer_loop_per_component(&self) -> bool {
+        self.outer_loops().iter().all(|&n| n == 1)
     }
 }
 
@@ -247,5 +259,10 @@ pub fn boundary_report(cs: &CSpace, removed: &[bool]) -> BoundaryReport {
 /// Which C-space discs the gripper point can touch from an open side, with the discs
 /// flagged in `removed` taken away. Exact (see the module docs).
 pub fn reachability(cs: &CSpace, removed: &[bool]) -> Reachability {
-    FreeBoundary::new(cs, removed).reachability()
+    let fb = FreeBoundary::new(cs, removed);
+    if fb.has_one_outer_loop_per_component() {
+        return fb.reachability();
+    }
+    let shrink = crate::tol::TANGENCY_SHRINK_REL * cs.width().max(cs.depth()).max(1e-3);
+    FreeBoundary::new(&cs.dilated(-shrink, None), removed).reachability()
 }
