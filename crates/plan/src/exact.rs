@@ -229,24 +229,44 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
 /// Some set member is always reachable: the breadth-first search built the set one
 /// reachable disc at a time, and removing more never makes a disc unreachable.
 pub(crate) fn feasible_order(cs: &CSpace, base: &[bool], preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
+    let (mut order, _) = reachable_order(cs, base, &preferred);
+    // (None is left for a set the search built; any would go last, as given.)
+    order.extend(
+        preferred
+            .iter()
+            .filter(|o| !order.contains(o))
+            .copied()
+            .collect::<Vec<_>>(),
+    );
+    order
+}
+
+/// Those of `preferred` that can be removed one at a time with `base` gone, each the first
+/// of those left that is reachable at its turn, until none is; and the removed flags after
+/// them (`base` with the order's discs set).
+pub(crate) fn reachable_order(
+    cs: &CSpace,
+    base: &[bool],
+    preferred: &[ObjIdx],
+) -> (Vec<ObjIdx>, Vec<bool>) {
     let index = cs.index();
     let mut removed: Vec<bool> = (0..cs.len())
         .map(|i| base.get(i).copied().unwrap_or(false))
         .collect();
-    let mut left = preferred;
+    let mut left = preferred.to_vec();
     let mut order = Vec::with_capacity(left.len());
-    while !left.is_empty() {
-        let reachable =
-            |o: &ObjIdx| reachable_by_crops(cs, &index, &removed, *o, ORDER_CROP * cs.disc(*o).r);
-        let k = left.iter().position(reachable).unwrap_or(0);
+    while let Some(k) = left
+        .iter()
+        .position(|o| reachable_by_crops(cs, &index, &removed, *o, ORDER_CROP * cs.disc(*o).r))
+    {
         let o = left.remove(k);
         removed[o.index()] = true;
         order.push(o);
     }
-    order
+    (order, removed)
 }
 
-/// Half-size of the first crop [`feasible_order`] decides a step on, in C-space radii.
+/// Half-size of the first crop [`reachable_order`] decides a step on, in C-space radii.
 const ORDER_CROP: f64 = 3.0;
 
 /// `set` in the order `path` first enters each disc (by arc length; discs it never enters,

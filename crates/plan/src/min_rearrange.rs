@@ -19,7 +19,7 @@
 //! its budget (a huge scene) the paper's plan stands.
 
 use crate::error::{Error, Result};
-use crate::exact::{feasible_order, minimum_sets_after};
+use crate::exact::{feasible_order, minimum_sets_after, reachable_order};
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
@@ -183,18 +183,8 @@ impl Planner for MinRearrange {
 /// no route: the paper's plan stands, infeasible as it is.
 fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) -> Option<Plan> {
     let target = scene.target();
-    let mut removed = vec![false; cs.len()];
-    let mut order = Vec::new();
-    let mut pending: Vec<ObjIdx> = chain.to_vec();
     // Chain order, each as soon as it is reachable.
-    while let Some(k) = {
-        let reach = reachability(cs, &removed);
-        pending.iter().position(|&o| reach.is_reachable(o))
-    } {
-        let o = pending.remove(k);
-        removed[o.index()] = true;
-        order.push(o);
-    }
+    let (mut order, removed) = reachable_order(cs, &[], chain);
     let extra = minimum_sets_after(cs, target, &removed, 1)
         .ok()?
         .into_iter()
