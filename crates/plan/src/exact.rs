@@ -89,9 +89,7 @@ pub fn minimum_sets_after(
 ) -> Result<Vec<Vec<ObjIdx>>> {
     let n = cs.len();
     let removed_of = |set: &[u32]| {
-        let mut r: Vec<bool> = (0..n)
-            .map(|i| base.get(i).copied().unwrap_or(false))
-            .collect();
+        let mut r = removed_flags(base, n);
         for &i in set {
             r[i as usize] = true;
         }
@@ -250,9 +248,7 @@ pub(crate) fn reachable_order(
     preferred: &[ObjIdx],
 ) -> (Vec<ObjIdx>, Vec<bool>) {
     let index = cs.index();
-    let mut removed: Vec<bool> = (0..cs.len())
-        .map(|i| base.get(i).copied().unwrap_or(false))
-        .collect();
+    let mut removed = removed_flags(base, cs.len());
     let mut left = preferred.to_vec();
     let mut order = Vec::with_capacity(left.len());
     while let Some(k) = left
@@ -264,6 +260,13 @@ pub(crate) fn reachable_order(
         order.push(o);
     }
     (order, removed)
+}
+
+/// `base` (removed flags, possibly shorter: missing entries kept) as `n` flags.
+fn removed_flags(base: &[bool], n: usize) -> Vec<bool> {
+    (0..n)
+        .map(|i| base.get(i).copied().unwrap_or(false))
+        .collect()
 }
 
 /// Half-size of the first crop [`reachable_order`] decides a step on, in C-space radii.
