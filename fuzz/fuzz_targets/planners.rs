@@ -1,10 +1,14 @@
 //! Every planner on arbitrary valid scenes: each returns a plan or an error, never panics;
 //! a plan's relocations are distinct obstacles of the scene, its path starts at `home`, its
-//! numbers are finite, and replaying it (`Plan::check`) does not panic.
+//! numbers are finite, and replaying it (`Plan::check`) does not panic. On scenes of up to
+//! eight objects the exact planner's count equals a brute-force search over subsets, and the
+//! crossing graph's lower bound never exceeds it.
 #![no_main]
 
 use arbitrary::Arbitrary;
-use declutter_geom::{Gripper, Object, Scene, SceneDoc, Side, Table};
+use declutter_geom::{
+    reachability, CSpace, CrossingGraph, Gripper, Object, Scene, SceneDoc, Side, Table,
+};
 use declutter_plan::{Planner, PlannerKind};
 use libfuzzer_sys::fuzz_target;
 
@@ -79,6 +83,22 @@ fn scene(inp: &Input) -> Option<Scene> {
     Scene::new(doc).ok()
 }
 
+/// The fewest obstacles whose removal makes the target reachable, over every subset.
+fn brute_minimum(scene: &Scene) -> usize {
+    let cs = CSpace::new(scene);
+    let t = scene.target().index();
+    let n = scene.len();
+    (0u32..1 << n)
+        .filter(|m| m & (1 << t) == 0)
+        .filter(|&m| {
+            let removed: Vec<bool> = (0..n).map(|i| m & (1 << i) != 0).collect();
+            reachability(&cs, &removed).is_reachable(scene.target())
+        })
+        .map(|m| m.count_ones() as usize)
+        .min()
+        .expect("with every obstacle removed the target is reachable")
+}
+
 fuzz_target!(|inp: Input| {
     let Some(scene) = scene(&inp) else {
         return;
@@ -106,6 +126,16 @@ fuzz_target!(|inp: Input| {
         if k == PlannerKind::Exact {
             // Exact plans are feasible by construction (the exact module's argument).
             assert!(check.feasible(), "{k}: {check:?}\n{json}");
+            if scene.len() <= 8 {
+                let want = brute_minimum(&scene);
+                let got = plan.relocations.len();
+                assert_eq!(got, want, "exact {got} relocations, brute force {want}\n{json}");
+                let cs = CSpace::new(&scene);
+                if let Some(g) = CrossingGraph::new(&cs, &[]) {
+                    let bound = g.lower_bound(&[], scene.target()) as usize;
+                    assert!(bound <= want, "bound {bound} > minimum {want}\n{json}");
+                }
+            }
         }
         let _ = serde_json::to_string(&plan.named(&scene)).expect("plan JSON");
     }

@@ -7,13 +7,23 @@
 //! path runs in free space, so that disc is reachable with nothing removed; before entering
 //! the `i`-th it runs only through free space and the discs before it, so that disc is
 //! reachable once those are removed. Hence every removal set that frees the target can be
-//! built one *reachable* disc at a time, and a breadth-first search over sets by size —
-//! children of `S` are `S ∪ {d}` for each disc `d` reachable with `S` removed — meets a
-//! minimum set first. Sets are deduplicated. Whether a set frees the target is decided on
-//! the smallest crop round the target that proves it (`reachable_by_crops`: usually a box
-//! a few radii wide, since the target stays enclosed); only the sets that are expanded pay
-//! a whole-table reachability, for their children — so the last level, the largest, costs
-//! little (dense N = 100: 966 whole-table reachabilities instead of 3,736).
+//! built one *reachable* disc at a time: a search over sets whose children of `S` are
+//! `S ∪ {d}` for each disc `d` reachable with `S` removed (or for each of a superset of
+//! those) meets every minimum set.
+//!
+//! **The search is A\*.** Each set `S` has a lower bound `h(S)` on the discs still to remove:
+//! the cheapest walk to the target in the [`CrossingGraph`] (discs, free components and the
+//! outside, joined wherever a path can pass; entering a kept disc costs 1), which never
+//! exceeds the truth. Sets are popped by `|S| + h(S)`, ties to the larger set, then first
+//! queued; the first popped set that frees the target is minimum, and the others of that size
+//! are popped before any larger. A set with `h(S) > 0` cannot free the target, so only sets
+//! with a zero bound pay the exact check — reachability on the smallest crop round the
+//! target that proves it (`reachable_by_crops`). Children come from the graph's frontier (the
+//! kept discs next to the zero-cost region), a superset of the reachable discs that costs a
+//! graph walk instead of a reachability. On the dense N = 100 scene (optimum 3) the search
+//! takes 1 ms where breadth-first by size expanded 966 sets with a whole-table reachability
+//! each (74 ms). Where the free-space boundary is too near tangency to build the graph, the
+//! search runs without a bound (breadth-first by size) with exact reachability for children.
 //!
 //! **Which minimum set.** The minimum sets found at the optimal size — up to
 //! [`MAX_CANDIDATES`], found within the [`MORE_CANDIDATE_SETS`] budget after the first
@@ -30,36 +40,29 @@ use crate::error::{Error, Result};
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{
-    reachability, reachable_by_crops, CSpace, ObjIdx, Reachability, Scene, CROPS_FROM,
+    reachability, reachable_by_crops, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene,
 };
 use nalgebra::Point2;
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, BinaryHeap};
 
 /// Minimum sets made into plans to choose among (the first found, in search order).
 pub const MAX_CANDIDATES: usize = 16;
 
-/// Budget (sets × discs) for the sets examined after the first minimum one is found,
+/// Budget (sets × discs) for the sets queued after the first minimum one is found,
 /// looking for more to choose among: the count is exact either way; this bounds the search
-/// for alternatives (proving there are no more costs the whole optimal level — 1.2 s instead
-/// of 0.15 s on the dense N = 100 scene). 500 sets at N = 100, 1,666 at N = 30.
+/// for alternatives. 500 sets at N = 100, 1,666 at N = 30.
 pub const MORE_CANDIDATE_SETS: usize = 50_000;
 
-/// The search's budget: removal sets examined times discs in the scene (each set costs at
-/// most one exact reachability, linear-ish in the discs). Past it the search gives up with
-/// [`Error::SearchLimit`] rather than return a set it cannot prove minimum: 2·10⁴ sets (about
-/// 2 s) at N = 100, 200 at N = 10⁴, so a huge scene fails in seconds instead of hanging.
-pub const MAX_SETS: usize = 2_000_000;
+/// The search's budget: removal sets queued times discs in the scene (each set costs a walk
+/// of the crossing graph, linear in the discs, and at most one crop reachability). Past it
+/// the search gives up with [`Error::SearchLimit`] rather than return a set it cannot prove
+/// minimum: 5·10⁵ sets at N = 100, 5·10⁴ at N = 1000 (about 0.4 s), 5,000 at N = 10⁴
+/// (about 2 s), so a huge scene fails in seconds instead of hanging.
+pub const MAX_SETS: usize = 50_000_000;
 
 /// The exact minimum-relocation planner.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Exact;
-
-/// A removal set (ascending indices) and the reachability with it removed, computed when
-/// the set is expanded (most sets of the last level never are).
-struct Node {
-    set: Vec<u32>,
-    reach: Option<Reachability>,
-}
 
 /// Half-size of the first crop round the target whose reachability decides whether a set
 /// frees it, in the target's C-space radii.
@@ -87,82 +90,166 @@ pub fn minimum_sets_after(
     base: &[bool],
     limit: usize,
 ) -> Result<Vec<Vec<ObjIdx>>> {
-    let n = cs.len();
-    let removed_of = |set: &[u32]| {
-        let mut r = removed_flags(base, n);
+    let mut search = SetSearch::new(cs, target, base, CrossingGraph::new(cs, base));
+    if search.frees(&[]) {
+        return Ok(vec![Vec::new()]);
+    }
+    search.push(Vec::new())?;
+    search.run(limit)
+}
+
+/// A removal set in the search's queue: popped by lowest `f` = size + lower bound, then
+/// largest set (nearest a goal), then first pushed.
+#[derive(Debug, PartialEq, Eq)]
+struct Entry {
+    f: u32,
+    bound: u32,
+    seq: u64,
+    set: Vec<u32>,
+}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        // `BinaryHeap` pops the greatest: lowest f, then longest set, then earliest.
+        (other.f, self.set.len(), other.seq).cmp(&(self.f, other.set.len(), self.seq))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The A* search over removal sets (see the module doc): its state and named stages.
+struct SetSearch<'a> {
+    cs: &'a CSpace,
+    index: DiscIndex<'a>,
+    target: ObjIdx,
+    base: &'a [bool],
+    /// The lower bound's graph; `None` on a boundary too near tangency to build it, where
+    /// the search runs without a bound (breadth-first) and expands with exact reachability.
+    graph: Option<CrossingGraph>,
+    queue: BinaryHeap<Entry>,
+    seen: BTreeSet<Vec<u32>>,
+    pushed: u64,
+}
+
+impl<'a> SetSearch<'a> {
+    fn new(
+        cs: &'a CSpace,
+        target: ObjIdx,
+        base: &'a [bool],
+        graph: Option<CrossingGraph>,
+    ) -> SetSearch<'a> {
+        SetSearch {
+            cs,
+            index: cs.index(),
+            target,
+            base,
+            graph,
+            queue: BinaryHeap::new(),
+            seen: BTreeSet::new(),
+            pushed: 0,
+        }
+    }
+
+    /// The removed flags with `set` gone besides `base`.
+    fn removed(&self, set: &[u32]) -> Vec<bool> {
+        let mut r = removed_flags(self.base, self.cs.len());
         for &i in set {
             r[i as usize] = true;
         }
         r
-    };
-    let root = reachability(cs, &removed_of(&[]));
-    if root.is_reachable(target) {
-        return Ok(vec![Vec::new()]);
     }
-    let index = cs.index();
-    let frees = |set: &[u32]| {
-        let first = TARGET_CROP * cs.disc(target).r;
-        reachable_by_crops(cs, &index, &removed_of(set), target, first)
-    };
-    let mut level = vec![Node {
-        set: Vec::new(),
-        reach: Some(root),
-    }];
-    let mut seen: BTreeSet<Vec<u32>> = BTreeSet::new();
-    while !level.is_empty() {
-        let mut next = Vec::new();
+
+    /// Whether removing `set` lets the gripper touch the target (exact; on crops first).
+    fn frees(&self, set: &[u32]) -> bool {
+        let first = TARGET_CROP * self.cs.disc(self.target).r;
+        reachable_by_crops(self.cs, &self.index, &self.removed(set), self.target, first)
+    }
+
+    /// Queue `set` with its lower bound unless it was queued before; an error past the
+    /// [`MAX_SETS`] budget.
+    fn push(&mut self, set: Vec<u32>) -> Result<()> {
+        if !self.seen.insert(set.clone()) {
+            return Ok(());
+        }
+        if self.seen.len().saturating_mul(self.cs.len().max(1)) > MAX_SETS {
+            return Err(Error::SearchLimit {
+                planner: "exact",
+                steps: self.seen.len(),
+            });
+        }
+        let bound = match &self.graph {
+            Some(g) => g.lower_bound(&self.removed(&set), self.target),
+            None => 0,
+        };
+        if bound != u32::MAX {
+            self.pushed += 1;
+            self.queue.push(Entry {
+                f: set.len() as u32 + bound,
+                bound,
+                seq: self.pushed,
+                set,
+            });
+        }
+        Ok(())
+    }
+
+    /// The discs that may be removed next after `set`: every disc reachable with it gone
+    /// (the crossing graph's frontier, a superset, where there is a graph), but the target.
+    fn children(&self, set: &[u32]) -> Vec<ObjIdx> {
+        let removed = self.removed(set);
+        let next = match &self.graph {
+            Some(g) => g.frontier(&removed),
+            None => reachability(self.cs, &removed).reachable(),
+        };
+        next.into_iter().filter(|&d| d != self.target).collect()
+    }
+
+    /// Pop sets in order until the minimum ones are found: a popped set whose bound is 0
+    /// is checked and kept if it frees the target (the first fixes the optimum), else its
+    /// children are queued. Stops at `limit` sets, at the first set above the optimum, or
+    /// past the [`MORE_CANDIDATE_SETS`] budget after the first.
+    fn run(&mut self, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
         let mut found: Vec<Vec<ObjIdx>> = Vec::new();
-        let mut after_first = 0usize;
-        for node in &mut level {
-            let reach = node
-                .reach
-                .get_or_insert_with(|| reachability(cs, &removed_of(&node.set)));
-            for d in reach.reachable() {
-                // (Reachable discs are never removed ones, so never in `base`.)
-                if d == target || node.set.binary_search(&d.0).is_ok() {
-                    continue;
+        let mut pushed_at_first = 0u64;
+        while let Some(e) = self.queue.pop() {
+            let optimum = found.first().map(|s| s.len() as u32);
+            if optimum.is_some_and(|k| e.f > k) {
+                break;
+            }
+            if optimum.is_some()
+                && (self.pushed - pushed_at_first).saturating_mul(self.cs.len().max(1) as u64)
+                    > MORE_CANDIDATE_SETS as u64
+            {
+                break;
+            }
+            if e.bound == 0 && self.frees(&e.set) {
+                if found.is_empty() {
+                    pushed_at_first = self.pushed;
                 }
-                let mut set = node.set.clone();
-                let at = set.binary_search(&d.0).unwrap_err();
-                set.insert(at, d.0);
-                if !seen.insert(set.clone()) {
-                    continue;
+                found.push(e.set.iter().map(|&i| ObjIdx(i)).collect());
+                if found.len() >= limit {
+                    break;
                 }
-                if seen.len().saturating_mul(n.max(1)) > MAX_SETS {
-                    return Err(Error::SearchLimit {
-                        planner: "exact",
-                        steps: seen.len(),
-                    });
-                }
-                if !found.is_empty() {
-                    after_first += 1;
-                    if after_first.saturating_mul(n.max(1)) > MORE_CANDIDATE_SETS {
-                        return Ok(found);
-                    }
-                }
-                // On a small table the whole-table answer is the cheap one: keep it.
-                let (freed, reach) = if n < CROPS_FROM {
-                    let r = reachability(cs, &removed_of(&set));
-                    (r.is_reachable(target), Some(r))
-                } else {
-                    (frees(&set), None)
-                };
-                if freed {
-                    found.push(set.iter().map(|&i| ObjIdx(i)).collect());
-                    if found.len() >= limit {
-                        return Ok(found);
-                    }
-                } else if found.is_empty() {
-                    next.push(Node { set, reach });
+                continue;
+            }
+            for d in self.children(&e.set) {
+                let mut set = e.set.clone();
+                if let Err(at) = set.binary_search(&d.0) {
+                    set.insert(at, d.0);
+                    self.push(set)?;
                 }
             }
         }
-        if !found.is_empty() {
-            return Ok(found);
+        if found.is_empty() {
+            Err(Error::NoFrontier)
+        } else {
+            Ok(found)
         }
-        level = next;
     }
-    Err(Error::NoFrontier)
 }
 
 impl Planner for Exact {
@@ -224,8 +311,10 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
 /// argument wherever the router and reachability agree on the way in; where they do not
 /// (a route that reaches a disc past a closed side's wall line, which reachability does not
 /// count — found by the fuzzer with a gripper wider than half the table), this repairs it.
-/// Some set member is always reachable: the breadth-first search built the set one
-/// reachable disc at a time, and removing more never makes a disc unreachable.
+/// For a minimum set the order is always complete: every path through it enters each of
+/// its discs (fewer would free the target), so ordering by entry along any path gives an
+/// order in which each is reachable at its turn, and removing more never makes a disc
+/// unreachable.
 pub(crate) fn feasible_order(cs: &CSpace, base: &[bool], preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
     let (mut order, _) = reachable_order(cs, base, &preferred);
     // (None is left for a set the search built; any would go last, as given.)
@@ -291,4 +380,49 @@ fn entry_order(cs: &CSpace, path: &[Point2<f64>], set: &[ObjIdx]) -> Vec<ObjIdx>
         .collect();
     first.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     first.into_iter().map(|(_, o)| o).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use declutter_geom::{generate, GenParams, Preset};
+
+    /// The search without the bound (breadth-first by size, children by exact
+    /// reachability): the path taken where the crossing graph cannot be built.
+    fn unbounded(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
+        let mut search = SetSearch::new(cs, target, &[], None);
+        if search.frees(&[]) {
+            return Ok(vec![Vec::new()]);
+        }
+        search.push(Vec::new())?;
+        search.run(limit)
+    }
+
+    #[test]
+    fn the_bounded_search_finds_the_optimum_of_the_unbounded_one_beyond_brute_force_sizes() {
+        let mut above_two = 0;
+        for seed in 0..40u64 {
+            let (preset, n) =
+                [(Preset::Ring, 30), (Preset::Paper, 30), (Preset::Ring, 60)][seed as usize % 3];
+            let scene = Scene::new(generate(&GenParams::new(preset, seed, n)).unwrap()).unwrap();
+            let cs = CSpace::new(&scene);
+            let target = scene.target();
+            let fast = minimum_sets(&cs, target, 4).unwrap();
+            let slow = unbounded(&cs, target, 4).unwrap();
+            assert_eq!(fast[0].len(), slow[0].len(), "{preset} seed {seed} N {n}");
+            for set in &fast {
+                assert_eq!(set.len(), fast[0].len());
+                let mut removed = vec![false; cs.len()];
+                for o in set {
+                    removed[o.index()] = true;
+                }
+                assert!(reachability(&cs, &removed).is_reachable(target));
+            }
+            above_two += usize::from(fast[0].len() > 2);
+        }
+        assert!(
+            above_two >= 10,
+            "{above_two} scenes need more than two: too easy"
+        );
+    }
 }

@@ -8,7 +8,8 @@
 //! - [`Baseline`] — the distance-optimal straight line from `home` to the target,
 //!   relocating everything it cuts.
 //! - [`Exact`] — a minimum-cardinality relocation set (Minimum Constraint Removal on
-//!   discs), by a breadth-first search over removal sets with exact reachability.
+//!   discs), by an A\* search over removal sets bounded below by the crossing graph, with
+//!   exact reachability deciding.
 //! - [`Resilient`] — Nam et al. 2020: minimum-hop paths in the swept-disc graph of all
 //!   object pairs, relocating the first object and replanning.
 //!

@@ -24,10 +24,12 @@ use crate::scene::Side;
 use crate::ObjIdx;
 use nalgebra::Point2;
 
+mod bound;
 mod intervals;
 mod local;
 mod loops;
 
+pub use bound::CrossingGraph;
 pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 
