@@ -44,7 +44,7 @@ pub use error::{Error, Result};
 pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
 pub use reach::{
     boundary_report, crop_verdict, reachability, reachable_by_crops, BoundaryReport, CrossingGraph,
-    Reachability, CROPS_FROM, CROP_GROWTH,
+    Expansion, Reachability, CROPS_FROM, CROP_GROWTH,
 };
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};

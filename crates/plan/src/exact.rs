@@ -20,9 +20,10 @@
 //! with a zero bound pay the exact check — reachability on the smallest crop round the
 //! target that proves it (`reachable_by_crops`). Children come from the graph's frontier (the
 //! kept discs next to the zero-cost region), a superset of the reachable discs that costs a
-//! graph walk instead of a reachability. On the dense N = 100 scene (optimum 3) the search
-//! takes 1 ms where breadth-first by size expanded 966 sets with a whole-table reachability
-//! each (74 ms). Where the free-space boundary is too near tangency to build the graph, the
+//! graph walk instead of a reachability; one walk per expanded set gives the bounds of all
+//! its children ([`CrossingGraph::expand`]). On the dense N = 100 scene (optimum 3) the
+//! search takes 0.5 ms where breadth-first by size expanded 966 sets with a whole-table
+//! reachability each (74 ms). Where the free-space boundary is too near tangency to build the graph, the
 //! search runs without a bound (breadth-first by size) with exact reachability for children.
 //!
 //! **Which minimum set.** The minimum sets found at the optimal size — up to
@@ -33,7 +34,7 @@
 //! which is a valid order by the argument above, since a minimum set is minimal so every
 //! such path crosses each of its discs. The plan whose predicted collisions are fewest wins,
 //! then the shorter path. The search is exponential in the optimum in the worst case
-//! (MCR is NP-hard): it gives up past a budget ([`MAX_SETS`]); the README gives measured
+//! (MCR is NP-hard): it gives up past a budget ([`MAX_WORK`], [`MAX_SETS`]); the README gives measured
 //! times.
 
 use crate::error::{Error, Result};
@@ -53,12 +54,17 @@ pub const MAX_CANDIDATES: usize = 16;
 /// for alternatives. 500 sets at N = 100, 1,666 at N = 30.
 pub const MORE_CANDIDATE_SETS: usize = 50_000;
 
-/// The search's budget: removal sets queued times discs in the scene (each set costs a walk
-/// of the crossing graph, linear in the discs, and at most one crop reachability). Past it
-/// the search gives up with [`Error::SearchLimit`] rather than return a set it cannot prove
-/// minimum: 5·10⁵ sets at N = 100, 5·10⁴ at N = 1000 (about 0.4 s), 5,000 at N = 10⁴
-/// (about 2 s), so a huge scene fails in seconds instead of hanging.
-pub const MAX_SETS: usize = 50_000_000;
+/// The search's budget in work: removal sets queued times discs in the scene (each set
+/// popped costs a walk of the crossing graph, linear in the discs, and at most one crop
+/// reachability). Past it — or past [`MAX_SETS`] — the search gives up with
+/// [`Error::SearchLimit`] rather than return a set it cannot prove minimum: 2·10⁵ sets at
+/// N = 1000 (0.3–1 s), 2·10⁴ at N = 10⁴ (0.1 s), so a huge scene fails in about a second
+/// instead of hanging.
+pub const MAX_WORK: usize = 200_000_000;
+
+/// The search's budget in memory: removal sets queued (each kept twice, as the set seen
+/// and in the queue: about 200 bytes a set, so about 100 MB at the limit).
+pub const MAX_SETS: usize = 500_000;
 
 /// The exact minimum-relocation planner.
 #[derive(Debug, Clone, Copy, Default)]
@@ -74,7 +80,7 @@ const TARGET_CROP: f64 = 3.0;
 ///
 /// # Errors
 /// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past the
-/// [`MAX_SETS`] budget (sets × discs).
+/// [`MAX_WORK`] or [`MAX_SETS`] budgets.
 pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
     minimum_sets_after(cs, target, &[], limit)
 }
@@ -94,7 +100,8 @@ pub fn minimum_sets_after(
     if search.frees(&[]) {
         return Ok(vec![Vec::new()]);
     }
-    search.push(Vec::new())?;
+    let bound = search.bound(&[]);
+    search.push(Vec::new(), bound)?;
     search.run(limit)
 }
 
@@ -169,22 +176,20 @@ impl<'a> SetSearch<'a> {
         reachable_by_crops(self.cs, &self.index, &self.removed(set), self.target, first)
     }
 
-    /// Queue `set` with its lower bound unless it was queued before; an error past the
-    /// [`MAX_SETS`] budget.
-    fn push(&mut self, set: Vec<u32>) -> Result<()> {
+    /// Queue `set` with its lower bound (`u32::MAX`: it cannot free the target; dropped)
+    /// unless it was queued before; an error past the [`MAX_WORK`] or [`MAX_SETS`] budget.
+    fn push(&mut self, set: Vec<u32>, bound: u32) -> Result<()> {
         if !self.seen.insert(set.clone()) {
             return Ok(());
         }
-        if self.seen.len().saturating_mul(self.cs.len().max(1)) > MAX_SETS {
+        if self.seen.len() > MAX_SETS
+            || self.seen.len().saturating_mul(self.cs.len().max(1)) > MAX_WORK
+        {
             return Err(Error::SearchLimit {
                 planner: "exact",
                 steps: self.seen.len(),
             });
         }
-        let bound = match &self.graph {
-            Some(g) => g.lower_bound(&self.removed(&set), self.target),
-            None => 0,
-        };
         if bound != u32::MAX {
             self.pushed += 1;
             self.queue.push(Entry {
@@ -197,15 +202,29 @@ impl<'a> SetSearch<'a> {
         Ok(())
     }
 
-    /// The discs that may be removed next after `set`: every disc reachable with it gone
-    /// (the crossing graph's frontier, a superset, where there is a graph), but the target.
-    fn children(&self, set: &[u32]) -> Vec<ObjIdx> {
+    /// The lower bound with `set` removed (0 without a graph).
+    fn bound(&self, set: &[u32]) -> u32 {
+        self.graph
+            .as_ref()
+            .map_or(0, |g| g.lower_bound(&self.removed(set), self.target))
+    }
+
+    /// The discs that may be removed next after `set`, each with the lower bound once it
+    /// is: every disc reachable with `set` gone (the crossing graph's frontier, a superset,
+    /// where there is a graph; bound 0 without one), but the target.
+    fn children(&self, set: &[u32]) -> Vec<(ObjIdx, u32)> {
         let removed = self.removed(set);
         let next = match &self.graph {
-            Some(g) => g.frontier(&removed),
-            None => reachability(self.cs, &removed).reachable(),
+            Some(g) => g.expand(&removed, self.target).children,
+            None => reachability(self.cs, &removed)
+                .reachable()
+                .into_iter()
+                .map(|d| (d, 0))
+                .collect(),
         };
-        next.into_iter().filter(|&d| d != self.target).collect()
+        next.into_iter()
+            .filter(|&(d, _)| d != self.target)
+            .collect()
     }
 
     /// Pop sets in order until the minimum ones are found: a popped set whose bound is 0
@@ -236,11 +255,11 @@ impl<'a> SetSearch<'a> {
                 }
                 continue;
             }
-            for d in self.children(&e.set) {
+            for (d, bound) in self.children(&e.set) {
                 let mut set = e.set.clone();
                 if let Err(at) = set.binary_search(&d.0) {
                     set.insert(at, d.0);
-                    self.push(set)?;
+                    self.push(set, bound)?;
                 }
             }
         }
@@ -394,7 +413,8 @@ mod tests {
         if search.frees(&[]) {
             return Ok(vec![Vec::new()]);
         }
-        search.push(Vec::new())?;
+        let bound = search.bound(&[]);
+        search.push(Vec::new(), bound)?;
         search.run(limit)
     }
 

@@ -41,7 +41,8 @@ mod resilient;
 pub use baseline::Baseline;
 pub use error::{Error, Result};
 pub use exact::{
-    minimum_sets, minimum_sets_after, Exact, MAX_CANDIDATES, MAX_SETS, MORE_CANDIDATE_SETS,
+    minimum_sets, minimum_sets_after, Exact, MAX_CANDIDATES, MAX_SETS, MAX_WORK,
+    MORE_CANDIDATE_SETS,
 };
 pub use min_rearrange::{min_hop_path, MinRearrange};
 pub use plan::{

@@ -33,6 +33,15 @@ use crate::ObjIdx;
 use nalgebra::Point2;
 use std::collections::VecDeque;
 
+/// What [`CrossingGraph::expand`] finds for a removal set.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Expansion {
+    /// The lower bound with the set removed.
+    pub bound: u32,
+    /// The frontier discs, each with the lower bound once it is removed as well.
+    pub children: Vec<(ObjIdx, u32)>,
+}
+
 /// The crossing graph of a C-space (see the module doc).
 #[derive(Debug, Clone)]
 pub struct CrossingGraph {
@@ -109,15 +118,40 @@ impl CrossingGraph {
     /// promise it can; a positive bound proves it cannot yet). `u32::MAX` if the graph has
     /// no walk to it at all.
     pub fn lower_bound(&self, removed: &[bool], target: ObjIdx) -> u32 {
+        self.costs_from(removed, target)[self.outside()]
+    }
+
+    /// The lower bound with `removed` gone and the [`CrossingGraph::frontier`] with each
+    /// disc's lower bound once it is removed too — what a search expanding the removal set
+    /// needs, for the price of one walk of the graph. Removing disc `d` only cheapens
+    /// walks through `d`; a frontier disc costs 1 to reach, so the cheapest walk through
+    /// it with it removed costs its cost to the target less one, and the new bound is the
+    /// smaller of that and the old. Equal to [`CrossingGraph::lower_bound`] of each child
+    /// (tested).
+    pub fn expand(&self, removed: &[bool], target: ObjIdx) -> Expansion {
+        let to_target = self.costs_from(removed, target);
+        let bound = to_target[self.outside()];
+        let children = self
+            .frontier(removed)
+            .into_iter()
+            .map(|d| {
+                let through = to_target[d.index()].saturating_sub(1);
+                (d, if d == target { 0 } else { bound.min(through) })
+            })
+            .collect();
+        Expansion { bound, children }
+    }
+
+    /// Each node's cheapest walk to `target`, counting the kept discs entered on the way
+    /// (the node itself included when it is one, the target not), by a 0-1 breadth-first
+    /// search from the target; `u32::MAX` where there is no walk.
+    fn costs_from(&self, removed: &[bool], target: ObjIdx) -> Vec<u32> {
         let t = target.index();
         let mut dist = vec![u32::MAX; self.adj.buckets()];
         let mut queue = VecDeque::new();
-        dist[self.outside()] = 0;
-        queue.push_back(self.outside());
+        dist[t] = 0;
+        queue.push_back(t);
         while let Some(u) = queue.pop_front() {
-            if u == t {
-                return dist[u];
-            }
             for &v in self.adj.bucket(u) {
                 let v = v as usize;
                 let w = if v == t { 0 } else { self.cost(removed, v) };
@@ -132,7 +166,7 @@ impl CrossingGraph {
                 }
             }
         }
-        dist[t]
+        dist
     }
 
     /// The kept discs (not flagged in `removed`) adjacent to the region reachable at no
@@ -247,6 +281,17 @@ mod tests {
                 tight += usize::from(bound == truth && truth > 0);
                 positive += usize::from(bound > 0);
                 let frontier = graph.frontier(&removed);
+                let expansion = graph.expand(&removed, target);
+                assert_eq!(expansion.bound, bound);
+                for &(d, child) in &expansion.children {
+                    let mut r = removed.clone();
+                    r[d.index()] = true;
+                    assert_eq!(
+                        child,
+                        graph.lower_bound(&r, target),
+                        "seed {seed} child {d:?}"
+                    );
+                }
                 for d in reachability(&cs, &removed).reachable() {
                     assert!(frontier.contains(&d), "seed {seed}: reachable {d:?} missed");
                 }

@@ -29,7 +29,7 @@ mod intervals;
 mod local;
 mod loops;
 
-pub use bound::CrossingGraph;
+pub use bound::{CrossingGraph, Expansion};
 pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 
