@@ -36,7 +36,8 @@ fn scene(
     Scene::from_json(&json).unwrap_or_else(|e| panic!("{e}: {json}"))
 }
 
-/// Plan with every planner and run each plan; everything finite, nothing panics. Returns
+/// Plan with every planner (each plan feasible) and run each plan; everything finite, nothing
+/// panics. Returns
 /// whether every run succeeded.
 fn survives(name: &str, s: &Scene, run: bool) -> bool {
     let mut all_succeeded = true;
@@ -54,13 +55,13 @@ fn survives(name: &str, s: &Scene, run: bool) -> bool {
             plan.path_length.is_finite() && plan.clearance.is_finite(),
             "{name} {k}"
         );
-        if k != PlannerKind::MinRearrange {
-            assert!(
-                plan.check(s).feasible(),
-                "{name}: {} plan infeasible",
-                k.name()
-            );
-        }
+        // Min-rearrange's too: its chain is repaired, greedily where the exact repair is
+        // past its budget (the 10⁴-object scene).
+        assert!(
+            plan.check(s).feasible(),
+            "{name}: {} plan infeasible",
+            k.name()
+        );
         if run {
             let m = run_episode(s, &plan, &SimConfig::default(), &mut NoObserver).metrics;
             assert!(

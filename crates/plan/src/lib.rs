@@ -33,6 +33,7 @@
 mod baseline;
 mod error;
 mod exact;
+mod greedy;
 mod min_rearrange;
 mod plan;
 mod predict;

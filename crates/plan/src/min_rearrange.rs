@@ -16,10 +16,12 @@
 //! obstacles in chain order as each becomes reachable, then the fewest more that free the
 //! target (the exact planner's search from that state), along a path of the paper's form
 //! (the router's leg to the first, then the centroids in order). Where that search is past
-//! its budget (a huge scene) the paper's plan stands.
+//! its budget (a huge scene) the extra relocations are greedy instead (`greedy.rs`: each a
+//! reachable disc lowering the crossing graph's bound most; executable, not minimum).
 
 use crate::error::{Error, Result};
 use crate::exact::{feasible_order, minimum_sets_after, reachable_order};
+use crate::greedy::greedy_set_after;
 use crate::plan::{routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
@@ -179,17 +181,19 @@ impl Planner for MinRearrange {
 /// 46 % at N = 30), the chain made executable: its obstacles in chain order as each becomes
 /// reachable, then the fewest more that free the target (the exact planner's search from
 /// that state), along a path of the paper's form (the router's leg to the first, then the
-/// centroids in order). `None` when that search is past its budget (a huge scene) or finds
-/// no route: the paper's plan stands, infeasible as it is.
+/// centroids in order). Where that search is past its budget (a huge scene) the extra
+/// relocations are a greedy set instead ([`greedy_set_after`]: executable, not minimum).
+/// `None` when no route is found: the paper's plan stands, infeasible as it is.
 fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) -> Option<Plan> {
     let target = scene.target();
     // Chain order, each as soon as it is reachable.
     let (mut order, removed) = reachable_order(cs, &[], chain);
-    let extra = minimum_sets_after(cs, target, &removed, 1)
-        .ok()?
-        .into_iter()
-        .next()?;
-    order.extend(feasible_order(cs, &removed, extra));
+    let extra = match minimum_sets_after(cs, target, &removed, 1) {
+        Ok(sets) => feasible_order(cs, &removed, sets.into_iter().next()?),
+        Err(Error::SearchLimit { .. }) => greedy_set_after(cs, target, &removed)?,
+        Err(_) => return None,
+    };
+    order.extend(extra);
     // The paper's form of path: the router's leg to the first, then the centroids in order.
     let first = *order.first()?;
     let reach = reachability(cs, &[]);
