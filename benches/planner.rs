@@ -6,7 +6,9 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use declutter::geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, Scene};
-use declutter::plan::{min_hop_path, Baseline, Exact, MinRearrange, Planner, Resilient};
+use declutter::plan::{
+    min_hop_path, minimum_sets, Baseline, Exact, MinRearrange, Planner, Resilient,
+};
 use nalgebra::Point2;
 use std::hint::black_box;
 use std::time::Duration;
@@ -107,5 +109,23 @@ fn peers(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, table_one, large, peers);
+/// The exact planner's search alone (no candidate plans), on the `exact_scaling` example's
+/// first scene at N = 100 and N = 300 (`ring_scaled(N, N)`; optimum 3 and 5).
+fn exact_search(c: &mut Criterion) {
+    let mut g = c.benchmark_group("exact_search");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(300));
+    for n in [100usize, 300] {
+        let s = Scene::new(generate(&GenParams::ring_scaled(n as u64, n)).expect("generator"))
+            .expect("valid");
+        let cs = CSpace::new(&s);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &cs, |b, cs| {
+            b.iter(|| minimum_sets(black_box(cs), s.target(), 1).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, table_one, large, peers, exact_search);
 criterion_main!(benches);
