@@ -38,11 +38,9 @@
 //! times.
 
 use crate::error::{Error, Result};
-use crate::plan::{routed, Plan, PlanOptions};
+use crate::plan::{reachable_now, routed, Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{
-    reachability, reachable_by_crops, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene,
-};
+use declutter_geom::{reachability, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::collections::{BTreeSet, BinaryHeap};
 
@@ -70,10 +68,6 @@ pub const MAX_SETS: usize = 500_000;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Exact;
 
-/// Half-size of the first crop round the target whose reachability decides whether a set
-/// frees it, in the target's C-space radii.
-const TARGET_CROP: f64 = 3.0;
-
 /// Minimum removal sets of `cs` freeing `target` (up to `limit` of them, all of the same,
 /// minimum size, found within the [`MORE_CANDIDATE_SETS`] budget after the first), or an
 /// error when none exists or the search is too large.
@@ -96,13 +90,7 @@ pub fn minimum_sets_after(
     base: &[bool],
     limit: usize,
 ) -> Result<Vec<Vec<ObjIdx>>> {
-    let mut search = SetSearch::new(cs, target, base, CrossingGraph::new(cs, base));
-    if search.frees(&[]) {
-        return Ok(vec![Vec::new()]);
-    }
-    let bound = search.bound(&[]);
-    search.push(Vec::new(), bound)?;
-    search.run(limit)
+    SetSearch::new(cs, target, base, CrossingGraph::new(cs, base)).solve(limit)
 }
 
 /// A removal set in the search's queue: popped by lowest `f` = size + lower bound, then
@@ -172,8 +160,7 @@ impl<'a> SetSearch<'a> {
 
     /// Whether removing `set` lets the gripper touch the target (exact; on crops first).
     fn frees(&self, set: &[u32]) -> bool {
-        let first = TARGET_CROP * self.cs.disc(self.target).r;
-        reachable_by_crops(self.cs, &self.index, &self.removed(set), self.target, first)
+        reachable_now(self.cs, &self.index, &self.removed(set), self.target)
     }
 
     /// Queue `set` with its lower bound (`u32::MAX`: it cannot free the target; dropped)
@@ -225,6 +212,17 @@ impl<'a> SetSearch<'a> {
         next.into_iter()
             .filter(|&(d, _)| d != self.target)
             .collect()
+    }
+
+    /// The minimum sets (up to `limit`): none needed if the target is reachable as it is,
+    /// else the search from the empty set.
+    fn solve(mut self, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
+        if self.frees(&[]) {
+            return Ok(vec![Vec::new()]);
+        }
+        let bound = self.bound(&[]);
+        self.push(Vec::new(), bound)?;
+        self.run(limit)
     }
 
     /// Pop sets in order until the minimum ones are found: a popped set whose bound is 0
@@ -361,7 +359,7 @@ pub(crate) fn reachable_order(
     let mut order = Vec::with_capacity(left.len());
     while let Some(k) = left
         .iter()
-        .position(|o| reachable_by_crops(cs, &index, &removed, *o, ORDER_CROP * cs.disc(*o).r))
+        .position(|&o| reachable_now(cs, &index, &removed, o))
     {
         let o = left.remove(k);
         removed[o.index()] = true;
@@ -371,14 +369,11 @@ pub(crate) fn reachable_order(
 }
 
 /// `base` (removed flags, possibly shorter: missing entries kept) as `n` flags.
-fn removed_flags(base: &[bool], n: usize) -> Vec<bool> {
+pub(crate) fn removed_flags(base: &[bool], n: usize) -> Vec<bool> {
     (0..n)
         .map(|i| base.get(i).copied().unwrap_or(false))
         .collect()
 }
-
-/// Half-size of the first crop [`reachable_order`] decides a step on, in C-space radii.
-const ORDER_CROP: f64 = 3.0;
 
 /// `set` in the order `path` first enters each disc (by arc length; discs it never enters,
 /// which a minimum set does not have, last by index).
@@ -409,13 +404,7 @@ mod tests {
     /// The search without the bound (breadth-first by size, children by exact
     /// reachability): the path taken where the crossing graph cannot be built.
     fn unbounded(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
-        let mut search = SetSearch::new(cs, target, &[], None);
-        if search.frees(&[]) {
-            return Ok(vec![Vec::new()]);
-        }
-        let bound = search.bound(&[]);
-        search.push(Vec::new(), bound)?;
-        search.run(limit)
+        SetSearch::new(cs, target, &[], None).solve(limit)
     }
 
     #[test]

@@ -10,10 +10,9 @@
 //! reachable at its turn by construction. Each step costs one walk of the crossing graph
 //! and a few crop reachabilities.
 
-use declutter_geom::{reachable_by_crops, CSpace, CrossingGraph, ObjIdx};
-
-/// Half-size of the first crop deciding a disc's reachability, in its C-space radii.
-const CROP: f64 = 3.0;
+use crate::exact::removed_flags;
+use crate::plan::reachable_now;
+use declutter_geom::{CSpace, CrossingGraph, ObjIdx};
 
 /// Budget: the crossing graph's bound on the steps times the discs. Each step proves its
 /// disc reachable, on crops where they suffice but on the whole table where the corridor
@@ -30,18 +29,14 @@ pub(crate) const GREEDY_WORK: usize = 5_000_000;
 pub(crate) fn greedy_set_after(cs: &CSpace, target: ObjIdx, base: &[bool]) -> Option<Vec<ObjIdx>> {
     let index = cs.index();
     let graph = CrossingGraph::new(cs, base);
-    let mut removed: Vec<bool> = (0..cs.len())
-        .map(|i| base.get(i).copied().unwrap_or(false))
-        .collect();
+    let mut removed = removed_flags(base, cs.len());
     let steps = graph
         .as_ref()
         .map_or(1, |g| g.lower_bound(&removed, target));
     if (steps as usize).saturating_mul(cs.len()) > GREEDY_WORK {
         return None;
     }
-    let reachable = |removed: &[bool], d: ObjIdx| {
-        reachable_by_crops(cs, &index, removed, d, CROP * cs.disc(d).r)
-    };
+    let reachable = |removed: &[bool], d: ObjIdx| reachable_now(cs, &index, removed, d);
     let mut order = Vec::new();
     while !reachable(&removed, target) {
         let mut candidates: Vec<(u32, f64, ObjIdx)> = match &graph {

@@ -3,8 +3,8 @@
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::PlannerKind;
 use declutter_geom::{
-    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, ObjIdx,
-    Reachability, Route, Scene,
+    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, DiscIndex,
+    ObjIdx, Reachability, Route, Scene,
 };
 use nalgebra::Point2;
 
@@ -30,9 +30,16 @@ impl Default for PlanOptions {
     }
 }
 
-/// Half-size of the first crop [`Plan::check`] decides a step on, in the object's C-space
-/// radii.
-const CHECK_CROP: f64 = 3.0;
+/// Half-size of the first crop deciding whether a disc is reachable ([`Plan::check`], the
+/// planners' orders and searches), in its C-space radii: a box a few radii wide usually
+/// proves a disc enclosed by its neighbours.
+const FIRST_CROP: f64 = 3.0;
+
+/// Whether kept disc `d` can be touched with the `removed` discs gone: exact, decided on
+/// growing crops round it first ([`reachable_by_crops`]). `index` is `cs`'s.
+pub(crate) fn reachable_now(cs: &CSpace, index: &DiscIndex, removed: &[bool], d: ObjIdx) -> bool {
+    reachable_by_crops(cs, index, removed, d, FIRST_CROP * cs.disc(d).r)
+}
 
 /// A rearrangement plan: which obstacles to relocate, in order, and the gripper's path.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,9 +131,7 @@ impl Plan {
         let cs = CSpace::new(scene);
         let index = cs.index();
         let mut removed = vec![false; cs.len()];
-        let reachable = |o: ObjIdx, removed: &[bool]| {
-            reachable_by_crops(&cs, &index, removed, o, CHECK_CROP * cs.disc(o).r)
-        };
+        let reachable = |o: ObjIdx, removed: &[bool]| reachable_now(&cs, &index, removed, o);
         let mut unreachable_steps = Vec::new();
         for (k, &o) in self.relocations.iter().enumerate() {
             if !reachable(o, &removed) {
