@@ -329,6 +329,15 @@ impl DiscIndex<'_> {
         self.segment_hits_of(self.cs, a, b, removed)
     }
 
+    /// Call `f(i, j)` (i < j) for every pair of discs that may overlap once each is grown
+    /// by `grow`, each pair once (a superset: the exact test is the caller's).
+    pub(crate) fn for_each_overlapping_pair(&self, grow: f64, f: impl FnMut(usize, usize)) {
+        let centres: Vec<Point2<f64>> = self.cs.discs.iter().map(|d| d.c).collect();
+        let radii: Vec<f64> = self.cs.discs.iter().map(|d| d.r).collect();
+        self.grid
+            .for_each_overlapping_pair(&centres, &radii, grow, f);
+    }
+
     /// [`CSpace::crop`] of `other` (a C-space like those of
     /// [`DiscIndex::segment_hits_of`]), finding the discs that meet the box through this
     /// index instead of scanning them all.

@@ -15,22 +15,20 @@
 //! the reachable ones.
 //!
 //! Every adjacency is over-approximated, never missed: the components are those of the
-//! discs shrunk by [`TANGENCY_SHRINK_REL`] (so two components that meet at a tangency, which
+//! discs shrunk by [`crate::tol::TANGENCY_SHRINK_REL`] (so two components that meet at a tangency, which
 //! [`super::reachability`] may join, are one here), discs count as overlapping within
 //! [`TOUCH`], and any disc reaching past an open side's line counts as touching the
 //! outside. A bound from a graph with extra edges is only lower. Where the shrunk discs
 //! still give an inconsistent boundary, no graph is built ([`CrossingGraph::new`] returns
 //! `None`) and the caller searches without a bound.
 
-use super::FreeBoundary;
 use super::PieceGeom;
+use super::{shrunk_for_tangency, FreeBoundary};
 use crate::cspace::{CSpace, Disc};
 use crate::csr::Csr;
-use crate::grid::SpatialGrid;
 use crate::scene::Side;
-use crate::tol::{TANGENCY_SHRINK_REL, TOUCH};
+use crate::tol::TOUCH;
 use crate::ObjIdx;
-use nalgebra::Point2;
 use std::collections::VecDeque;
 
 /// What [`CrossingGraph::expand`] finds for a removal set.
@@ -56,8 +54,7 @@ impl CrossingGraph {
     /// than the disc list). `None` where the free-space boundary comes out inconsistent
     /// even on shrunk discs (circles within rounding of tangency on both scales).
     pub fn new(cs: &CSpace, base: &[bool]) -> Option<CrossingGraph> {
-        let shrink = TANGENCY_SHRINK_REL * cs.width().max(cs.depth()).max(1e-3);
-        let fb = FreeBoundary::new(&cs.dilated(-shrink, None), base);
+        let fb = FreeBoundary::new(&shrunk_for_tangency(cs), base);
         if !fb.has_one_outer_loop_per_component() {
             return None;
         }
@@ -88,10 +85,7 @@ impl CrossingGraph {
                 link(i as u32, outside);
             }
         }
-        let centres: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
-        let radii: Vec<f64> = cs.discs().iter().map(|d| d.r).collect();
-        let grid = SpatialGrid::new(&centres, &radii);
-        grid.for_each_overlapping_pair(&centres, &radii, TOUCH, |i, j| {
+        cs.index().for_each_overlapping_pair(TOUCH, |i, j| {
             if !gone(i) && !gone(j) {
                 link(i as u32, j as u32);
             }

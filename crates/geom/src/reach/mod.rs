@@ -269,6 +269,13 @@ pub fn reachability(cs: &CSpace, removed: &[bool]) -> Reachability {
     if fb.has_one_outer_loop_per_component() {
         return fb.reachability();
     }
+    FreeBoundary::new(&shrunk_for_tangency(cs), removed).reachability()
+}
+
+/// `cs` with every disc shrunk by [`crate::tol::TANGENCY_SHRINK_REL`] times the table's
+/// larger side (at least 1 mm): the discs reachability decides on where circles meet within
+/// rounding of tangency, and the crossing graph is built on.
+pub(crate) fn shrunk_for_tangency(cs: &CSpace) -> CSpace {
     let shrink = crate::tol::TANGENCY_SHRINK_REL * cs.width().max(cs.depth()).max(1e-3);
-    FreeBoundary::new(&cs.dilated(-shrink, None), removed).reachability()
+    cs.dilated(-shrink, None)
 }
