@@ -2,7 +2,8 @@
 
 use crate::grid::SpatialGrid;
 use crate::scene::{Scene, Side};
-use crate::tol::{CROSS_REL, INTERIOR_TOL};
+use crate::tol::INTERIOR_TOL;
+use crate::walls::{Aabb, WallSpace};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
@@ -70,13 +71,13 @@ pub(crate) fn lens_half_angle(d: f64, r: f64, other: f64) -> f64 {
 }
 
 /// The C-space of a scene: one disc per object (same indices as the scene) of radius
-/// `object radius + gripper radius`, inside the table rectangle `[0, width] × [0, depth]`.
+/// `object radius + gripper radius`, and the walls grown by the gripper radius
+/// ([`WallSpace`]): on the table the gripper's centre stays in the free box
+/// ([`CSpace::bounds`], the table with each closed side moved in by the radius).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CSpace {
     discs: Vec<Disc>,
-    width: f64,
-    depth: f64,
-    open: [bool; 4],
+    walls: WallSpace,
     target: ObjIdx,
 }
 
@@ -91,27 +92,23 @@ impl CSpace {
                 r: scene.object(i).radius + g,
             })
             .collect();
-        let mut open = [false; 4];
-        for s in Side::ALL {
-            open[s.index()] = scene.is_open(s);
-        }
         CSpace {
             discs,
-            width: scene.width(),
-            depth: scene.depth(),
-            open,
+            walls: scene.walls().space(g),
             target: scene.target(),
         }
     }
 
     /// The objects of `scene` dilated by `dilation` instead of the gripper radius: the
-    /// C-space of a disc of radius `dilation` (a carried object, say) among them.
+    /// C-space of a disc of radius `dilation` (a carried object, say) among them, the walls
+    /// grown by `dilation` too.
     pub fn with_dilation(scene: &Scene, dilation: f64) -> CSpace {
         let mut cs = CSpace::new(scene);
         let g = scene.gripper_radius();
         for d in &mut cs.discs {
             d.r += dilation - g;
         }
+        cs.walls = scene.walls().space(dilation);
         cs
     }
 
@@ -133,9 +130,11 @@ impl CSpace {
         (self, goal)
     }
 
-    /// The part of this C-space inside the box `lo..hi` as a C-space of its own: disc `keep`
-    /// and every kept disc (not `removed`) that meets the box, shifted so that `lo` is the
-    /// origin, on a `hi − lo` table whose sides are open where `open` says. Returns it and
+    /// The part of this C-space inside the box `lo..hi` (which must lie in
+    /// [`CSpace::bounds`] but where it passes an open side) as a C-space of its own: disc
+    /// `keep` and every kept disc (not `removed`) that meets the box, shifted so that `lo`
+    /// is the origin, in a `hi − lo` box whose sides are open where `open` says (closed ones
+    /// lines, [`WallSpace::for_point`]: reachability needs only the box). Returns it and
     /// `keep`'s index in it (also its target). Inside the box the free space of the two is
     /// the same, so a way out the crop finds through a side that is open in both is one
     /// here too; with the box's other sides closed the crop never finds a way this C-space
@@ -179,29 +178,20 @@ impl CSpace {
                 .map(moved),
         );
         let size = hi - lo;
-        (
-            CSpace::from_parts(discs, size.x, size.y, open, ObjIdx(0)),
-            ObjIdx(0),
-        )
+        let walls = WallSpace::for_point(Aabb::table(size.x, size.y), open);
+        (CSpace::from_parts(discs, walls, ObjIdx(0)), ObjIdx(0))
     }
 
-    /// Build from raw parts (used by tests and generators).
+    /// Build from raw parts: the discs, the walls (for a point of the C-space) and the
+    /// target.
     ///
     /// # Panics
     /// If `target` is out of range.
-    pub fn from_parts(
-        discs: Vec<Disc>,
-        width: f64,
-        depth: f64,
-        open: [bool; 4],
-        target: ObjIdx,
-    ) -> CSpace {
+    pub fn from_parts(discs: Vec<Disc>, walls: WallSpace, target: ObjIdx) -> CSpace {
         assert!(target.index() < discs.len(), "target out of range");
         CSpace {
             discs,
-            width,
-            depth,
-            open,
+            walls,
             target,
         }
     }
@@ -226,24 +216,25 @@ impl CSpace {
         self.discs.is_empty()
     }
 
-    /// Table width.
-    pub fn width(&self) -> f64 {
-        self.width
+    /// The free box: where the centre may be on the table (the table with each closed
+    /// side moved in by the dilation). Its open sides lie on the table's open edges.
+    pub fn bounds(&self) -> Aabb {
+        self.walls.bounds()
     }
 
-    /// Table depth.
-    pub fn depth(&self) -> f64 {
-        self.depth
+    /// The walls as obstacles of this C-space.
+    pub fn walls(&self) -> &WallSpace {
+        &self.walls
     }
 
     /// Whether `side` is open.
     pub fn is_open(&self, side: Side) -> bool {
-        self.open[side.index()]
+        self.walls.is_open(side)
     }
 
     /// The open flags, indexed by [`Side::index`].
     pub fn open_flags(&self) -> [bool; 4] {
-        self.open
+        self.walls.open_flags()
     }
 
     /// The target.
@@ -251,28 +242,10 @@ impl CSpace {
         self.target
     }
 
-    /// The end points of `side`, in counter-clockwise order around the table.
-    pub fn side_segment(&self, side: Side) -> (Point2<f64>, Point2<f64>) {
-        side.segment(self.width, self.depth)
-    }
-
-    /// The first wall (closed side, in [`Side::ALL`] order) that segment `a → b` crosses
-    /// properly, if any. Touching a wall, ending on it or running along its line is not a
-    /// crossing: both segments must have their ends strictly on opposite sides of the
-    /// other's line, beyond [`CROSS_REL`]` · (1 + |b − a|)`.
+    /// The first wall whose grown box segment `a → b` enters, if any: touching it or
+    /// running along its face is not entering.
     pub fn crosses_wall(&self, a: &Point2<f64>, b: &Point2<f64>) -> Option<Side> {
-        let cross = |u: Vector2<f64>, v: Vector2<f64>| u.x * v.y - u.y * v.x;
-        let d = b - a;
-        let eps = CROSS_REL * (1.0 + d.norm());
-        let opposite = |s1: f64, s2: f64| (s1 > eps && s2 < -eps) || (s1 < -eps && s2 > eps);
-        Side::ALL.into_iter().find(|&s| {
-            if self.is_open(s) {
-                return false;
-            }
-            let (p, q) = self.side_segment(s);
-            let e = q - p;
-            opposite(cross(e, a - p), cross(e, b - p)) && opposite(cross(d, p - a), cross(d, q - a))
-        })
+        self.walls.segment_enters(a, b)
     }
 
     /// Kept discs (not in `removed`) whose interior segment `a → b` enters, in order of

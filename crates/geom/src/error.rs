@@ -121,6 +121,18 @@ pub enum Error {
         /// The open sides, comma separated.
         open: String,
     },
+    /// The gripper at home would overlap a wall.
+    #[error("gripper.home ({x}, {y}) puts the gripper {depth} m into the {side} wall")]
+    HomeInWall {
+        /// Home x.
+        x: f64,
+        /// Home y.
+        y: f64,
+        /// The wall.
+        side: crate::Side,
+        /// How deep the gripper disc would reach into it (m).
+        depth: f64,
+    },
     /// The gripper at home would already touch an object.
     #[error("gripper.home ({x}, {y}) collides with object '{id}' (inside its C-space disc)")]
     HomeInCollision {

@@ -36,6 +36,7 @@ mod segment;
 pub mod tol;
 mod union_find;
 mod voronoi;
+mod walls;
 
 pub use carry::{extraction, pair_discs, EXTRACT, TOUCHING};
 pub use cspace::{CSpace, Disc, DiscIndex};
@@ -47,10 +48,11 @@ pub use reach::{
     Expansion, Reachability, CROPS_FROM, CROP_GROWTH,
 };
 pub use route::{clearance_ladder, route_from, route_to_disc, route_to_disc_in, Route};
-pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table, WALL_THICKNESS};
+pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
 pub use segment::{segment_box_distance, segment_distance};
 pub use tol::INTERIOR_TOL;
 pub use voronoi::voronoi_cells;
+pub use walls::{Aabb, WallContact, WallSpace, Walls, WALL_THICKNESS};
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

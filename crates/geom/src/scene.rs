@@ -5,6 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::grid::SpatialGrid;
+use crate::walls::{Aabb, Walls};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 use schemars::JsonSchema;
@@ -12,9 +13,6 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fmt;
-
-/// Thickness (m) of the wall along a closed side, in the simulator and in recordings.
-pub const WALL_THICKNESS: f64 = 0.05;
 
 /// A side of the rectangular table.
 #[derive(
@@ -63,72 +61,6 @@ impl Side {
             Side::Right => 0.0,
             Side::Top => 0.5 * PI,
             Side::Left => PI,
-        }
-    }
-
-    /// The side's end points on a `width` × `depth` table, in counter-clockwise order.
-    pub fn segment(self, width: f64, depth: f64) -> (Point2<f64>, Point2<f64>) {
-        let (w, d) = (width, depth);
-        match self {
-            Side::Bottom => (Point2::new(0.0, 0.0), Point2::new(w, 0.0)),
-            Side::Right => (Point2::new(w, 0.0), Point2::new(w, d)),
-            Side::Top => (Point2::new(w, d), Point2::new(0.0, d)),
-            Side::Left => (Point2::new(0.0, d), Point2::new(0.0, 0.0)),
-        }
-    }
-
-    /// Signed distance of `p` from the side's line on a `width` × `depth` table, positive
-    /// on the table's side.
-    pub fn inside_distance(self, p: &Point2<f64>, width: f64, depth: f64) -> f64 {
-        match self {
-            Side::Bottom => p.y,
-            Side::Right => width - p.x,
-            Side::Top => depth - p.y,
-            Side::Left => p.x,
-        }
-    }
-
-    /// Whether `p` lies strictly beyond the side's line (outside the table across it).
-    pub fn is_beyond(self, p: &Point2<f64>, width: f64, depth: f64) -> bool {
-        match self {
-            Side::Bottom => p.y < 0.0,
-            Side::Right => p.x > width,
-            Side::Top => p.y > depth,
-            Side::Left => p.x < 0.0,
-        }
-    }
-
-    /// Whether `p` lies on the side's line or beyond it, within `slack`.
-    pub fn reaches(self, p: &Point2<f64>, width: f64, depth: f64, slack: f64) -> bool {
-        match self {
-            Side::Bottom => p.y <= slack,
-            Side::Right => p.x >= width - slack,
-            Side::Top => p.y >= depth - slack,
-            Side::Left => p.x <= slack,
-        }
-    }
-
-    /// The wall along this side, `thickness` thick outside the table and running
-    /// `thickness` past both corners: its centre and half extents.
-    pub fn wall_box(self, width: f64, depth: f64, thickness: f64) -> (Point2<f64>, Vector2<f64>) {
-        let (w, d, t) = (width, depth, thickness);
-        match self {
-            Side::Bottom => (
-                Point2::new(w / 2.0, -t / 2.0),
-                Vector2::new(w / 2.0 + t, t / 2.0),
-            ),
-            Side::Top => (
-                Point2::new(w / 2.0, d + t / 2.0),
-                Vector2::new(w / 2.0 + t, t / 2.0),
-            ),
-            Side::Left => (
-                Point2::new(-t / 2.0, d / 2.0),
-                Vector2::new(t / 2.0, d / 2.0 + t),
-            ),
-            Side::Right => (
-                Point2::new(w + t / 2.0, d / 2.0),
-                Vector2::new(t / 2.0, d / 2.0 + t),
-            ),
         }
     }
 
@@ -390,6 +322,21 @@ impl Scene {
         self.open[side.index()]
     }
 
+    /// The open flags, indexed by [`Side::index`].
+    pub fn open_flags(&self) -> [bool; 4] {
+        self.open
+    }
+
+    /// The table's rectangle `[0, width] × [0, depth]`.
+    pub fn table_box(&self) -> Aabb {
+        Aabb::table(self.width(), self.depth())
+    }
+
+    /// The physical walls of the closed sides.
+    pub fn walls(&self) -> Walls {
+        Walls::new(self.width(), self.depth(), self.open)
+    }
+
     /// The gripper's radius (the C-space dilation).
     pub fn gripper_radius(&self) -> f64 {
         self.doc.gripper.radius
@@ -525,13 +472,25 @@ fn check_home(doc: &SceneDoc, open: [bool; 4]) -> Result<()> {
     let home = Point2::new(hx, hy);
     if !Side::ALL
         .iter()
-        .any(|&s| open[s.index()] && s.is_beyond(&home, t.width, t.depth))
+        .any(|&s| open[s.index()] && Aabb::table(t.width, t.depth).is_beyond(s, &home))
     {
         let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
         return Err(Error::HomeNotBeyondOpenSide {
             x: hx,
             y: hy,
             open: names.join(", "),
+        });
+    }
+    let walls = Walls::new(t.width, t.depth, open);
+    if let Some(c) = walls
+        .contact(&home, g.radius)
+        .filter(|c| c.depth > crate::tol::TOUCH)
+    {
+        return Err(Error::HomeInWall {
+            x: hx,
+            y: hy,
+            side: c.side,
+            depth: c.depth,
         });
     }
     for o in &doc.objects {

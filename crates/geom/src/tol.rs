@@ -22,7 +22,7 @@ pub const INTERIOR_TOL: f64 = 1e-9;
 pub const TANGENCY_SHRINK_REL: f64 = 1e-12;
 
 /// A point this close (m) to a line, boundary or another point is on it: the table's
-/// rectangle and open half-planes, a wall's extension along its line, a sealed corner.
+/// rectangle and open half-planes, a grown wall box's faces.
 pub const ON_BOUNDARY: f64 = 1e-12;
 
 /// Angles (rad) and segment parameters closer than this to an interval's end are at the
@@ -34,17 +34,9 @@ pub const ANGLE_EPS: f64 = 1e-12;
 /// given where it is used) counts as parallel, so neither side of a line.
 pub const CROSS_REL: f64 = 1e-12;
 
-/// Margin (as a fraction of the segment) kept from both ends of a segment when asking
-/// whether it passes *through* a point, so that touching it at an end does not count.
-pub const THROUGH_MARGIN: f64 = 1e-9;
-
 /// Slack (rad) added to the upper bound on a free sweep round a disc, so that an arc that
 /// ends exactly where the bound does is still generated (it is checked exactly later).
 pub const SWEEP_SLACK: f64 = 1e-9;
-
-/// How far outside a sealed corner the router's wall-end node sits, relative to
-/// `1 + width + depth`: paths round the corner wrap it and never slip into the table.
-pub const CORNER_NUDGE: f64 = 1e-9;
 
 /// A direction component below this is zero (a segment parallel to an axis).
 pub const ZERO_DIR: f64 = 1e-300;
@@ -62,3 +54,13 @@ pub const MIN_EXTENT: f64 = 1e-9;
 
 /// Smallest height (m) of a hole-joining ray bucket in the reachability boundary.
 pub const MIN_BUCKET: f64 = 1e-12;
+
+/// How deep (m) anything — the gripper, a held object, an object pushed by them — may reach
+/// into a wall in the simulator. The routes keep the gripper and a held object out of the
+/// walls exactly; what is left is the physics engine's contact slop against the walls.
+pub const WALL_PENETRATION_TOL: f64 = 1e-3;
+
+/// How deep (m) two bodies (the gripper, a held object and the objects) may overlap in the
+/// simulator, pushes included: a kinematic gripper meets no resistance, so the executor
+/// limits how far it presses into what it touches to keep below this.
+pub const BODY_OVERLAP_TOL: f64 = 3e-3;

@@ -5,7 +5,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{boundary_report, reachability, CSpace, Disc, ObjIdx, Side};
+use declutter_geom::{
+    boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, Side, WallSpace, Walls,
+};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -16,7 +18,8 @@ fn unit(r: &mut ChaCha8Rng) -> f64 {
     (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// Random C-space: physically disjoint discs on a table, dilated by a random gripper radius.
+/// Random C-space: physically disjoint discs on a table, dilated by a random gripper radius,
+/// with the physical walls grown by it (every other case) or the closed sides as lines.
 fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
     let w = 0.2 + 0.3 * unit(rng);
     let d = 0.2 + 0.3 * unit(rng);
@@ -39,12 +42,27 @@ fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
         }
     }
     let discs = phys.iter().map(|&(c, r)| Disc { c, r: r + g }).collect();
-    CSpace::from_parts(discs, w, d, open, ObjIdx(0))
+    let walls = if rng.next_u32() % 2 == 0 {
+        Walls::new(w, d, open).space(g)
+    } else {
+        WallSpace::for_point(Aabb::table(w, d), open)
+    };
+    CSpace::from_parts(discs, walls, ObjIdx(0))
+}
+
+/// Whether the gripper point may be at `p`: out of the grown walls, and in the free box or
+/// beyond one of its open sides.
+fn allowed(cs: &CSpace, p: Point2<f64>) -> bool {
+    let b = cs.bounds();
+    let beyond_open = Side::ALL
+        .iter()
+        .any(|&s| cs.is_open(s) && b.is_beyond(s, &p));
+    (b.contains(&p, 0.0) || beyond_open) && !cs.walls().inside_wall(&p)
 }
 
 /// Flood fill over pixel centres with every disc radius changed by `delta`. The grid covers
-/// the table plus a margin beyond every side; beyond an open side the margin is free (only
-/// discs block), beyond a wall it is solid. The flood starts from the grid's outer frame.
+/// the free box plus a margin beyond every side; beyond an open side the margin is free but
+/// for discs and the grown wall boxes, beyond a closed side it is solid. The flood starts from the grid's outer frame.
 /// Returns, per disc, whether a reached pixel centre lies within `touch` of its (unchanged)
 /// circle and passes `accept`.
 fn flood(
@@ -55,23 +73,17 @@ fn flood(
     accept: impl Fn(Point2<f64>, usize) -> bool,
 ) -> Vec<bool> {
     let margin = cs.discs().iter().map(|d| d.r).fold(0.0, f64::max) + 4.0 * h;
-    let (ox, oy) = (-margin, -margin);
-    let nx = ((cs.width() + 2.0 * margin) / h).ceil() as usize;
-    let ny = ((cs.depth() + 2.0 * margin) / h).ceil() as usize;
+    let b = cs.bounds();
+    let (ox, oy) = (b.lo.x - margin, b.lo.y - margin);
+    let nx = ((b.width() + 2.0 * margin) / h).ceil() as usize;
+    let ny = ((b.depth() + 2.0 * margin) / h).ceil() as usize;
     let at = |ix: usize, iy: usize| {
         Point2::new(ox + ((ix as f64) + 0.5) * h, oy + ((iy as f64) + 0.5) * h)
     };
-    let (w, d) = (cs.width(), cs.depth());
     let mut blocked = vec![false; nx * ny];
     for iy in 0..ny {
         for ix in 0..nx {
-            let p = at(ix, iy);
-            let inside = p.x >= 0.0 && p.x <= w && p.y >= 0.0 && p.y <= d;
-            let beyond_open = (p.y < 0.0 && cs.is_open(Side::Bottom))
-                || (p.y > d && cs.is_open(Side::Top))
-                || (p.x < 0.0 && cs.is_open(Side::Left))
-                || (p.x > w && cs.is_open(Side::Right));
-            blocked[iy * nx + ix] = !inside && !beyond_open;
+            blocked[iy * nx + ix] = !allowed(cs, at(ix, iy));
         }
     }
     // Pixel index ranges covering the box of a disc of radius `r` around `c`.
@@ -160,13 +172,7 @@ fn exact_reachability_matches_pixel_oracle() {
         let lower = flood(&cs, h, 2.0 * h, 3.0 * h, |p, i| {
             let c = cs.discs()[i];
             let foot = c.c + (p - c.c).normalize() * c.r;
-            let (w, d) = (cs.width(), cs.depth());
-            let allowed = (foot.x >= 0.0 && foot.x <= w && foot.y >= 0.0 && foot.y <= d)
-                || (foot.y < 0.0 && cs.is_open(Side::Bottom))
-                || (foot.y > d && cs.is_open(Side::Top))
-                || (foot.x < 0.0 && cs.is_open(Side::Left))
-                || (foot.x > w && cs.is_open(Side::Right));
-            allowed
+            allowed(&cs, foot)
                 && cs
                     .discs()
                     .iter()
@@ -230,9 +236,7 @@ fn removing_discs_only_adds_reachability() {
         }
         let sub = CSpace::from_parts(
             keep.iter().map(|&i| cs.discs()[i]).collect(),
-            cs.width(),
-            cs.depth(),
-            cs.open_flags(),
+            cs.walls().clone(),
             ObjIdx(0),
         );
         let sub_r = reachability(&sub, &[]);
@@ -254,7 +258,11 @@ fn ring_encloses_target_until_a_ring_disc_is_removed() {
             r: 0.045,
         });
     }
-    let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
+    let cs = CSpace::from_parts(
+        discs,
+        table(0.5, 0.5, [true, false, false, false]),
+        ObjIdx(0),
+    );
     let r = reachability(&cs, &[]);
     assert!(!r.is_reachable(ObjIdx(0)));
     assert!((1..9).all(|i| r.is_reachable(ObjIdx(i))));
@@ -290,7 +298,11 @@ fn island_inside_pocket_is_not_reachable() {
         c: Point2::new(0.05, 0.05),
         r: 0.02,
     });
-    let cs = CSpace::from_parts(discs, 0.5, 0.5, [true, false, false, false], ObjIdx(0));
+    let cs = CSpace::from_parts(
+        discs,
+        table(0.5, 0.5, [true, false, false, false]),
+        ObjIdx(0),
+    );
     let r = reachability(&cs, &[]);
     assert!(!r.is_reachable(ObjIdx(0)));
     assert!(!r.is_reachable(ObjIdx(1)));
@@ -326,4 +338,9 @@ fn generated_dense_scenes_need_no_fallback_links() {
         pieces > 5_000,
         "scenes too small to check much: {pieces} pieces"
     );
+}
+
+/// A `w` × `d` box whose closed sides are lines (no wall thickness, no dilation).
+fn table(w: f64, d: f64, open: [bool; 4]) -> WallSpace {
+    WallSpace::for_point(Aabb::table(w, d), open)
 }

@@ -1,10 +1,12 @@
-//! The router on seeded random scenes: it finds a path exactly when reachability says the
-//! disc can be touched, its polyline enters no disc and crosses no wall, and its length is
-//! bracketed by the straight-line distance and a pixel shortest path of the grown world.
+//! The router on seeded random scenes with physical walls: it finds a path exactly when
+//! reachability says the disc can be touched, its polyline enters no disc and keeps the
+//! gripper disc out of every wall (checked on the walls' true, rounded grown shape), and its
+//! length is bracketed by the straight-line distance and a pixel shortest path of the grown
+//! world.
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{reachability, route_to_disc, CSpace, Disc, ObjIdx, Side};
+use declutter_geom::{reachability, route_to_disc, CSpace, Disc, ObjIdx, Side, Walls};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -13,7 +15,9 @@ fn unit(r: &mut ChaCha8Rng) -> f64 {
     (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
-fn random_world(rng: &mut ChaCha8Rng) -> (CSpace, Point2<f64>) {
+/// A random C-space with physical walls, a home beyond the open bottom, and the walls and
+/// gripper radius it was built from.
+fn random_world(rng: &mut ChaCha8Rng) -> (CSpace, Point2<f64>, (Walls, f64)) {
     let (w, d) = (0.3 + 0.2 * unit(rng), 0.3 + 0.2 * unit(rng));
     let g = 0.005 + 0.02 * unit(rng);
     let n = 3 + (rng.next_u32() % 30) as usize;
@@ -34,32 +38,31 @@ fn random_world(rng: &mut ChaCha8Rng) -> (CSpace, Point2<f64>) {
     }
     let discs = phys.iter().map(|&(c, r)| Disc { c, r: r + g }).collect();
     let home = Point2::new(w * unit(rng), -(g + 0.02 + 0.1 * unit(rng)));
-    (CSpace::from_parts(discs, w, d, open, ObjIdx(0)), home)
+    let walls = Walls::new(w, d, open);
+    (
+        CSpace::from_parts(discs, walls.space(g), ObjIdx(0)),
+        home,
+        (walls, g),
+    )
 }
 
-/// Whether segment `a → b` properly crosses a wall (a closed side).
-fn crosses_wall(cs: &CSpace, a: &Point2<f64>, b: &Point2<f64>) -> bool {
-    let cross = |u: nalgebra::Vector2<f64>, v: nalgebra::Vector2<f64>| u.x * v.y - u.y * v.x;
-    Side::ALL.iter().any(|&s| {
-        if cs.is_open(s) {
-            return false;
-        }
-        let (p, q) = cs.side_segment(s);
-        let (dd, e) = (b - a, q - p);
-        let (s1, s2) = (cross(e, a - p), cross(e, b - p));
-        let (t1, t2) = (cross(dd, p - a), cross(dd, q - a));
-        s1 * s2 < -1e-18 && t1 * t2 < -1e-18
-    })
+/// How deep the gripper disc reaches into a physical wall anywhere along segment `a → b`
+/// (sampled every 0.1 mm; negative: the gap it keeps).
+fn wall_depth(walls: &Walls, g: f64, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
+    let n = 1 + ((b - a).norm() / 1e-4) as usize;
+    (0..=n)
+        .filter_map(|k| walls.contact(&(a + (b - a) * (k as f64 / n as f64)), g))
+        .map(|c| c.depth)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Whether the gripper may touch at `p`: on the table or beyond an open side.
+/// Whether the gripper may touch at `p`: on the free box or beyond an open side.
 fn may_touch_at(cs: &CSpace, p: &Point2<f64>) -> bool {
-    let (w, d, e) = (cs.width(), cs.depth(), 1e-9);
-    (p.x >= -e && p.x <= w + e && p.y >= -e && p.y <= d + e)
-        || (p.y <= e && cs.is_open(Side::Bottom))
-        || (p.y >= d - e && cs.is_open(Side::Top))
-        || (p.x <= e && cs.is_open(Side::Left))
-        || (p.x >= w - e && cs.is_open(Side::Right))
+    let (b, e) = (cs.bounds(), 1e-9);
+    b.contains(p, e)
+        || Side::ALL
+            .iter()
+            .any(|&s| cs.is_open(s) && b.reaches(s, p, e))
 }
 
 #[test]
@@ -67,7 +70,7 @@ fn routes_exist_iff_reachable_and_are_collision_free() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x0A7E);
     let (mut routed, mut unreachable) = (0, 0);
     for case in 0..150 {
-        let (cs, home) = random_world(&mut rng);
+        let (cs, home, (walls, g)) = random_world(&mut rng);
         if cs.discs().iter().any(|d| d.contains_strictly(&home)) {
             continue;
         }
@@ -122,9 +125,10 @@ fn routes_exist_iff_reachable_and_are_collision_free() {
                         "case {case}: route to {i} enters disc {k}"
                     );
                 }
+                let depth = wall_depth(&walls, g, &w[0], &w[1]);
                 assert!(
-                    !crosses_wall(&cs, &w[0], &w[1]),
-                    "case {case}: route to {i} crosses a wall"
+                    depth < 1e-3 * g,
+                    "case {case}: route to {i} puts the gripper {depth} m into a wall"
                 );
             }
         }
@@ -143,25 +147,19 @@ fn route_is_no_longer_than_a_grid_path() {
     let h = 0.002;
     let mut compared = 0;
     for _ in 0..40 {
-        let (cs, home) = random_world(&mut rng);
+        let (cs, home, (walls, g)) = random_world(&mut rng);
         if cs.discs().iter().any(|d| d.contains_strictly(&home)) {
             continue;
         }
         let margin = 0.15;
         let (ox, oy) = (-margin, -margin);
-        let nx = ((cs.width() + 2.0 * margin) / h) as usize;
-        let ny = ((cs.depth() + 2.0 * margin) / h) as usize;
+        let table = walls.table();
+        let nx = ((table.width() + 2.0 * margin) / h) as usize;
+        let ny = ((table.depth() + 2.0 * margin) / h) as usize;
         let at = |k: usize| Point2::new(ox + (k % nx) as f64 * h, oy + (k / nx) as f64 * h);
-        let (w, dd) = (cs.width(), cs.depth());
+        // Free: the gripper disc keeps two pixels from every physical wall and disc.
         let free = |p: Point2<f64>| {
-            let inside = p.x >= 0.0 && p.x <= w && p.y >= 0.0 && p.y <= dd;
-            let beyond_open = (p.y < -h && cs.is_open(Side::Bottom))
-                || (p.y > dd + h && cs.is_open(Side::Top))
-                || (p.x < -h && cs.is_open(Side::Left))
-                || (p.x > w + h && cs.is_open(Side::Right));
-            let outside_walls =
-                !(p.x >= -2.0 * h && p.x <= w + 2.0 * h && p.y >= -2.0 * h && p.y <= dd + 2.0 * h);
-            (inside || beyond_open || outside_walls)
+            walls.contact(&p, g).is_none_or(|c| c.depth <= -2.0 * h)
                 && cs.discs().iter().all(|d| (p - d.c).norm() >= d.r + 2.0 * h)
         };
         let ok: Vec<bool> = (0..nx * ny).map(|k| free(at(k))).collect();
@@ -249,7 +247,8 @@ fn route_from_works_inside_a_pocket_cut_off_from_the_open_sides() {
             r: 0.07,
         });
     }
-    let cs = CSpace::from_parts(discs, 1.0, 1.0, [true, false, false, false], ObjIdx(0));
+    let walls = Walls::new(1.0, 1.0, [true, false, false, false]).space(0.02);
+    let cs = CSpace::from_parts(discs, walls, ObjIdx(0));
     let home = Point2::new(0.5, -0.1);
     assert!(route_to_disc(&cs, &[], home, ObjIdx(0)).is_none());
     assert!(declutter_geom::route_from(&cs, &[], home, ObjIdx(0)).is_none());

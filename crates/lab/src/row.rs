@@ -52,6 +52,19 @@ pub struct Row {
     pub travel: f64,
     /// Physics steps.
     pub steps: u64,
+    /// The deepest penetration of anything into a wall, mm (negative: the smallest gap
+    /// kept; empty without walls).
+    #[serde(default)]
+    pub wall_mm: Option<f64>,
+    /// What reached deepest into a wall and when: `body/wall:side@t`.
+    #[serde(default)]
+    pub wall_what: String,
+    /// The deepest overlap of two bodies, mm (empty when no two came near each other).
+    #[serde(default)]
+    pub overlap_mm: Option<f64>,
+    /// Which two overlapped deepest and when: `a/b@t`.
+    #[serde(default)]
+    pub overlap_what: String,
     /// The first plan's wall time, µs, if the sweep timed plans.
     #[serde(default)]
     pub plan_time_us: Option<f64>,
@@ -65,7 +78,7 @@ pub struct Row {
 pub const NO_PLAN: &str = "no_plan";
 
 /// The column names, in order.
-pub const COLUMNS: [&str; 23] = [
+pub const COLUMNS: [&str; 27] = [
     "seed",
     "preset",
     "obstacles",
@@ -86,6 +99,10 @@ pub const COLUMNS: [&str; 23] = [
     "pushed_off",
     "travel",
     "steps",
+    "wall_mm",
+    "wall_what",
+    "overlap_mm",
+    "overlap_what",
     "plan_time_us",
     "digest",
     "scene_digest",
@@ -132,6 +149,10 @@ impl Row {
             pushed_off: m.pushed_off,
             travel: m.travel,
             steps: m.steps,
+            wall_mm: m.penetration.wall.as_ref().map(mm),
+            wall_what: what(m.penetration.wall.as_ref()),
+            overlap_mm: m.penetration.bodies.as_ref().map(mm),
+            overlap_what: what(m.penetration.bodies.as_ref()),
             plan_time_us: None,
             digest: m.digest.clone(),
             scene_digest: format!("{scene_digest:016x}"),
@@ -171,6 +192,10 @@ impl Row {
             pushed_off: 0,
             travel: 0.0,
             steps: 0,
+            wall_mm: None,
+            wall_what: String::new(),
+            overlap_mm: None,
+            overlap_what: String::new(),
             plan_time_us: None,
             digest: String::new(),
             scene_digest: format!("{scene_digest:016x}"),
@@ -214,6 +239,10 @@ impl Row {
             f(&self.pushed_off),
             f(&self.travel),
             f(&self.steps),
+            opt(self.wall_mm),
+            quote(&self.wall_what),
+            opt(self.overlap_mm),
+            quote(&self.overlap_what),
             self.plan_time_us
                 .map_or_else(String::new, |t| format!("{t:.1}")),
             quote(&self.digest),
@@ -230,6 +259,21 @@ impl Row {
         s.push('\n');
         s
     }
+}
+
+/// A penetration's bodies and time, `a/b@t` (empty for none).
+fn what(d: Option<&declutter_sim::Depth>) -> String {
+    d.map_or_else(String::new, |d| format!("{}/{}@{:.3}", d.a, d.b, d.t))
+}
+
+/// A depth in mm, rounded to the micrometre (the same number in CSV and JSON).
+fn mm(d: &declutter_sim::Depth) -> f64 {
+    (d.depth * 1e6).round() / 1e3
+}
+
+/// An optional number, empty when there is none.
+fn opt(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| v.to_string())
 }
 
 fn quote(s: &str) -> String {

@@ -247,9 +247,9 @@ impl<'s> Carry<'s> {
                 r: scene.object(i).radius,
             })
             .collect();
-        let open = Side::ALL.map(|s| scene.is_open(s));
         let discs = pair_discs(&objects, offset, g, Some(r));
-        let cs = CSpace::from_parts(discs, scene.width(), scene.depth(), open, scene.target());
+        let walls = scene.walls().pair_space(g, r, offset);
+        let cs = CSpace::from_parts(discs, walls, scene.target());
         let mut gone = removed.to_vec();
         gone[o.index()] = true;
         gone.extend_from_within(..);
@@ -284,11 +284,16 @@ impl<'s> Carry<'s> {
             .into_iter()
             .filter(|&side| scene.is_open(side))
             .map(|side| {
-                let beyond = side.inside_distance(&from, scene.width(), scene.depth()) + self.reach;
+                let beyond = scene.table_box().inside_distance(side, &from) + self.reach;
                 vec![from, from + side.outward_normal() * beyond]
             })
             .chain([vec![from, scene.home()]]);
-        let clear = |way: &[Point2<f64>]| self.sweeps(index, way).is_empty();
+        let clear = |way: &[Point2<f64>]| {
+            self.sweeps(index, way).is_empty()
+                && way
+                    .windows(2)
+                    .all(|w| self.cs.crosses_wall(&w[0], &w[1]).is_none())
+        };
         if clear(back) || straight_out.into_iter().any(|way| clear(&way)) {
             return true;
         }

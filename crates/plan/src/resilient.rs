@@ -38,9 +38,7 @@ use crate::baseline::segment_clearance;
 use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{
-    segment_box_distance, tol::TOUCH, CSpace, DiscIndex, ObjIdx, Scene, Side, WALL_THICKNESS,
-};
+use declutter_geom::{segment_box_distance, CSpace, DiscIndex, ObjIdx, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// The resilient planner.
@@ -70,7 +68,7 @@ struct SweptGraph<'a> {
     /// Wall boxes (closed sides): centre and half extents.
     walls: Vec<(Point2<f64>, Vector2<f64>)>,
     /// How close a segment may come to a wall: the swept radius, or (the fallback where
-    /// no path keeps it) none, as for the other planners' gripper point.
+    /// no path keeps it) the gripper's, as for the other planners' gripper point.
     wall_margin: f64,
     /// Edge relaxations so far, against [`MAX_RELAXATIONS`].
     work: std::cell::Cell<usize>,
@@ -110,18 +108,21 @@ impl<'a> SweptGraph<'a> {
     /// The graph of `scene` for the disc whose C-space is `swept`; the disc keeps its
     /// radius from the walls, or (`thin_walls`) only its centre out of them.
     fn new(scene: &'a Scene, swept: &'a CSpace, thin_walls: bool) -> SweptGraph<'a> {
-        let (w, d) = (scene.width(), scene.depth());
         let i = scene.target();
         let radius = swept.disc(i).r - scene.object(i).radius;
         SweptGraph {
             scene,
             index: swept.index(),
             radius,
-            wall_margin: if thin_walls { TOUCH } else { radius },
-            walls: Side::ALL
-                .into_iter()
-                .filter(|s| !scene.is_open(*s))
-                .map(|s| s.wall_box(w, d, WALL_THICKNESS))
+            wall_margin: if thin_walls {
+                scene.gripper_radius()
+            } else {
+                radius
+            },
+            walls: scene
+                .walls()
+                .boxes()
+                .map(|(_, b)| (b.centre(), (b.hi - b.lo) / 2.0))
                 .collect(),
             work: std::cell::Cell::new(0),
         }
@@ -292,8 +293,9 @@ impl Planner for Resilient {
         let mut relocations = Vec::new();
         // Nam et al.'s graph (free edges only) while it connects; where it does not (a
         // disc that fits no gap), edges through kept objects, each cut object a hop; where
-        // even those find no way past the walls (a gripper nearly as wide as the table),
-        // walls that stop only the disc's centre, as in every other planner's C-space.
+        // even those find no way past the walls (a swept disc wider than a gap the gripper
+        // fits), walls that keep only the gripper's radius, as in every other planner's
+        // C-space.
         let mut graph = SweptGraph::new(scene, &swept, false);
         let through = graph.path(&gone, false)?.is_none();
         if through && graph.path(&gone, true)?.is_none() {

@@ -1,6 +1,6 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
-use declutter_geom::{DelaunayGraph, ObjIdx, Scene, Side, WALL_THICKNESS};
+use declutter_geom::{DelaunayGraph, ObjIdx, Scene};
 use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
@@ -153,12 +153,8 @@ fn table_entity(t: f64, scene: &Scene) -> SceneEntity {
             a: 1.0,
         }),
     });
-    for s in Side::ALL {
-        if scene.is_open(s) {
-            continue;
-        }
-        let (c, half) = s.wall_box(w, d, WALL_THICKNESS);
-        let (sx, sy) = (2.0 * half.x, 2.0 * half.y);
+    for (_, wall) in scene.walls().boxes() {
+        let (c, sx, sy) = (wall.centre(), wall.width(), wall.depth());
         table.cubes.push(CubePrimitive {
             pose: Some(pose(c, 0.05, 0.0)),
             size: Some(Vector3 {

@@ -86,7 +86,7 @@ pub const TOPIC_EVENTS: &str = Topic::Events.name();
 pub const TOPIC_METRICS: &str = Topic::Metrics.name();
 
 /// JSON Schema of the `/metrics` messages (JSON encoded; plottable as `/metrics.A` etc.).
-pub const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"}},"required":["t","A","B","A_plus_B"]}"#;
+pub const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"},"wall_mm":{"type":"number","description":"the episode's deepest penetration into a wall, mm (final message only)"},"overlap_mm":{"type":"number","description":"the episode's deepest overlap of two bodies, mm (final message only)"}},"required":["t","A","B","A_plus_B"]}"#;
 
 /// Options for a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,6 +137,8 @@ pub struct Recorder<'a> {
     frames: u32,
     relocated: usize,
     collisions: usize,
+    /// The episode's deepest penetrations, once it has finished (for the final `/metrics`).
+    penetration: Option<declutter_sim::Penetrations>,
     last_t: f64,
     /// The file being written; `None` once committed or discarded.
     file: Option<AtomicFile>,
@@ -504,6 +506,7 @@ impl<'a> Recorder<'a> {
             frames: 0,
             relocated: 0,
             collisions: 0,
+            penetration: None,
             last_t: 0.0,
             file: Some(atomic),
         };
@@ -529,11 +532,23 @@ impl<'a> Recorder<'a> {
 
     fn write_metrics(&mut self, t: f64) {
         let (a, b) = (self.relocated, self.collisions);
-        let data = format!(
-            r#"{{"t":{},"A":{a},"B":{b},"A_plus_B":{}}}"#,
+        let mut data = format!(
+            r#"{{"t":{},"A":{a},"B":{b},"A_plus_B":{}"#,
             serde_json::Value::from(t),
             a + b
         );
+        // The final message: the episode's deepest penetrations, mm.
+        if let Some(p) = &self.penetration {
+            let mm = |d: &Option<declutter_sim::Depth>| {
+                serde_json::Value::from(d.as_ref().map_or(0.0, |d| d.depth.max(0.0) * 1e3))
+            };
+            data.push_str(&format!(
+                r#","wall_mm":{},"overlap_mm":{}"#,
+                mm(&p.wall),
+                mm(&p.bodies)
+            ));
+        }
+        data.push('}');
         self.out.queue(Topic::Metrics, t, |buf| {
             buf.extend_from_slice(data.as_bytes());
             Ok(())
@@ -560,6 +575,7 @@ impl<'a> Recorder<'a> {
         let t = episode.metrics.task_time.max(self.last_t);
         self.relocated = episode.metrics.relocated;
         self.collisions = episode.metrics.collisions;
+        self.penetration = Some(episode.metrics.penetration.clone());
         self.write_metrics(t);
         if let Some(e) = self.out.error.take() {
             self.abort();
@@ -706,6 +722,13 @@ impl Observer for Recorder<'_> {
                 }
                 (log::Level::Warning, text)
             }
+            EventKind::WallContact { held, side } => (
+                log::Level::Info,
+                match held {
+                    Some(h) => format!("{} touches the {side} wall", id(h)),
+                    None => format!("gripper touches the {side} wall"),
+                },
+            ),
             EventKind::PushedOff { object } => (
                 log::Level::Warning,
                 format!("{} pushed off the table", id(object)),

@@ -2,6 +2,7 @@
 
 use crate::config::Motion;
 use crate::failure::Failure;
+use crate::penetration::Penetrations;
 use declutter_geom::{ObjIdx, Scene};
 use declutter_plan::{PlannerKind, Stage};
 use serde::Serialize;
@@ -52,6 +53,14 @@ pub enum EventKind {
         displacement: Option<f64>,
         /// What the gripper was doing when the contact began.
         stage: Stage,
+    },
+    /// The gripper (`held: None`) or the object it holds began touching a wall (not a
+    /// collision: B counts moved objects).
+    WallContact {
+        /// The held object, or `None` for the gripper itself.
+        held: Option<ObjIdx>,
+        /// The wall.
+        side: declutter_geom::Side,
     },
     /// An object was pushed off the table.
     PushedOff {
@@ -124,6 +133,9 @@ pub struct Metrics {
     pub failure: Option<Failure>,
     /// Physics steps taken.
     pub steps: u64,
+    /// The deepest penetration into a wall and overlap of two bodies over the episode
+    /// (checked against `declutter_geom::tol`'s tolerances; not in the digest).
+    pub penetration: Penetrations,
     /// FNV-1a digest of the final state (every pose's bits) and the metrics, as hex.
     pub digest: String,
 }
@@ -180,6 +192,10 @@ enum NamedKind<'a> {
         displacement: Option<f64>,
         stage: Stage,
     },
+    WallContact {
+        id: &'a str,
+        side: declutter_geom::Side,
+    },
     PushedOff {
         id: &'a str,
     },
@@ -210,6 +226,10 @@ impl<'a> NamedEvent<'a> {
                 id: scene.id(*object),
                 displacement: *displacement,
                 stage: *stage,
+            },
+            EventKind::WallContact { held, side } => NamedKind::WallContact {
+                id: held.map_or("gripper", |h| scene.id(h)),
+                side: *side,
             },
             EventKind::PushedOff { object } => NamedKind::PushedOff {
                 id: scene.id(*object),

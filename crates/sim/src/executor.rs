@@ -7,6 +7,13 @@
 //! plan's path and its reverse (paper), or routed in the perceived state (`moves.rs`). With
 //! `replan`, the planner runs again after each relocation.
 //!
+//! No move enters a wall: every pose the executor commands keeps the gripper, and the object
+//! it holds, out of the walls grown by their radii (a pose inside is moved to the band's
+//! edge, [`declutter_geom::WallSpace::push_out`]; where that cannot be done the episode fails
+//! with [`Failure::IntoWall`]). After every step the deepest penetration into a wall and
+//! overlap of two bodies are measured (`penetration.rs`), and the gripper or held object
+//! starting to touch a wall is an event.
+//!
 //! A collision is counted as in the paper: a contact episode between the gripper (or the
 //! object it carries) and any other object that displaces that object by more than
 //! `collision_threshold` between the contact's start and its end. The object being
@@ -18,8 +25,10 @@ use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
 use crate::moves;
+use crate::penetration::{self, Maxima};
+use crate::push::{push_limit, JAM_TIME, NO_PROGRESS, SQUEEZED};
 use crate::world::TableWorld;
-use declutter_geom::{ObjIdx, Scene};
+use declutter_geom::{ObjIdx, Scene, Side, Walls};
 use declutter_plan::{Plan, PlanOptions, Planner, Stage};
 use nalgebra::{Point2, Vector2};
 
@@ -48,6 +57,9 @@ const CORRECTIONS: usize = 3;
 /// Most re-routed corrective moves in routed motion (closed loop: each move is planned to
 /// the object's pose as perceived then).
 const CLOSED_LOOP_CORRECTIONS: usize = 10;
+
+/// How many times a routed carry-out that jams is planned again from where it stopped.
+const JAM_REROUTES: usize = 2;
 
 /// How far (m) the gripper may stop short of an object and still grasp it.
 const GRASP_REACH: f64 = 0.01;
@@ -93,6 +105,21 @@ struct Run<'a> {
     collisions: usize,
     disturbed: Vec<bool>,
     pushed_off: usize,
+    walls: Walls,
+    /// The deepest penetrations so far.
+    depths: Maxima,
+    /// The wall the gripper (`[0]`) and the held object (`[1]`) touch, if any.
+    wall_touch: [Option<Side>; 2],
+    /// The wall a commanded pose could not be kept out of (the move stops, the episode
+    /// fails with [`Failure::IntoWall`]).
+    walled: Option<Side>,
+    /// How long (s) the push limit has held the gripper without progress, and by what.
+    stalled: (f64, Option<ObjIdx>),
+    /// The object the gripper stalled against for [`JAM_TIME`] (the move stops, the
+    /// episode fails with [`Failure::Jammed`]).
+    jammed: Option<ObjIdx>,
+    /// How far each object is pressed into another object or a wall after the last step.
+    squeeze: Vec<f64>,
 }
 
 /// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
@@ -143,6 +170,13 @@ impl<'a> Run<'a> {
             collisions: 0,
             disturbed: vec![false; n],
             pushed_off: 0,
+            walls: scene.walls(),
+            depths: Maxima::default(),
+            wall_touch: [None; 2],
+            walled: None,
+            stalled: (0.0, None),
+            jammed: None,
+            squeeze: vec![0.0; n],
         }
     }
 
@@ -217,6 +251,25 @@ impl<'a> Run<'a> {
         self.scene.id(o).to_string()
     }
 
+    /// Why a move in `phase` stopped early: no wall-free way, or the time limit.
+    fn stopped(&self, phase: Phase, o: Option<ObjIdx>) -> Failure {
+        let id = o.map(|o| self.id(o));
+        match (self.walled, self.jammed) {
+            (Some(side), _) => Failure::IntoWall { id, phase, side },
+            (None, Some(j)) => Failure::Jammed {
+                id,
+                phase,
+                against: self.id(j),
+            },
+            (None, None) => self.time_limit(phase, o),
+        }
+    }
+
+    /// Whether the current move must stop: out of time, no wall-free way, or jammed.
+    fn halted(&self) -> bool {
+        self.over_time() || self.walled.is_some() || self.jammed.is_some()
+    }
+
     fn time_limit(&self, phase: Phase, o: Option<ObjIdx>) -> Failure {
         Failure::TimeLimit {
             limit: self.limit,
@@ -252,11 +305,11 @@ impl<'a> Run<'a> {
             planned
         };
         if !self.move_along(approach.clone(), None, routed.then_some(o)) {
-            return Err(self.time_limit(Phase::Approach, Some(o)));
+            return Err(self.stopped(Phase::Approach, Some(o)));
         }
         let lost = self.close_in(o, reach, &mut approach);
-        if self.over_time() {
-            return Err(self.time_limit(Phase::Approach, Some(o)));
+        if self.halted() {
+            return Err(self.stopped(Phase::Approach, Some(o)));
         }
         let Some(c) = self.world.position(o).filter(|_| !lost) else {
             return Err(Failure::FellOff {
@@ -338,7 +391,7 @@ impl<'a> Run<'a> {
     /// Dwell in contact for the grasp time, then attach `o`. Returns where it was grasped.
     fn grasp(&mut self, o: ObjIdx) -> Result<Point2<f64>, Failure> {
         if !self.dwell(self.cfg.grasp_time) {
-            return Err(self.time_limit(Phase::Grasp, Some(o)));
+            return Err(self.stopped(Phase::Grasp, Some(o)));
         }
         let Some(c) = self.world.position(o) else {
             return Err(Failure::FellOff {
@@ -355,7 +408,9 @@ impl<'a> Run<'a> {
     /// Carry `o` (grasped at `c`) out to the bin: along the reversed approach towing the
     /// object along the gripper's own trail (paper motion), or (routed) rigidly, first a
     /// short extraction away from what the pair touches and then a route in the C-space of
-    /// the translating pair (the reversed approach, towed, where none exists).
+    /// the translating pair (the reversed approach, towed, where none exists). A routed
+    /// carry-out that jams is planned again from where it stopped, in the state it finds
+    /// (up to [`JAM_REROUTES`] times).
     fn carry_out(
         &mut self,
         o: ObjIdx,
@@ -365,43 +420,29 @@ impl<'a> Run<'a> {
         if o != self.scene.target() {
             self.stage = Stage::CarryOut;
         }
-        let gp = self.world.gripper();
-        let routed = (self.cfg.motion == Motion::Routed).then(|| {
-            let step = moves::extraction(self.scene, &self.world, o, gp, c);
-            let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
-            let m = moves::carry_out(
-                self.scene,
-                &self.world,
-                o,
-                from,
-                c - gp,
-                self.bin,
-                self.cfg.clearance,
-            );
-            m.map(|m| (step, m))
-        });
-        let moved = match routed {
-            // The pair moves together by `step`; then the gripper follows the route and the
-            // object either keeps the grasp offset or goes along the gripper's trail.
-            Some(Some((step, m))) => {
-                let points = self.follow(m.route);
-                let lead = step.map(|_| gp).into_iter();
-                let out: Vec<Point2<f64>> = lead.chain(points.iter().copied()).collect();
-                match m.hold {
-                    moves::Hold::Rigid => self.move_along(out, None, None),
-                    moves::Hold::Towed => {
-                        // The object: its own extraction step, then into the route's start.
-                        let lead = std::iter::once(c).chain(step.map(|st| c + st));
-                        let trail = self.mover(lead.chain(points).collect());
-                        self.move_along(out, Some(&trail), None)
-                    }
-                }
+        let mut moved = if self.cfg.motion == Motion::Routed {
+            self.routed_carry(o, c)
+        } else {
+            None
+        };
+        for _ in 0..JAM_REROUTES {
+            if moved != Some(false) || self.jammed.is_none() || self.over_time() {
+                break;
             }
-            routed => {
+            let Some(c) = self.world.position(o) else {
+                break;
+            };
+            (self.jammed, self.stalled) = (None, (0.0, None));
+            moved = self.routed_carry(o, c);
+        }
+        let moved = match moved {
+            Some(moved) => moved,
+            None => {
                 // Paper motion, or no route for the pair: the reversed approach, towed.
-                if routed.is_some() {
+                if self.cfg.motion == Motion::Routed {
                     self.unrouted += 1;
                 }
+                let gp = self.world.gripper();
                 let mut reversed: Vec<Point2<f64>> = vec![gp];
                 reversed.extend(approach.iter().rev().skip(1));
                 reversed.push(self.bin);
@@ -411,15 +452,46 @@ impl<'a> Run<'a> {
             }
         };
         if !moved {
-            return Err(self.time_limit(Phase::CarryOut, Some(o)));
+            return Err(self.stopped(Phase::CarryOut, Some(o)));
         }
         Ok(())
+    }
+
+    /// The routed carry-out of the held `o` (at `c`) from where the gripper is: whether the
+    /// move completed, or `None` when the pair has no route.
+    fn routed_carry(&mut self, o: ObjIdx, c: Point2<f64>) -> Option<bool> {
+        let gp = self.world.gripper();
+        let step = moves::extraction(self.scene, &self.world, o, gp, c);
+        let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
+        let m = moves::carry_out(
+            self.scene,
+            &self.world,
+            o,
+            from,
+            c - gp,
+            self.bin,
+            self.cfg.clearance,
+        )?;
+        // The pair moves together by `step`; then the gripper follows the route and the
+        // object either keeps the grasp offset or goes along the gripper's trail.
+        let points = self.follow(m.route);
+        let lead = step.map(|_| gp).into_iter();
+        let out: Vec<Point2<f64>> = lead.chain(points.iter().copied()).collect();
+        Some(match m.hold {
+            moves::Hold::Rigid => self.move_along(out, None, None),
+            moves::Hold::Towed => {
+                // The object: its own extraction step, then into the route's start.
+                let lead = std::iter::once(c).chain(step.map(|st| c + st));
+                let trail = self.mover(lead.chain(points).collect());
+                self.move_along(out, Some(&trail), None)
+            }
+        })
     }
 
     /// Dwell at the bin for the release time, then drop `o` (it leaves the physics).
     fn release(&mut self, o: ObjIdx) -> Result<(), Failure> {
         if !self.dwell(self.cfg.release_time) {
-            return Err(self.time_limit(Phase::Release, Some(o)));
+            return Err(self.stopped(Phase::Release, Some(o)));
         }
         self.world.remove(o);
         self.in_bin += 1;
@@ -432,7 +504,7 @@ impl<'a> Run<'a> {
     /// Go from the bin back to `home`.
     fn return_home(&mut self) -> Result<(), Failure> {
         if !self.move_along(vec![self.bin, self.scene.home()], None, None) {
-            return Err(self.time_limit(Phase::ReturnHome, None));
+            return Err(self.stopped(Phase::ReturnHome, None));
         }
         Ok(())
     }
@@ -447,12 +519,33 @@ impl<'a> Run<'a> {
         self.t > self.limit
     }
 
-    /// One physics step with the gripper commanded to `p`.
-    fn step(&mut self, p: Point2<f64>) {
+    /// `p` for the gripper (holding the object at its offset, if any) moved out of the
+    /// walls grown by their radii; `None` when no nearby pose is out of them.
+    fn out_of_walls(&self, p: Point2<f64>) -> Option<Point2<f64>> {
+        let g = self.world.gripper_radius();
+        let space = match self.held {
+            Some((h, off)) => self.walls.pair_space(g, self.world.radius(h), off),
+            None => self.walls.space(g),
+        };
+        space.push_out(&p)
+    }
+
+    /// One physics step with the gripper commanded to `p` (kept out of the walls; where it
+    /// cannot be, the gripper stays and [`Run::walled`] says which wall), and the fraction
+    /// of the move the push limit let it make.
+    fn step(&mut self, p: Point2<f64>) -> f64 {
         let before = self.world.gripper();
+        let p = match self.out_of_walls(p) {
+            Some(q) => q,
+            None => {
+                self.walled = Some(self.nearest_wall(p));
+                before
+            }
+        };
+        let (p, held_at, made) = self.limit_push(before, p);
         self.world.move_gripper(p);
-        if let Some((h, off)) = self.held {
-            self.world.move_held(h, p + off);
+        if let (Some((h, _)), Some(at)) = (self.held, held_at) {
+            self.world.move_held(h, at);
         }
         let fell = self.world.step();
         self.t += self.cfg.dt;
@@ -467,9 +560,89 @@ impl<'a> Run<'a> {
             self.event(EventKind::PushedOff { object: i });
         }
         self.account();
+        self.measure_penetration();
         #[cfg(debug_assertions)]
         self.sanity_check();
         self.obs.on_step(self.t, &self.world);
+        made
+    }
+
+    /// The move of this step (the gripper from `before` to `p`, the held object to its
+    /// offset from `p`) cut short where it would press deeper than the push depth into an
+    /// object ([`push_limit`]); returns the gripper's and the held object's commanded
+    /// positions and the fraction of the move allowed, and counts a step held back without
+    /// progress towards [`JAM_TIME`].
+    fn limit_push(
+        &mut self,
+        before: Point2<f64>,
+        p: Point2<f64>,
+    ) -> (Point2<f64>, Option<Point2<f64>>, f64) {
+        let world = &self.world;
+        let held = self
+            .held
+            .and_then(|(h, off)| world.position(h).map(|now| (h, now, p + off)));
+        let squeeze = &self.squeeze;
+        let others = |skip: Option<ObjIdx>| {
+            (0..world.len() as u32)
+                .map(ObjIdx)
+                .filter(move |&i| Some(i) != skip)
+                .filter_map(move |i| {
+                    let squeezed = squeeze[i.index()] > SQUEEZED;
+                    world.position(i).map(|c| (i, c, world.radius(i), squeezed))
+                })
+        };
+        let skip = held.map(|h| h.0);
+        let (mut t, mut by) = push_limit(before, p, world.gripper_radius(), others(skip));
+        if let Some((h, now, to)) = held {
+            let (th, bh) = push_limit(now, to, world.radius(h), others(Some(h)));
+            if th < t {
+                (t, by) = (th, bh);
+            }
+        }
+        let q = before + (p - before) * t;
+        let held_at = held.map(|(_, now, to)| now + (to - now) * t);
+        if t < 1.0 && (q - before).norm() < NO_PROGRESS {
+            self.stalled = (self.stalled.0 + self.cfg.dt, by);
+            if self.stalled.0 >= JAM_TIME {
+                self.jammed = by;
+            }
+        } else {
+            self.stalled = (0.0, None);
+        }
+        (q, held_at, t)
+    }
+
+    /// The wall nearest `p` (for a failure's reason).
+    fn nearest_wall(&self, p: Point2<f64>) -> Side {
+        self.walls.contact(&p, 0.0).map_or(Side::Bottom, |c| c.side)
+    }
+
+    /// Fold this step's deepest penetrations into the maxima (asserting the tolerances in
+    /// debug builds), and log the gripper or held object starting to touch a wall.
+    fn measure_penetration(&mut self) {
+        let held = self.held.map(|(h, _)| h);
+        let depths = penetration::measure(&self.world, held);
+        penetration::squeeze(&self.world, held, &mut self.squeeze);
+        #[cfg(debug_assertions)]
+        penetration::assert_within(self.scene, self.t, &depths);
+        self.depths.add(self.t, depths);
+        let touch = self.cfg.contact_tolerance;
+        let g = (self.world.gripper(), self.world.gripper_radius());
+        let h = held.and_then(|h| self.world.disc_of_object(h));
+        for (k, disc) in [Some(g), h].into_iter().enumerate() {
+            let now = disc
+                .and_then(|(c, r)| self.walls.contact(&c, r))
+                .filter(|c| c.depth >= -touch)
+                .map(|c| c.side);
+            if now.is_some() && now != self.wall_touch[k] {
+                let side = now.expect("checked");
+                self.event(EventKind::WallContact {
+                    held: if k == 0 { None } else { held },
+                    side,
+                });
+            }
+            self.wall_touch[k] = now;
+        }
     }
 
     /// The invariants of a step (checked after every step in debug builds): every object is
@@ -587,12 +760,16 @@ impl<'a> Run<'a> {
     ) -> bool {
         let mut m = Mover::new(path, self.cfg.gripper_speed, self.cfg.gripper_accel);
         while !m.done() {
+            let from = m.travelled();
             let p = m.advance(self.cfg.dt);
             if let (Some(trail), Some((h, _))) = (trail, self.held) {
                 self.held = Some((h, trail.position_at(m.travelled()) - p));
             }
-            self.step(p);
-            if self.over_time() {
+            let made = self.step(p);
+            if made < 1.0 {
+                m.held_back(from, made);
+            }
+            if self.halted() {
                 return false;
             }
             if stop_at.is_some_and(|o| self.touching(o)) {
@@ -616,7 +793,7 @@ impl<'a> Run<'a> {
         let n = (secs / self.cfg.dt).round() as u64;
         for _ in 0..n {
             self.step(p);
-            if self.over_time() {
+            if self.halted() {
                 return false;
             }
         }
@@ -657,6 +834,7 @@ impl<'a> Run<'a> {
             success,
             failure,
             steps: self.steps,
+            penetration: self.depths.named(self.scene),
             digest: format!("{:016x}", self.digest(success)),
         };
         Episode {

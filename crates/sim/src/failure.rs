@@ -50,17 +50,39 @@ pub enum Failure {
         /// Remaining distance between the gripper's and the object's discs, m.
         gap: f64,
     },
+    /// The gripper made no progress for jam time (2 s) in `phase`: what it
+    /// pushes (`against`) is jammed, and it does not squeeze it.
+    Jammed {
+        /// The object being handled (`None` returning home).
+        id: Option<String>,
+        /// When.
+        phase: Phase,
+        /// The object that stopped it.
+        against: String,
+    },
+    /// The move in `phase` has no wall-free way: the gripper (holding `held`, if any) would
+    /// have to enter a wall, which the executor never commands.
+    IntoWall {
+        /// The object being handled (`None` returning home).
+        id: Option<String>,
+        /// When.
+        phase: Phase,
+        /// The wall.
+        side: declutter_geom::Side,
+    },
 }
 
 impl Failure {
     /// A short machine-readable name of the kind: `time_limit`, `not_on_table`,
-    /// `fell_off`, `short_of`.
+    /// `fell_off`, `short_of`, `jammed`, `into_wall`.
     pub fn kind(&self) -> &'static str {
         match self {
             Failure::TimeLimit { .. } => "time_limit",
             Failure::NotOnTable { .. } => "not_on_table",
             Failure::FellOff { .. } => "fell_off",
             Failure::ShortOf { .. } => "short_of",
+            Failure::Jammed { .. } => "jammed",
+            Failure::IntoWall { .. } => "into_wall",
         }
     }
 }
@@ -91,7 +113,30 @@ impl fmt::Display for Failure {
             Failure::ShortOf { id, gap } => {
                 write!(f, "gripper cannot reach '{id}' (stopped {gap:.3} m short)")
             }
+            Failure::Jammed { id, phase, against } => {
+                let what = phase_verb(*phase);
+                match id {
+                    Some(id) => write!(f, "jammed {what} '{id}' (pressing '{against}')"),
+                    None => write!(f, "jammed {what} (pressing '{against}')"),
+                }
+            }
+            Failure::IntoWall { id, phase, side } => {
+                let what = phase_verb(*phase);
+                match id {
+                    Some(id) => write!(f, "no wall-free way {what} '{id}' (the {side} wall)"),
+                    None => write!(f, "no wall-free way {what} (the {side} wall)"),
+                }
+            }
         }
+    }
+}
+
+/// How a phase reads in a failure's text.
+fn phase_verb(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Approach | Phase::Grasp => "approaching",
+        Phase::CarryOut | Phase::Release => "carrying",
+        Phase::ReturnHome => "returning home",
     }
 }
 
@@ -151,6 +196,14 @@ mod tests {
                     gap: 0.0174,
                 },
                 "gripper cannot reach 'o1' (stopped 0.017 m short)",
+            ),
+            (
+                Failure::IntoWall {
+                    id: Some(id()),
+                    phase: Phase::CarryOut,
+                    side: declutter_geom::Side::Left,
+                },
+                "no wall-free way carrying 'o1' (the left wall)",
             ),
         ];
         for (f, text) in cases {

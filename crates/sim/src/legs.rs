@@ -8,10 +8,10 @@ use nalgebra::Point2;
 /// Where relocated objects go: `bin_offset` beyond `home`, away from the open side it faces.
 pub fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
     let h = scene.home();
-    let (w, d) = (scene.width(), scene.depth());
+    let table = scene.table_box();
     let side = [Side::Bottom, Side::Right, Side::Top, Side::Left]
         .into_iter()
-        .find(|&s| s.is_beyond(&h, w, d) && scene.is_open(s))
+        .find(|&s| table.is_beyond(s, &h) && scene.is_open(s))
         .unwrap_or(Side::Bottom);
     h + side.outward_normal() * cfg.bin_offset
 }

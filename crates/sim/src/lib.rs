@@ -24,6 +24,8 @@ mod failure;
 mod legs;
 mod motion;
 mod moves;
+mod penetration;
+mod push;
 mod world;
 
 pub use config::{Motion, SimConfig, CYCLE_ALLOWANCE};
@@ -33,4 +35,5 @@ pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, Phase};
 pub use legs::{approach_path, bin_position};
+pub use penetration::{Depth, Penetrations};
 pub use world::TableWorld;

@@ -59,6 +59,13 @@ impl Mover {
         self.position()
     }
 
+    /// Take back part of the last advance: the move made only `fraction` of it (held back
+    /// by the push limit), from arc length `from`; the next advance starts at rest.
+    pub(crate) fn held_back(&mut self, from: f64, fraction: f64) {
+        self.s = from + (self.s - from) * fraction.clamp(0.0, 1.0);
+        self.v = 0.0;
+    }
+
     /// The arc length travelled so far.
     pub(crate) fn travelled(&self) -> f64 {
         self.s

@@ -7,12 +7,15 @@
 //! radius alone). The carry-out starts with a short [`extraction`] away from the objects the
 //! pair touches, then routes the gripper-and-object pair exactly ([`carry_out`]): rigidly in
 //! the C-space of the translating pair, or towed along the gripper's own path where the pair
-//! must turn to get out. The held object is checked against the kept objects only, not the
-//! walls (a carried object is kinematic; it cannot be stopped by a wall in the simulation).
+//! must turn to get out. Every C-space has the walls grown by what moves: the gripper's
+//! radius for an approach, the gripper's and the held object's (at its offset) for a rigid
+//! carry, the larger of the two for a towed one — a carried object is kinematic, so nothing
+//! in the simulation would stop it at a wall; the routes keep it out.
 
 use crate::world::TableWorld;
 use declutter_geom::{
     clearance_ladder, pair_discs, route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene,
+    WallSpace,
 };
 use nalgebra::{Point2, Vector2};
 
@@ -55,9 +58,8 @@ fn perceived(
     (discs, removed)
 }
 
-fn cspace(scene: &Scene, discs: Vec<Disc>) -> CSpace {
-    let open = declutter_geom::Side::ALL.map(|s| scene.is_open(s));
-    CSpace::from_parts(discs, scene.width(), scene.depth(), open, scene.target())
+fn cspace(scene: &Scene, discs: Vec<Disc>, walls: WallSpace) -> CSpace {
+    CSpace::from_parts(discs, walls, scene.target())
 }
 
 /// The shortest path for the gripper from `from` to contact with object `o` at its
@@ -71,10 +73,10 @@ pub(crate) fn approach(
     max_clearance: f64,
 ) -> Option<RoutedMove> {
     let g = world.gripper_radius();
-    let on_table = from.x > 0.0 && from.x < scene.width() && from.y > 0.0 && from.y < scene.depth();
+    let on_table = scene.table_box().depth_of(&from) > 0.0;
     clearance_ladder(max_clearance).into_iter().find_map(|c| {
         let (discs, removed) = perceived(scene, world, None, |i| if i == o { g } else { g + c });
-        let cs = cspace(scene, discs);
+        let cs = cspace(scene, discs, scene.walls().space(g));
         // From outside the table the reachability-filtered search is exact; from a point on
         // the table (re-routing after the object moved) every disc must be an obstacle.
         let route = if on_table {
@@ -131,8 +133,10 @@ pub(crate) fn carry_out(
     max_clearance: f64,
 ) -> Option<CarryMove> {
     let (g, r) = (world.gripper_radius(), world.radius(held));
+    let rigid_walls = scene.walls().pair_space(g, r, offset);
     let rigid = |gripper: f64, object: Option<f64>, clearance: f64| {
-        let cs = pair_cspace(scene, world, held, offset, gripper, object, bin);
+        let walls = rigid_walls.clone();
+        let cs = pair_cspace(scene, world, held, offset, (gripper, object), walls, bin);
         let route = route_from(&cs.cspace, &cs.removed, from, cs.goal)?;
         Some(CarryMove {
             route: to_bin(route, clearance, bin),
@@ -148,7 +152,8 @@ pub(crate) fn carry_out(
             return None;
         }
         let d = g.max(r) + c;
-        let cs = pair_cspace(scene, world, held, offset, d, None, bin);
+        let walls = scene.walls().space(g.max(r));
+        let cs = pair_cspace(scene, world, held, offset, (d, None), walls, bin);
         let route = route_from(&cs.cspace, &cs.removed, from, cs.goal)?;
         Some(CarryMove {
             route: to_bin(route, c, bin),
@@ -168,10 +173,12 @@ pub(crate) fn carry_out(
 }
 
 /// Whether disc `d` (the carried object with its clearance) can slide straight to centre
-/// `to` without entering a kept object.
+/// `to` without entering a kept object or (the object itself) a wall.
 fn leg_clear(scene: &Scene, world: &TableWorld, held: ObjIdx, d: Disc, to: Point2<f64>) -> bool {
+    let walls = scene.walls().space(world.radius(held));
     let (discs, removed) = perceived(scene, world, Some(held), |_| d.r);
-    (discs.iter().zip(removed)).all(|(k, gone)| gone || k.segment_entry(&d.c, &to).is_none())
+    walls.segment_enters(&d.c, &to).is_none()
+        && (discs.iter().zip(removed)).all(|(k, gone)| gone || k.segment_entry(&d.c, &to).is_none())
 }
 
 /// The route with the bin appended, as a move keeping `clearance`.
@@ -190,14 +197,15 @@ struct PairSpace {
 
 /// The C-space of the gripper carrying `held` at `offset`: each kept object as a disc of
 /// its radius plus `gripper` at its centre and (when `object` is given) of its radius plus
-/// `object` at its centre minus `offset`; the bin as a small goal disc, last.
+/// `object` at its centre minus `offset`; the `walls` (grown by the physical radii, never
+/// by the shrunk ones of a squeeze); the bin as a small goal disc, last.
 fn pair_cspace(
     scene: &Scene,
     world: &TableWorld,
     held: ObjIdx,
     offset: Vector2<f64>,
-    gripper: f64,
-    object: Option<f64>,
+    (gripper, object): (f64, Option<f64>),
+    walls: WallSpace,
     bin: Point2<f64>,
 ) -> PairSpace {
     let (objects, gone) = perceived(scene, world, Some(held), |_| 0.0);
@@ -213,7 +221,7 @@ fn pair_cspace(
     });
     removed.push(false);
     PairSpace {
-        cspace: cspace(scene, discs),
+        cspace: cspace(scene, discs, walls),
         removed,
         goal,
     }

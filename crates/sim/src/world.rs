@@ -10,9 +10,55 @@
 
 use crate::config::SimConfig;
 use crate::convert::{from_rapier, real, to_rapier};
-use declutter_geom::{ObjIdx, Scene, Side, WALL_THICKNESS};
+use declutter_geom::{ObjIdx, Scene, Side, Walls};
 use nalgebra::Point2;
 use rapier2d::prelude::*;
+
+/// A body of the world, as its colliders' `user_data` records it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) enum Body {
+    /// The gripper disc.
+    Gripper,
+    /// An object.
+    Object(ObjIdx),
+    /// The wall along a closed side.
+    Wall(Side),
+}
+
+impl Body {
+    /// The collider tag: 0 the gripper, `1 + i` object `i`, `u128::MAX − side` a wall.
+    fn tag(self) -> u128 {
+        match self {
+            Body::Gripper => 0,
+            Body::Object(i) => 1 + u128::from(i.0),
+            Body::Wall(s) => u128::MAX - s.index() as u128,
+        }
+    }
+
+    fn from_tag(tag: u128) -> Body {
+        match tag {
+            0 => Body::Gripper,
+            t if t >= u128::MAX - 3 => Body::Wall(Side::ALL[(u128::MAX - t) as usize]),
+            t => Body::Object(ObjIdx((t - 1) as u32)),
+        }
+    }
+
+    /// `gripper`, the object's id, or `wall:<side>`.
+    pub(crate) fn name(self, scene: &Scene) -> String {
+        match self {
+            Body::Gripper => "gripper".into(),
+            Body::Object(i) => scene.id(i).into(),
+            Body::Wall(s) => format!("wall:{s}"),
+        }
+    }
+}
+
+/// The length unit (m) Rapier's tolerances scale with: about an object's size.
+pub const LENGTH_UNIT: f64 = 0.01;
+
+/// Rapier's contact prediction distance (m): pairs closer than this get contact
+/// constraints (speculative ones while apart, which let them close the gap but no more).
+pub const PREDICTION: f64 = 0.005;
 
 /// The simulated tabletop.
 pub struct TableWorld {
@@ -21,8 +67,7 @@ pub struct TableWorld {
     radii: Vec<f64>,
     gripper: RigidBodyHandle,
     gripper_radius: f64,
-    width: f64,
-    depth: f64,
+    walls: Walls,
     mu_g: f64,
 }
 
@@ -37,17 +82,21 @@ impl TableWorld {
         // objects it no longer touches (measured: a neighbour moved ~0.8 mm a step at a 3-7 mm
         // gap). Every pair is therefore updated every step.
         pw.integration_parameters.contact_recycling = false;
-        let (w, d) = (scene.width(), scene.depth());
-        for side in Side::ALL {
-            if scene.is_open(side) {
-                continue;
-            }
-            let (c, half) = side.wall_box(w, d, WALL_THICKNESS);
-            let (hx, hy) = (half.x, half.y);
+        // Rapier's tolerances are relative to a length unit, 1 m by default: objects may
+        // then sink 5 mm into each other or a wall before the solver corrects it (its
+        // allowed linear error). Our objects are centimetres across, so the unit is
+        // [`LENGTH_UNIT`] (0.05 mm allowed error), and contacts are predicted
+        // [`PREDICTION`] ahead: more than anything moves in a step (a pushed object at
+        // 0.3 m/s), so a fast object meets its contact before it sinks into it.
+        pw.integration_parameters.length_unit = real(LENGTH_UNIT);
+        pw.integration_parameters.normalized_prediction_distance = real(PREDICTION / LENGTH_UNIT);
+        for (side, wall) in scene.walls().boxes() {
+            let (c, hx, hy) = (wall.centre(), wall.width() / 2.0, wall.depth() / 2.0);
             let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();
             let col = ColliderBuilder::cuboid(real(hx), real(hy))
                 .friction(real(cfg.contact_friction))
                 .restitution(0.0)
+                .user_data(Body::Wall(side).tag())
                 .build();
             pw.insert(body, col);
         }
@@ -63,6 +112,7 @@ impl TableWorld {
                 .density(real(cfg.density))
                 .friction(real(cfg.contact_friction))
                 .restitution(0.0)
+                .user_data(Body::Object(i).tag())
                 .build();
             let (h, _) = pw.insert(body, col);
             objects.push(Some(h));
@@ -75,6 +125,7 @@ impl TableWorld {
         let col = ColliderBuilder::ball(real(g))
             .friction(real(cfg.contact_friction))
             .restitution(0.0)
+            .user_data(Body::Gripper.tag())
             .build();
         let (gripper, _) = pw.insert(body, col);
         TableWorld {
@@ -83,8 +134,7 @@ impl TableWorld {
             radii,
             gripper,
             gripper_radius: g,
-            width: w,
-            depth: d,
+            walls: scene.walls(),
             mu_g: cfg.table_friction * cfg.gravity,
         }
     }
@@ -133,6 +183,41 @@ impl TableWorld {
     /// The gripper's radius.
     pub fn gripper_radius(&self) -> f64 {
         self.gripper_radius
+    }
+
+    /// The table's walls.
+    pub fn walls(&self) -> &Walls {
+        &self.walls
+    }
+
+    /// The disc of a body (centre and radius), if it is a disc in the world.
+    pub(crate) fn disc_of(&self, b: Body) -> Option<(Point2<f64>, f64)> {
+        match b {
+            Body::Gripper => Some((self.gripper(), self.gripper_radius)),
+            Body::Object(i) => self.position(i).map(|p| (p, self.radius(i))),
+            Body::Wall(_) => None,
+        }
+    }
+
+    /// Centre and radius of object `i`, if it is still in the world.
+    pub fn disc_of_object(&self, i: ObjIdx) -> Option<(Point2<f64>, f64)> {
+        self.disc_of(Body::Object(i))
+    }
+
+    /// Call `f(a, b)` for every pair of bodies Rapier's narrow phase tracks (within its
+    /// prediction distance of each other, walls included), in the narrow phase's order.
+    pub(crate) fn for_each_near_pair(&self, mut f: impl FnMut(Body, Body)) {
+        let tag = |h: ColliderHandle| {
+            self.pw
+                .colliders
+                .get(h)
+                .map(|c| Body::from_tag(c.user_data))
+        };
+        for pair in self.pw.contact_pairs() {
+            if let (Some(a), Some(b)) = (tag(pair.collider1), tag(pair.collider2)) {
+                f(a, b);
+            }
+        }
     }
 
     /// Command the gripper's position at the end of the next step.
@@ -208,7 +293,7 @@ impl TableWorld {
                 continue;
             }
             let p = from_rapier(b.translation());
-            if p.x < 0.0 || p.x > self.width || p.y < 0.0 || p.y > self.depth {
+            if self.walls.table().depth_of(&p) < 0.0 {
                 self.remove(ObjIdx(k as u32));
                 fell.push(ObjIdx(k as u32));
             }

@@ -303,25 +303,24 @@ fn relocated(scene: &Scene, i: ObjIdx, order: usize, f: Frame, s: f64) -> Group 
 
 /// Walls as dark bands, open sides as dashed green lines labelled "open".
 fn sides(scene: &Scene, f: Frame, s: f64) -> Group {
-    let (w, d) = (scene.width(), scene.depth());
+    let (table, walls) = (scene.table_box(), scene.walls());
     let mut g = Group::new();
     for side in Side::ALL {
-        if scene.is_open(side) {
-            let (a, b) = side.segment(w, d);
+        if let Some(wall) = walls.wall_box(side) {
+            g = g.add(
+                Rectangle::new()
+                    .set("x", f.x(wall.lo.x))
+                    .set("y", f.y(wall.hi.y))
+                    .set("width", r(wall.width()))
+                    .set("height", r(wall.depth()))
+                    .set("fill", colour::WALL),
+            );
+        } else {
+            let (a, b) = table.segment(side);
             g = g.add(segment(f, a, b, colour::OPEN_SIDE, 0.004 * s).set(
                 "stroke-dasharray",
                 format!("{} {}", r(0.02 * s), r(0.01 * s)),
             ));
-        } else {
-            let (c, half) = side.wall_box(w, d, WALL_THICKNESS);
-            g = g.add(
-                Rectangle::new()
-                    .set("x", f.x(c.x - half.x))
-                    .set("y", f.y(c.y + half.y))
-                    .set("width", r(2.0 * half.x))
-                    .set("height", r(2.0 * half.y))
-                    .set("fill", colour::WALL),
-            );
         }
     }
     g

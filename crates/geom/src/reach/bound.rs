@@ -213,12 +213,7 @@ impl CrossingGraph {
 
 /// Whether `d` reaches past (or within [`TOUCH`] of) the line of `side`.
 fn past_line(cs: &CSpace, d: &Disc, side: Side) -> bool {
-    match side {
-        Side::Bottom => d.c.y - d.r < TOUCH,
-        Side::Top => d.c.y + d.r > cs.depth() - TOUCH,
-        Side::Left => d.c.x - d.r < TOUCH,
-        Side::Right => d.c.x + d.r > cs.width() - TOUCH,
-    }
+    cs.bounds().inside_distance(side, &d.c) - d.r < TOUCH
 }
 
 #[cfg(test)]

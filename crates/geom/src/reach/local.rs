@@ -7,6 +7,7 @@
 use super::reachability;
 use crate::cspace::{CSpace, DiscIndex};
 use crate::scene::Side;
+use crate::walls::Aabb;
 use crate::ObjIdx;
 use nalgebra::Point2;
 
@@ -33,7 +34,7 @@ pub fn reachable_by_crops(
     first_half: f64,
 ) -> bool {
     let mut half = first_half;
-    while cs.len() >= CROPS_FROM && half > 0.0 && half < cs.width().max(cs.depth()) {
+    while cs.len() >= CROPS_FROM && half > 0.0 && half < cs.bounds().size() {
         if let Some(out) = crop_verdict(cs, index, removed, i, half) {
             return out;
         }
@@ -55,18 +56,23 @@ pub fn crop_verdict(
     i: ObjIdx,
     half: f64,
 ) -> Option<bool> {
-    let (w, d) = (cs.width(), cs.depth());
+    let b = cs.bounds();
     let p = cs.disc(i).c;
-    let lo = Point2::new((p.x - half).max(0.0), (p.y - half).max(0.0));
-    let hi = Point2::new((p.x + half).min(w), (p.y + half).min(d));
-    let at_edge = [lo.y <= 0.0, hi.x >= w, hi.y >= d, lo.x <= 0.0];
+    let lo = Point2::new((p.x - half).max(b.lo.x), (p.y - half).max(b.lo.y));
+    let hi = Point2::new((p.x + half).min(b.hi.x), (p.y + half).min(b.hi.y));
+    let at_edge = [
+        lo.y <= b.lo.y,
+        hi.x >= b.hi.x,
+        hi.y >= b.hi.y,
+        lo.x <= b.lo.x,
+    ];
     let open = Side::ALL.map(|s| !at_edge[s.index()] || cs.is_open(s));
     let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
     if !reachability(&crop, &[]).is_reachable(at) {
         return Some(false);
     }
     for side in Side::ALL.into_iter().filter(|&s| cs.is_open(s)) {
-        let (lo, hi) = strip(p, half, side, w, d);
+        let (lo, hi) = strip(p, half, side, b);
         let mut open = [false; 4];
         open[side.index()] = true;
         let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
@@ -77,17 +83,17 @@ pub fn crop_verdict(
     None
 }
 
-/// The box from `p` to `side` of a `w` × `d` table, `half` wide on either side of `p` and
-/// reaching `half` past it inward, clamped to the table but for `side`, which it passes by
-/// `half` (so a way out ends beyond the table).
-fn strip(p: Point2<f64>, half: f64, side: Side, w: f64, d: f64) -> (Point2<f64>, Point2<f64>) {
-    let (x0, x1) = ((p.x - half).max(0.0), (p.x + half).min(w));
-    let (y0, y1) = ((p.y - half).max(0.0), (p.y + half).min(d));
+/// The box from `p` to `side` of the free box `b`, `half` wide on either side of `p` and
+/// reaching `half` past it inward, clamped to `b` but for `side`, which it passes by `half`
+/// (so a way out ends beyond the table).
+fn strip(p: Point2<f64>, half: f64, side: Side, b: Aabb) -> (Point2<f64>, Point2<f64>) {
+    let (x0, x1) = ((p.x - half).max(b.lo.x), (p.x + half).min(b.hi.x));
+    let (y0, y1) = ((p.y - half).max(b.lo.y), (p.y + half).min(b.hi.y));
     match side {
-        Side::Bottom => (Point2::new(x0, -half), Point2::new(x1, y1)),
-        Side::Top => (Point2::new(x0, y0), Point2::new(x1, d + half)),
-        Side::Left => (Point2::new(-half, y0), Point2::new(x1, y1)),
-        Side::Right => (Point2::new(x0, y0), Point2::new(w + half, y1)),
+        Side::Bottom => (Point2::new(x0, b.lo.y - half), Point2::new(x1, y1)),
+        Side::Top => (Point2::new(x0, y0), Point2::new(x1, b.hi.y + half)),
+        Side::Left => (Point2::new(b.lo.x - half, y0), Point2::new(x1, y1)),
+        Side::Right => (Point2::new(x0, y0), Point2::new(b.hi.x + half, y1)),
     }
 }
 
@@ -114,7 +120,7 @@ mod tests {
                     let truth = full.is_reachable(i);
                     assert_eq!(reachable_by_crops(&cs, &index, &removed, i, 2.0 * r), truth);
                     let mut half = 2.0 * r;
-                    while half < cs.width() {
+                    while half < cs.bounds().width() {
                         if let Some(v) = crop_verdict(&cs, &index, &removed, i, half) {
                             assert_eq!(v, truth, "seed {seed} disc {k} half {half}");
                             verdicts[usize::from(v)] += 1;

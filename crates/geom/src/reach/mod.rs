@@ -276,6 +276,6 @@ pub fn reachability(cs: &CSpace, removed: &[bool]) -> Reachability {
 /// larger side (at least 1 mm): the discs reachability decides on where circles meet within
 /// rounding of tangency, and the crossing graph is built on.
 pub(crate) fn shrunk_for_tangency(cs: &CSpace) -> CSpace {
-    let shrink = crate::tol::TANGENCY_SHRINK_REL * cs.width().max(cs.depth()).max(1e-3);
+    let shrink = crate::tol::TANGENCY_SHRINK_REL * cs.bounds().size().max(1e-3);
     cs.dilated(-shrink, None)
 }

@@ -118,9 +118,9 @@ impl<'a> Cutter<'a> {
     /// circle is beyond one (nothing of it is on the table).
     fn side_blocked(&self, i: usize, iv: &mut Vec<Blocked>) -> Option<()> {
         let di = self.discs[i];
-        let (w, d) = (self.cs.width(), self.cs.depth());
+        let bounds = self.cs.bounds();
         for side in Side::ALL {
-            let h = side.inside_distance(&di.c, w, d);
+            let h = bounds.inside_distance(side, &di.c);
             if h >= di.r {
                 continue;
             }
@@ -151,8 +151,13 @@ impl<'a> Cutter<'a> {
             return;
         }
         // The parts of the circle beyond an open side face the outside of the table,
-        // where nothing but other discs blocks the gripper: touchable if any is free.
-        let gaps_cc = circle_gaps(&mut iv[..n_cc].to_vec());
+        // where nothing but other discs and the walls' ends (beyond the closed sides'
+        // lines, as in the free box) blocks the gripper: touchable if any is free.
+        let closed =
+            |b: &Blocked| matches!(b.lo_key, VKey::CircleSide(_, s, _) if !self.cs.is_open(s));
+        let mut outside: Vec<Blocked> = iv[..n_cc].to_vec();
+        outside.extend(iv[n_cc..].iter().filter(|b| closed(b)).copied());
+        let gaps_cc = circle_gaps(&mut outside);
         for b in &iv[n_cc..] {
             let open = matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s));
             if let (Some(gaps), true) = (&gaps_cc, open) {
@@ -179,10 +184,10 @@ impl<'a> Cutter<'a> {
 
     /// The stretches of `side` outside every kept disc, counter-clockwise round the table.
     fn side_pieces(&self, side: Side, pieces: &mut Vec<Piece>) {
-        let (a, b) = self.cs.side_segment(side);
+        let bounds = self.cs.bounds();
+        let (a, b) = bounds.segment(side);
         let len = (b - a).norm();
         let dir = (b - a) / len;
-        let (w, d) = (self.cs.width(), self.cs.depth());
         // Along the traversal direction, t grows with the side's axis for bottom/right.
         let grows = matches!(side, Side::Bottom | Side::Right);
         let mut iv: Vec<Blocked> = Vec::new();
@@ -193,7 +198,7 @@ impl<'a> Cutter<'a> {
                 return;
             }
             let dk = self.discs[k];
-            let h = side.inside_distance(&dk.c, w, d).abs();
+            let h = bounds.inside_distance(side, &dk.c).abs();
             if h >= dk.r {
                 return;
             }

@@ -2,12 +2,12 @@
 //! point (normally `home`) to contact with one C-space disc.
 //!
 //! Obstacles are the open interiors of the kept C-space discs (inside and beyond the table)
-//! and the walls (the closed sides, as segments; a corner where two walls meet is sealed).
-//! Outside the table the gripper may go anywhere else (the arm can reach round a shelf, so
-//! every open side can be reached from `home`), but it must *touch* the goal on the table
-//! or beyond an open side: an object is never grasped through a wall, and the edge that
-//! arrives at the contact must lie there too. Paths round the outside of a sealed corner
-//! wrap a point 1 nm outside it.
+//! and the walls grown by the C-space's dilation ([`crate::WallSpace`]: on the table the
+//! band along each closed side, beyond it the grown wall box, whose corners are point nodes
+//! a path round a wall's end wraps). Outside the table the gripper may go anywhere else
+//! (the arm can reach round a shelf, so every open side can be reached from `home`), but it
+//! must *touch* the goal in the free box or beyond an open side: an object is never grasped
+//! through a wall, and the edge that arrives at the contact must lie there too.
 //! The shortest path among discs is made of straight segments tangent to discs and arcs
 //! along disc boundaries, so it is found exactly by Dijkstra on the *tangent graph*: nodes
 //! are the start, wall ends, the goal circle's free-arc ends, and tangent points (bitangents
@@ -22,11 +22,12 @@
 //!
 //! The returned polyline replaces each arc by its circumscribed polygon (tangent to the
 //! circle at both ends and at every ≤ 5° step), so it never cuts into the disc it wraps;
-//! it may come within `r·(1/cos 2.5° − 1) ≈ 0.001·r` of a neighbouring disc that nearly
-//! touches that arc. `length` is the exact length of the geodesic (arcs as arcs).
+//! it may come within `r·(1/cos 2.5° − 1) ≈ 0.001·r` of a neighbouring disc (or a grown
+//! wall) that nearly touches that arc. `length` is the exact length of the geodesic (arcs as arcs).
 
 use crate::cspace::{CSpace, Disc};
 use crate::reach::{reachability, Reachability};
+use crate::scene::Side;
 use crate::tol::ROUTE_BOUND_SLACK;
 use crate::ObjIdx;
 use nalgebra::Point2;
@@ -87,13 +88,10 @@ pub fn route_to_disc_in(
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
-    let (w, dd) = (cs.width(), cs.depth());
+    let b = cs.bounds();
     let relevant = |i: usize, d: &Disc| {
         reach.is_reachable(ObjIdx(i as u32))
-            || d.c.x - d.r < 0.0
-            || d.c.x + d.r > w
-            || d.c.y - d.r < 0.0
-            || d.c.y + d.r > dd
+            || Side::ALL.iter().any(|&s| b.inside_distance(s, &d.c) < d.r)
     };
     route_among(cs, removed, start, goal, relevant)
 }
@@ -169,7 +167,11 @@ mod tests {
     use std::f64::consts::TAU;
 
     fn cs(discs: Vec<Disc>, open: [bool; 4]) -> CSpace {
-        CSpace::from_parts(discs, 1.0, 1.0, open, ObjIdx(0))
+        CSpace::from_parts(
+            discs,
+            crate::WallSpace::for_point(crate::Aabb::table(1.0, 1.0), open),
+            ObjIdx(0),
+        )
     }
 
     #[test]
@@ -223,7 +225,7 @@ mod tests {
     }
 
     #[test]
-    fn walls_block_and_sealed_corners_hold() {
+    fn walls_block_and_their_ends_are_wrapped() {
         // Home beyond the (open) left side; the bottom is a wall, so the path must enter from
         // the left rather than from below.
         let c = cs(

@@ -172,6 +172,7 @@ impl<'w> Search<'w> {
                 for a in [th - ca, th + ca] {
                     let p = dj.c + unit(a) * dj.r;
                     if !world.inside_other(&p, &[j, gl]) && world.may_touch_at(&p) {
+                        // (`may_touch_at` keeps the point out of the walls too.)
                         found.push((j, next, a, p));
                         next += 1;
                     }

@@ -1,12 +1,12 @@
-//! The router's obstacles: the relevant kept discs in a grid, the walls and the sealed
-//! corners, with the exact tests the search asks of them (segments, arcs, where the gripper
-//! may touch the goal).
+//! The router's obstacles: the relevant kept discs in a grid and the walls grown by the
+//! dilation (boxes, [`crate::WallSpace`]), with the exact tests the search asks of them
+//! (segments, arcs, where the gripper may touch the goal).
 
 use super::geometry::{unit, wall_crossings, Sense};
 use crate::cspace::{lens_half_angle, CSpace, Disc};
 use crate::grid::SpatialGrid;
 use crate::scene::Side;
-use crate::tol::{ANGLE_EPS, CORNER_NUDGE, INTERIOR_TOL, ON_BOUNDARY, THROUGH_MARGIN, ZERO_DIR};
+use crate::tol::{ANGLE_EPS, INTERIOR_TOL, ON_BOUNDARY, ZERO_DIR};
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::TAU;
 
@@ -19,11 +19,10 @@ pub(super) struct World<'a> {
     /// Relevant kept discs: (scene index, disc); the goal is the last one.
     pub(super) discs: Vec<(u32, Disc)>,
     pub(super) grid: SpatialGrid,
-    /// The closed sides, as segments.
+    /// The edges of the grown wall boxes.
     walls: Vec<(Point2<f64>, Point2<f64>)>,
-    /// Corners where two walls meet (no passage through them).
-    sealed: Vec<Point2<f64>>,
-    /// Ends of the walls, sealed ones nudged outside: point nodes of the search.
+    /// The corners of the grown wall boxes outside every other one: point nodes of the
+    /// search (a path round a wall's end wraps them).
     pub(super) wall_ends: Vec<Point2<f64>>,
 }
 
@@ -34,14 +33,21 @@ impl<'a> World<'a> {
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.1.c).collect();
         let radii: Vec<f64> = discs.iter().map(|d| d.1.r).collect();
         let grid = SpatialGrid::new(&centres, &radii);
-        let walls = Walls::new(cs);
+        let rects = cs.walls().rects();
+        let walls = rects.iter().flat_map(|(_, r)| r.edges()).collect();
+        let mut wall_ends: Vec<Point2<f64>> = rects
+            .iter()
+            .flat_map(|(_, r)| r.corners())
+            .filter(|p| !cs.walls().inside_wall(p))
+            .collect();
+        wall_ends.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        wall_ends.dedup();
         World {
             cs,
             discs,
             grid,
-            walls: walls.segments,
-            sealed: walls.sealed,
-            wall_ends: walls.ends,
+            walls,
+            wall_ends,
         }
     }
 
@@ -69,19 +75,27 @@ impl<'a> World<'a> {
         hit
     }
 
-    /// Whether the gripper may touch an object at `p`: on the table or beyond an open side.
+    /// Whether `p` is strictly inside a grown wall box.
+    pub(super) fn inside_wall(&self, p: &Point2<f64>) -> bool {
+        self.cs.walls().inside_wall(p)
+    }
+
+    /// Whether the gripper may touch an object at `p`: out of the walls, and in the free
+    /// box or beyond one of its open sides.
     pub(super) fn may_touch_at(&self, p: &Point2<f64>) -> bool {
-        let (w, d, e) = (self.cs.width(), self.cs.depth(), ON_BOUNDARY);
-        (p.x >= -e && p.x <= w + e && p.y >= -e && p.y <= d + e)
-            || Side::ALL
-                .iter()
-                .any(|&s| s.reaches(p, w, d, e) && self.cs.is_open(s))
+        let (b, e) = (self.cs.bounds(), ON_BOUNDARY);
+        !self.inside_wall(p)
+            && (b.contains(p, e)
+                || Side::ALL
+                    .iter()
+                    .any(|&s| b.reaches(s, p, e) && self.cs.is_open(s)))
     }
 
     /// Whether all of segment `a → b` lies where the gripper may touch (exact: the segment's
     /// pieces inside the table and beyond each open side must cover it).
     pub(super) fn segment_may_touch(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
-        let (w, d, e) = (self.cs.width(), self.cs.depth(), ON_BOUNDARY);
+        let (bx, e) = (self.cs.bounds(), ON_BOUNDARY);
+        let (x0, y0, x1, y1) = (bx.lo.x, bx.lo.y, bx.hi.x, bx.hi.y);
         let dv = b - a;
         // Interval of t in [0, 1] where lo ≤ a + t·dv (one coordinate) ≤ hi.
         let clip = |p0: f64, dp: f64, lo: f64, hi: f64| -> Option<(f64, f64)> {
@@ -94,16 +108,19 @@ impl<'a> World<'a> {
         };
         let inf = f64::INFINITY;
         let mut iv: Vec<(f64, f64)> = Vec::new();
-        if let (Some(x), Some(y)) = (clip(a.x, dv.x, -e, w + e), clip(a.y, dv.y, -e, d + e)) {
+        if let (Some(x), Some(y)) = (
+            clip(a.x, dv.x, x0 - e, x1 + e),
+            clip(a.y, dv.y, y0 - e, y1 + e),
+        ) {
             if x.0.max(y.0) <= x.1.min(y.1) {
                 iv.push((x.0.max(y.0), x.1.min(y.1)));
             }
         }
         let halves = [
-            (Side::Bottom, clip(a.y, dv.y, -inf, e)),
-            (Side::Top, clip(a.y, dv.y, d - e, inf)),
-            (Side::Left, clip(a.x, dv.x, -inf, e)),
-            (Side::Right, clip(a.x, dv.x, w - e, inf)),
+            (Side::Bottom, clip(a.y, dv.y, -inf, y0 + e)),
+            (Side::Top, clip(a.y, dv.y, y1 - e, inf)),
+            (Side::Left, clip(a.x, dv.x, -inf, x0 + e)),
+            (Side::Right, clip(a.x, dv.x, x1 - e, inf)),
         ];
         for (s, h) in halves {
             if let (true, Some(h)) = (self.cs.is_open(s), h) {
@@ -121,33 +138,12 @@ impl<'a> World<'a> {
         reach >= 1.0 - ON_BOUNDARY
     }
 
-    /// Whether segment `a → b` enters no disc, crosses no wall and passes through no
-    /// sealed corner into the table.
+    /// Whether segment `a → b` enters no disc and no grown wall box.
     pub(super) fn segment_free(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
         let free = !self
             .grid
             .any_near_segment(*a, *b, |k| self.discs[k].1.segment_entry(a, b).is_some());
-        free && self.cs.crosses_wall(a, b).is_none() && !self.through_sealed_corner(a, b)
-    }
-
-    /// Whether segment `a → b` goes from a sealed corner into the table, or passes through
-    /// one.
-    fn through_sealed_corner(&self, a: &Point2<f64>, b: &Point2<f64>) -> bool {
-        let d = b - a;
-        let len = d.norm();
-        let (w, dd) = (self.cs.width(), self.cs.depth());
-        let e = ON_BOUNDARY;
-        let inside = |p: &Point2<f64>| p.x > e && p.x < w - e && p.y > e && p.y < dd - e;
-        self.sealed.iter().any(|c| {
-            let on = |p: &Point2<f64>| (p - c).norm() < ON_BOUNDARY;
-            let through = len > 0.0 && {
-                let t = (c - a).dot(&d) / (len * len);
-                t > THROUGH_MARGIN
-                    && t < 1.0 - THROUGH_MARGIN
-                    && (a + d * t - c).norm() < ON_BOUNDARY
-            };
-            (on(a) && inside(b)) || (on(b) && inside(a)) || through
-        })
+        free && self.cs.crosses_wall(a, b).is_none()
     }
 
     /// Whether segment `a → b` enters a disc within `NEAR_END` of either end: a quick,
@@ -247,51 +243,5 @@ impl<'a> World<'a> {
             }
         }
         best
-    }
-}
-
-/// The closed sides of a table.
-struct Walls {
-    /// The closed sides, as segments.
-    segments: Vec<(Point2<f64>, Point2<f64>)>,
-    /// Corners where two closed sides meet.
-    sealed: Vec<Point2<f64>>,
-    /// The wall ends, sorted and deduplicated; a sealed corner nudged just outside, so that
-    /// a path round the outside of it wraps a point and never slips along a wall line into
-    /// the table.
-    ends: Vec<Point2<f64>>,
-}
-
-impl Walls {
-    fn new(cs: &CSpace) -> Walls {
-        let mut segments = Vec::new();
-        let mut sealed = Vec::new();
-        let mut ends: Vec<Point2<f64>> = Vec::new();
-        for s in Side::ALL {
-            if !cs.is_open(s) {
-                let (a, b) = cs.side_segment(s);
-                segments.push((a, b));
-                ends.push(a);
-                ends.push(b);
-                if !cs.is_open(s.next()) {
-                    sealed.push(b);
-                }
-            }
-        }
-        ends.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-        ends.dedup();
-        let centre = Point2::new(cs.width() / 2.0, cs.depth() / 2.0);
-        let nudge = CORNER_NUDGE * (1.0 + cs.width() + cs.depth());
-        for w in ends.iter_mut() {
-            if sealed.iter().any(|c| c == w) {
-                let out = *w - centre;
-                *w += Vector2::new(out.x.signum(), out.y.signum()) * nudge;
-            }
-        }
-        Walls {
-            segments,
-            sealed,
-            ends,
-        }
     }
 }
