@@ -758,7 +758,7 @@ fn gen_presets_are_named_and_checked() {
     assert!(paper.status.success(), "{}", stderr(&paper));
     let doc: Value = serde_json::from_str(&stdout(&paper)).unwrap();
     assert_eq!(doc["name"], "gen-paper-s4-n9");
-    assert_eq!(doc["table"]["width"], json!(0.17));
+    assert_eq!(doc["table"]["width"], json!(0.173));
     let explicit = run(&[
         "gen",
         "--seed",

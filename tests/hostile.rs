@@ -232,18 +232,34 @@ fn huge_scenes_plan_and_run_without_panic() {
     }
 }
 
-/// A target that no relocation can free cannot be built in this scene model: some side is
-/// open (the validator refuses a table with every side closed, exit 2) and walls stop the
-/// gripper's centre only, so with every obstacle removed the target is always reachable.
-/// Checked on generated scenes of both presets and on the fuzzers' awkward shapes.
+/// A target that no relocation can free exists now that walls are physical: in a pocket
+/// narrower than the gripper (a 3 cm wide shelf for a 2 cm gripper), every planner says so
+/// with [`Error::Unfreeable`], one line naming the target. Generated scenes of both presets
+/// never are such a scene: with every obstacle removed their targets are reachable. A table
+/// with every side closed is still bad input.
 #[test]
-fn with_every_obstacle_removed_the_target_is_reachable() {
+fn a_target_no_relocation_can_free_is_a_finding_of_every_planner() {
     use declutter::geom::{reachability, CSpace, Preset};
     let closed = r#"{"name":"c","table":{"width":0.5,"depth":0.5,"open":[]},
         "gripper":{"radius":0.02,"home":[0.25,-0.05]},
         "objects":[{"id":"t","pos":[0.25,0.25],"radius":0.02,"target":true}]}"#;
     let e = Scene::from_json(closed).unwrap_err().to_string();
     assert!(e.contains("table.open"), "{e}");
+    let pocket = scene(
+        (0.03, 0.3),
+        BOTTOM,
+        0.02,
+        (0.015, -0.1),
+        &[(0.015, 0.2, 0.01), (0.015, 0.1, 0.01)],
+    );
+    for k in PlannerKind::ALL {
+        match k.plan(&pocket) {
+            Err(Error::Unfreeable(id)) => assert_eq!(id, "t"),
+            other => panic!("{k}: {other:?}"),
+        }
+        let text = k.plan(&pocket).unwrap_err().to_string();
+        assert!(!text.contains('\n') && text.contains("'t'"), "{text}");
+    }
     let mut scenes: Vec<Scene> = Vec::new();
     for seed in 0..30u64 {
         for preset in [Preset::Paper, Preset::Ring] {
@@ -253,14 +269,6 @@ fn with_every_obstacle_removed_the_target_is_reachable() {
             );
         }
     }
-    // A gripper wider than the table, the target in a corner, one side open.
-    scenes.push(scene(
-        (0.1, 0.1),
-        r#""left""#,
-        0.3,
-        (-0.5, 0.05),
-        &[(0.09, 0.09, 0.01), (0.05, 0.05, 0.01)],
-    ));
     for s in &scenes {
         let cs = CSpace::new(s);
         let all: Vec<bool> = s.indices().map(|i| i != s.target()).collect();

@@ -5,7 +5,9 @@
 //! collision-count table of an experiment (`experiment.tsv`: seeds 0..50, N = 9, every
 //! planner and motion mode → A, B, success), run through `declutter experiment`'s library.
 //!
-//! A change fails with a diff naming the rows that moved. After a deliberate change,
+//! Every golden episode's reported penetration maxima are checked against the named
+//! tolerances (in whichever profile this suite runs). A change fails with a diff naming
+//! the rows that moved. After a deliberate change,
 //! regenerate the tables with:
 //!
 //! ```sh
@@ -15,9 +17,10 @@
 mod common;
 
 use common::{committed_scene_files, load_scene};
+use declutter::geom::tol::{BODY_OVERLAP_TOL, WALL_PENETRATION_TOL};
 use declutter::geom::{generate, GenParams, Preset, Scene};
 use declutter::plan::{Planner, PlannerKind};
-use declutter::sim::{run_episode, Motion, NoObserver, SimConfig};
+use declutter::sim::{run_episode, Motion, NoObserver, Penetrations, SimConfig};
 
 const HEADER: &str = "scene\tplanner\tA\tB\ttask_time\tsuccess\tdigest";
 
@@ -42,6 +45,7 @@ fn rows(motion: Motion) -> Vec<String> {
         for k in PlannerKind::ALL {
             let plan = k.plan(s).unwrap();
             let m = run_episode(s, &plan, &cfg, &mut NoObserver).metrics;
+            assert_physical(&format!("{name} {k} {}", motion.name()), &m.penetration);
             let mut row = format!(
                 "{name}\t{}\t{}\t{}\t{:.4}\t{}\t{}",
                 k.name(),
@@ -59,6 +63,13 @@ fn rows(motion: Motion) -> Vec<String> {
         }
     }
     out
+}
+
+/// The physics of a golden episode stayed within the named tolerances: nothing deeper than
+/// `WALL_PENETRATION_TOL` into a wall, no two bodies overlapping more than
+/// `BODY_OVERLAP_TOL` (checked in debug builds every step too; here in release as well).
+fn assert_physical(what: &str, p: &Penetrations) {
+    assert!(p.within_tolerances(), "{what}: {p:?}");
 }
 
 /// Compare `rows` with the golden file `name` (or write it when blessing).
@@ -130,6 +141,21 @@ fn experiment_collision_counts_match_their_golden_table() {
         let dir = common::tmpdir(&format!("golden-experiment-{}", motion.name()));
         declutter::lab::run(&spec, &dir, 2, None, &|_, _| {}).unwrap();
         let rows = declutter::lab::read_rows(&dir.join("episodes.jsonl")).unwrap();
+        for r in &rows {
+            let what = format!("seed {} {} {}", r.seed, r.planner, r.motion);
+            assert!(
+                r.wall_mm.is_none_or(|d| d <= WALL_PENETRATION_TOL * 1e3),
+                "{what}: {:?} mm into a wall ({})",
+                r.wall_mm,
+                r.wall_what
+            );
+            assert!(
+                r.overlap_mm.is_none_or(|d| d <= BODY_OVERLAP_TOL * 1e3),
+                "{what}: bodies overlap {:?} mm ({})",
+                r.overlap_mm,
+                r.overlap_what
+            );
+        }
         got.extend(rows.iter().map(|r| {
             format!(
                 "{}\t{}\t{}\t{}\t{}\t{}",

@@ -63,7 +63,7 @@ impl std::fmt::Display for Preset {
 }
 
 /// The paper preset's shelf for N = 9, `(width, depth)` in metres.
-pub const PAPER_SHELF: (f64, f64) = (0.17, 0.5);
+pub const PAPER_SHELF: (f64, f64) = (0.173, 0.5);
 
 /// [`GenParams::ring_scaled`]'s table side per `sqrt(N)`, metres: about 1.35 times the
 /// side of a square holding N average discs, so the outward growth never fills it.

@@ -25,6 +25,7 @@ impl Planner for Baseline {
     /// # Errors
     /// [`Error::CrossesWall`] if the segment crosses a wall.
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let home = scene.home();
         let t = cs.disc(scene.target());

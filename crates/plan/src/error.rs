@@ -10,6 +10,11 @@ pub enum Error {
     /// No obstacle can be touched from an open side and the target cannot either.
     #[error("no obstacle is reachable from an open side, so nothing can be relocated first")]
     NoFrontier,
+    /// Even with every other object gone the gripper cannot touch the target: the walls
+    /// leave it no room (a pocket narrower than the gripper). A finding about the scene,
+    /// not bad input.
+    #[error("no relocation can free target '{0}': even with every other object removed the walls leave the gripper no way to it")]
+    Unfreeable(String),
     /// The router found no collision-free path to an object the plan must reach.
     #[error("no collision-free path from home to object '{0}'")]
     Unroutable(String),

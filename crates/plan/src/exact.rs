@@ -283,6 +283,7 @@ impl Planner for Exact {
     /// a search too large; [`Error::Unroutable`] if the router finds no path with a minimum
     /// set removed (which reachability says exists).
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let target = scene.target();
         let sets = minimum_sets(&cs, target, MAX_CANDIDATES)?;

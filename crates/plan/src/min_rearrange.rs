@@ -146,6 +146,7 @@ impl Planner for MinRearrange {
     /// [`Error::NoFrontier`] when no obstacle is reachable; [`Error::Unroutable`] if the
     /// router cannot reach the first obstacle (which reachability says it can).
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let target = scene.target();
         let reach = reachability(&cs, &[]);

@@ -3,7 +3,7 @@
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::PlannerKind;
 use declutter_geom::{
-    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, DiscIndex,
+    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, Disc, DiscIndex,
     ObjIdx, Reachability, Route, Scene,
 };
 use nalgebra::Point2;
@@ -37,6 +37,27 @@ const FIRST_CROP: f64 = 3.0;
 
 /// Whether kept disc `d` can be touched with the `removed` discs gone: exact, decided on
 /// growing crops round it first ([`reachable_by_crops`]). `index` is `cs`'s.
+/// [`Error::Unfreeable`] when the gripper could not touch the target even with every other
+/// object gone (exact: the reachability of the target's disc alone among the walls). Every
+/// planner asks this first, so such a scene gets the same one-line answer from each.
+pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
+    let t = scene.target();
+    let disc = Disc {
+        c: scene.centre(t),
+        r: scene.object(t).radius + scene.gripper_radius(),
+    };
+    let alone = CSpace::from_parts(
+        vec![disc],
+        scene.walls().space(scene.gripper_radius()),
+        ObjIdx(0),
+    );
+    if reachability(&alone, &[]).is_reachable(ObjIdx(0)) {
+        Ok(())
+    } else {
+        Err(crate::error::Error::Unfreeable(scene.id(t).into()))
+    }
+}
+
 pub(crate) fn reachable_now(cs: &CSpace, index: &DiscIndex, removed: &[bool], d: ObjIdx) -> bool {
     reachable_by_crops(cs, index, removed, d, FIRST_CROP * cs.disc(d).r)
 }

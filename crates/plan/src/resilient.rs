@@ -287,6 +287,7 @@ impl Planner for Resilient {
     /// [`Error::Unroutable`] when no swept-disc path from `home` reaches the target even
     /// as objects are relocated (walls in the way).
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        crate::plan::ensure_freeable(scene)?;
         let swept = self.swept.cspace(scene);
         let target = scene.target();
         let mut gone = vec![false; scene.len()];
