@@ -122,7 +122,7 @@ pub enum Error {
         open: String,
     },
     /// The gripper at home would overlap a wall.
-    #[error("gripper.home ({x}, {y}) puts the gripper {depth} m into the {side} wall")]
+    #[error("gripper.home ({x}, {y}) puts the gripper {:.2} mm into the {side} wall", depth * 1e3)]
     HomeInWall {
         /// Home x.
         x: f64,

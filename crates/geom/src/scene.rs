@@ -520,6 +520,25 @@ mod tests {
     use super::*;
 
     #[test]
+    fn home_inside_a_grown_wall_is_refused_naming_the_wall() {
+        let doc = |home: &str| {
+            format!(
+                r#"{{ "name": "h", "table": {{ "width": 0.3, "depth": 0.3, "open": ["bottom"] }},
+                     "gripper": {{ "radius": 0.02, "home": {home} }},
+                     "objects": [ {{ "id": "t", "pos": [0.15, 0.2], "radius": 0.01, "target": true }} ] }}"#
+            )
+        };
+        let e = Scene::from_json(&doc("[0.01, -0.01]")).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "gripper.home (0.01, -0.01) puts the gripper 5.86 mm into the left wall"
+        );
+        // Below the wall's end by more than the radius, or clear of its face: valid.
+        Scene::from_json(&doc("[0.01, -0.021]")).unwrap();
+        Scene::from_json(&doc("[0.02, -0.001]")).unwrap();
+    }
+
+    #[test]
     fn perceived_scenes_drop_gone_objects_and_map_indices_back() {
         let s = Scene::from_json(
             r#"{ "name": "p", "table": { "width": 0.5, "depth": 0.5, "open": ["bottom"] },

@@ -38,6 +38,37 @@ pub struct PlannerSummary {
     /// Paired against the baseline on the same seeds (absent for the baseline itself or
     /// without one): task time difference in % of the baseline's, and A+B difference.
     pub vs_baseline: Option<Paired>,
+    /// The deepest penetration of anything into a wall over the episodes, mm, with its
+    /// seed and what (`body/wall:side@t`); `None` without walls.
+    pub max_wall: Option<Extreme>,
+    /// The deepest overlap of two bodies over the episodes, mm, with its seed and what.
+    pub max_overlap: Option<Extreme>,
+}
+
+/// The largest of a per-episode measurement over a sweep, and where it was.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Extreme {
+    /// The value (mm).
+    pub mm: f64,
+    /// The seed of the episode.
+    pub seed: u64,
+    /// The bodies and time, as the row gives them.
+    pub what: String,
+}
+
+impl Extreme {
+    /// Keep the larger of `cur` and the row's `(mm, what)`.
+    fn fold(cur: &mut Option<Extreme>, mm: Option<f64>, seed: u64, what: &str) {
+        if let Some(mm) = mm {
+            if cur.as_ref().is_none_or(|e| mm > e.mm) {
+                *cur = Some(Extreme {
+                    mm,
+                    seed,
+                    what: what.to_string(),
+                });
+            }
+        }
+    }
 }
 
 /// Paired differences against the baseline, seed by seed.
@@ -146,6 +177,30 @@ impl Summary {
             s += "\n";
         }
         s += &format!("\nThe paper's Table IIa (10 scenes, N = 9): {PAPER_TABLE_IIA}.\n");
+        s += &self.physics_markdown();
+        s
+    }
+
+    /// The physics maxima per planner against the named tolerances.
+    fn physics_markdown(&self) -> String {
+        use declutter_geom::tol::{BODY_OVERLAP_TOL, WALL_PENETRATION_TOL};
+        let cell = |e: &Option<Extreme>| match e {
+            Some(e) => format!("{:.3} (seed {}, {})", e.mm, e.seed, e.what),
+            None => "–".into(),
+        };
+        let mut s = format!(
+            "\nPhysics, deepest over the episodes (mm; tolerances {} into a wall, {} between bodies):\n\n| planner | into a wall | bodies overlapping |\n|---|---|---|\n",
+            WALL_PENETRATION_TOL * 1e3,
+            BODY_OVERLAP_TOL * 1e3
+        );
+        for p in &self.planners {
+            s += &format!(
+                "| {} | {} | {} |\n",
+                p.planner,
+                cell(&p.max_wall),
+                cell(&p.max_overlap)
+            );
+        }
         s
     }
 }
@@ -173,6 +228,8 @@ struct Acc {
     vs_time_bins: BTreeMap<i64, usize>,
     vs_time: Accumulator,
     vs_a_plus_b: Accumulator,
+    max_wall: Option<Extreme>,
+    max_overlap: Option<Extreme>,
 }
 
 impl SummaryBuilder {
@@ -206,6 +263,8 @@ impl SummaryBuilder {
             *acc.b_counts.entry(r.b).or_insert(0) += 1;
             acc.a_plus_b.push(r.a_plus_b as f64);
             acc.task_time.push(r.task_time);
+            Extreme::fold(&mut acc.max_wall, r.wall_mm, r.seed, &r.wall_what);
+            Extreme::fold(&mut acc.max_overlap, r.overlap_mm, r.seed, &r.overlap_what);
             if r.success {
                 acc.successes += 1;
             } else {
@@ -248,6 +307,8 @@ impl Acc {
             vs_time_bins: BTreeMap::new(),
             vs_time: Accumulator::default(),
             vs_a_plus_b: Accumulator::default(),
+            max_wall: None,
+            max_overlap: None,
         }
     }
 
@@ -270,6 +331,8 @@ impl Acc {
             b_counts: self.b_counts,
             task_time_percent_bins: self.vs_time_bins,
             vs_baseline,
+            max_wall: self.max_wall,
+            max_overlap: self.max_overlap,
             planner: self.planner,
         }
     }

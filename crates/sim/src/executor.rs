@@ -622,7 +622,7 @@ impl<'a> Run<'a> {
     fn measure_penetration(&mut self) {
         let held = self.held.map(|(h, _)| h);
         let depths = penetration::measure(&self.world, held);
-        penetration::squeeze(&self.world, held, &mut self.squeeze);
+        penetration::squeeze(&self.world, held, SQUEEZED, &mut self.squeeze);
         #[cfg(debug_assertions)]
         penetration::assert_within(self.scene, self.t, &depths);
         self.depths.add(self.t, depths);

@@ -73,11 +73,14 @@ pub(crate) struct StepDepths {
 }
 
 /// How far each object is pressed into something other than the gripper and the object
-/// it holds — another object or a wall — m (0 when into nothing): what the push limit
-/// reads to stop pressing an object that is squeezed already.
+/// it holds — another object or a wall — m (0 when into nothing), and passed on along
+/// chains: an object touching one pressed deeper than `squeezed` counts as pressed that
+/// deep too (pushing it would press the chain into the wall). What the push limit reads to
+/// stop pressing an object that is squeezed already.
 pub(crate) fn squeeze(
     world: &TableWorld,
     held: Option<declutter_geom::ObjIdx>,
+    squeezed: f64,
     out: &mut Vec<f64>,
 ) {
     out.clear();
@@ -90,6 +93,7 @@ pub(crate) fn squeeze(
             }
         }
     }
+    let mut touching: Vec<(usize, usize)> = Vec::new();
     world.for_each_near_pair(|a, b| {
         let (Body::Object(i), Body::Object(j)) = (a, b) else {
             return;
@@ -102,8 +106,26 @@ pub(crate) fn squeeze(
             for k in [i, j] {
                 out[k.index()] = out[k.index()].max(depth);
             }
+            if depth > 0.0 {
+                touching.push((i.index(), j.index()));
+            }
         }
     });
+    // Along chains of touching objects (each pass moves the squeeze one link on).
+    for _ in 0..touching.len() {
+        let mut changed = false;
+        for &(i, j) in &touching {
+            for (from, to) in [(i, j), (j, i)] {
+                if out[from] > squeezed && out[to] < out[from] {
+                    out[to] = out[from];
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
 }
 
 /// Measure the world after a step; `held` is the object the gripper holds (its touching the

@@ -60,6 +60,9 @@ pub const LENGTH_UNIT: f64 = 0.01;
 /// constraints (speculative ones while apart, which let them close the gap but no more).
 pub const PREDICTION: f64 = 0.005;
 
+/// Rapier's solver iterations per step.
+pub const SOLVER_ITERATIONS: usize = 8;
+
 /// The simulated tabletop.
 pub struct TableWorld {
     pw: PhysicsWorld,
@@ -90,6 +93,9 @@ impl TableWorld {
         // 0.3 m/s), so a fast object meets its contact before it sinks into it.
         pw.integration_parameters.length_unit = real(LENGTH_UNIT);
         pw.integration_parameters.normalized_prediction_distance = real(PREDICTION / LENGTH_UNIT);
+        // Twice Rapier's default: with 4, a chain pushed against a wall by the gripper
+        // could spring 2 mm into it when the solver released it (1 episode in 8,000).
+        pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
         for (side, wall) in scene.walls().boxes() {
             let (c, hx, hy) = (wall.centre(), wall.width() / 2.0, wall.depth() / 2.0);
             let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();

@@ -248,3 +248,75 @@ fn routed_motion_never_overlaps_a_kept_object_where_it_kept_clearance() {
         "only {checked} of {episodes} episodes kept their clearance: the test checks little"
     );
 }
+
+/// Watches that nothing starts moving at a distance: an object at rest that moves must be
+/// within [`START_GAP`] of the gripper or of a body that moved in that step or the one
+/// before (the held object, or an object pushed along).
+struct StartsByContact {
+    last: Vec<Option<nalgebra::Point2<f64>>>,
+    moving: Vec<bool>,
+    starts: usize,
+    at_a_distance: Vec<String>,
+}
+
+/// How close (m) the gripper or a moving body must be to an object that starts to move.
+const START_GAP: f64 = 5e-4;
+
+impl declutter_sim::Observer for StartsByContact {
+    fn on_step(&mut self, t: f64, w: &declutter_sim::TableWorld) {
+        use declutter_geom::ObjIdx;
+        let n = w.len();
+        let now: Vec<Option<nalgebra::Point2<f64>>> =
+            (0..n).map(|k| w.position(ObjIdx(k as u32))).collect();
+        let moved: Vec<bool> = (0..n)
+            .map(|k| match (now[k], self.last[k]) {
+                (Some(p), Some(q)) => (p - q).norm() > 1e-7,
+                _ => false,
+            })
+            .collect();
+        for k in (0..n).filter(|&k| moved[k] && !self.moving[k]) {
+            self.starts += 1;
+            let (p, r) = (now[k].expect("moved"), w.radius(ObjIdx(k as u32)));
+            let gripper = (p - w.gripper()).norm() - r - w.gripper_radius();
+            let pushed = (0..n).filter(|&j| j != k && (moved[j] || self.moving[j])).any(|j| {
+                now[j].is_some_and(|q| (p - q).norm() - r - w.radius(ObjIdx(j as u32)) <= START_GAP)
+            });
+            if gripper > START_GAP && !pushed {
+                self.at_a_distance
+                    .push(format!("o{k} at t = {t:.3} s, the gripper {:.2} mm away", gripper * 1e3));
+            }
+        }
+        self.last = now;
+        self.moving = moved;
+    }
+}
+
+/// Ring seed 154 (noted in an earlier release: an object there seemed to start moving while
+/// the gripper was 2.9 mm away). Checked step by step, in that release and this one, with
+/// Rapier's 1 m length unit and with the world's 1 cm one: every object that starts to move
+/// is within 0.5 mm of the gripper or of a body moving then — the held object, or a
+/// neighbour pushed along; what moved at a gripper gap of millimetres was pushed by those.
+/// Over every planner's episode, in both motions.
+#[test]
+fn nothing_starts_moving_at_a_distance_on_ring_seed_154() {
+    let s = Scene::new(generate(&GenParams::ring(154, 9)).unwrap()).unwrap();
+    let mut starts = 0;
+    for k in PlannerKind::ALL {
+        for motion in [Motion::Routed, Motion::Paper] {
+            let cfg = SimConfig {
+                motion,
+                ..SimConfig::default()
+            };
+            let mut w = StartsByContact {
+                last: vec![None; s.len()],
+                moving: vec![false; s.len()],
+                starts: 0,
+                at_a_distance: Vec::new(),
+            };
+            run_episode(&s, &k.plan(&s).unwrap(), &cfg, &mut w);
+            assert!(w.at_a_distance.is_empty(), "{k} {motion:?}: {:?}", w.at_a_distance);
+            starts += w.starts;
+        }
+    }
+    assert!(starts > 20, "only {starts} objects started moving: the test checks little");
+}
