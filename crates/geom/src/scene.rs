@@ -528,7 +528,9 @@ mod tests {
                      "objects": [ {{ "id": "t", "pos": [0.15, 0.2], "radius": 0.01, "target": true }} ] }}"#
             )
         };
-        let e = Scene::from_json(&doc("[0.01, -0.01]")).unwrap_err().to_string();
+        let e = Scene::from_json(&doc("[0.01, -0.01]"))
+            .unwrap_err()
+            .to_string();
         assert_eq!(
             e,
             "gripper.home (0.01, -0.01) puts the gripper 5.86 mm into the left wall"

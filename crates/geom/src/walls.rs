@@ -116,10 +116,10 @@ impl Aabb {
 
     /// How far `p` lies inside the box: the distance to its nearest side (negative outside).
     pub fn depth_of(&self, p: &Point2<f64>) -> f64 {
-        Side::ALL
-            .iter()
-            .map(|&s| self.inside_distance(s, p))
-            .fold(f64::INFINITY, f64::min)
+        (p.x - self.lo.x)
+            .min(self.hi.x - p.x)
+            .min(p.y - self.lo.y)
+            .min(self.hi.y - p.y)
     }
 
     /// The point of the box nearest `p`.
@@ -132,7 +132,9 @@ impl Aabb {
 
     /// The distance from `p` to the box (0 inside).
     pub fn distance(&self, p: &Point2<f64>) -> f64 {
-        (self.clamp(p) - p).norm()
+        let dx = (self.lo.x - p.x).max(p.x - self.hi.x).max(0.0);
+        let dy = (self.lo.y - p.y).max(p.y - self.hi.y).max(0.0);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// The interval of `t` in `[0, 1]` where `a + t (b − a)` lies in the box shrunk by
@@ -185,6 +187,8 @@ impl Aabb {
 pub struct Walls {
     table: Aabb,
     open: [bool; 4],
+    /// The wall boxes, by [`Side::index`] (computed once: the simulator asks every step).
+    boxes: [Option<Aabb>; 4],
 }
 
 /// How deep a disc reaches into a wall: the deepest wall and the depth (m).
@@ -200,10 +204,18 @@ impl Walls {
     /// The walls of a `width` × `depth` table at the origin whose sides are open where
     /// `open` says (indexed by [`Side::index`]).
     pub fn new(width: f64, depth: f64, open: [bool; 4]) -> Walls {
-        Walls {
-            table: Aabb::table(width, depth),
+        Walls::of_box(Aabb::table(width, depth), open)
+    }
+
+    /// The walls of the box `table` (anywhere) whose sides are open where `open` says.
+    fn of_box(table: Aabb, open: [bool; 4]) -> Walls {
+        let mut w = Walls {
+            table,
             open,
-        }
+            boxes: [None; 4],
+        };
+        w.boxes = Side::ALL.map(|s| w.build_box(s));
+        w
     }
 
     /// The table's rectangle.
@@ -224,6 +236,10 @@ impl Walls {
     /// The wall along `side` (none when it is open): [`WALL_THICKNESS`] thick outside the
     /// table, flush with an adjacent open side, past an adjacent closed one by the thickness.
     pub fn wall_box(&self, side: Side) -> Option<Aabb> {
+        self.boxes[side.index()]
+    }
+
+    fn build_box(&self, side: Side) -> Option<Aabb> {
         if self.is_open(side) {
             return None;
         }
@@ -249,24 +265,28 @@ impl Walls {
     pub fn boxes(&self) -> impl Iterator<Item = (Side, Aabb)> + '_ {
         Side::ALL
             .into_iter()
-            .filter_map(|s| self.wall_box(s).map(|b| (s, b)))
+            .filter_map(|s| self.boxes[s.index()].map(|b| (s, b)))
     }
 
     /// The deepest overlap of the disc at `c` of radius `r` with any wall (the largest
     /// `r − distance to the wall box`, or `r` plus how far the centre is inside it), if the
     /// table has a wall. Exact for discs and boxes.
     pub fn contact(&self, c: &Point2<f64>, r: f64) -> Option<WallContact> {
-        self.boxes()
-            .map(|(side, b)| {
-                let inside = b.depth_of(c);
-                let depth = if inside > 0.0 {
-                    r + inside
-                } else {
-                    r - b.distance(c)
-                };
-                WallContact { side, depth }
-            })
-            .max_by(|x, y| x.depth.total_cmp(&y.depth))
+        let mut best: Option<WallContact> = None;
+        for (k, b) in self.boxes.iter().enumerate() {
+            let Some(b) = b else { continue };
+            let side = Side::ALL[k];
+            let inside = b.depth_of(c);
+            let depth = if inside > 0.0 {
+                r + inside
+            } else {
+                r - b.distance(c)
+            };
+            if best.is_none_or(|w| depth > w.depth) {
+                best = Some(WallContact { side, depth });
+            }
+        }
+        best
     }
 
     /// The C-space of these walls for the centre of a disc of radius `r`.
@@ -321,11 +341,7 @@ impl WallSpace {
     /// the point may reach but not cross, a wall box beyond it. A crop of a C-space, or a
     /// test's table.
     pub fn for_point(bounds: Aabb, open: [bool; 4]) -> WallSpace {
-        Walls {
-            table: bounds,
-            open,
-        }
-        .space(0.0)
+        Walls::of_box(bounds, open).space(0.0)
     }
 
     /// The free box: where the centre may be on the table. Its open sides lie on the

@@ -120,6 +120,13 @@ struct Run<'a> {
     jammed: Option<ObjIdx>,
     /// How far each object is pressed into another object or a wall after the last step.
     squeeze: Vec<f64>,
+    /// The walls' C-space of what the gripper moves, for the held object and its offset
+    /// (by bits) it was made for: made again only when those change.
+    wall_space: Option<(Option<(ObjIdx, u64, u64)>, declutter_geom::WallSpace)>,
+    /// The objects that can move this step (scratch for the measurement).
+    moving: Vec<ObjIdx>,
+    /// Where the gripper was at the last measurement.
+    measured_at: Option<Point2<f64>>,
 }
 
 /// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
@@ -177,6 +184,9 @@ impl<'a> Run<'a> {
             stalled: (0.0, None),
             jammed: None,
             squeeze: vec![0.0; n],
+            wall_space: None,
+            moving: Vec::with_capacity(n),
+            measured_at: None,
         }
     }
 
@@ -521,12 +531,19 @@ impl<'a> Run<'a> {
 
     /// `p` for the gripper (holding the object at its offset, if any) moved out of the
     /// walls grown by their radii; `None` when no nearby pose is out of them.
-    fn out_of_walls(&self, p: Point2<f64>) -> Option<Point2<f64>> {
+    fn out_of_walls(&mut self, p: Point2<f64>) -> Option<Point2<f64>> {
         let g = self.world.gripper_radius();
-        let space = match self.held {
-            Some((h, off)) => self.walls.pair_space(g, self.world.radius(h), off),
-            None => self.walls.space(g),
-        };
+        let key = self
+            .held
+            .map(|(h, off)| (h, off.x.to_bits(), off.y.to_bits()));
+        if self.wall_space.as_ref().is_none_or(|(k, _)| *k != key) {
+            let space = match self.held {
+                Some((h, off)) => self.walls.pair_space(g, self.world.radius(h), off),
+                None => self.walls.space(g),
+            };
+            self.wall_space = Some((key, space));
+        }
+        let (_, space) = self.wall_space.as_ref().expect("just set");
         space.push_out(&p)
     }
 
@@ -621,21 +638,26 @@ impl<'a> Run<'a> {
     /// debug builds), and log the gripper or held object starting to touch a wall.
     fn measure_penetration(&mut self) {
         let held = self.held.map(|(h, _)| h);
-        let depths = penetration::measure(&self.world, held);
-        penetration::squeeze(&self.world, held, SQUEEZED, &mut self.squeeze);
+        // Nothing moved since the last measurement (the gripper and what it holds stood
+        // still, every object asleep): the depths are those measured then.
+        self.world.moving_objects(&mut self.moving);
+        let g = self.world.gripper();
+        if self.measured_at == Some(g) && self.moving.iter().all(|&i| Some(i) == held) {
+            return;
+        }
+        self.measured_at = Some(g);
+        let depths =
+            penetration::measure(&self.world, held, SQUEEZED, &mut self.squeeze, &self.moving);
         #[cfg(debug_assertions)]
         penetration::assert_within(self.scene, self.t, &depths);
         self.depths.add(self.t, depths);
         let touch = self.cfg.contact_tolerance;
-        let g = (self.world.gripper(), self.world.gripper_radius());
-        let h = held.and_then(|h| self.world.disc_of_object(h));
-        for (k, disc) in [Some(g), h].into_iter().enumerate() {
-            let now = disc
-                .and_then(|(c, r)| self.walls.contact(&c, r))
-                .filter(|c| c.depth >= -touch)
-                .map(|c| c.side);
-            if now.is_some() && now != self.wall_touch[k] {
-                let side = now.expect("checked");
+        for (k, wall) in [depths.gripper_wall, depths.held_wall]
+            .into_iter()
+            .enumerate()
+        {
+            let now = wall.filter(|w| w.1 >= -touch).map(|w| w.0);
+            if let Some(side) = now.filter(|&s| Some(s) != self.wall_touch[k]) {
                 self.event(EventKind::WallContact {
                     held: if k == 0 { None } else { held },
                     side,

@@ -10,7 +10,7 @@
 
 use crate::world::{Body, TableWorld};
 use declutter_geom::tol::{BODY_OVERLAP_TOL, WALL_PENETRATION_TOL};
-use declutter_geom::{Scene, Side};
+use declutter_geom::{ObjIdx, Scene, Side};
 use serde::Serialize;
 use std::fmt;
 
@@ -65,89 +65,58 @@ impl Penetrations {
     }
 }
 
-/// What one step measured: the deepest wall contact and the deepest pair, as bodies.
+/// What one step measured: the deepest wall contact and the deepest pair, as bodies, and
+/// the gripper's and the held object's own nearest wall (side, depth) for the events.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct StepDepths {
     pub(crate) wall: Option<(Body, Side, f64)>,
     pub(crate) pair: Option<(Body, Body, f64)>,
+    pub(crate) gripper_wall: Option<(Side, f64)>,
+    pub(crate) held_wall: Option<(Side, f64)>,
 }
 
-/// How far each object is pressed into something other than the gripper and the object
-/// it holds — another object or a wall — m (0 when into nothing), and passed on along
-/// chains: an object touching one pressed deeper than `squeezed` counts as pressed that
-/// deep too (pushing it would press the chain into the wall). What the push limit reads to
-/// stop pressing an object that is squeezed already.
-pub(crate) fn squeeze(
+/// Measure the world after a step, in one pass over the bodies that can move (`moving`,
+/// from `TableWorld::moving_objects`) and one over
+/// Rapier's near pairs of which one can (what is at rest was measured when it came to rest); `held` is the object the gripper holds (its touching the gripper is not an
+/// overlap). Fills `squeeze` too: how far each object is pressed into something other than
+/// the gripper and the held object — another object or a wall — m (0 when into nothing),
+/// passed on along chains: an object touching one pressed deeper than `squeezed` counts as
+/// pressed that deep too (pushing it would press the chain into the wall). The push limit
+/// reads it to stop pressing an object that is squeezed already.
+pub(crate) fn measure(
     world: &TableWorld,
-    held: Option<declutter_geom::ObjIdx>,
+    held: Option<ObjIdx>,
     squeezed: f64,
-    out: &mut Vec<f64>,
-) {
-    out.clear();
-    out.resize(world.len(), 0.0);
+    squeeze: &mut Vec<f64>,
+    moving: &[ObjIdx],
+) -> StepDepths {
     let walls = world.walls();
-    for i in (0..world.len() as u32).map(declutter_geom::ObjIdx) {
-        if let (Some(p), false) = (world.position(i), Some(i) == held) {
-            if let Some(k) = walls.contact(&p, world.radius(i)) {
-                out[i.index()] = k.depth.max(0.0);
-            }
-        }
-    }
-    let mut touching: Vec<(usize, usize)> = Vec::new();
-    world.for_each_near_pair(|a, b| {
-        let (Body::Object(i), Body::Object(j)) = (a, b) else {
-            return;
+    // Objects at rest keep their squeeze (nothing about them changed); the others are
+    // measured afresh.
+    squeeze.resize(world.len(), 0.0);
+    let gripper_wall = walls
+        .contact(&world.gripper(), world.gripper_radius())
+        .map(|k| (k.side, k.depth));
+    let mut wall = gripper_wall.map(|(side, d)| (Body::Gripper, side, d));
+    let mut held_wall = None;
+    for &i in moving.iter() {
+        squeeze[i.index()] = 0.0;
+        let Some(p) = world.position(i) else { continue };
+        let Some(k) = walls.contact(&p, world.radius(i)) else {
+            continue;
         };
-        if Some(i) == held || Some(j) == held {
-            return;
+        if Some(i) == held {
+            held_wall = Some((k.side, k.depth));
+        } else {
+            squeeze[i.index()] = k.depth.max(0.0);
         }
-        if let (Some((pa, ra)), Some((pb, rb))) = (world.disc_of(a), world.disc_of(b)) {
-            let depth = ra + rb - (pa - pb).norm();
-            for k in [i, j] {
-                out[k.index()] = out[k.index()].max(depth);
-            }
-            if depth > 0.0 {
-                touching.push((i.index(), j.index()));
-            }
-        }
-    });
-    // Along chains of touching objects (each pass moves the squeeze one link on).
-    for _ in 0..touching.len() {
-        let mut changed = false;
-        for &(i, j) in &touching {
-            for (from, to) in [(i, j), (j, i)] {
-                if out[from] > squeezed && out[to] < out[from] {
-                    out[to] = out[from];
-                    changed = true;
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-}
-
-/// Measure the world after a step; `held` is the object the gripper holds (its touching the
-/// gripper is not an overlap).
-pub(crate) fn measure(world: &TableWorld, held: Option<declutter_geom::ObjIdx>) -> StepDepths {
-    let walls = world.walls();
-    let mut wall: Option<(Body, Side, f64)> = None;
-    let mut consider = |b: Body, c: nalgebra::Point2<f64>, r: f64| {
-        if let Some(k) = walls.contact(&c, r) {
-            if wall.is_none_or(|w| k.depth > w.2) {
-                wall = Some((b, k.side, k.depth));
-            }
-        }
-    };
-    consider(Body::Gripper, world.gripper(), world.gripper_radius());
-    for i in (0..world.len() as u32).map(declutter_geom::ObjIdx) {
-        if let Some(p) = world.position(i) {
-            consider(Body::Object(i), p, world.radius(i));
+        if wall.is_none_or(|w| k.depth > w.2) {
+            wall = Some((Body::Object(i), k.side, k.depth));
         }
     }
     let mut pair: Option<(Body, Body, f64)> = None;
-    world.for_each_near_pair(|a, b| {
+    let mut touching: Vec<(usize, usize)> = Vec::new();
+    world.for_each_near_pair(moving, |a, b| {
         let grasp =
             |x: Body, y: Body| x == Body::Gripper && held.is_some_and(|h| y == Body::Object(h));
         if grasp(a, b) || grasp(b, a) {
@@ -160,8 +129,43 @@ pub(crate) fn measure(world: &TableWorld, held: Option<declutter_geom::ObjIdx>) 
         if pair.is_none_or(|p| depth > p.2) {
             pair = Some((a, b, depth));
         }
+        if let (Body::Object(i), Body::Object(j)) = (a, b) {
+            if Some(i) != held && Some(j) != held {
+                for k in [i, j] {
+                    squeeze[k.index()] = squeeze[k.index()].max(depth);
+                }
+                if depth > 0.0 {
+                    touching.push((i.index(), j.index()));
+                }
+            }
+        }
     });
-    StepDepths { wall, pair }
+    pass_along(&touching, squeezed, squeeze);
+    StepDepths {
+        wall,
+        pair,
+        gripper_wall,
+        held_wall,
+    }
+}
+
+/// Pass a squeeze deeper than `squeezed` along chains of `touching` objects (each pass
+/// moves it one link on).
+fn pass_along(touching: &[(usize, usize)], squeezed: f64, squeeze: &mut [f64]) {
+    for _ in 0..touching.len() {
+        let mut changed = false;
+        for &(i, j) in touching {
+            for (from, to) in [(i, j), (j, i)] {
+                if squeeze[from] > squeezed && squeeze[to] < squeeze[from] {
+                    squeeze[to] = squeeze[from];
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
 }
 
 /// The running maxima of an episode, in bodies; [`Maxima::named`] resolves the ids.

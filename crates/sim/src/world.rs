@@ -67,6 +67,9 @@ pub const SOLVER_ITERATIONS: usize = 8;
 pub struct TableWorld {
     pw: PhysicsWorld,
     objects: Vec<Option<RigidBodyHandle>>,
+    /// Each object's collider (kept after it leaves the world; then unused).
+    object_colliders: Vec<ColliderHandle>,
+    gripper_collider: ColliderHandle,
     radii: Vec<f64>,
     gripper: RigidBodyHandle,
     gripper_radius: f64,
@@ -107,6 +110,7 @@ impl TableWorld {
             pw.insert(body, col);
         }
         let mut objects = Vec::with_capacity(scene.len());
+        let mut object_colliders = Vec::with_capacity(scene.len());
         let mut radii = Vec::with_capacity(scene.len());
         for i in scene.indices() {
             let o = scene.object(i);
@@ -120,8 +124,9 @@ impl TableWorld {
                 .restitution(0.0)
                 .user_data(Body::Object(i).tag())
                 .build();
-            let (h, _) = pw.insert(body, col);
+            let (h, ch) = pw.insert(body, col);
             objects.push(Some(h));
+            object_colliders.push(ch);
             radii.push(o.radius);
         }
         let g = scene.gripper_radius();
@@ -133,10 +138,12 @@ impl TableWorld {
             .restitution(0.0)
             .user_data(Body::Gripper.tag())
             .build();
-        let (gripper, _) = pw.insert(body, col);
+        let (gripper, gripper_collider) = pw.insert(body, col);
         TableWorld {
             pw,
             objects,
+            object_colliders,
+            gripper_collider,
             radii,
             gripper,
             gripper_radius: g,
@@ -211,19 +218,54 @@ impl TableWorld {
     }
 
     /// Call `f(a, b)` for every pair of bodies Rapier's narrow phase tracks (within its
-    /// prediction distance of each other, walls included), in the narrow phase's order.
-    pub(crate) fn for_each_near_pair(&self, mut f: impl FnMut(Body, Body)) {
-        let tag = |h: ColliderHandle| {
-            self.pw
-                .colliders
-                .get(h)
-                .map(|c| Body::from_tag(c.user_data))
-        };
-        for pair in self.pw.contact_pairs() {
-            if let (Some(a), Some(b)) = (tag(pair.collider1), tag(pair.collider2)) {
-                f(a, b);
+    /// prediction distance of each other, walls included) of which at least one can move
+    /// now: the gripper or one of `moving` (from [`TableWorld::moving_objects`]); a pair at
+    /// rest is as it was when it fell asleep.
+    pub(crate) fn for_each_near_pair(&self, moving: &[ObjIdx], mut f: impl FnMut(Body, Body)) {
+        let cols = &self.pw.colliders;
+        let tag = |h: ColliderHandle| cols.get(h).map(|c| Body::from_tag(c.user_data));
+        // Each moving body's pairs; a pair of two moving bodies once, from the lower tag.
+        let bodies = moving
+            .iter()
+            .map(|&i| (Body::Object(i), self.object_colliders[i.index()]))
+            .chain(std::iter::once((Body::Gripper, self.gripper_collider)));
+        for (me, ch) in bodies {
+            for pair in self.pw.contact_pairs_with(ch) {
+                let other = if pair.collider1 == ch {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let Some(other) = tag(other) else { continue };
+                let other_moving = match other {
+                    Body::Gripper => true,
+                    Body::Object(j) => moving.binary_search(&j).is_ok(),
+                    Body::Wall(_) => false,
+                };
+                if !other_moving || me < other {
+                    f(me, other);
+                }
             }
         }
+    }
+
+    /// The objects in the world that can move now (awake, or held), in index order, into
+    /// `out`.
+    pub(crate) fn moving_objects(&self, out: &mut Vec<ObjIdx>) {
+        out.clear();
+        out.extend(
+            (0..self.objects.len() as u32)
+                .map(ObjIdx)
+                .filter(|&i| self.is_moving(i)),
+        );
+    }
+
+    /// Whether object `i` is in the world and can move now (awake, or held).
+    pub(crate) fn is_moving(&self, i: ObjIdx) -> bool {
+        self.objects[i.index()].is_some_and(|h| {
+            let b = &self.pw.bodies[h];
+            b.is_kinematic() || !b.is_sleeping()
+        })
     }
 
     /// Command the gripper's position at the end of the next step.

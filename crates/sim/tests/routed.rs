@@ -278,12 +278,18 @@ impl declutter_sim::Observer for StartsByContact {
             self.starts += 1;
             let (p, r) = (now[k].expect("moved"), w.radius(ObjIdx(k as u32)));
             let gripper = (p - w.gripper()).norm() - r - w.gripper_radius();
-            let pushed = (0..n).filter(|&j| j != k && (moved[j] || self.moving[j])).any(|j| {
-                now[j].is_some_and(|q| (p - q).norm() - r - w.radius(ObjIdx(j as u32)) <= START_GAP)
-            });
+            let pushed = (0..n)
+                .filter(|&j| j != k && (moved[j] || self.moving[j]))
+                .any(|j| {
+                    now[j].is_some_and(|q| {
+                        (p - q).norm() - r - w.radius(ObjIdx(j as u32)) <= START_GAP
+                    })
+                });
             if gripper > START_GAP && !pushed {
-                self.at_a_distance
-                    .push(format!("o{k} at t = {t:.3} s, the gripper {:.2} mm away", gripper * 1e3));
+                self.at_a_distance.push(format!(
+                    "o{k} at t = {t:.3} s, the gripper {:.2} mm away",
+                    gripper * 1e3
+                ));
             }
         }
         self.last = now;
@@ -314,9 +320,16 @@ fn nothing_starts_moving_at_a_distance_on_ring_seed_154() {
                 at_a_distance: Vec::new(),
             };
             run_episode(&s, &k.plan(&s).unwrap(), &cfg, &mut w);
-            assert!(w.at_a_distance.is_empty(), "{k} {motion:?}: {:?}", w.at_a_distance);
+            assert!(
+                w.at_a_distance.is_empty(),
+                "{k} {motion:?}: {:?}",
+                w.at_a_distance
+            );
             starts += w.starts;
         }
     }
-    assert!(starts > 20, "only {starts} objects started moving: the test checks little");
+    assert!(
+        starts > 20,
+        "only {starts} objects started moving: the test checks little"
+    );
 }
