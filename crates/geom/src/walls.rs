@@ -328,7 +328,8 @@ impl Walls {
 }
 
 /// The walls as obstacles for the centre of a disc (or of a rigid pair of discs): the free
-/// box of the table and the grown wall boxes (see the [module docs](self)).
+/// box of the table (exact) and the grown wall boxes (conservative by at most
+/// `(√2 − 1) · radius` at a wall's outer corners, where the true grown shape is round).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallSpace {
     bounds: Aabb,

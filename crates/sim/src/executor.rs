@@ -67,6 +67,10 @@ const GRASP_REACH: f64 = 0.01;
 /// Guard against dividing by a zero distance when closing in on an object.
 const MIN_DISTANCE: f64 = 1e-12;
 
+/// What the gripper holds, and at which offset (its coordinates' bits): what the walls'
+/// C-space of a step depends on.
+type HeldKey = Option<(ObjIdx, u64, u64)>;
+
 /// One episode in progress: the world, the clock and the accounting.
 struct Run<'a> {
     scene: &'a Scene,
@@ -122,7 +126,7 @@ struct Run<'a> {
     squeeze: Vec<f64>,
     /// The walls' C-space of what the gripper moves, for the held object and its offset
     /// (by bits) it was made for: made again only when those change.
-    wall_space: Option<(Option<(ObjIdx, u64, u64)>, declutter_geom::WallSpace)>,
+    wall_space: Option<(HeldKey, declutter_geom::WallSpace)>,
     /// The objects that can move this step (scratch for the measurement).
     moving: Vec<ObjIdx>,
     /// Where the gripper was at the last measurement.

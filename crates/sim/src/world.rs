@@ -212,11 +212,6 @@ impl TableWorld {
         }
     }
 
-    /// Centre and radius of object `i`, if it is still in the world.
-    pub fn disc_of_object(&self, i: ObjIdx) -> Option<(Point2<f64>, f64)> {
-        self.disc_of(Body::Object(i))
-    }
-
     /// Call `f(a, b)` for every pair of bodies Rapier's narrow phase tracks (within its
     /// prediction distance of each other, walls included) of which at least one can move
     /// now: the gripper or one of `moving` (from [`TableWorld::moving_objects`]); a pair at
