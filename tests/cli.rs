@@ -264,6 +264,8 @@ fn plan_json_has_the_documented_keys() {
         "clearance",
         "predicted_collisions",
         "plan_time_us",
+        "feasible",
+        "analysis_time_us",
     ];
     for p in arr {
         let obj = p.as_object().unwrap();
@@ -296,6 +298,24 @@ fn plan_json_has_the_documented_keys() {
     assert_eq!(arr[1]["planner"], "baseline");
     assert_eq!(arr[0]["relocations"].as_array().unwrap().len(), 2);
     assert_eq!(arr[1]["relocations"].as_array().unwrap().len(), 5);
+    // The prediction is of the motion asked for: min-rearrange and exact relocate the same
+    // two objects and, routed, execute alike (none predicted); min-rearrange's centroid path,
+    // followed in paper motion, runs into five.
+    assert_eq!(arr[0]["predicted_collisions"], json!([]));
+    let paper = run(&[
+        "plan",
+        &scene("paper-fig2.json"),
+        "--motion",
+        "paper",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&paper)).unwrap();
+    assert_eq!(
+        v["predicted_collisions"].as_array().unwrap().len(),
+        5,
+        "{v}"
+    );
+    assert_eq!(v["feasible"], json!(true));
     // A single planner prints an object.
     let o = run(&[
         "plan",

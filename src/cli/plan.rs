@@ -3,7 +3,9 @@
 use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
-use declutter_plan::{NamedPlan, Plan, PlanOptions, Planner, PlannerKind};
+use declutter_plan::{
+    Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind, PredictedCollision,
+};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -112,21 +114,64 @@ impl Target {
 pub struct Args {
     #[command(flatten)]
     target: Target,
+    /// The motion the predicted collisions are for: `routed` (default, what `run` executes
+    /// by default) or `paper`.
+    #[arg(long, value_parser = super::run::parse_motion, default_value = "routed")]
+    motion: Motion,
     /// Print JSON (an array for `all`) instead of a readable summary.
     #[arg(long)]
     json: bool,
+}
+
+/// A plan's analyses, computed after it: the predicted collisions of one motion and the
+/// feasibility replay, with the wall time they took (µs).
+struct Analysis {
+    predicted: Vec<PredictedCollision>,
+    check: Check,
+    us: u64,
+}
+
+impl Analysis {
+    fn of(p: &Plan, scene: &Scene, motion: Motion) -> Analysis {
+        let t0 = Instant::now();
+        let predicted = p.predict(scene, motion);
+        let check = p.check(scene);
+        Analysis {
+            predicted,
+            check,
+            us: t0.elapsed().as_micros() as u64,
+        }
+    }
+}
+
+/// `plan --json`'s object: the plan, its predictions, and the two times.
+#[derive(serde::Serialize)]
+struct PlanJson<'s> {
+    #[serde(flatten)]
+    plan: Timed<NamedPlan<'s>>,
+    feasible: bool,
+    analysis_time_us: u64,
 }
 
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let (results, failed) = split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
+    let analyses: Vec<Analysis> = results
+        .iter()
+        .map(|(p, _)| Analysis::of(p, &scene, a.motion))
+        .collect();
     if a.json {
-        let js: Vec<Timed<NamedPlan>> = results
+        let js: Vec<PlanJson> = results
             .iter()
-            .map(|(p, us)| Timed {
-                value: p.named(&scene),
-                plan_time_us: *us,
+            .zip(&analyses)
+            .map(|((p, us), an)| PlanJson {
+                plan: Timed {
+                    value: p.named_with(&scene, &an.predicted),
+                    plan_time_us: *us,
+                },
+                feasible: an.check.feasible(),
+                analysis_time_us: an.us,
             })
             .collect();
         print_json(&js, a.target.all())?;
@@ -140,8 +185,8 @@ pub fn run(a: Args) -> Result<()> {
         scene.width(),
         scene.depth()
     );
-    for (p, us) in &results {
-        let check = p.check(&scene);
+    for ((p, us), an) in results.iter().zip(&analyses) {
+        let check = &an.check;
         let feas = if check.feasible() {
             "feasible".to_string()
         } else if let Some(&k) = check.unreachable_steps.first() {
@@ -154,23 +199,25 @@ pub fn run(a: Args) -> Result<()> {
             "NOT feasible: the target stays unreachable".to_string()
         };
         let ids = p.relocation_ids(&scene);
-        let coll: Vec<String> = p
-            .predicted_collisions
+        let coll: Vec<String> = an
+            .predicted
             .iter()
             .map(|c| format!("{} ({})", scene.id(c.object), c.stage.name()))
             .collect();
         println!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m  predicted collisions {} [{}]  {}  ({} us)",
+            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m  predicted collisions ({}) {} [{}]  {}  (plan {} us, analysis {} us)",
             p.planner,
             ids.len(),
             ids.join(", "),
             p.hops,
             p.path_length,
             p.clearance,
+            a.motion.name(),
             coll.len(),
             coll.join(", "),
             feas,
-            us
+            us,
+            an.us
         );
     }
     failed.map_or(Ok(()), Err)

@@ -49,7 +49,6 @@ impl Planner for Baseline {
         let clearance = segment_clearance(&cs, &gone, home, contact).min(opts.clearance);
         Ok(Plan::new(
             self.kind(),
-            scene,
             relocations,
             vec![home, contact],
             clearance,

@@ -39,7 +39,7 @@
 
 use crate::error::{Error, Result};
 use crate::plan::{reachable_now, routed, Plan, PlanOptions};
-use crate::{Planner, PlannerKind};
+use crate::{Motion, Planner, PlannerKind};
 use declutter_geom::{reachability, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::collections::{BTreeSet, BinaryHeap};
@@ -287,18 +287,21 @@ impl Planner for Exact {
         let cs = CSpace::new(scene);
         let target = scene.target();
         let sets = minimum_sets(&cs, target, MAX_CANDIDATES)?;
-        let mut best: Option<Plan> = None;
+        // Among minimum sets, the one whose (routed) execution is predicted to touch the
+        // fewest kept objects, then the shortest: the prediction is part of this planner's
+        // choice, so of its planning time.
+        let mut best: Option<(usize, Plan)> = None;
         for set in sets {
             let plan = plan_for(scene, &cs, &set, opts.clearance)?;
-            let better = best.as_ref().is_none_or(|b| {
-                (plan.predicted_collisions.len(), plan.path_length)
-                    < (b.predicted_collisions.len(), b.path_length)
-            });
+            let touched = plan.predict(scene, Motion::Routed).len();
+            let better = best
+                .as_ref()
+                .is_none_or(|(t, b)| (touched, plan.path_length) < (*t, b.path_length));
             if better {
-                best = Some(plan);
+                best = Some((touched, plan));
             }
         }
-        best.ok_or(Error::NoFrontier)
+        best.map(|(_, p)| p).ok_or(Error::NoFrontier)
     }
 }
 
@@ -316,7 +319,6 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     let relocations = feasible_order(cs, &[], entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,
-        scene,
         relocations,
         route.points,
         clearance,

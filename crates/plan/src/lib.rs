@@ -74,6 +74,37 @@ pub trait Planner {
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan>;
 }
 
+/// How the gripper moves between grasps: what the simulator executes and what a plan's
+/// prediction ([`Plan::predict`]) models, one definition for both.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Motion {
+    /// The plan's polyline, as in the paper's experiment: approach each object along it,
+    /// correct with straight moves if the object was pushed, carry out along the reversed
+    /// approach.
+    Paper,
+    /// Every move planned in the current perceived state: the approach from `home` (with
+    /// the earlier relocations gone and pushed objects where they are) with `clearance`
+    /// from every kept object, re-routed if the object moved, stopping on contact; the
+    /// carry-out as an exact shortest path for the gripper-and-object pair (rigid, or towed
+    /// where it must turn) keeping `clearance` to the bin, after a short extraction away
+    /// from the objects they touch.
+    #[default]
+    Routed,
+}
+
+impl Motion {
+    /// The name used on the command line and in files (`paper`, `routed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Motion::Paper => "paper",
+            Motion::Routed => "routed",
+        }
+    }
+}
+
 /// The planners by name, for command lines and configuration: serialized (and, with the
 /// `clap` feature, parsed by clap) as `min-rearrange`, `baseline`, `exact`, `resilient`.
 #[derive(

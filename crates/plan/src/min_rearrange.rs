@@ -157,7 +157,7 @@ impl Planner for MinRearrange {
         };
         if reach.is_reachable(target) {
             let (r, c) = route(target)?;
-            return Ok(Plan::new(self.kind(), scene, Vec::new(), r.points, c));
+            return Ok(Plan::new(self.kind(), Vec::new(), r.points, c));
         }
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let graph = DelaunayGraph::new(&points);
@@ -169,7 +169,7 @@ impl Planner for MinRearrange {
         let mut path = first.points;
         path.extend(relocations.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        let plan = Plan::new(self.kind(), scene, relocations, path, c);
+        let plan = Plan::new(self.kind(), relocations, path, c);
         if !self.repair || plan.check(scene).feasible() {
             return Ok(plan);
         }
@@ -201,11 +201,5 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
     let (leg, clearance) = routed(cs, &[], &reach, scene.home(), first, opts.clearance)?;
     let mut path = leg.points;
     path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));
-    Some(Plan::new(
-        PlannerKind::MinRearrange,
-        scene,
-        order,
-        path,
-        clearance,
-    ))
+    Some(Plan::new(PlannerKind::MinRearrange, order, path, clearance))
 }

@@ -1,7 +1,7 @@
 //! The planners' common output.
 
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
-use crate::PlannerKind;
+use crate::{Motion, PlannerKind};
 use declutter_geom::{
     clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, Disc, DiscIndex,
     ObjIdx, Reachability, Route, Scene,
@@ -80,11 +80,6 @@ pub struct Plan {
     /// object to grasp: the largest of the clearance ladder (up to
     /// [`PlanOptions::clearance`]) that admitted it.
     pub clearance: f64,
-    /// Kept objects (neither relocated nor the target) the execution is expected to touch,
-    /// with the stage: those whose C-space disc interior the path enters, in order of first
-    /// entry, then those a carry-out sweeps where the carried object has no way out that
-    /// keeps it clear (see the `predict` module).
-    pub predicted_collisions: Vec<PredictedCollision>,
 }
 
 /// A [`Plan`] with ids instead of indices (see [`Plan::named`]).
@@ -102,8 +97,10 @@ pub struct NamedPlan<'s> {
     pub path_length: f64,
     /// [`Plan::clearance`].
     pub clearance: f64,
-    /// [`Plan::predicted_collisions`], with ids: `{id, stage}`.
-    pub predicted_collisions: Vec<NamedPrediction<'s>>,
+    /// [`Plan::predict`]'s collisions for one motion, with ids (`{id, stage}`), when the
+    /// plan was named with them ([`Plan::named_with`]); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted_collisions: Option<Vec<NamedPrediction<'s>>>,
 }
 
 /// What [`Plan::check`] finds when it replays a plan geometrically.
@@ -125,10 +122,10 @@ impl Check {
 
 impl Plan {
     /// The plan of `planner` that relocates `relocations` in order along `path` (whose
-    /// approach keeps `clearance`), with its length, hops and predicted collisions.
+    /// approach keeps `clearance`), with its length and hops: the planner's answer. What
+    /// its execution will touch is an analysis, [`Plan::predict`].
     pub fn new(
         planner: PlannerKind,
-        scene: &Scene,
         relocations: Vec<ObjIdx>,
         path: Vec<Point2<f64>>,
         clearance: f64,
@@ -137,11 +134,20 @@ impl Plan {
             planner,
             hops: relocations.len(),
             path_length: polyline_length(&path),
-            predicted_collisions: predict(scene, &relocations, &path),
             clearance,
             path,
             relocations,
         }
+    }
+
+    /// The kept objects (neither relocated nor the target) executing this plan on `scene`
+    /// with `motion` is expected to touch, each with its stage: those whose C-space disc the
+    /// path enters, in order of first entry, then those a carry-out sweeps — in routed motion
+    /// where the carried object (with the gripper holding it) has no way out, in paper motion
+    /// wherever its way back along the approach brings it (see the `predict` module).
+    /// Computed on demand: an analysis of the plan, not part of it.
+    pub fn predict(&self, scene: &Scene, motion: Motion) -> Vec<PredictedCollision> {
+        predict(scene, &self.relocations, &self.path, motion)
     }
 
     /// Replay the relocations with exact reachability: each must be touchable with the ones
@@ -167,9 +173,22 @@ impl Plan {
         }
     }
 
-    /// The plan with object ids resolved in `scene`, for JSON (`plan --json`, the
-    /// recording's `plan.json` attachment): `planner`, `relocations`, `path`, `hops`,
-    /// `path_length`, `clearance`, `predicted_collisions`.
+    /// The plan with object ids resolved in `scene` and `predicted` (from
+    /// [`Plan::predict`]) beside it, for JSON (`plan --json`, the recording's `plan.json`
+    /// attachment).
+    pub fn named_with<'s>(
+        &'s self,
+        scene: &'s Scene,
+        predicted: &[PredictedCollision],
+    ) -> NamedPlan<'s> {
+        NamedPlan {
+            predicted_collisions: Some(predicted.iter().map(|c| c.named(scene)).collect()),
+            ..self.named(scene)
+        }
+    }
+
+    /// The plan with object ids resolved in `scene`, for JSON: `planner`, `relocations`,
+    /// `path`, `hops`, `path_length`, `clearance`.
     pub fn named<'s>(&'s self, scene: &'s Scene) -> NamedPlan<'s> {
         NamedPlan {
             planner: self.planner,
@@ -178,14 +197,7 @@ impl Plan {
             hops: self.hops,
             path_length: self.path_length,
             clearance: self.clearance,
-            predicted_collisions: self
-                .predicted_collisions
-                .iter()
-                .map(|p| NamedPrediction {
-                    id: scene.id(p.object),
-                    stage: p.stage,
-                })
-                .collect(),
+            predicted_collisions: None,
         }
     }
 

@@ -1,8 +1,11 @@
-//! What a plan predicts its execution will disturb: the kept objects its path cuts on the
-//! way in, and the kept objects a carry-out will sweep where the carried object has no way
-//! out. Shared by every planner, so each plan's `predicted_collisions` means the same.
+//! What a plan's execution is predicted to disturb ([`crate::Plan::predict`], an analysis
+//! computed on demand): the kept objects its path cuts on the way in, and the kept objects
+//! a carry-out will sweep. Shared by every planner, so each plan's prediction means the
+//! same; made for one [`Motion`], the one that will run. In paper motion every carry-out
+//! goes back along the plan's approach to the object, and what that way brings the object
+//! into is swept.
 //!
-//! The carry-out check models what the routed executor moves: the gripper holding the
+//! In routed motion the carry-out check models what the routed executor moves: the gripper holding the
 //! object where the plan's path first reaches it (the grasp), the pair leaving through an
 //! open side among the kept objects in either of the executor's two ways — translating
 //! rigidly (the gripper's centre in [`pair_discs`]' C-space), or towed (the object first
@@ -17,8 +20,10 @@
 //! are the ones it sweeps.
 
 use crate::plan::path_hits_at;
+use crate::Motion;
 use declutter_geom::{
-    extraction, pair_discs, reachable_by_crops, CSpace, Disc, DiscIndex, ObjIdx, Scene, Side,
+    extraction, pair_discs, reachable_by_crops, route_to_disc, CSpace, Disc, DiscIndex, ObjIdx,
+    Scene, Side,
 };
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
@@ -45,6 +50,16 @@ impl Stage {
             Stage::Approach => "approach",
             Stage::CarryOut => "carry_out",
             Stage::FinalFetch => "final_fetch",
+        }
+    }
+}
+
+impl PredictedCollision {
+    /// With the object's id from `scene`.
+    pub fn named<'s>(&self, scene: &'s Scene) -> NamedPrediction<'s> {
+        NamedPrediction {
+            id: scene.id(self.object),
+            stage: self.stage,
         }
     }
 }
@@ -77,6 +92,7 @@ pub(crate) fn predict(
     scene: &Scene,
     relocations: &[ObjIdx],
     path: &[Point2<f64>],
+    motion: Motion,
 ) -> Vec<PredictedCollision> {
     let cs = CSpace::new(scene);
     let target = scene.target();
@@ -85,20 +101,12 @@ pub(crate) fn predict(
     for &o in relocations {
         gone[o.index()] = true;
     }
-    let last_contact = relocations
-        .last()
-        .and_then(|&o| first_entry(&cs.disc(o), path));
-    let mut out: Vec<PredictedCollision> = path_hits_at(&cs, path, &gone)
-        .into_iter()
-        .map(|(at, object)| PredictedCollision {
-            object,
-            stage: match last_contact {
-                Some(contact) if at <= contact => Stage::Approach,
-                None if !relocations.is_empty() => Stage::Approach,
-                _ => Stage::FinalFetch,
-            },
-        })
-        .collect();
+    // Paper motion follows the plan's path, so what it enters is touched; routed motion
+    // routes every approach afresh among the kept objects, entering none.
+    let mut out: Vec<PredictedCollision> = match motion {
+        Motion::Paper => path_entries(&cs, relocations, path, &gone),
+        Motion::Routed => Vec::new(),
+    };
     // One index for every carried disc's C-space: the widest dilation.
     let rmax = scene
         .indices()
@@ -113,9 +121,19 @@ pub(crate) fn predict(
         } else {
             Stage::CarryOut
         };
-        let back = way_back(scene, &cs.disc(o), path);
-        let grasp = grasp_point(&cs.disc(o), path);
-        if !pair_gets_out(scene, &removed, o, grasp, &back, &index) {
+        // The approach the motion takes: the plan's path, or the route from `home` in the
+        // plan's state (earlier relocations gone).
+        let approach = match motion {
+            Motion::Paper => path.to_vec(),
+            Motion::Routed => routed_approach(scene, &cs, &removed, o).unwrap_or(path.to_vec()),
+        };
+        let back = way_back(scene, &cs.disc(o), &approach);
+        let grasp = grasp_point(&cs.disc(o), &approach);
+        // Paper motion always carries back along the approach; routed motion only where
+        // the gripper holding the object has no way out.
+        let routed_out =
+            motion == Motion::Routed && pair_gets_out(scene, &removed, o, grasp, &back, &index);
+        if !routed_out {
             let carry = Carry::disc(scene, &removed, o, scene.object(o).radius, back[0]);
             for object in carry.sweeps(&index, &back) {
                 let p = PredictedCollision { object, stage };
@@ -127,6 +145,42 @@ pub(crate) fn predict(
         removed[o.index()] = true;
     }
     out
+}
+
+/// The kept discs (not `gone`) `path` enters, in order, each with its stage: on the way to
+/// the last relocated obstacle [`Stage::Approach`], after it [`Stage::FinalFetch`].
+fn path_entries(
+    cs: &CSpace,
+    relocations: &[ObjIdx],
+    path: &[Point2<f64>],
+    gone: &[bool],
+) -> Vec<PredictedCollision> {
+    let last_contact = relocations
+        .last()
+        .and_then(|&o| first_entry(&cs.disc(o), path));
+    path_hits_at(cs, path, gone)
+        .into_iter()
+        .map(|(at, object)| PredictedCollision {
+            object,
+            stage: match last_contact {
+                Some(contact) if at <= contact => Stage::Approach,
+                None if !relocations.is_empty() => Stage::Approach,
+                _ => Stage::FinalFetch,
+            },
+        })
+        .collect()
+}
+
+/// The routed executor's approach to `o` in the plan's state (`removed` gone): the router's
+/// shortest path from `home` to contact, without clearance (a path with clearance exists
+/// only where this one does; the grasp is where it touches). `None` where there is none.
+fn routed_approach(
+    scene: &Scene,
+    cs: &CSpace,
+    removed: &[bool],
+    o: ObjIdx,
+) -> Option<Vec<Point2<f64>>> {
+    route_to_disc(cs, removed, scene.home(), o).map(|r| r.points)
 }
 
 /// How close (m) to a C-space disc's boundary a path must end to touch it: the router's
@@ -487,7 +541,8 @@ mod tests {
             scene.centre(a),
             scene.centre(scene.target()),
         ];
-        let p = predict(&scene, &[a], &path);
+        // Paper motion follows the path: it enters k after the last relocation.
+        let p = predict(&scene, &[a], &path, Motion::Paper);
         assert_eq!(
             p,
             [PredictedCollision {
@@ -496,7 +551,9 @@ mod tests {
             }]
         );
         // Without relocations every hit is on the way to the target.
-        let p = predict(&scene, &[], &path);
+        let p = predict(&scene, &[], &path, Motion::Paper);
         assert!(p.iter().all(|c| c.stage == Stage::FinalFetch), "{p:?}");
+        // Routed motion routes round k to the target and carries it out past k's side.
+        assert_eq!(predict(&scene, &[a], &path, Motion::Routed), []);
     }
 }

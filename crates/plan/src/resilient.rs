@@ -321,7 +321,7 @@ impl Planner for Resilient {
         let mut kept_gone = gone.clone();
         kept_gone[target.index()] = true;
         let clearance = segment_clearance(&cs, &kept_gone, path[0], path[1]).min(opts.clearance);
-        Ok(Plan::new(self.kind(), scene, relocations, path, clearance))
+        Ok(Plan::new(self.kind(), relocations, path, clearance))
     }
 }
 

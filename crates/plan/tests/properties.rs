@@ -3,7 +3,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use declutter_geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, ObjIdx, Scene};
-use declutter_plan::{min_hop_path, Baseline, MinRearrange, Plan, Planner};
+use declutter_plan::{min_hop_path, Baseline, MinRearrange, Motion, Plan, Planner};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -181,9 +181,15 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
         skip[o.index()] = true;
     }
     let hits = declutter_plan::path_hits(&cs, &plan.path, &skip);
-    let predicted: Vec<ObjIdx> = plan.predicted_collisions.iter().map(|p| p.object).collect();
+    // Paper motion follows the path: its prediction starts with what the path enters.
+    let all = plan.predict(scene, Motion::Paper);
+    let predicted: Vec<ObjIdx> = all.iter().map(|p| p.object).collect();
     assert_eq!(predicted[..hits.len()], hits[..]);
-    for p in &plan.predicted_collisions[hits.len()..] {
+    for p in &all[hits.len()..] {
+        assert_ne!(p.stage, declutter_plan::Stage::Approach, "{p:?}");
+    }
+    // Routed motion routes its approaches: only carry-out sweeps.
+    for p in plan.predict(scene, Motion::Routed) {
         assert_ne!(p.stage, declutter_plan::Stage::Approach, "{p:?}");
     }
 }
@@ -210,10 +216,12 @@ fn check_baseline(scene: &Scene, plan: &Plan) {
         "baseline's set does not clear its segment"
     );
     // Nothing is left on the path: only carry-out sweeps are predicted.
-    assert!(plan
-        .predicted_collisions
-        .iter()
-        .all(|p| p.stage != declutter_plan::Stage::Approach));
+    for motion in [Motion::Routed, Motion::Paper] {
+        assert!(plan
+            .predict(scene, motion)
+            .iter()
+            .all(|p| p.stage != declutter_plan::Stage::Approach));
+    }
 }
 
 #[test]

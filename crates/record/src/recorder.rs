@@ -617,7 +617,10 @@ impl<'a> Recorder<'a> {
                 },
                 attachments: vec![
                     attachment("scene.json", self.scene.doc().to_json_pretty()),
-                    attachment("plan.json", plan_json(self.scene, self.plan)),
+                    attachment(
+                        "plan.json",
+                        plan_json(self.scene, self.plan, self.cfg.motion),
+                    ),
                 ],
             };
             self.out.close(Some(finish))
@@ -645,10 +648,12 @@ impl Drop for Recorder<'_> {
     }
 }
 
-/// The plan as JSON (the same keys as `declutter plan --json`, without the timing).
-pub fn plan_json(scene: &Scene, plan: &Plan) -> String {
+/// The plan as JSON (the same keys as `declutter plan --json`, without the timings and the
+/// feasibility), its predicted collisions those of `motion`, the motion the recording runs.
+pub fn plan_json(scene: &Scene, plan: &Plan, motion: declutter_plan::Motion) -> String {
+    let predicted = plan.predict(scene, motion);
     // Through a `Value`, so the keys come out in the map's order, as they always have.
-    let v = serde_json::to_value(plan.named(scene)).expect("plan serializes");
+    let v = serde_json::to_value(plan.named_with(scene, &predicted)).expect("plan serializes");
     serde_json::to_string_pretty(&v).expect("plan serializes")
 }
 

@@ -12,7 +12,7 @@ use crate::style::{colour, r};
 use declutter_geom::{
     reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Scene, Side, WALL_THICKNESS,
 };
-use declutter_plan::Plan;
+use declutter_plan::{Motion, Plan};
 use nalgebra::Point2;
 use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Rectangle};
 use svg::Document;
@@ -159,17 +159,14 @@ fn panel(scene: &Scene, sh: &Shared, p: &Panel<'_>, f: Frame, s: f64) -> Group {
         .add(sides(scene, f, s));
     let g = paths(g, scene, p, f, s);
     let names = p.plan.relocation_ids(scene).join(", ");
+    let predicted = p.plan.predict(scene, Motion::Routed).len();
     let title = format!(
         "{}: relocate {} ({}), {} predicted collision{}",
         p.plan.planner.name(),
         p.plan.relocations.len(),
         if names.is_empty() { "none" } else { &names },
-        p.plan.predicted_collisions.len(),
-        if p.plan.predicted_collisions.len() == 1 {
-            ""
-        } else {
-            "s"
-        },
+        predicted,
+        if predicted == 1 { "" } else { "s" },
     );
     let top = f.y(scene.depth()) - 0.06 * s - 0.01 * s;
     g.add(label(f.x(0.0), top, 0.03 * s, "start", &title))
@@ -270,7 +267,8 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame, s: f64) -> Group {
             lw,
         ));
     }
-    for c in &plan.predicted_collisions {
+    // The prediction of the default (routed) motion, as `declutter plan` prints it.
+    for c in &plan.predict(scene, Motion::Routed) {
         let o = scene.object(c.object);
         g = g.add(circle(
             f,
