@@ -23,7 +23,9 @@ fn scene(n: usize) -> Scene {
 
 fn main() -> ExitCode {
     let Some(name) = std::env::args().nth(1) else {
-        eprintln!("usage: instructions WORKLOAD (min-rearrange/N, baseline/N, exact/100, episode/9)");
+        eprintln!(
+            "usage: instructions WORKLOAD (min-rearrange/N, baseline/N, exact/100, episode/9)"
+        );
         return ExitCode::from(2);
     };
     let (what, n) = name.split_once('/').unwrap_or((name.as_str(), ""));
