@@ -2,7 +2,7 @@
 //! Damaged recordings are pinned in `crates/record/tests/corrupt.rs`.
 
 use declutter::geom::Scene;
-use declutter::plan::{Planner, PlannerKind};
+use declutter::plan::{Error, Planner, PlannerKind};
 
 /// `planners`: a gripper (19 cm) nearly as wide as the table past its top wall, `home`
 /// beyond the top-right corner. The resilient planner's sweep from `home` to the obstacle
@@ -24,20 +24,15 @@ fn resilient_never_relocates_the_target_and_plans_past_walls_the_gripper_spans()
     )
     .unwrap();
     for k in PlannerKind::ALL {
-        if k == PlannerKind::Baseline {
+        // Baseline's straight segment and resilient's straight legs both meet the wall.
+        if matches!(k, PlannerKind::Baseline | PlannerKind::Resilient) {
             let e = k.plan(&s).unwrap_err();
-            assert!(
-                matches!(e, declutter::plan::Error::CrossesWall(ref w) if w == "top"),
-                "{e}"
-            );
-            continue;
-        }
-        if k == PlannerKind::Resilient {
-            let e = k.plan(&s).unwrap_err();
-            assert!(
-                matches!(e, declutter::plan::Error::Unroutable(ref o) if o == "o0"),
-                "{e}"
-            );
+            let expected = match &e {
+                Error::CrossesWall(w) => k == PlannerKind::Baseline && w == "top",
+                Error::Unroutable(o) => k == PlannerKind::Resilient && o == "o0",
+                _ => false,
+            };
+            assert!(expected, "{k}: {e}");
             continue;
         }
         let plan = k.plan(&s).unwrap_or_else(|e| panic!("{k}: {e}"));

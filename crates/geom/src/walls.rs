@@ -122,14 +122,6 @@ impl Aabb {
             .min(self.hi.y - p.y)
     }
 
-    /// The point of the box nearest `p`.
-    pub fn clamp(&self, p: &Point2<f64>) -> Point2<f64> {
-        Point2::new(
-            p.x.clamp(self.lo.x, self.hi.x.max(self.lo.x)),
-            p.y.clamp(self.lo.y, self.hi.y.max(self.lo.y)),
-        )
-    }
-
     /// The distance from `p` to the box (0 inside).
     pub fn distance(&self, p: &Point2<f64>) -> f64 {
         let dx = (self.lo.x - p.x).max(p.x - self.hi.x).max(0.0);
@@ -414,14 +406,6 @@ impl WallSpace {
             q += side.outward_normal() * r.inside_distance(side, &q);
         }
         (!self.rects.iter().any(|(_, r)| r.depth_of(&q) > 0.0)).then_some(q)
-    }
-
-    /// How far `p` is inside the nearest grown wall box it is in (0 when in none).
-    pub fn wall_depth(&self, p: &Point2<f64>) -> f64 {
-        self.rects
-            .iter()
-            .map(|(_, r)| r.depth_of(p))
-            .fold(0.0, f64::max)
     }
 }
 
