@@ -89,85 +89,14 @@ impl Grid {
 /// Views taller than this (m) get a coarser grid.
 const COARSE_VIEW: f64 = 5.0;
 
-/// The layout, with the 3D panel's camera at `camera`.
+/// The layout, with the 3D panel's camera at `camera`: the 3D view, the Plot and the Log,
+/// and how they are arranged.
 pub fn layout(camera: Camera) -> Value {
-    let grid = Grid::for_camera(camera);
     json!({
       "configById": {
-        "3D!declutter": {
-          "cameraState": {
-            "perspective": false,
-            "distance": camera.distance,
-            "phi": 0,
-            "thetaOffset": 0,
-            "targetOffset": [0, 0, 0],
-            "target": [0, 0, 0],
-            "targetOrientation": [0, 0, 0, 1],
-            "fovy": 45,
-            "near": 0.01,
-            "far": 100
-          },
-          "followMode": "follow-pose",
-          "followTf": "table_centre",
-          "scene": {
-            "enableStats": false,
-            "backgroundColor": "#1e1e24",
-            "transforms": { "showLabel": false, "axisScale": 0.2 }
-          },
-          "transforms": {
-            "frame:table_centre": { "visible": false },
-            "frame:table": { "visible": false }
-          },
-          "topics": {
-            "/table": { "visible": true },
-            "/scene": { "visible": true },
-            "/gripper": { "visible": true },
-            "/plan": { "visible": true }
-          },
-          "layers": {
-            "grid": {
-              "visible": true,
-              "frameLocked": true,
-              "label": "Grid",
-              "instanceId": "grid",
-              "layerId": "foxglove.Grid",
-              "frameId": "table_centre",
-              "size": grid.size,
-              "divisions": grid.divisions,
-              "lineWidth": 1,
-              "color": "#248eff55",
-              "position": [0, 0, -0.001],
-              "rotation": [0, 0, 0]
-            }
-          },
-          "publish": {
-            "type": "point",
-            "poseTopic": "/move_base_simple/goal",
-            "pointTopic": "/clicked_point",
-            "poseEstimateTopic": "/initialpose"
-          },
-          "imageMode": {}
-        },
-        "Plot!declutter": {
-          "title": "A (relocated) and B (collisions)",
-          "paths": [
-            { "value": "/metrics.A", "enabled": true, "timestampMethod": "receiveTime", "label": "A relocated" },
-            { "value": "/metrics.B", "enabled": true, "timestampMethod": "receiveTime", "label": "B collisions" },
-            { "value": "/metrics.A_plus_B", "enabled": true, "timestampMethod": "receiveTime", "label": "A+B" }
-          ],
-          "showXAxisLabels": true,
-          "showYAxisLabels": true,
-          "showLegend": true,
-          "legendDisplay": "floating",
-          "isSynced": true,
-          "xAxisVal": "timestamp",
-          "sidebarDimension": 240
-        },
-        "RosOut!declutter": {
-          "searchTerms": [],
-          "minLogLevel": 1,
-          "topicToRender": "/events"
-        }
+        "3D!declutter": scene_panel(camera),
+        "Plot!declutter": plot_panel(),
+        "RosOut!declutter": log_panel()
       },
       "globalVariables": {},
       "userNodes": {},
@@ -183,6 +112,93 @@ pub fn layout(camera: Camera) -> Value {
         "direction": "row",
         "splitPercentage": 62
       }
+    })
+}
+
+/// The 3D panel: the camera, the table-centred frame it follows, the topics and the grid.
+fn scene_panel(camera: Camera) -> Value {
+    let grid = Grid::for_camera(camera);
+    json!({
+      "cameraState": {
+        "perspective": false,
+        "distance": camera.distance,
+        "phi": 0,
+        "thetaOffset": 0,
+        "targetOffset": [0, 0, 0],
+        "target": [0, 0, 0],
+        "targetOrientation": [0, 0, 0, 1],
+        "fovy": 45,
+        "near": 0.01,
+        "far": 100
+      },
+      "followMode": "follow-pose",
+      "followTf": "table_centre",
+      "scene": {
+        "enableStats": false,
+        "backgroundColor": "#1e1e24",
+        "transforms": { "showLabel": false, "axisScale": 0.2 }
+      },
+      "transforms": {
+        "frame:table_centre": { "visible": false },
+        "frame:table": { "visible": false }
+      },
+      "topics": {
+        "/table": { "visible": true },
+        "/scene": { "visible": true },
+        "/gripper": { "visible": true },
+        "/plan": { "visible": true }
+      },
+      "layers": {
+        "grid": {
+          "visible": true,
+          "frameLocked": true,
+          "label": "Grid",
+          "instanceId": "grid",
+          "layerId": "foxglove.Grid",
+          "frameId": "table_centre",
+          "size": grid.size,
+          "divisions": grid.divisions,
+          "lineWidth": 1,
+          "color": "#248eff55",
+          "position": [0, 0, -0.001],
+          "rotation": [0, 0, 0]
+        }
+      },
+      "publish": {
+        "type": "point",
+        "poseTopic": "/move_base_simple/goal",
+        "pointTopic": "/clicked_point",
+        "poseEstimateTopic": "/initialpose"
+      },
+      "imageMode": {}
+    })
+}
+
+/// The Plot panel: A, B and A+B over time.
+fn plot_panel() -> Value {
+    json!({
+      "title": "A (relocated) and B (collisions)",
+      "paths": [
+        { "value": "/metrics.A", "enabled": true, "timestampMethod": "receiveTime", "label": "A relocated" },
+        { "value": "/metrics.B", "enabled": true, "timestampMethod": "receiveTime", "label": "B collisions" },
+        { "value": "/metrics.A_plus_B", "enabled": true, "timestampMethod": "receiveTime", "label": "A+B" }
+      ],
+      "showXAxisLabels": true,
+      "showYAxisLabels": true,
+      "showLegend": true,
+      "legendDisplay": "floating",
+      "isSynced": true,
+      "xAxisVal": "timestamp",
+      "sidebarDimension": 240
+    })
+}
+
+/// The Log panel on `/events`.
+fn log_panel() -> Value {
+    json!({
+      "searchTerms": [],
+      "minLogLevel": 1,
+      "topicToRender": "/events"
     })
 }
 
