@@ -302,6 +302,21 @@ impl DiscIndex<'_> {
         self.segment_hits_of(self.cs, a, b, removed)
     }
 
+    /// The discs other than `i` whose interiors overlap disc `i`'s, in index order.
+    pub fn overlapping(&self, i: ObjIdx) -> Vec<ObjIdx> {
+        let d = self.cs.disc(i);
+        let reach = Vector2::new(d.r, d.r);
+        let mut out = Vec::new();
+        self.grid.for_each_in_box(d.c - reach, d.c + reach, |j| {
+            let e = self.cs.discs[j];
+            if j != i.index() && (e.c - d.c).norm() < e.r + d.r {
+                out.push(ObjIdx(j as u32));
+            }
+        });
+        out.sort_unstable();
+        out
+    }
+
     /// Call `f(i, j)` (i < j) for every pair of discs that may overlap once each is grown
     /// by `grow`, each pair once (a superset: the exact test is the caller's).
     pub(crate) fn for_each_overlapping_pair(&self, grow: f64, f: impl FnMut(usize, usize)) {

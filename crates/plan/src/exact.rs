@@ -38,9 +38,11 @@
 //! times.
 
 use crate::error::{Error, Result};
-use crate::plan::{reachable_now, routed, Plan, PlanOptions};
+use crate::plan::{reachable_now, Plan, PlanOptions};
 use crate::{Motion, Planner, PlannerKind};
-use declutter_geom::{reachability, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene};
+use declutter_geom::{
+    reachability, route_with_clearance, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene,
+};
 use nalgebra::Point2;
 use std::collections::{BTreeSet, BinaryHeap};
 
@@ -314,8 +316,9 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
         removed[o.index()] = true;
     }
     let reach = reachability(cs, &removed);
-    let (route, clearance) = routed(cs, &removed, &reach, scene.home(), target, max_clearance)
-        .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
+    let (route, clearance) =
+        route_with_clearance(cs, &removed, &reach, scene.home(), target, max_clearance)
+            .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
     let relocations = feasible_order(cs, &[], entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,

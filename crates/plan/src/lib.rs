@@ -37,6 +37,8 @@ mod greedy;
 mod min_rearrange;
 mod plan;
 mod predict;
+mod repair;
+mod replay;
 mod resilient;
 
 pub use baseline::Baseline;
@@ -47,7 +49,7 @@ pub use exact::{
 };
 pub use min_rearrange::{min_hop_path, MinRearrange};
 pub use plan::{
-    path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, DEFAULT_CLEARANCE,
+    path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE,
 };
 pub use predict::{NamedPrediction, PredictedCollision, Stage};
 pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};

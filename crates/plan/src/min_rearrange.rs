@@ -22,9 +22,10 @@
 use crate::error::{Error, Result};
 use crate::exact::{feasible_order, minimum_sets_after, reachable_order};
 use crate::greedy::greedy_set_after;
-use crate::plan::{routed, Plan, PlanOptions};
+use crate::plan::{Plan, PlanOptions, Repair};
+use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
+use declutter_geom::{reachability, route_with_clearance, CSpace, DelaunayGraph, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -152,7 +153,7 @@ impl Planner for MinRearrange {
         let reach = reachability(&cs, &[]);
         let home = scene.home();
         let route = |goal: ObjIdx| {
-            routed(&cs, &[], &reach, home, goal, opts.clearance)
+            route_with_clearance(&cs, &[], &reach, home, goal, opts.clearance)
                 .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
@@ -166,14 +167,37 @@ impl Planner for MinRearrange {
         // chain = target, ..., t: relocate from t inward.
         let relocations: Vec<ObjIdx> = chain[1..].iter().rev().copied().collect();
         let (first, c) = route(relocations[0])?;
-        let mut path = first.points;
-        path.extend(relocations.iter().map(|&o| points[o.index()]));
-        path.push(points[target.index()]);
-        let plan = Plan::new(self.kind(), relocations, path, c);
-        if !self.repair || plan.check(scene).feasible() {
+        let along = |order: Vec<ObjIdx>| {
+            let mut path = first.points.clone();
+            path.extend(order.iter().map(|&o| points[o.index()]));
+            path.push(points[target.index()]);
+            Plan::new(self.kind(), order, path, c)
+        };
+        let plan = along(relocations);
+        if !self.repair {
             return Ok(plan);
         }
-        Ok(repaired(scene, &cs, &plan.relocations, opts).unwrap_or(plan))
+        Ok(
+            match ChainRepair::new(&cs, &plan.path, plan.relocations[0]).run(&plan.relocations) {
+                Walked::Frees => plan,
+                Walked::Unblocked(order) => Plan {
+                    repair: Repair::Unblocked {
+                        added: order.len() - plan.relocations.len(),
+                    },
+                    ..along(order)
+                },
+                Walked::Stuck => match repaired(scene, &cs, &plan.relocations, opts) {
+                    Some(p) => Plan {
+                        repair: Repair::Searched,
+                        ..p
+                    },
+                    None => Plan {
+                        repair: Repair::Failed,
+                        ..plan
+                    },
+                },
+            },
+        )
     }
 }
 
@@ -198,7 +222,8 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
     // The paper's form of path: the router's leg to the first, then the centroids in order.
     let first = *order.first()?;
     let reach = reachability(cs, &[]);
-    let (leg, clearance) = routed(cs, &[], &reach, scene.home(), first, opts.clearance)?;
+    let (leg, clearance) =
+        route_with_clearance(cs, &[], &reach, scene.home(), first, opts.clearance)?;
     let mut path = leg.points;
     path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));
     Some(Plan::new(PlannerKind::MinRearrange, order, path, clearance))

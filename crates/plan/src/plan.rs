@@ -1,11 +1,9 @@
 //! The planners' common output.
 
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
+use crate::replay::{Replay, Until};
 use crate::{Motion, PlannerKind};
-use declutter_geom::{
-    clearance_ladder, reachability, reachable_by_crops, route_to_disc_in, CSpace, Disc, DiscIndex,
-    ObjIdx, Reachability, Route, Scene,
-};
+use declutter_geom::{reachability, reachable_by_crops, CSpace, Disc, DiscIndex, ObjIdx, Scene};
 use nalgebra::Point2;
 
 /// The default clearance margin (m) a planner's router keeps from kept objects, and the
@@ -80,6 +78,37 @@ pub struct Plan {
     /// object to grasp: the largest of the clearance ladder (up to
     /// [`PlanOptions::clearance`]) that admitted it.
     pub clearance: f64,
+    /// Whether the planner's first answer was repaired to make it executable (only
+    /// min-rearrange's chains ever are).
+    pub repair: Repair,
+}
+
+/// Whether and how a planner made its first answer executable: min-rearrange's repair of a
+/// chain that does not free the target (see `repair.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Repair {
+    /// The planner's answer as it is.
+    #[default]
+    None,
+    /// Each blocked step of the chain unblocked by relocating first the disc blocking it:
+    /// `added` relocations more than the chain.
+    Unblocked {
+        /// Relocations added to the chain.
+        added: usize,
+    },
+    /// No single disc unblocked a step: the chain's reachable prefix, then the exact
+    /// search's fewest more (greedy where the search is past its budget).
+    Searched,
+    /// No repair was found: the chain stands, infeasible.
+    Failed,
+}
+
+impl Repair {
+    /// Whether the plan was changed by a repair.
+    pub fn changed(self) -> bool {
+        matches!(self, Repair::Unblocked { .. } | Repair::Searched)
+    }
 }
 
 /// A [`Plan`] with ids instead of indices (see [`Plan::named`]).
@@ -97,6 +126,9 @@ pub struct NamedPlan<'s> {
     pub path_length: f64,
     /// [`Plan::clearance`].
     pub clearance: f64,
+    /// [`Plan::repair`], absent when none.
+    #[serde(skip_serializing_if = "is_none")]
+    pub repair: Repair,
     /// [`Plan::predict`]'s collisions for one motion, with ids (`{id, stage}`), when the
     /// plan was named with them ([`Plan::named_with`]); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -137,6 +169,7 @@ impl Plan {
             clearance,
             path,
             relocations,
+            repair: Repair::None,
         }
     }
 
@@ -151,26 +184,15 @@ impl Plan {
     }
 
     /// Replay the relocations with exact reachability: each must be touchable with the ones
-    /// before it removed, and the target at the end. Each step is decided on the smallest
-    /// crop of the table round the object that proves it ([`reachable_by_crops`]), so a
-    /// long plan on a huge scene costs about as much as making it.
+    /// before it removed, and the target at the end. Each step is decided on a crop: first
+    /// through the hole the step before left (a closed crop round the object and a point
+    /// known reachable, [`touch_from`]; for the first step, where the path first touches
+    /// it), then on the smallest crop that proves it ([`reachable_by_crops`]). A chain costs
+    /// about one small reachability per step, whatever the scene's size.
     pub fn check(&self, scene: &Scene) -> Check {
         let cs = CSpace::new(scene);
-        let index = cs.index();
-        let mut removed = vec![false; cs.len()];
-        let reachable = |o: ObjIdx, removed: &[bool]| reachable_now(&cs, &index, removed, o);
-        let mut unreachable_steps = Vec::new();
-        for (k, &o) in self.relocations.iter().enumerate() {
-            if !reachable(o, &removed) {
-                unreachable_steps.push(k);
-            }
-            removed[o.index()] = true;
-        }
-        let target_reachable = reachable(scene.target(), &removed);
-        Check {
-            unreachable_steps,
-            target_reachable,
-        }
+        Replay::new(&cs, &self.path, self.relocations.first().copied())
+            .check(&self.relocations, Until::End)
     }
 
     /// The plan with object ids resolved in `scene` and `predicted` (from
@@ -197,6 +219,7 @@ impl Plan {
             hops: self.hops,
             path_length: self.path_length,
             clearance: self.clearance,
+            repair: self.repair,
             predicted_collisions: None,
         }
     }
@@ -205,6 +228,10 @@ impl Plan {
     pub fn relocation_ids<'s>(&self, scene: &'s Scene) -> Vec<&'s str> {
         self.relocations.iter().map(|&i| scene.id(i)).collect()
     }
+}
+
+fn is_none(r: &Repair) -> bool {
+    *r == Repair::None
 }
 
 /// Length of a polyline.
@@ -239,35 +266,6 @@ pub(crate) fn path_hits_at(
         }
     }
     out
-}
-
-/// The router's shortest path from `home` to contact with `goal` keeping the largest
-/// clearance of the ladder up to `max` (the kept discs grown by it) that admits one, and
-/// that clearance, the `removed` discs gone. Without clearance `reach` (the reachability of
-/// `cs` under `removed`) serves; with it the grown C-space has its own. Shared by the
-/// planners that route (min-rearrange to its first relocation, exact to the target).
-pub(crate) fn routed(
-    cs: &CSpace,
-    removed: &[bool],
-    reach: &Reachability,
-    home: Point2<f64>,
-    goal: ObjIdx,
-    max: f64,
-) -> Option<(Route, f64)> {
-    clearance_ladder(max).into_iter().find_map(|c| {
-        let route = if c > 0.0 {
-            // An unreachable goal has no route: skip the search that would prove it.
-            let grown = cs.dilated(c, Some(goal));
-            let reach = reachability(&grown, removed);
-            reach
-                .is_reachable(goal)
-                .then(|| route_to_disc_in(&grown, removed, &reach, home, goal))
-                .flatten()
-        } else {
-            route_to_disc_in(cs, removed, reach, home, goal)
-        };
-        route.map(|r| (r, c))
-    })
 }
 
 #[cfg(test)]

@@ -155,7 +155,7 @@ impl FreeBoundary {
     }
 
     /// The x of the nearest crossing of piece `k` with the ray going left from `p`, if any.
-    fn ray_hit(&self, k: usize, p: &Point2<f64>) -> Option<f64> {
+    pub(super) fn ray_hit(&self, k: usize, p: &Point2<f64>) -> Option<f64> {
         match self.pieces[k].geom {
             PieceGeom::Arc { disc, a0, a1 } => {
                 let d = self.discs[disc as usize];

@@ -32,6 +32,9 @@ mod loops;
 pub use bound::{CrossingGraph, Expansion};
 pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
 mod pieces;
+mod seeded;
+
+pub use seeded::touch_from;
 
 use pieces::Cutter;
 

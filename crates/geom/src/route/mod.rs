@@ -96,6 +96,53 @@ pub fn route_to_disc_in(
     route_among(cs, removed, start, goal, relevant)
 }
 
+/// The shortest path from `start` to contact with `goal` keeping the largest clearance of
+/// [`clearance_ladder`]`(max)` (the kept discs other than `goal` grown by it) that admits
+/// one, and that clearance; the `removed` discs gone. `reach` is the reachability of `cs`
+/// under `removed`.
+///
+/// Each rung decides on the discs that matter only: growing discs only shrinks the free
+/// space, and a point of it on a grown circle is within the growth of the smaller circle
+/// with nothing else nearer, so a disc the gripper cannot touch in `cs` cannot be touched
+/// grown either, and the first grown disc a path from outside meets is a touchable one.
+/// Leaving the hidden discs out (those `reach` cannot touch that do not poke past a side)
+/// therefore changes neither the grown reachability of the rest nor any route; a rung
+/// costs a reachability of the exposed discs (the frontier: about √N of N in clutter), and
+/// a rung whose goal is not reachable costs no search.
+pub fn route_with_clearance(
+    cs: &CSpace,
+    removed: &[bool],
+    reach: &Reachability,
+    start: Point2<f64>,
+    goal: ObjIdx,
+    max: f64,
+) -> Option<(Route, f64)> {
+    if !reach.is_reachable(goal) {
+        return None;
+    }
+    let b = cs.bounds();
+    clearance_ladder(max).into_iter().find_map(|c| {
+        if c <= 0.0 {
+            return route_to_disc_in(cs, removed, reach, start, goal).map(|r| (r, c));
+        }
+        let grown = cs.dilated(c, Some(goal));
+        let out_of_play: Vec<bool> = (0..cs.len())
+            .map(|i| {
+                let d = grown.disc(ObjIdx(i as u32));
+                removed.get(i).copied().unwrap_or(false)
+                    || !(reach.is_reachable(ObjIdx(i as u32))
+                        || Side::ALL.iter().any(|&s| b.inside_distance(s, &d.c) < d.r))
+            })
+            .collect();
+        let grown_reach = reachability(&grown, &out_of_play);
+        grown_reach
+            .is_reachable(goal)
+            .then(|| route_to_disc_in(&grown, &out_of_play, &grown_reach, start, goal))
+            .flatten()
+            .map(|r| (r, c))
+    })
+}
+
 /// [`route_to_disc`] from any point of free space: every kept disc is an obstacle (no
 /// reachability filter), so `start` may lie on the table, in a pocket cut off from the open
 /// sides, or anywhere outside the kept discs, and the goal may be any disc (on the table or

@@ -1,0 +1,138 @@
+//! Reachability from a point known to be reachable, decided on a small crop: the cheap step
+//! of replaying a chain of relocations, where each object is usually exposed through the
+//! hole the one before it left.
+//!
+//! A crop with all its sides closed has less free space than the table (the same discs meet
+//! it, and its sides are walls), so a disc that shares a free component of the crop with a
+//! point reachable on the table is reachable on the table: a *proof*, never a guess. The
+//! crop cannot prove the opposite (its closed sides may cut the way round), so a disc it
+//! does not reach is left to [`super::reachable_by_crops`].
+
+use super::{FreeBoundary, PieceGeom};
+use crate::cspace::{CSpace, DiscIndex};
+use crate::ObjIdx;
+use nalgebra::{Point2, Vector2};
+
+/// The crop's margin round the disc and the seed, in the disc's C-space radii: enough for
+/// the arcs of the neighbours that bound the hole between them.
+const SEED_MARGIN: f64 = 0.5;
+
+/// How far (relative to the radius) the point returned lies inside the circle.
+const ARC_NUDGE: f64 = 1e-9;
+
+/// A point just inside kept disc `i`'s circle, reachable on the table with the `removed`
+/// discs gone, found on a closed crop round the disc and `seed`, a free point reachable
+/// with `removed` gone (or with fewer gone); `None` when the crop does not prove `i`
+/// reachable (it may still be: ask [`super::reachable_by_crops`]). The point returned seeds
+/// the next step of a chain. `index` is `cs`'s.
+pub fn touch_from(
+    cs: &CSpace,
+    index: &DiscIndex,
+    removed: &[bool],
+    i: ObjIdx,
+    seed: Point2<f64>,
+) -> Option<Point2<f64>> {
+    let d = cs.disc(i);
+    let m = d.r * (1.0 + SEED_MARGIN);
+    let b = cs.bounds();
+    // Beyond an open side the box may pass the table; a closed side bounds it.
+    let clamp = |v: f64, lo: f64, hi: f64, open_lo: bool, open_hi: bool| {
+        let v = if open_lo { v } else { v.max(lo) };
+        if open_hi {
+            v
+        } else {
+            v.min(hi)
+        }
+    };
+    let open = cs.open_flags();
+    let (bottom, right, top, left) = (open[0], open[1], open[2], open[3]);
+    let lo = Point2::new(
+        clamp(
+            (d.c.x - m).min(seed.x - d.r * SEED_MARGIN),
+            b.lo.x,
+            b.hi.x,
+            left,
+            false,
+        ),
+        clamp(
+            (d.c.y - m).min(seed.y - d.r * SEED_MARGIN),
+            b.lo.y,
+            b.hi.y,
+            bottom,
+            false,
+        ),
+    );
+    let hi = Point2::new(
+        clamp(
+            (d.c.x + m).max(seed.x + d.r * SEED_MARGIN),
+            b.lo.x,
+            b.hi.x,
+            false,
+            right,
+        ),
+        clamp(
+            (d.c.y + m).max(seed.y + d.r * SEED_MARGIN),
+            b.lo.y,
+            b.hi.y,
+            false,
+            top,
+        ),
+    );
+    let inside = |p: Point2<f64>| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y;
+    if !inside(seed) {
+        return None;
+    }
+    let (crop, at) = index.crop_of(cs, removed, lo, hi, [false; 4], i);
+    let shift = lo - Point2::origin();
+    if crop
+        .discs()
+        .iter()
+        .any(|d| (seed - shift - d.c).norm() <= d.r)
+    {
+        return None;
+    }
+    let fb = FreeBoundary::new(&crop, &[]);
+    if !fb.has_one_outer_loop_per_component() {
+        return None;
+    }
+    let component = fb.component_at(seed - shift)?;
+    fb.arc_point_in(component, at.0).map(|p| p + shift)
+}
+
+impl FreeBoundary {
+    /// The component of free point `p`: that of the first boundary piece the ray going left
+    /// from it crosses (leaving the free space, it crosses the boundary of `p`'s
+    /// component). `None` if the ray crosses nothing (`p` not in the table's free space).
+    pub(super) fn component_at(&self, p: Point2<f64>) -> Option<u32> {
+        let mut best: Option<(f64, usize)> = None;
+        for k in 0..self.pieces.len() {
+            if let Some(x) = self.ray_hit(k, &p) {
+                if best.is_none_or(|(bx, _)| x > bx) {
+                    best = Some((x, k));
+                }
+            }
+        }
+        let (_, k) = best?;
+        let l = self.loops.iter().position(|lp| lp.contains(&(k as u32)))?;
+        Some(self.component[l])
+    }
+
+    /// The middle of an arc of `disc`'s circle on a loop of `component`, if it has one.
+    pub(super) fn arc_point_in(&self, component: u32, disc: u32) -> Option<Point2<f64>> {
+        let d = self.discs[disc as usize];
+        self.loops
+            .iter()
+            .zip(&self.component)
+            .filter(|&(_, &c)| c == component)
+            .flat_map(|(lp, _)| lp.iter())
+            .find_map(|&k| match self.pieces[k as usize].geom {
+                PieceGeom::Arc { disc: a, a0, a1 } if a == disc => {
+                    // Just inside the circle: free once the disc is removed, as the next
+                    // step of a chain has it.
+                    let m = 0.5 * (a0 + a1);
+                    Some(d.c + Vector2::new(m.cos(), m.sin()) * d.r * (1.0 - ARC_NUDGE))
+                }
+                _ => None,
+            })
+    }
+}

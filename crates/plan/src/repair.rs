@@ -1,0 +1,169 @@
+//! Repair of a MINREARRANGE chain that does not free the target (beyond the paper).
+//!
+//! Delaunay adjacency does not promise that removing one obstacle exposes the next: on
+//! 7 % of the paper-preset scenes at N = 9 (46 % at N = 30) removing the whole chain does
+//! not free the target. The chain is replayed a step at a time ([`Replay`]); where a step
+//! is blocked — its object not reachable with the ones before it gone — the disc that
+//! blocks it is relocated first: of the kept discs overlapping it, nearest the hole first,
+//! the first that is reachable now and whose removal exposes the blocked object through the
+//! hole (each a proof on a small crop). So a repair costs a few small reachabilities per
+//! blocked step, whatever the scene's size, and every relocation it adds is reachable at its
+//! turn. It is not minimum (one disc per blocked step, the first that works); where no
+//! single overlapping disc unblocks a step, [`ChainRepair::run`] says so and the planner
+//! falls back to the exact search from the chain's reachable prefix (`min_rearrange.rs`).
+
+use crate::replay::Replay;
+use declutter_geom::{CSpace, ObjIdx};
+use nalgebra::Point2;
+
+/// The most overlapping discs tried to unblock one step.
+const MAX_BLOCKERS: usize = 8;
+
+/// What the replay of a chain found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum Walked {
+    /// Every step and then the target were reachable: the chain frees the target as it is.
+    Frees,
+    /// Blocked steps were unblocked: the relocations in order, the chain's and the added.
+    Unblocked(Vec<ObjIdx>),
+    /// A step no single overlapping disc unblocks.
+    Stuck,
+}
+
+/// The replay of one chain with the blockers it adds.
+pub(crate) struct ChainRepair<'a> {
+    replay: Replay<'a>,
+    target: ObjIdx,
+    order: Vec<ObjIdx>,
+    added: usize,
+}
+
+impl<'a> ChainRepair<'a> {
+    /// A repair of the chain that `path` (from `home`) starts on, in `cs`.
+    pub(crate) fn new(cs: &'a CSpace, path: &[Point2<f64>], first: ObjIdx) -> Self {
+        ChainRepair {
+            replay: Replay::new(cs, path, Some(first)),
+            target: cs.target(),
+            order: Vec::new(),
+            added: 0,
+        }
+    }
+
+    /// Replay `chain` (outermost first), then the target, unblocking each blocked step.
+    pub(crate) fn run(mut self, chain: &[ObjIdx]) -> Walked {
+        let target = self.target;
+        for &d in chain.iter().chain([&target]) {
+            if self.replay.is_removed(d) {
+                continue; // removed earlier to unblock a step
+            }
+            if !self.replay.reachable(d) && !self.unblock(d) {
+                return Walked::Stuck;
+            }
+            if d != target {
+                self.replay.remove(d);
+                self.order.push(d);
+            }
+        }
+        if self.added == 0 {
+            Walked::Frees
+        } else {
+            Walked::Unblocked(self.order)
+        }
+    }
+
+    /// Relocate the first disc (kept, not the target) overlapping `d` that is reachable
+    /// now and whose removal exposes `d` through its hole; the seed moves to `d`. Whether
+    /// one did.
+    fn unblock(&mut self, d: ObjIdx) -> bool {
+        let Some(seed) = self.replay.seed() else {
+            return false;
+        };
+        let cs = self.replay.cspace();
+        let index = self.replay.index();
+        let gone = |e: ObjIdx| e == self.target || e == d || self.replay.is_removed(e);
+        // The discs crossed on the straight way from the hole to `d`, in order, then those
+        // overlapping `d`, nearest the hole first.
+        let mut blockers: Vec<ObjIdx> = index
+            .segment_hits(&seed, &cs.disc(d).c, &[])
+            .into_iter()
+            .map(|(_, e)| e)
+            .filter(|&e| !gone(e))
+            .collect();
+        let mut around: Vec<ObjIdx> = index.overlapping(d);
+        around.retain(|&e| !gone(e) && !blockers.contains(&e));
+        around.sort_by(|&a, &b| {
+            let da = (cs.disc(a).c - seed).norm();
+            let db = (cs.disc(b).c - seed).norm();
+            da.total_cmp(&db).then(a.cmp(&b))
+        });
+        blockers.extend(around);
+        for e in blockers.into_iter().take(MAX_BLOCKERS) {
+            let Some(at_e) = self.replay.touch(e) else {
+                continue;
+            };
+            self.replay.remove(e);
+            self.replay.reseed(at_e);
+            if let Some(at_d) = self.replay.touch(d) {
+                self.replay.reseed(at_d);
+                self.order.push(e);
+                self.added += 1;
+                return true;
+            }
+            self.replay.restore(e);
+            self.replay.reseed(seed);
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{MinRearrange, Planner, Repair};
+    use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Scene};
+
+    /// Every relocation of a repaired plan is reachable at its turn and the target at the
+    /// end, by whole-table reachability (the slow, obviously right replay).
+    #[test]
+    fn repaired_chains_are_executable_by_a_whole_table_replay() {
+        let mut repaired = [0usize; 2];
+        for seed in 0..60u64 {
+            let (preset, n) =
+                [(Preset::Paper, 9), (Preset::Paper, 30), (Preset::Ring, 200)][seed as usize % 3];
+            let p = match preset {
+                Preset::Ring => GenParams::ring_scaled(seed, n),
+                _ => GenParams::new(preset, seed, n),
+            };
+            let scene = Scene::new(generate(&p).unwrap()).unwrap();
+            let plan = MinRearrange::default().plan(&scene).unwrap();
+            let cs = CSpace::new(&scene);
+            let mut removed = vec![false; cs.len()];
+            for &o in &plan.relocations {
+                assert!(
+                    reachability(&cs, &removed).is_reachable(o),
+                    "{preset} N = {n} seed {seed}: {} not reachable at its turn ({:?})",
+                    scene.id(o),
+                    plan.repair
+                );
+                removed[o.index()] = true;
+            }
+            assert!(
+                reachability(&cs, &removed).is_reachable(scene.target()),
+                "{preset} N = {n} seed {seed}: target not freed ({:?})",
+                plan.repair
+            );
+            match plan.repair {
+                Repair::Unblocked { added } => {
+                    assert!(added > 0);
+                    repaired[0] += 1;
+                }
+                Repair::Searched => repaired[1] += 1,
+                Repair::None => {}
+                Repair::Failed => panic!("seed {seed}: no repair"),
+            }
+        }
+        assert!(
+            repaired[0] >= 10,
+            "only {repaired:?} repairs: the test checks little"
+        );
+    }
+}

@@ -1,0 +1,172 @@
+//! Replaying relocations in order with exact reachability, a step at a time on small
+//! crops: [`Plan::check`](crate::Plan::check)'s analysis, min-rearrange's decision whether a
+//! chain frees the target, and the ground its repair works on.
+//!
+//! Each step is first decided through the hole the step before left: a closed crop round
+//! the object and a free point known reachable (the *seed*: where the path first touches
+//! the first object, then where each step was touched) proves it reachable
+//! ([`touch_from`]). Where that crop proves nothing the step is decided on the smallest
+//! crop of the table that does ([`reachable_by_crops`]), exact either way.
+
+use crate::plan::{reachable_now, Check};
+use declutter_geom::{touch_from, CSpace, DiscIndex, ObjIdx};
+use nalgebra::Point2;
+
+/// How far [`Replay::check`] goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Until {
+    /// Every step, for the whole [`Check`].
+    End,
+    /// The first step that fails, for a yes or no.
+    FirstFailure,
+}
+
+/// A replay of relocations on one C-space, removing each in turn: see [`Plan::check`].
+pub(crate) struct Replay<'a> {
+    cs: &'a CSpace,
+    index: DiscIndex<'a>,
+    removed: Vec<bool>,
+    /// A free point known reachable with `removed` gone: where the last step was touched.
+    seed: Option<Point2<f64>>,
+}
+
+impl<'a> Replay<'a> {
+    /// A replay of `cs` with nothing removed, seeded where `path` first touches `first`
+    /// (the first relocation, or the target): if the path reaches it without entering any
+    /// other disc or a wall, that point is reachable.
+    pub(crate) fn new(cs: &'a CSpace, path: &[Point2<f64>], first: Option<ObjIdx>) -> Self {
+        let index = cs.index();
+        let first = first.unwrap_or(cs.target());
+        let seed = first_touch(cs, &index, path, first);
+        Replay {
+            cs,
+            index,
+            removed: vec![false; cs.len()],
+            seed,
+        }
+    }
+
+    /// A reachable point beside disc `d` now, found through the hole the last step left
+    /// when the crop round `d` and the seed proves it ([`touch_from`]); `None` when that
+    /// crop does not (`d` may still be reachable another way).
+    pub(crate) fn touch(&self, d: ObjIdx) -> Option<Point2<f64>> {
+        let disc = self.cs.disc(d);
+        let seed = self
+            .seed
+            .filter(|s| (s - disc.c).norm() <= SEED_REACH * disc.r)?;
+        touch_from(self.cs, &self.index, &self.removed, d, seed)
+    }
+
+    /// Whether disc `d` can be touched now: through the hole the last step left when the
+    /// crop round it proves so (the seed moves to `d`), else on crops
+    /// ([`reachable_by_crops`](declutter_geom::reachable_by_crops)).
+    pub(crate) fn reachable(&mut self, d: ObjIdx) -> bool {
+        if let Some(touch) = self.touch(d) {
+            self.seed = Some(touch);
+            return true;
+        }
+        reachable_now(self.cs, &self.index, &self.removed, d)
+    }
+
+    /// Take disc `d` away.
+    pub(crate) fn remove(&mut self, d: ObjIdx) {
+        self.removed[d.index()] = true;
+    }
+
+    /// Put disc `d` back (undo [`Replay::remove`] of a disc that did not help).
+    pub(crate) fn restore(&mut self, d: ObjIdx) {
+        self.removed[d.index()] = false;
+    }
+
+    /// Move the seed to `p`, a reachable free point with the current removals.
+    pub(crate) fn reseed(&mut self, p: Point2<f64>) {
+        self.seed = Some(p);
+    }
+
+    /// The seed: a free point known reachable with the current removals, if any.
+    pub(crate) fn seed(&self) -> Option<Point2<f64>> {
+        self.seed
+    }
+
+    /// Whether disc `d` is removed.
+    pub(crate) fn is_removed(&self, d: ObjIdx) -> bool {
+        self.removed[d.index()]
+    }
+
+    /// The C-space replayed.
+    pub(crate) fn cspace(&self) -> &'a CSpace {
+        self.cs
+    }
+
+    /// The C-space's index.
+    pub(crate) fn index(&self) -> &DiscIndex<'a> {
+        &self.index
+    }
+
+    /// Replay `relocations` in order, then the target, stopping as `until` says.
+    pub(crate) fn check(mut self, relocations: &[ObjIdx], until: Until) -> Check {
+        let mut unreachable_steps = Vec::new();
+        for (k, &o) in relocations.iter().enumerate() {
+            if !self.reachable(o) {
+                unreachable_steps.push(k);
+                if until == Until::FirstFailure {
+                    return Check {
+                        unreachable_steps,
+                        target_reachable: false,
+                    };
+                }
+            }
+            self.remove(o);
+        }
+        let target_reachable = self.reachable(self.cs.target());
+        Check {
+            unreachable_steps,
+            target_reachable,
+        }
+    }
+}
+
+/// How far (in the object's C-space radii) a seed may lie from the next object for the
+/// replay to try the hole between them: a neighbour's touch point is within about three.
+const SEED_REACH: f64 = 4.0;
+
+/// How far back along the path from where it first touches the disc (relative to the
+/// disc's radius) [`first_touch`] takes its point: strictly inside the free space, even
+/// where the touch is a corner between two circles.
+const SEED_BACKOFF: f64 = 0.05;
+
+/// A point of `path` just before it first touches disc `d`, if it gets there without
+/// entering any other kept disc or crossing a wall: a reachable free point beside `d`.
+fn first_touch(
+    cs: &CSpace,
+    index: &DiscIndex,
+    path: &[Point2<f64>],
+    d: ObjIdx,
+) -> Option<Point2<f64>> {
+    let mut walked = 0.0;
+    for (k, w) in path.windows(2).enumerate() {
+        if cs.crosses_wall(&w[0], &w[1]).is_some() {
+            return None;
+        }
+        let length = (w[1] - w[0]).norm();
+        if let Some(&(t, hit)) = index.segment_hits(&w[0], &w[1], &[]).first() {
+            let at = walked + t * length;
+            let back = (SEED_BACKOFF * cs.disc(d).r).min(0.5 * at);
+            return (hit == d && back > 0.0).then(|| point_at(&path[..=k + 1], at - back));
+        }
+        walked += length;
+    }
+    None
+}
+
+/// The point `s` along polyline `path` (its end if `s` is beyond).
+fn point_at(path: &[Point2<f64>], mut s: f64) -> Point2<f64> {
+    for w in path.windows(2) {
+        let length = (w[1] - w[0]).norm();
+        if s <= length && length > 0.0 {
+            return w[0] + (w[1] - w[0]) * (s / length);
+        }
+        s -= length;
+    }
+    *path.last().expect("a path has points")
+}
