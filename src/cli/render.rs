@@ -5,7 +5,7 @@ use super::output::write_atomic;
 use super::plan::Target;
 use super::InputError;
 use anyhow::{Context, Result};
-use declutter_lab::timing::{time_planners, timings_csv, DEFAULT_SIZES};
+use declutter_lab::timing::{median_min_max, time_planners, timings_csv, Series, DEFAULT_SIZES};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_viz::{planner_time_plot, scene_figure, to_text, Panel};
 use std::io::IsTerminal;
@@ -56,6 +56,10 @@ pub struct SweepArgs {
     /// Output directory for `planner-times.csv` and `planner-times.svg`.
     #[arg(long, default_value = "sweep-planner")]
     out: PathBuf,
+    /// Also time each plan with its analyses (routed prediction, feasibility replay), as
+    /// `declutter plan` prints them: a second series (`with_analyses_seconds`).
+    #[arg(long)]
+    with_analyses: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -89,21 +93,33 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
             eprintln!("timed N = {n}");
         }
     };
-    let timings = time_planners(&a.sizes.0, a.reps, &PlannerKind::ALL, &progress)?;
+    let series = if a.with_analyses {
+        Series::WithAnalyses
+    } else {
+        Series::Plan
+    };
+    let timings = time_planners(&a.sizes.0, a.reps, &PlannerKind::ALL, series, &progress)?;
     let csv = a.out.join("planner-times.csv");
     let svg = a.out.join("planner-times.svg");
     write_atomic(&csv, timings_csv(&timings).as_bytes())?;
     write_atomic(&svg, to_text(&planner_time_plot(&timings)).as_bytes())?;
-    println!("planner          N   median        min        max");
+    println!("planner          N      median         min         max  repaired  with analyses");
     for t in &timings {
         let (med, lo, hi) = t.median_min_max();
+        let with = if t.with_analyses.is_empty() {
+            "-".to_string()
+        } else {
+            format!("{:.1} us", median_min_max(&t.with_analyses).0 * 1e6)
+        };
         println!(
-            "{:<14} {:>6} {:>8.1} us {:>8.1} us {:>8.1} us",
+            "{:<14} {:>6} {:>9.1} us {:>9.1} us {:>9.1} us  {:>3} of {:<3} {with}",
             t.planner.name(),
             t.n,
             med * 1e6,
             lo * 1e6,
-            hi * 1e6
+            hi * 1e6,
+            t.repairs(),
+            t.seconds.len()
         );
     }
     println!("-> {}, {}", csv.display(), svg.display());

@@ -161,14 +161,30 @@ impl SpatialGrid {
         centres: &[Point2<f64>],
         radii: &[f64],
         grow: f64,
+        f: impl FnMut(usize, usize),
+    ) {
+        self.for_each_overlapping_pair_among(centres, radii, grow, |_| true, f);
+    }
+
+    /// [`SpatialGrid::for_each_overlapping_pair`] of the discs for which `among` holds: the
+    /// others cost one test each, so a query among few of many discs stays cheap.
+    pub(crate) fn for_each_overlapping_pair_among(
+        &self,
+        centres: &[Point2<f64>],
+        radii: &[f64],
+        grow: f64,
+        among: impl Fn(usize) -> bool,
         mut f: impl FnMut(usize, usize),
     ) {
         for (i, c) in centres.iter().enumerate() {
+            if !among(i) {
+                continue;
+            }
             let r = radii[i] + 2.0 * grow;
             let lo = Point2::new(c.x - r, c.y - r);
             let hi = Point2::new(c.x + r, c.y + r);
             self.for_each_in_box(lo, hi, |j| {
-                if j > i {
+                if j > i && among(j) {
                     let d2 = (centres[j] - c).norm_squared();
                     let s = radii[i] + radii[j] + 2.0 * grow;
                     if d2 < s * s {

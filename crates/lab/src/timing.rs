@@ -7,7 +7,7 @@
 
 use crate::error::{Error, Result};
 use declutter_geom::{generate, GenParams, Scene};
-use declutter_plan::{Planner, PlannerKind};
+use declutter_plan::{Motion, Planner, PlannerKind};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -49,23 +49,48 @@ pub struct Timing {
     pub planner: PlannerKind,
     /// Obstacles.
     pub n: usize,
-    /// One time per repetition (scene seed 0, 1, …).
+    /// One planning time per repetition (scene seed 0, 1, …): the plan alone.
     pub seconds: Vec<f64>,
+    /// Per repetition, whether the plan was repaired ([`declutter_plan::Repair::changed`]).
+    pub repaired: Vec<bool>,
+    /// Per repetition, the time of the plan with its analyses (the routed prediction and
+    /// the feasibility replay, as `declutter plan` prints them), when [`Series::WithAnalyses`]
+    /// asked for it; empty otherwise.
+    pub with_analyses: Vec<f64>,
+}
+
+/// What [`time_planners`] times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Series {
+    /// Planning alone.
+    Plan,
+    /// Planning alone, and as a second series the plan with its analyses.
+    WithAnalyses,
 }
 
 impl Timing {
-    /// The median, smallest and largest time.
+    /// The median, smallest and largest planning time.
     pub fn median_min_max(&self) -> (f64, f64, f64) {
-        let mut s = self.seconds.clone();
-        s.sort_by(f64::total_cmp);
-        let k = s.len();
-        let median = if k % 2 == 1 {
-            s[k / 2]
-        } else {
-            (s[k / 2 - 1] + s[k / 2]) / 2.0
-        };
-        (median, s[0], s[k - 1])
+        median_min_max(&self.seconds)
     }
+
+    /// How many repetitions needed a repair.
+    pub fn repairs(&self) -> usize {
+        self.repaired.iter().filter(|&&r| r).count()
+    }
+}
+
+/// The median, smallest and largest of `seconds` (not empty).
+pub fn median_min_max(seconds: &[f64]) -> (f64, f64, f64) {
+    let mut s = seconds.to_vec();
+    s.sort_by(f64::total_cmp);
+    let k = s.len();
+    let median = if k % 2 == 1 {
+        s[k / 2]
+    } else {
+        (s[k / 2 - 1] + s[k / 2]) / 2.0
+    };
+    (median, s[0], s[k - 1])
 }
 
 /// Time every planner of `planners` on `reps` scenes ([`GenParams::ring_scaled`], seeds
@@ -80,6 +105,7 @@ pub fn time_planners(
     sizes: &[usize],
     reps: usize,
     planners: &[PlannerKind],
+    series: Series,
     progress: &dyn Fn(usize),
 ) -> Result<Vec<Timing>> {
     if sizes.is_empty() || sizes.contains(&0) {
@@ -99,12 +125,20 @@ pub fn time_planners(
                 planner,
                 n,
                 seconds: Vec::with_capacity(reps),
+                repaired: Vec::with_capacity(reps),
+                with_analyses: Vec::new(),
             })
             .collect();
         for seed in 0..reps as u64 {
             let scene = scene(seed, n)?;
             for row in &mut rows {
-                row.seconds.push(time_one(row.planner, &scene, seed)?);
+                let (secs, repaired) = time_one(row.planner, &scene, seed)?;
+                row.seconds.push(secs);
+                row.repaired.push(repaired);
+                if series == Series::WithAnalyses {
+                    row.with_analyses
+                        .push(time_with_analyses(row.planner, &scene, seed)?);
+                }
             }
         }
         out.extend(rows);
@@ -121,24 +155,47 @@ fn scene(seed: u64, n: usize) -> Result<Scene> {
     Scene::new(generate(&GenParams::ring_scaled(seed, n)).map_err(why)?).map_err(why)
 }
 
-/// One untimed plan, then one timed.
-fn time_one(k: PlannerKind, scene: &Scene, seed: u64) -> Result<f64> {
-    let fail = |e: declutter_plan::Error| Error::Episode {
-        seed,
-        why: format!("{}: {e}", k.name()),
-    };
-    std::hint::black_box(k.plan(scene).map_err(fail)?);
+/// One untimed plan, then one timed: its time and whether it was repaired.
+fn time_one(k: PlannerKind, scene: &Scene, seed: u64) -> Result<(f64, bool)> {
+    std::hint::black_box(k.plan(scene).map_err(|e| plan_failed(k, seed, e))?);
     let t = Instant::now();
-    std::hint::black_box(k.plan(scene).map_err(fail)?);
+    let plan = std::hint::black_box(k.plan(scene).map_err(|e| plan_failed(k, seed, e))?);
+    Ok((t.elapsed().as_secs_f64(), plan.repair.changed()))
+}
+
+/// The time of one plan with the analyses `declutter plan` prints (routed prediction,
+/// feasibility replay).
+fn time_with_analyses(k: PlannerKind, scene: &Scene, seed: u64) -> Result<f64> {
+    let t = Instant::now();
+    let plan = k.plan(scene).map_err(|e| plan_failed(k, seed, e))?;
+    std::hint::black_box(plan.predict(scene, Motion::Routed));
+    std::hint::black_box(plan.check(scene));
     Ok(t.elapsed().as_secs_f64())
 }
 
-/// The timings as CSV: `planner,n,rep,seconds`, one line per plan.
+fn plan_failed(k: PlannerKind, seed: u64, e: declutter_plan::Error) -> Error {
+    Error::Episode {
+        seed,
+        why: format!("{}: {e}", k.name()),
+    }
+}
+
+/// The timings as CSV: `planner,n,rep,seconds,repaired,with_analyses_seconds` (the last
+/// empty unless timed), one line per plan.
 pub fn timings_csv(t: &[Timing]) -> String {
-    let mut s = String::from("planner,n,rep,seconds\n");
+    let mut s = String::from("planner,n,rep,seconds,repaired,with_analyses_seconds\n");
     for row in t {
         for (rep, secs) in row.seconds.iter().enumerate() {
-            s += &format!("{},{},{rep},{secs:e}\n", row.planner.name(), row.n);
+            let repaired = row.repaired.get(rep).copied().unwrap_or(false);
+            let with = row
+                .with_analyses
+                .get(rep)
+                .map_or(String::new(), |w| format!("{w:e}"));
+            s += &format!(
+                "{},{},{rep},{secs:e},{repaired},{with}\n",
+                row.planner.name(),
+                row.n
+            );
         }
     }
     s
@@ -154,29 +211,41 @@ mod tests {
             planner: PlannerKind::Baseline,
             n: 10,
             seconds: vec![3.0, 1.0, 2.0, 10.0],
+            repaired: vec![false, true, false, false],
+            with_analyses: Vec::new(),
         };
+        assert_eq!(t.repairs(), 1);
         assert_eq!(t.median_min_max(), (2.5, 1.0, 10.0));
         let csv = timings_csv(&[t]);
         assert_eq!(csv.lines().count(), 5);
-        assert!(csv.contains("baseline,10,3,1e1\n"), "{csv}");
+        assert!(csv.contains("baseline,10,3,1e1,false,\n"), "{csv}");
+        assert!(csv.contains("baseline,10,1,1e0,true,\n"), "{csv}");
     }
 
     #[test]
     fn every_planner_is_timed_on_every_size_and_bad_sizes_are_refused() {
-        let t = time_planners(&[10, 30], 3, &PlannerKind::ALL, &|_| {}).unwrap();
+        let t = time_planners(
+            &[10, 30],
+            3,
+            &PlannerKind::ALL,
+            Series::WithAnalyses,
+            &|_| {},
+        )
+        .unwrap();
         assert_eq!(t.len(), 2 * PlannerKind::ALL.len());
-        let big = time_planners(&[200], 1, &PlannerKind::ALL, &|_| {}).unwrap();
+        let big = time_planners(&[200], 1, &PlannerKind::ALL, Series::Plan, &|_| {}).unwrap();
         assert!(big.iter().all(|t| t.planner != PlannerKind::Exact));
         assert_eq!(big.len(), PlannerKind::ALL.len() - 1);
-        assert!(t
-            .iter()
-            .all(|r| r.seconds.len() == 3 && r.seconds.iter().all(|s| *s > 0.0)));
+        assert!(t.iter().all(|r| r.seconds.len() == 3
+            && r.with_analyses.len() == 3
+            && r.seconds.iter().all(|s| *s > 0.0)));
+        assert!(big.iter().all(|r| r.with_analyses.is_empty()));
         for bad in [&[][..], &[0, 10]] {
             assert!(matches!(
-                time_planners(bad, 3, &PlannerKind::ALL, &|_| {}),
+                time_planners(bad, 3, &PlannerKind::ALL, Series::Plan, &|_| {}),
                 Err(Error::Spec(_))
             ));
         }
-        assert!(time_planners(&[10], 0, &PlannerKind::ALL, &|_| {}).is_err());
+        assert!(time_planners(&[10], 0, &PlannerKind::ALL, Series::Plan, &|_| {}).is_err());
     }
 }

@@ -6,18 +6,23 @@
 //! is blocked — its object not reachable with the ones before it gone — the disc that
 //! blocks it is relocated first: of the kept discs overlapping it, nearest the hole first,
 //! the first that is reachable now and whose removal exposes the blocked object through the
-//! hole (each a proof on a small crop). So a repair costs a few small reachabilities per
-//! blocked step, whatever the scene's size, and every relocation it adds is reachable at its
-//! turn. It is not minimum (one disc per blocked step, the first that works); where no
-//! single overlapping disc unblocks a step, [`ChainRepair::run`] says so and the planner
-//! falls back to the exact search from the chain's reachable prefix (`min_rearrange.rs`).
+//! hole (each a proof on a small crop), or failing any single one the first pair that
+//! does. So a repair costs a few small reachabilities per blocked step, whatever the
+//! scene's size, and every relocation it adds is reachable at its turn. It is not minimum
+//! (the first blocker that works, not the fewest overall); where no pair unblocks a step,
+//! [`ChainRepair::run`] says so and the planner falls back to the exact search from the
+//! chain's reachable prefix (`min_rearrange.rs`).
 
 use crate::replay::Replay;
 use declutter_geom::{CSpace, ObjIdx};
 use nalgebra::Point2;
 
-/// The most overlapping discs tried to unblock one step.
+/// The most blockers tried to unblock one step (each a small crop reachability or two).
 const MAX_BLOCKERS: usize = 8;
+
+/// The most discs relocated to unblock one step: a single, else a pair (at most
+/// `MAX_BLOCKERS²` tries).
+const UNBLOCK_DEPTH: usize = 2;
 
 /// What the replay of a chain found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -71,18 +76,56 @@ impl<'a> ChainRepair<'a> {
         }
     }
 
-    /// Relocate the first disc (kept, not the target) overlapping `d` that is reachable
-    /// now and whose removal exposes `d` through its hole; the seed moves to `d`. Whether
-    /// one did.
+    /// Relocate the first blocker of `d` (see [`ChainRepair::blockers`]) that is reachable
+    /// now and whose removal exposes `d` through its hole, or failing that the first pair
+    /// (one, then a blocker of `d` through the first's hole); the seed moves to `d`.
+    /// Whether one did.
     fn unblock(&mut self, d: ObjIdx) -> bool {
+        self.unblock_within(d, UNBLOCK_DEPTH)
+    }
+
+    /// [`ChainRepair::unblock`] with at most `depth` discs.
+    fn unblock_within(&mut self, d: ObjIdx, depth: usize) -> bool {
         let Some(seed) = self.replay.seed() else {
             return false;
         };
+        // Singles first, then (deeper) pairs.
+        for level in 1..=depth {
+            for e in self.blockers(d, seed) {
+                let Some(at_e) = self.replay.touch(e) else {
+                    continue;
+                };
+                self.replay.remove(e);
+                self.replay.reseed(at_e);
+                let exposed = if level == 1 {
+                    self.replay
+                        .touch(d)
+                        .map(|at_d| self.replay.reseed(at_d))
+                        .is_some()
+                } else {
+                    self.unblock_within(d, level - 1)
+                };
+                if exposed {
+                    // The one removed first goes first.
+                    let at = self.order.len() - (level - 1);
+                    self.order.insert(at, e);
+                    self.added += 1;
+                    return true;
+                }
+                self.replay.restore(e);
+                self.replay.reseed(seed);
+            }
+        }
+        false
+    }
+
+    /// The discs that may block `d` from the hole at `seed`: those the straight way from the
+    /// seed to `d`'s centre crosses, in order, then those overlapping `d`, nearest the seed
+    /// first; kept, not the target; at most [`MAX_BLOCKERS`].
+    fn blockers(&self, d: ObjIdx, seed: Point2<f64>) -> Vec<ObjIdx> {
         let cs = self.replay.cspace();
         let index = self.replay.index();
         let gone = |e: ObjIdx| e == self.target || e == d || self.replay.is_removed(e);
-        // The discs crossed on the straight way from the hole to `d`, in order, then those
-        // overlapping `d`, nearest the hole first.
         let mut blockers: Vec<ObjIdx> = index
             .segment_hits(&seed, &cs.disc(d).c, &[])
             .into_iter()
@@ -97,22 +140,8 @@ impl<'a> ChainRepair<'a> {
             da.total_cmp(&db).then(a.cmp(&b))
         });
         blockers.extend(around);
-        for e in blockers.into_iter().take(MAX_BLOCKERS) {
-            let Some(at_e) = self.replay.touch(e) else {
-                continue;
-            };
-            self.replay.remove(e);
-            self.replay.reseed(at_e);
-            if let Some(at_d) = self.replay.touch(d) {
-                self.replay.reseed(at_d);
-                self.order.push(e);
-                self.added += 1;
-                return true;
-            }
-            self.replay.restore(e);
-            self.replay.reseed(seed);
-        }
-        false
+        blockers.truncate(MAX_BLOCKERS);
+        blockers
     }
 }
 

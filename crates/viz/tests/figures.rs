@@ -110,6 +110,8 @@ fn the_planner_time_plot_has_a_series_per_planner_and_the_paper() {
                 planner: k,
                 n,
                 seconds: vec![1e-6 * n as f64, 2e-6 * n as f64, 3e-6 * n as f64],
+                repaired: vec![false; 3],
+                with_analyses: Vec::new(),
             })
         })
         .collect();

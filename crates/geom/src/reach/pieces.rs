@@ -66,11 +66,12 @@ impl<'a> Cutter<'a> {
         let (discs, kept) = (self.discs, self.kept);
         let mut covered = vec![false; discs.len()];
         let mut pairs: Vec<(u32, Blocked)> = Vec::new();
-        self.grid
-            .for_each_overlapping_pair(&self.centres, &self.radii, 0.0, |i, j| {
-                if !(kept[i] && kept[j]) {
-                    return;
-                }
+        self.grid.for_each_overlapping_pair_among(
+            &self.centres,
+            &self.radii,
+            0.0,
+            |i| kept[i],
+            |i, j| {
                 let (di, dj) = (discs[i], discs[j]);
                 let v = dj.c - di.c;
                 let d = v.norm();
@@ -110,7 +111,8 @@ impl<'a> Cutter<'a> {
                         hi_key: VKey::CircleCircle(a, b, false),
                     },
                 ));
-            });
+            },
+        );
         (Csr::new(discs.len(), &pairs), covered)
     }
 
