@@ -1,4 +1,4 @@
-//! Planner benchmarks: the paper's Table I sizes (N = 10..100) and large scenes (10³..10⁵).
+//! Planner benchmarks: the paper's Table I sizes (N = 10..100) and large scenes (10³..10⁶).
 //!
 //! Run with `cargo bench --bench planner`. Scenes come from the seeded generator (paper
 //! setting: diameters 3.5–5 cm, gripper radius 2 cm, open at the bottom), on a table scaled
@@ -27,6 +27,8 @@ fn table_one(c: &mut Criterion) {
         let cs = CSpace::new(&s);
         let pts: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let frontier = reachability(&cs, &[]);
+        let repair = MinRearrange::default().plan(&s).unwrap().repair;
+        eprintln!("table1/{n}: min-rearrange repair {repair:?}");
         g.bench_with_input(BenchmarkId::new("core_delaunay_search", n), &n, |b, _| {
             b.iter(|| {
                 let graph = DelaunayGraph::new(black_box(&pts));
@@ -40,6 +42,9 @@ fn table_one(c: &mut Criterion) {
                 let graph = DelaunayGraph::new(&pts);
                 min_hop_path(&graph, &pts, s.target(), t.flags())
             })
+        });
+        g.bench_with_input(BenchmarkId::new("delaunay", n), &n, |b, _| {
+            b.iter(|| DelaunayGraph::new(black_box(&pts)))
         });
         g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
             b.iter(|| MinRearrange::default().plan(black_box(&s)).unwrap())
@@ -56,13 +61,23 @@ fn large(c: &mut Criterion) {
     g.sample_size(10)
         .measurement_time(Duration::from_secs(5))
         .warm_up_time(Duration::from_millis(500));
-    for n in [1_000usize, 10_000, 100_000] {
+    for n in [1_000usize, 10_000, 100_000, 1_000_000] {
         let s = scene(n);
+        let plan = MinRearrange::default().plan(&s).unwrap();
+        eprintln!(
+            "large/{n}: min-rearrange relocates {} ({:?})",
+            plan.relocations.len(),
+            plan.repair
+        );
         g.bench_with_input(BenchmarkId::new("min_rearrange_plan", n), &n, |b, _| {
             b.iter(|| MinRearrange::default().plan(black_box(&s)).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("frontier", n), &n, |b, _| {
             b.iter(|| reachability(&CSpace::new(black_box(&s)), &[]))
+        });
+        let pts: Vec<Point2<f64>> = CSpace::new(&s).discs().iter().map(|d| d.c).collect();
+        g.bench_with_input(BenchmarkId::new("delaunay", n), &n, |b, _| {
+            b.iter(|| DelaunayGraph::new(black_box(&pts)))
         });
         g.bench_with_input(BenchmarkId::new("frontier_plus_core", n), &n, |b, _| {
             b.iter(|| {
