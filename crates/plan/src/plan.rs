@@ -186,7 +186,7 @@ impl Plan {
     /// Replay the relocations with exact reachability: each must be touchable with the ones
     /// before it removed, and the target at the end. Each step is decided on a crop: first
     /// through the hole the step before left (a closed crop round the object and a point
-    /// known reachable, [`touch_from`]; for the first step, where the path first touches
+    /// known reachable, [`touch_from`](declutter_geom::touch_from); for the first step, where the path first touches
     /// it), then on the smallest crop that proves it ([`reachable_by_crops`]). A chain costs
     /// about one small reachability per step, whatever the scene's size.
     pub fn check(&self, scene: &Scene) -> Check {
