@@ -43,11 +43,11 @@ pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
-pub use reach::touch_from;
 pub use reach::{
     boundary_report, crop_verdict, reachability, reachable_by_crops, BoundaryReport, CrossingGraph,
     Expansion, Reachability, CROPS_FROM, CROP_GROWTH,
 };
+pub use reach::{reachability_with_touches, touch_from};
 pub use route::{
     clearance_ladder, route_from, route_to_disc, route_to_disc_in, route_with_clearance, Route,
 };

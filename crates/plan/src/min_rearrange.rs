@@ -83,6 +83,19 @@ pub fn min_hop_path(
     source: ObjIdx,
     frontier: &[bool],
 ) -> Option<(Vec<ObjIdx>, u32, f64)> {
+    min_hop_path_through(graph, points, source, frontier, &|_| Some(1))
+}
+
+/// [`min_hop_path`] where entering vertex `k` costs `hop(k)` hops, `None` for a vertex the
+/// chain may not pass (the repair's replans: relocated vertices cost none, those it got
+/// stuck at are barred). The chain as vertices source first, free ones included.
+pub(crate) fn min_hop_path_through(
+    graph: &DelaunayGraph,
+    points: &[Point2<f64>],
+    source: ObjIdx,
+    frontier: &[bool],
+    hop: &dyn Fn(usize) -> Option<u32>,
+) -> Option<(Vec<ObjIdx>, u32, f64)> {
     let n = graph.len();
     let mut best: Vec<(u32, f64)> = vec![(u32::MAX, f64::INFINITY); n];
     let mut prev: Vec<u32> = vec![u32::MAX; n];
@@ -115,7 +128,10 @@ pub fn min_hop_path(
             if done[k] {
                 continue;
             }
-            let cand = (hops + 1, len + (points[k] - points[u]).norm());
+            let Some(cost) = hop(k) else {
+                continue;
+            };
+            let cand = (hops + cost, len + (points[k] - points[u]).norm());
             let cur = best[k];
             if cand.0 < cur.0 || (cand.0 == cur.0 && cand.1 < cur.1) {
                 best[k] = cand;
@@ -178,12 +194,18 @@ impl Planner for MinRearrange {
             return Ok(plan);
         }
         Ok(
-            match ChainRepair::new(&cs, &plan.path, plan.relocations[0]).run(&plan.relocations) {
+            match ChainRepair::new(&cs, &graph, &points, &plan.path, plan.relocations[0])
+                .run(&plan.relocations)
+            {
                 Walked::Frees => plan,
                 Walked::Unblocked(order) => Plan {
                     repair: Repair::Unblocked {
                         added: order.len() - plan.relocations.len(),
                     },
+                    ..along(order)
+                },
+                Walked::Replanned(order) => Plan {
+                    repair: Repair::Replanned,
                     ..along(order)
                 },
                 Walked::Stuck => match repaired(scene, &cs, &plan.relocations, opts) {

@@ -97,8 +97,11 @@ pub enum Repair {
         /// Relocations added to the chain.
         added: usize,
     },
-    /// No single disc unblocked a step: the chain's reachable prefix, then the exact
-    /// search's fewest more (greedy where the search is past its budget).
+    /// A step no blocker unblocked, and a min-hop chain planned anew from there
+    /// (the relocations so far kept, costing no hop) freed the target.
+    Replanned,
+    /// Neither unblocking nor replanning freed the target: the chain's reachable prefix,
+    /// then the exact search's fewest more (greedy where the search is past its budget).
     Searched,
     /// No repair was found: the chain stands, infeasible.
     Failed,
@@ -107,7 +110,10 @@ pub enum Repair {
 impl Repair {
     /// Whether the plan was changed by a repair.
     pub fn changed(self) -> bool {
-        matches!(self, Repair::Unblocked { .. } | Repair::Searched)
+        matches!(
+            self,
+            Repair::Unblocked { .. } | Repair::Replanned | Repair::Searched
+        )
     }
 }
 

@@ -418,7 +418,7 @@ mod tests {
     #[test]
     fn the_pair_is_predicted_out_exactly_when_towed_or_rigid_reachability_says_so() {
         let (mut towed, mut rigid, mut stuck) = (0, 0, 0);
-        for (n, seeds) in [(9, 0..60u64), (30, 0..15), (200, 0..3)] {
+        for (n, seeds) in [(9, 0..60u64), (30, 0..15), (200, 0..5)] {
             for seed in seeds {
                 let scene = grown(seed, n);
                 let cs = CSpace::new(&scene);

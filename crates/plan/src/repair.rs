@@ -4,25 +4,29 @@
 //! 7 % of the paper-preset scenes at N = 9 (46 % at N = 30) removing the whole chain does
 //! not free the target. The chain is replayed a step at a time ([`Replay`]); where a step
 //! is blocked — its object not reachable with the ones before it gone — the disc that
-//! blocks it is relocated first: of the kept discs overlapping it, nearest the hole first,
-//! the first that is reachable now and whose removal exposes the blocked object through the
-//! hole (each a proof on a small crop), or failing any single one the first pair that
-//! does. So a repair costs a few small reachabilities per blocked step, whatever the
-//! scene's size, and every relocation it adds is reachable at its turn. It is not minimum
-//! (the first blocker that works, not the fewest overall); where no pair unblocks a step,
-//! [`ChainRepair::run`] says so and the planner falls back to the exact search from the
-//! chain's reachable prefix (`min_rearrange.rs`).
+//! blocks it is relocated first: of the discs the straight way from the hole to it
+//! crosses, then those overlapping it (nearest the hole first), the first that is reachable
+//! now and whose removal exposes the blocked object through the hole (each a proof on a
+//! small crop). Where none does, a new min-hop chain is planned from there — the frontier of
+//! the current state (one whole-table reachability, which also seeds the new chain), the
+//! relocated discs costing no hop and the disc the walk got stuck at barred — up to
+//! [`MAX_REPLANS`] times. So a repair costs a few small reachabilities per blocked step
+//! and, rarely, a replan or two, whatever the scene's size; every relocation it adds is
+//! reachable at its turn. It is not minimum (the first blocker that works, not the fewest
+//! overall). Where the replans do not free the target either, [`ChainRepair::run`] says so
+//! and the planner falls back to the exact search from the chain's reachable prefix
+//! (`min_rearrange.rs`).
 
+use crate::min_rearrange::min_hop_path_through;
 use crate::replay::Replay;
-use declutter_geom::{CSpace, ObjIdx};
+use declutter_geom::{reachability_with_touches, CSpace, DelaunayGraph, ObjIdx};
 use nalgebra::Point2;
 
 /// The most blockers tried to unblock one step (each a small crop reachability or two).
 const MAX_BLOCKERS: usize = 8;
 
-/// The most discs relocated to unblock one step: a single, else a pair (at most
-/// `MAX_BLOCKERS²` tries).
-const UNBLOCK_DEPTH: usize = 2;
+/// The most times a stuck repair plans a new chain from where it is stuck.
+const MAX_REPLANS: usize = 3;
 
 /// What the replay of a chain found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -31,90 +35,140 @@ pub(crate) enum Walked {
     Frees,
     /// Blocked steps were unblocked: the relocations in order, the chain's and the added.
     Unblocked(Vec<ObjIdx>),
-    /// A step no single overlapping disc unblocks.
+    /// A step no blocker unblocked, and a chain planned anew from there (the relocations so
+    /// far kept) freed the target: the relocations in order.
+    Replanned(Vec<ObjIdx>),
+    /// Neither unblocking nor [`MAX_REPLANS`] new chains freed the target.
     Stuck,
 }
 
 /// The replay of one chain with the blockers it adds.
 pub(crate) struct ChainRepair<'a> {
     replay: Replay<'a>,
+    /// The Delaunay graph the chain was found in, and its points (the centres).
+    graph: &'a DelaunayGraph,
+    points: &'a [Point2<f64>],
     target: ObjIdx,
     order: Vec<ObjIdx>,
     added: usize,
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of the chain that `path` (from `home`) starts on, in `cs`.
-    pub(crate) fn new(cs: &'a CSpace, path: &[Point2<f64>], first: ObjIdx) -> Self {
+    /// A repair of the chain that `path` (from `home`) starts on, in `cs`, found in `graph`
+    /// over `points`.
+    pub(crate) fn new(
+        cs: &'a CSpace,
+        graph: &'a DelaunayGraph,
+        points: &'a [Point2<f64>],
+        path: &[Point2<f64>],
+        first: ObjIdx,
+    ) -> Self {
         ChainRepair {
             replay: Replay::new(cs, path, Some(first)),
+            graph,
+            points,
             target: cs.target(),
             order: Vec::new(),
             added: 0,
         }
     }
 
-    /// Replay `chain` (outermost first), then the target, unblocking each blocked step.
+    /// Replay `chain` (outermost first), then the target, unblocking each blocked step;
+    /// where a step stays blocked, plan a new chain from there (up to [`MAX_REPLANS`]
+    /// times): the min-hop chain to the frontier of the current state, the relocated discs
+    /// costing no hop and the discs a walk got stuck at barred, seeded where the
+    /// whole-table reachability touches its first disc.
     pub(crate) fn run(mut self, chain: &[ObjIdx]) -> Walked {
+        let Err(mut stuck_at) = self.walk(chain) else {
+            return if self.added == 0 {
+                Walked::Frees
+            } else {
+                Walked::Unblocked(self.order)
+            };
+        };
+        let mut barred = vec![false; self.points.len()];
+        for _ in 0..MAX_REPLANS {
+            barred[stuck_at.index()] = true;
+            let (reach, touches) =
+                reachability_with_touches(self.replay.cspace(), self.replay.removed());
+            if reach.is_reachable(self.target) {
+                if let Some(seed) = touches[self.target.index()] {
+                    self.replay.reseed(seed);
+                }
+                return match self.walk(&[]) {
+                    Ok(()) => Walked::Replanned(self.order),
+                    Err(_) => Walked::Stuck,
+                };
+            }
+            let removed = self.replay.removed();
+            let hop = |k: usize| match (removed[k], barred[k]) {
+                (true, _) => Some(0),
+                (false, true) => None,
+                (false, false) => Some(1),
+            };
+            let Some((next, _, _)) =
+                min_hop_path_through(self.graph, self.points, self.target, reach.flags(), &hop)
+            else {
+                return Walked::Stuck;
+            };
+            let next: Vec<ObjIdx> = next[1..]
+                .iter()
+                .rev()
+                .copied()
+                .filter(|&o| !self.replay.is_removed(o))
+                .collect();
+            let Some(seed) = next.first().and_then(|o| touches[o.index()]) else {
+                return Walked::Stuck;
+            };
+            self.replay.reseed(seed);
+            match self.walk(&next) {
+                Ok(()) => return Walked::Replanned(self.order),
+                Err(d) => stuck_at = d,
+            }
+        }
+        Walked::Stuck
+    }
+
+    /// Replay `chain`, then the target, unblocking each blocked step: `Ok` when the target
+    /// was reached, else the step no blocker unblocks.
+    fn walk(&mut self, chain: &[ObjIdx]) -> Result<(), ObjIdx> {
         let target = self.target;
         for &d in chain.iter().chain([&target]) {
             if self.replay.is_removed(d) {
                 continue; // removed earlier to unblock a step
             }
             if !self.replay.reachable(d) && !self.unblock(d) {
-                return Walked::Stuck;
+                return Err(d);
             }
             if d != target {
                 self.replay.remove(d);
                 self.order.push(d);
             }
         }
-        if self.added == 0 {
-            Walked::Frees
-        } else {
-            Walked::Unblocked(self.order)
-        }
+        Ok(())
     }
 
     /// Relocate the first blocker of `d` (see [`ChainRepair::blockers`]) that is reachable
-    /// now and whose removal exposes `d` through its hole, or failing that the first pair
-    /// (one, then a blocker of `d` through the first's hole); the seed moves to `d`.
-    /// Whether one did.
+    /// now and whose removal exposes `d` through its hole; the seed moves to `d`. Whether
+    /// one did.
     fn unblock(&mut self, d: ObjIdx) -> bool {
-        self.unblock_within(d, UNBLOCK_DEPTH)
-    }
-
-    /// [`ChainRepair::unblock`] with at most `depth` discs.
-    fn unblock_within(&mut self, d: ObjIdx, depth: usize) -> bool {
         let Some(seed) = self.replay.seed() else {
             return false;
         };
-        // Singles first, then (deeper) pairs.
-        for level in 1..=depth {
-            for e in self.blockers(d, seed) {
-                let Some(at_e) = self.replay.touch(e) else {
-                    continue;
-                };
-                self.replay.remove(e);
-                self.replay.reseed(at_e);
-                let exposed = if level == 1 {
-                    self.replay
-                        .touch(d)
-                        .map(|at_d| self.replay.reseed(at_d))
-                        .is_some()
-                } else {
-                    self.unblock_within(d, level - 1)
-                };
-                if exposed {
-                    // The one removed first goes first.
-                    let at = self.order.len() - (level - 1);
-                    self.order.insert(at, e);
-                    self.added += 1;
-                    return true;
-                }
-                self.replay.restore(e);
-                self.replay.reseed(seed);
+        for e in self.blockers(d, seed) {
+            let Some(at_e) = self.replay.touch(e) else {
+                continue;
+            };
+            self.replay.remove(e);
+            self.replay.reseed(at_e);
+            if let Some(at_d) = self.replay.touch(d) {
+                self.replay.reseed(at_d);
+                self.order.push(e);
+                self.added += 1;
+                return true;
             }
+            self.replay.restore(e);
+            self.replay.reseed(seed);
         }
         false
     }
@@ -185,14 +239,14 @@ mod tests {
                     assert!(added > 0);
                     repaired[0] += 1;
                 }
-                Repair::Searched => repaired[1] += 1,
+                Repair::Searched | Repair::Replanned => repaired[1] += 1,
                 Repair::None => {}
                 Repair::Failed => panic!("seed {seed}: no repair"),
             }
         }
         assert!(
-            repaired[0] >= 10,
-            "only {repaired:?} repairs: the test checks little"
+            repaired[0] >= 10 && repaired[1] >= 2,
+            "only {repaired:?} repairs (unblocked, replanned or searched): the test checks little"
         );
     }
 }

@@ -88,6 +88,11 @@ impl<'a> Replay<'a> {
         self.seed
     }
 
+    /// The removed flags.
+    pub(crate) fn removed(&self) -> &[bool] {
+        &self.removed
+    }
+
     /// Whether disc `d` is removed.
     pub(crate) fn is_removed(&self, d: ObjIdx) -> bool {
         self.removed[d.index()]

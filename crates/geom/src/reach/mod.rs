@@ -34,7 +34,7 @@ pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 mod seeded;
 
-pub use seeded::touch_from;
+pub use seeded::{reachability_with_touches, touch_from};
 
 use pieces::Cutter;
 
@@ -155,16 +155,7 @@ impl FreeBoundary {
 
     /// Which kept discs are reachable from the open sides.
     pub(crate) fn reachability(&self) -> Reachability {
-        let open_side = |k: u32| {
-            matches!(self.pieces[k as usize].geom,
-                PieceGeom::Side { side, .. } if self.open[side.index()])
-        };
-        let mut entry = vec![false; self.ncomp];
-        for (l, lp) in self.loops.iter().enumerate() {
-            if lp.iter().any(|&k| open_side(k)) {
-                entry[self.component[l] as usize] = true;
-            }
-        }
+        let entry = self.entry_components();
         let mut touchable = self.exterior.clone();
         for (l, lp) in self.loops.iter().enumerate() {
             if entry[self.component[l] as usize] {
@@ -176,6 +167,21 @@ impl FreeBoundary {
             }
         }
         Reachability { touchable }
+    }
+
+    /// Which components have a piece on an open side (the gripper enters them).
+    fn entry_components(&self) -> Vec<bool> {
+        let open_side = |k: u32| {
+            matches!(self.pieces[k as usize].geom,
+                PieceGeom::Side { side, .. } if self.open[side.index()])
+        };
+        let mut entry = vec![false; self.ncomp];
+        for (l, lp) in self.loops.iter().enumerate() {
+            if lp.iter().any(|&k| open_side(k)) {
+                entry[self.component[l] as usize] = true;
+            }
+        }
+        entry
     }
 
     /// Check the structure's invariants and panic, naming the first one broken: every

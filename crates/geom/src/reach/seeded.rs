@@ -99,6 +99,38 @@ pub fn touch_from(
     fb.arc_point_in(component, at.0).map(|p| p + shift)
 }
 
+/// [`reachability`](super::reachability) with, for each reachable disc, a free point
+/// beside it that the gripper can reach (just outside the middle of one of its free arcs on
+/// an entry component): a seed for [`touch_from`]. `None` for a disc touched only beyond
+/// an open side, and for every disc where circles meet within rounding of tangency (there
+/// reachability decides on shrunk discs, whose arcs lie inside the real ones).
+pub fn reachability_with_touches(
+    cs: &CSpace,
+    removed: &[bool],
+) -> (super::Reachability, Vec<Option<Point2<f64>>>) {
+    let fb = FreeBoundary::new(cs, removed);
+    if !fb.has_one_outer_loop_per_component() {
+        return (super::reachability(cs, removed), vec![None; cs.len()]);
+    }
+    let entry = fb.entry_components();
+    let mut touches = vec![None; cs.len()];
+    for (lp, &c) in fb.loops.iter().zip(&fb.component) {
+        if !entry[c as usize] {
+            continue;
+        }
+        for &k in lp {
+            if let PieceGeom::Arc { disc, a0, a1 } = fb.pieces[k as usize].geom {
+                let d = fb.discs[disc as usize];
+                let m = 0.5 * (a0 + a1);
+                touches[disc as usize].get_or_insert_with(|| {
+                    d.c + Vector2::new(m.cos(), m.sin()) * d.r * (1.0 + ARC_NUDGE)
+                });
+            }
+        }
+    }
+    (fb.reachability(), touches)
+}
+
 impl FreeBoundary {
     /// The component of free point `p`: that of the first boundary piece the ray going left
     /// from it crosses (leaving the free space, it crosses the boundary of `p`'s
