@@ -4,7 +4,7 @@ use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
 use declutter_geom::Scene;
 use declutter_plan::{
-    Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind, PredictedCollision,
+    Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind, PredictedCollision, Repair,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -197,6 +197,10 @@ pub fn run(a: Args) -> Result<()> {
             )
         } else {
             "NOT feasible: the target stays unreachable".to_string()
+        };
+        let feas = match p.repair {
+            Repair::None => feas,
+            r => format!("{feas} (chain repaired: {r})"),
         };
         let ids = p.relocation_ids(&scene);
         let coll: Vec<String> = an

@@ -107,6 +107,19 @@ pub enum Repair {
     Failed,
 }
 
+impl std::fmt::Display for Repair {
+    /// `none`, `unblocked +K`, `replanned`, `searched`, `failed`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Repair::None => f.write_str("none"),
+            Repair::Unblocked { added } => write!(f, "unblocked +{added}"),
+            Repair::Replanned => f.write_str("replanned"),
+            Repair::Searched => f.write_str("searched"),
+            Repair::Failed => f.write_str("failed"),
+        }
+    }
+}
+
 impl Repair {
     /// Whether the plan was changed by a repair.
     pub fn changed(self) -> bool {
