@@ -1,7 +1,7 @@
 //! The planners' common output.
 
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
-use crate::replay::{Replay, Until};
+use crate::replay::Replay;
 use crate::{Motion, PlannerKind};
 use declutter_geom::{reachability, reachable_by_crops, CSpace, Disc, DiscIndex, ObjIdx, Scene};
 use nalgebra::Point2;
@@ -210,8 +210,7 @@ impl Plan {
     /// about one small reachability per step, whatever the scene's size.
     pub fn check(&self, scene: &Scene) -> Check {
         let cs = CSpace::new(scene);
-        Replay::new(&cs, &self.path, self.relocations.first().copied())
-            .check(&self.relocations, Until::End)
+        Replay::new(&cs, &self.path, self.relocations.first().copied()).check(&self.relocations)
     }
 
     /// The plan with object ids resolved in `scene` and `predicted` (from

@@ -49,8 +49,8 @@ pub(crate) struct ChainRepair<'a> {
     graph: &'a DelaunayGraph,
     points: &'a [Point2<f64>],
     target: ObjIdx,
+    /// The relocations so far, in order: the chain's and the blockers added.
     order: Vec<ObjIdx>,
-    added: usize,
 }
 
 impl<'a> ChainRepair<'a> {
@@ -69,7 +69,6 @@ impl<'a> ChainRepair<'a> {
             points,
             target: cs.target(),
             order: Vec::new(),
-            added: 0,
         }
     }
 
@@ -80,7 +79,8 @@ impl<'a> ChainRepair<'a> {
     /// whole-table reachability touches its first disc.
     pub(crate) fn run(mut self, chain: &[ObjIdx]) -> Walked {
         let Err(mut stuck_at) = self.walk(chain) else {
-            return if self.added == 0 {
+            // Nothing added: the walk pushed the chain as it was.
+            return if self.order == chain {
                 Walked::Frees
             } else {
                 Walked::Unblocked(self.order)
@@ -89,44 +89,48 @@ impl<'a> ChainRepair<'a> {
         let mut barred = vec![false; self.points.len()];
         for _ in 0..MAX_REPLANS {
             barred[stuck_at.index()] = true;
-            let (reach, touches) =
-                reachability_with_touches(self.replay.cspace(), self.replay.removed());
-            if reach.is_reachable(self.target) {
-                if let Some(seed) = touches[self.target.index()] {
-                    self.replay.reseed(seed);
-                }
-                return match self.walk(&[]) {
-                    Ok(()) => Walked::Replanned(self.order),
-                    Err(_) => Walked::Stuck,
-                };
-            }
-            let removed = self.replay.removed();
-            let hop = |k: usize| match (removed[k], barred[k]) {
-                (true, _) => Some(0),
-                (false, true) => None,
-                (false, false) => Some(1),
-            };
-            let Some((next, _, _)) =
-                min_hop_path_through(self.graph, self.points, self.target, reach.flags(), &hop)
-            else {
+            let Some(next) = self.replan(&barred) else {
                 return Walked::Stuck;
             };
-            let next: Vec<ObjIdx> = next[1..]
-                .iter()
-                .rev()
-                .copied()
-                .filter(|&o| !self.replay.is_removed(o))
-                .collect();
-            let Some(seed) = next.first().and_then(|o| touches[o.index()]) else {
-                return Walked::Stuck;
-            };
-            self.replay.reseed(seed);
             match self.walk(&next) {
                 Ok(()) => return Walked::Replanned(self.order),
                 Err(d) => stuck_at = d,
             }
         }
         Walked::Stuck
+    }
+
+    /// The min-hop chain (outermost first, relocated discs left out) from the target to the
+    /// frontier of the current state, relocated discs costing no hop and the `barred` ones
+    /// impassable, with the seed moved to where the whole-table reachability touches its
+    /// first disc (or the target, when it is reachable already: the chain is empty). `None`
+    /// when no chain or seed is found.
+    fn replan(&mut self, barred: &[bool]) -> Option<Vec<ObjIdx>> {
+        let (reach, touches) =
+            reachability_with_touches(self.replay.cspace(), self.replay.removed());
+        if reach.is_reachable(self.target) {
+            if let Some(seed) = touches[self.target.index()] {
+                self.replay.reseed(seed);
+            }
+            return Some(Vec::new());
+        }
+        let removed = self.replay.removed();
+        let hop = |k: usize| match (removed[k], barred[k]) {
+            (true, _) => Some(0),
+            (false, true) => None,
+            (false, false) => Some(1),
+        };
+        let (next, _, _) =
+            min_hop_path_through(self.graph, self.points, self.target, reach.flags(), &hop)?;
+        let next: Vec<ObjIdx> = next[1..]
+            .iter()
+            .rev()
+            .copied()
+            .filter(|&o| !self.replay.is_removed(o))
+            .collect();
+        let seed = touches[next.first()?.index()]?;
+        self.replay.reseed(seed);
+        Some(next)
     }
 
     /// Replay `chain`, then the target, unblocking each blocked step: `Ok` when the target
@@ -164,7 +168,6 @@ impl<'a> ChainRepair<'a> {
             if let Some(at_d) = self.replay.touch(d) {
                 self.replay.reseed(at_d);
                 self.order.push(e);
-                self.added += 1;
                 return true;
             }
             self.replay.restore(e);

@@ -6,20 +6,12 @@
 //! the object and a free point known reachable (the *seed*: where the path first touches
 //! the first object, then where each step was touched) proves it reachable
 //! ([`touch_from`]). Where that crop proves nothing the step is decided on the smallest
-//! crop of the table that does ([`reachable_by_crops`]), exact either way.
+//! crop of the table that does ([`reachable_by_crops`](declutter_geom::reachable_by_crops)),
+//! exact either way.
 
 use crate::plan::{reachable_now, Check};
 use declutter_geom::{touch_from, CSpace, DiscIndex, ObjIdx};
 use nalgebra::Point2;
-
-/// How far [`Replay::check`] goes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Until {
-    /// Every step, for the whole [`Check`].
-    End,
-    /// The first step that fails, for a yes or no.
-    FirstFailure,
-}
 
 /// A replay of relocations on one C-space, removing each in turn: see [`Plan::check`].
 pub(crate) struct Replay<'a> {
@@ -108,18 +100,12 @@ impl<'a> Replay<'a> {
         &self.index
     }
 
-    /// Replay `relocations` in order, then the target, stopping as `until` says.
-    pub(crate) fn check(mut self, relocations: &[ObjIdx], until: Until) -> Check {
+    /// Replay `relocations` in order, then the target: the whole [`Check`].
+    pub(crate) fn check(mut self, relocations: &[ObjIdx]) -> Check {
         let mut unreachable_steps = Vec::new();
         for (k, &o) in relocations.iter().enumerate() {
             if !self.reachable(o) {
                 unreachable_steps.push(k);
-                if until == Until::FirstFailure {
-                    return Check {
-                        unreachable_steps,
-                        target_reachable: false,
-                    };
-                }
             }
             self.remove(o);
         }

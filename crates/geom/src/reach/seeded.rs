@@ -10,6 +10,7 @@
 
 use super::{FreeBoundary, PieceGeom};
 use crate::cspace::{CSpace, DiscIndex};
+use crate::scene::Side;
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
@@ -33,51 +34,29 @@ pub fn touch_from(
     seed: Point2<f64>,
 ) -> Option<Point2<f64>> {
     let d = cs.disc(i);
-    let m = d.r * (1.0 + SEED_MARGIN);
+    let (m, around_seed) = (d.r * (1.0 + SEED_MARGIN), d.r * SEED_MARGIN);
+    let mut lo = Point2::new(
+        (d.c.x - m).min(seed.x - around_seed),
+        (d.c.y - m).min(seed.y - around_seed),
+    );
+    let mut hi = Point2::new(
+        (d.c.x + m).max(seed.x + around_seed),
+        (d.c.y + m).max(seed.y + around_seed),
+    );
+    // A closed side bounds the box; beyond an open one it may pass the table.
     let b = cs.bounds();
-    // Beyond an open side the box may pass the table; a closed side bounds it.
-    let clamp = |v: f64, lo: f64, hi: f64, open_lo: bool, open_hi: bool| {
-        let v = if open_lo { v } else { v.max(lo) };
-        if open_hi {
-            v
-        } else {
-            v.min(hi)
-        }
-    };
-    let open = cs.open_flags();
-    let (bottom, right, top, left) = (open[0], open[1], open[2], open[3]);
-    let lo = Point2::new(
-        clamp(
-            (d.c.x - m).min(seed.x - d.r * SEED_MARGIN),
-            b.lo.x,
-            b.hi.x,
-            left,
-            false,
-        ),
-        clamp(
-            (d.c.y - m).min(seed.y - d.r * SEED_MARGIN),
-            b.lo.y,
-            b.hi.y,
-            bottom,
-            false,
-        ),
-    );
-    let hi = Point2::new(
-        clamp(
-            (d.c.x + m).max(seed.x + d.r * SEED_MARGIN),
-            b.lo.x,
-            b.hi.x,
-            false,
-            right,
-        ),
-        clamp(
-            (d.c.y + m).max(seed.y + d.r * SEED_MARGIN),
-            b.lo.y,
-            b.hi.y,
-            false,
-            top,
-        ),
-    );
+    if !cs.is_open(Side::Left) {
+        lo.x = lo.x.max(b.lo.x);
+    }
+    if !cs.is_open(Side::Bottom) {
+        lo.y = lo.y.max(b.lo.y);
+    }
+    if !cs.is_open(Side::Right) {
+        hi.x = hi.x.min(b.hi.x);
+    }
+    if !cs.is_open(Side::Top) {
+        hi.y = hi.y.min(b.hi.y);
+    }
     let inside = |p: Point2<f64>| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y;
     if !inside(seed) {
         return None;
@@ -120,11 +99,9 @@ pub fn reachability_with_touches(
         }
         for &k in lp {
             if let PieceGeom::Arc { disc, a0, a1 } = fb.pieces[k as usize].geom {
-                let d = fb.discs[disc as usize];
-                let m = 0.5 * (a0 + a1);
-                touches[disc as usize].get_or_insert_with(|| {
-                    d.c + Vector2::new(m.cos(), m.sin()) * d.r * (1.0 + ARC_NUDGE)
-                });
+                // Just outside the circle: free, the disc being kept.
+                touches[disc as usize]
+                    .get_or_insert_with(|| fb.arc_middle(disc, a0, a1, 1.0 + ARC_NUDGE));
             }
         }
     }
@@ -151,7 +128,6 @@ impl FreeBoundary {
 
     /// The middle of an arc of `disc`'s circle on a loop of `component`, if it has one.
     pub(super) fn arc_point_in(&self, component: u32, disc: u32) -> Option<Point2<f64>> {
-        let d = self.discs[disc as usize];
         self.loops
             .iter()
             .zip(&self.component)
@@ -161,10 +137,17 @@ impl FreeBoundary {
                 PieceGeom::Arc { disc: a, a0, a1 } if a == disc => {
                     // Just inside the circle: free once the disc is removed, as the next
                     // step of a chain has it.
-                    let m = 0.5 * (a0 + a1);
-                    Some(d.c + Vector2::new(m.cos(), m.sin()) * d.r * (1.0 - ARC_NUDGE))
+                    Some(self.arc_middle(disc, a0, a1, 1.0 - ARC_NUDGE))
                 }
                 _ => None,
             })
+    }
+
+    /// The point at the middle angle of the arc `[a0, a1]` of `disc`'s circle, at `scale`
+    /// times its radius from the centre.
+    fn arc_middle(&self, disc: u32, a0: f64, a1: f64, scale: f64) -> Point2<f64> {
+        let d = self.discs[disc as usize];
+        let m = 0.5 * (a0 + a1);
+        d.c + Vector2::new(m.cos(), m.sin()) * d.r * scale
     }
 }

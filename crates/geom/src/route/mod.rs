@@ -29,6 +29,7 @@ use crate::cspace::{CSpace, Disc};
 use crate::reach::{reachability, Reachability};
 use crate::scene::Side;
 use crate::tol::ROUTE_BOUND_SLACK;
+use crate::walls::Aabb;
 use crate::ObjIdx;
 use nalgebra::Point2;
 
@@ -89,10 +90,8 @@ pub fn route_to_disc_in(
     goal: ObjIdx,
 ) -> Option<Route> {
     let b = cs.bounds();
-    let relevant = |i: usize, d: &Disc| {
-        reach.is_reachable(ObjIdx(i as u32))
-            || Side::ALL.iter().any(|&s| b.inside_distance(s, &d.c) < d.r)
-    };
+    let relevant =
+        |i: usize, d: &Disc| reach.is_reachable(ObjIdx(i as u32)) || pokes_past_a_side(&b, d);
     route_among(cs, removed, start, goal, relevant)
 }
 
@@ -128,10 +127,9 @@ pub fn route_with_clearance(
         let grown = cs.dilated(c, Some(goal));
         let out_of_play: Vec<bool> = (0..cs.len())
             .map(|i| {
-                let d = grown.disc(ObjIdx(i as u32));
-                removed.get(i).copied().unwrap_or(false)
-                    || !(reach.is_reachable(ObjIdx(i as u32))
-                        || Side::ALL.iter().any(|&s| b.inside_distance(s, &d.c) < d.r))
+                let exposed = reach.is_reachable(ObjIdx(i as u32))
+                    || pokes_past_a_side(&b, &grown.disc(ObjIdx(i as u32)));
+                removed.get(i).copied().unwrap_or(false) || !exposed
             })
             .collect();
         let grown_reach = reachability(&grown, &out_of_play);
@@ -141,6 +139,12 @@ pub fn route_with_clearance(
             .flatten()
             .map(|r| (r, c))
     })
+}
+
+/// Whether disc `d` reaches past a side of the free box `b`: a path round the outside of
+/// the table may meet it, whatever reachability says.
+fn pokes_past_a_side(b: &Aabb, d: &Disc) -> bool {
+    Side::ALL.iter().any(|&s| b.inside_distance(s, &d.c) < d.r)
 }
 
 /// [`route_to_disc`] from any point of free space: every kept disc is an obstacle (no
