@@ -6,7 +6,9 @@
 //! planner and motion mode → A, B, success), run through `declutter experiment`'s library.
 //!
 //! Every golden episode's reported penetration maxima are checked against the named
-//! tolerances (in whichever profile this suite runs). A change fails with a diff naming
+//! tolerances (in whichever profile this suite runs), and every golden episode is run a
+//! second time stepping every step (`fast_forward = false`): the two must be identical,
+//! metrics, digest and events. A change fails with a diff naming
 //! the rows that moved. After a deliberate change,
 //! regenerate the tables with:
 //!
@@ -44,7 +46,18 @@ fn rows(motion: Motion) -> Vec<String> {
     for (name, s) in &scenes {
         for k in PlannerKind::ALL {
             let plan = k.plan(s).unwrap();
-            let m = run_episode(s, &plan, &cfg, &mut NoObserver).metrics;
+            let ep = run_episode(s, &plan, &cfg, &mut NoObserver);
+            // Fast-forward (on by default) changes nothing a golden episode reports.
+            let stepped = SimConfig {
+                fast_forward: false,
+                ..cfg.clone()
+            };
+            assert!(
+                run_episode(s, &plan, &stepped, &mut NoObserver) == ep,
+                "{name} {k} {}: fast-forward changed the episode",
+                motion.name()
+            );
+            let m = ep.metrics;
             assert_physical(&format!("{name} {k} {}", motion.name()), &m.penetration);
             let mut row = format!(
                 "{name}\t{}\t{}\t{}\t{:.4}\t{}\t{}",

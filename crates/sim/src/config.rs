@@ -60,6 +60,11 @@ pub struct SimConfig {
     /// Run the planner again on the perceived state after each relocation and continue with
     /// its first relocation (default false).
     pub replan: bool,
+    /// Skip Rapier's step wherever nothing can interact — every object asleep and the
+    /// gripper, with what it holds, standing still or clear of everything (default true;
+    /// see the simulation chapter). Off, every step is simulated: for debugging, and for
+    /// checking that the skipping changes no metric.
+    pub fast_forward: bool,
 }
 
 impl Default for SimConfig {
@@ -83,6 +88,7 @@ impl Default for SimConfig {
             motion: Motion::Routed,
             clearance: DEFAULT_CLEARANCE,
             replan: false,
+            fast_forward: true,
         }
     }
 }

@@ -19,6 +19,7 @@
 //! `collision_threshold` between the contact's start and its end. The object being
 //! approached or carried is not a collision partner.
 
+use crate::coast::{Room, COAST_MARGIN};
 use crate::config::{Motion, SimConfig};
 use crate::episode::{Episode, Event, EventKind, Fnv, Metrics, StageCounts};
 use crate::failure::{Failure, Phase};
@@ -131,6 +132,10 @@ struct Run<'a> {
     moving: Vec<ObjIdx>,
     /// Where the gripper was at the last measurement.
     measured_at: Option<Point2<f64>>,
+    /// The room the gripper coasts in, while nothing else changes (`coast.rs`).
+    room: Option<Room>,
+    /// The world revision at which every object was last seen asleep.
+    asleep_at: Option<u64>,
 }
 
 /// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
@@ -191,6 +196,8 @@ impl<'a> Run<'a> {
             wall_space: None,
             moving: Vec::with_capacity(n),
             measured_at: None,
+            room: None,
+            asleep_at: None,
         }
     }
 
@@ -563,6 +570,10 @@ impl<'a> Run<'a> {
                 before
             }
         };
+        if let Some(held_at) = self.coastable(before, p) {
+            self.coast(before, p, held_at);
+            return 1.0;
+        }
         let (p, held_at, made) = self.limit_push(before, p);
         self.world.move_gripper(p);
         if let (Some((h, _)), Some(at)) = (self.held, held_at) {
@@ -581,11 +592,85 @@ impl<'a> Run<'a> {
             self.event(EventKind::PushedOff { object: i });
         }
         self.account();
+        self.world.moving_objects(&mut self.moving);
         self.measure_penetration();
         #[cfg(debug_assertions)]
         self.sanity_check();
         self.obs.on_step(self.t, &self.world);
         made
+    }
+
+    /// Whether the step commanding the gripper to `p` (out of the walls) can coast
+    /// (`coast.rs`): `Some` with where the held object goes if so. The poses are those the
+    /// push limit would allow, the whole move: `before + (p − before) · 1`.
+    fn coastable(
+        &mut self,
+        before: Point2<f64>,
+        p: Point2<f64>,
+    ) -> Option<Option<(ObjIdx, Point2<f64>)>> {
+        if !self.cfg.fast_forward {
+            return None;
+        }
+        let held = match self.held {
+            Some((h, off)) => {
+                let now = self.world.position(h)?;
+                Some((h, now, now + (p + off - now)))
+            }
+            None => None,
+        };
+        let held_at = held.map(|(h, _, at)| (h, at));
+        let q = before + (p - before);
+        if !self.room.is_some_and(|r| r.current(&self.world)) {
+            self.room = None;
+            let rev = self.world.revision();
+            if self.asleep_at != Some(rev) {
+                if !self.world.all_asleep() {
+                    return None;
+                }
+                self.asleep_at = Some(rev);
+            }
+        }
+        if q == before && held.is_none_or(|(_, now, at)| now == at) {
+            return Some(held_at);
+        }
+        let to = held.map(|(_, _, at)| at);
+        if self.room.is_some_and(|r| r.covers(q, to)) {
+            return Some(held_at);
+        }
+        let margin = COAST_MARGIN.max(self.cfg.contact_release);
+        let room = Room::measure(
+            &self.world,
+            before,
+            held.map(|(h, now, _)| (h, now)),
+            margin,
+        );
+        self.room = Some(room);
+        room.covers(q, to).then_some(held_at)
+    }
+
+    /// A coasting step (see [`Run::coastable`]): the kinematic poses set, the clock, the
+    /// travel and the measurement advanced as a simulated step would, Rapier not stepped.
+    fn coast(
+        &mut self,
+        before: Point2<f64>,
+        p: Point2<f64>,
+        held_at: Option<(ObjIdx, Point2<f64>)>,
+    ) {
+        let q = before + (p - before);
+        self.world.coast_gripper(q);
+        if let Some((h, at)) = held_at {
+            self.world.coast_held(h, at);
+        }
+        self.stalled = (0.0, None);
+        self.t += self.cfg.dt;
+        self.steps += 1;
+        self.travel += (self.world.gripper() - before).norm();
+        self.moving.clear();
+        self.moving.extend(held_at.map(|(h, _)| h));
+        self.measure_penetration();
+        #[cfg(debug_assertions)]
+        self.sanity_check();
+        self.obs.on_step(self.t, &self.world);
     }
 
     /// The move of this step (the gripper from `before` to `p`, the held object to its
@@ -639,12 +724,12 @@ impl<'a> Run<'a> {
     }
 
     /// Fold this step's deepest penetrations into the maxima (asserting the tolerances in
-    /// debug builds), and log the gripper or held object starting to touch a wall.
+    /// debug builds) — of the objects in `moving`, set by the caller —, and log the gripper
+    /// or held object starting to touch a wall.
     fn measure_penetration(&mut self) {
         let held = self.held.map(|(h, _)| h);
         // Nothing moved since the last measurement (the gripper and what it holds stood
         // still, every object asleep): the depths are those measured then.
-        self.world.moving_objects(&mut self.moving);
         let g = self.world.gripper();
         if self.measured_at == Some(g) && self.moving.iter().all(|&i| Some(i) == held) {
             return;

@@ -15,6 +15,7 @@
 //!
 //! Cargo features: none.
 
+mod coast;
 mod config;
 mod convert;
 mod episode;

@@ -75,6 +75,9 @@ pub struct TableWorld {
     gripper_radius: f64,
     walls: Walls,
     mu_g: f64,
+    /// Bumped by everything that can change the physics other than a coasting kinematic
+    /// pose (a step, a grasp, a removal, a velocity set): what a coast's room is valid for.
+    revision: u64,
 }
 
 impl TableWorld {
@@ -149,6 +152,7 @@ impl TableWorld {
             gripper_radius: g,
             walls: scene.walls(),
             mu_g: cfg.table_friction * cfg.gravity,
+            revision: 0,
         }
     }
 
@@ -263,6 +267,55 @@ impl TableWorld {
         })
     }
 
+    /// How many changes other than coasting poses the physics has seen (see `coast.rs`).
+    pub(crate) fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Whether every dynamic body is asleep. (Each body's own flag: Rapier's active set is
+    /// only brought up to date by a step, and new bodies and a grasp wake bodies between.)
+    pub(crate) fn all_asleep(&self) -> bool {
+        self.objects.iter().flatten().all(|&h| {
+            self.pw
+                .bodies
+                .get(h)
+                .is_none_or(|b| !b.is_dynamic() || b.is_sleeping())
+        })
+    }
+
+    /// The smallest L∞ gap (m) between the bounding box of the disc at `c` of radius `r`
+    /// and that of every object on the table but `skip`, and every wall box.
+    pub(crate) fn box_gap(&self, c: Point2<f64>, r: f64, skip: Option<ObjIdx>) -> f64 {
+        let objects = (0..self.objects.len() as u32)
+            .map(ObjIdx)
+            .filter(|&i| Some(i) != skip)
+            .filter_map(|i| {
+                self.position(i)
+                    .map(|p| (p, self.radius(i), self.radius(i)))
+            });
+        let walls = self
+            .walls
+            .boxes()
+            .map(|(_, b)| (b.centre(), b.width() / 2.0, b.depth() / 2.0));
+        objects
+            .chain(walls)
+            .map(|(p, hx, hy)| ((p.x - c.x).abs() - hx - r).max((p.y - c.y).abs() - hy - r))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Put the gripper at `p` without a step: where a step commanded to `p` would leave it
+    /// when nothing is within its reach (fast-forward, see `coast.rs`).
+    pub(crate) fn coast_gripper(&mut self, p: Point2<f64>) {
+        self.pw.bodies[self.gripper].set_translation(to_rapier(p), true);
+    }
+
+    /// Put the held object `i` at `p` without a step (see [`TableWorld::coast_gripper`]).
+    pub(crate) fn coast_held(&mut self, i: ObjIdx, p: Point2<f64>) {
+        if let Some(h) = self.objects[i.index()] {
+            self.pw.bodies[h].set_translation(to_rapier(p), true);
+        }
+    }
+
     /// Command the gripper's position at the end of the next step.
     pub fn move_gripper(&mut self, p: Point2<f64>) {
         self.pw.bodies[self.gripper].set_next_kinematic_translation(to_rapier(p));
@@ -270,6 +323,7 @@ impl TableWorld {
 
     /// Grasp object `i`: it becomes kinematic and follows [`TableWorld::move_held`].
     pub fn grasp(&mut self, i: ObjIdx) {
+        self.revision += 1;
         if let Some(h) = self.objects[i.index()] {
             let b = &mut self.pw.bodies[h];
             b.set_body_type(RigidBodyType::KinematicPositionBased, true);
@@ -287,6 +341,7 @@ impl TableWorld {
 
     /// Set the linear velocity of object `i` (m/s), waking it; for experiments and tests.
     pub fn set_velocity(&mut self, i: ObjIdx, v: nalgebra::Vector2<f64>) {
+        self.revision += 1;
         if let Some(h) = self.objects[i.index()] {
             self.pw.bodies[h].set_linvel(Vector::new(real(v.x), real(v.y)), true);
         }
@@ -294,6 +349,7 @@ impl TableWorld {
 
     /// Take object `i` out of the physics (dropped into the bin).
     pub fn remove(&mut self, i: ObjIdx) {
+        self.revision += 1;
         if let Some(h) = self.objects[i.index()].take() {
             self.pw.remove_body(h);
         }
@@ -302,6 +358,7 @@ impl TableWorld {
     /// Apply table friction, step the physics once, and remove objects that fell off the
     /// table. Returns the objects that fell off during this step.
     pub fn step(&mut self) -> Vec<ObjIdx> {
+        self.revision += 1;
         let dt = f64::from(self.pw.integration_parameters.dt);
         let dv = self.mu_g * dt;
         for (k, h) in self.objects.iter().enumerate() {
