@@ -1,10 +1,14 @@
 //! Simulation benchmarks: one full episode on a paper-sized scene (N = 9), and episodes on
-//! N = 30 and 100 (report steps per second from the printed step counts and the medians).
+//! N = 30 and 100 (report steps per second from the printed step counts and the medians);
+//! the default preset's N = 9 episode with fast-forward on and off (`episode_default`,
+//! printing how many times faster than real time each runs).
 //!
-//! Run with `cargo bench --bench sim` (`-- episode_routed` for routed motion alone).
+//! Run with `cargo bench --bench sim` (`-- episode_routed` for routed motion alone,
+//! `-- episode_default` for the fast-forward pair).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use declutter::geom::{generate, GenParams, Scene};
+use declutter::plan::Plan;
 use declutter::plan::{Planner, PlannerKind};
 use declutter::record::{RecordOptions, Recorder};
 use declutter::sim::{run_episode, Motion, NoObserver, SimConfig};
@@ -51,6 +55,50 @@ fn routed_episodes(c: &mut Criterion) {
         ..SimConfig::default()
     };
     bench_episodes(c, "episode_routed", &cfg, &[9, 100]);
+}
+
+/// The default preset (the paper's shelf, N = 9, seed 1) in the default config (routed
+/// motion), with fast-forward (the default) and stepping every step: the pair shows what
+/// skipping the steps in which nothing can interact saves. Prints each one's simulated
+/// time over its median wall time (× real time) from 21 timed runs.
+fn default_preset_episodes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("episode_default");
+    g.sample_size(20).measurement_time(Duration::from_secs(4));
+    let s = Scene::new(generate(&GenParams::paper(1, 9)).expect("generator")).expect("scene");
+    for k in [PlannerKind::MinRearrange, PlannerKind::Baseline] {
+        let plan = k.plan(&s).unwrap();
+        for (mode, fast_forward) in [("fast_forward", true), ("stepped", false)] {
+            let cfg = SimConfig {
+                fast_forward,
+                ..SimConfig::default()
+            };
+            eprintln!(
+                "episode_default/{}_{mode}/9: {:.0} x real time",
+                k.name(),
+                real_time_factor(&s, &plan, &cfg)
+            );
+            g.bench_with_input(
+                BenchmarkId::new(format!("{}_{mode}", k.name()), 9),
+                &9,
+                |b, _| b.iter(|| run_episode(black_box(&s), &plan, &cfg, &mut NoObserver)),
+            );
+        }
+    }
+    g.finish();
+}
+
+/// Simulated time over the median wall time of 21 runs of the episode.
+fn real_time_factor(s: &Scene, plan: &Plan, cfg: &SimConfig) -> f64 {
+    let mut sim = 0.0;
+    let mut walls: Vec<f64> = (0..21)
+        .map(|_| {
+            let t = Instant::now();
+            sim = run_episode(s, plan, cfg, &mut NoObserver).metrics.task_time;
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    walls.sort_by(f64::total_cmp);
+    sim / walls[walls.len() / 2]
 }
 
 /// The same N = 9 episode with and without an MCAP recording (30 Hz scene updates, zstd).
@@ -132,5 +180,11 @@ fn recording_overhead(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-criterion_group!(benches, episodes, routed_episodes, recording_overhead);
+criterion_group!(
+    benches,
+    episodes,
+    routed_episodes,
+    default_preset_episodes,
+    recording_overhead
+);
 criterion_main!(benches);

@@ -84,6 +84,12 @@ impl TableWorld {
     /// Build the world of `scene` with the gripper at `home`.
     pub fn new(scene: &Scene, cfg: &SimConfig) -> TableWorld {
         let mut pw = PhysicsWorld::new();
+        // Rapier re-optimises a part of its broad-phase tree every few steps, a tree of a few
+        // dozen discs does not need it (moved leaves are re-inserted where they fit best
+        // anyway), and what it does depends on how many steps ran — which fast-forward
+        // changes. Off: a step is 8 % cheaper, and no episode of the goldens or of 1000
+        // default-preset seeds changed by a bit.
+        pw.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
         pw.gravity = Vector::ZERO;
         pw.integration_parameters.dt = real(cfg.dt);
         // Recycled contact pairs keep contact points up to 5 cm stale (Rapier's default,
