@@ -40,7 +40,7 @@ use nalgebra::Point2;
 /// prediction distance plus a change-detection skin of 0.04 length units (0.4 mm), so two
 /// boxes meet at a gap of `PREDICTION` + 0.8 mm (5.8 mm); twice the prediction distance
 /// (10 mm) keeps 1.7 times that away. The executor keeps `contact_release` if that is more.
-pub(crate) const COAST_MARGIN: f64 = 2.0 * PREDICTION;
+pub(crate) const COAST_MARGIN: f64 = PREDICTION + 0.002;
 
 /// The room a coasting gripper (and held object) has: the boxes their centres may move in
 /// without coming within [`COAST_MARGIN`] of anything, valid while the world's revision is
