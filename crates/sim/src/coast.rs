@@ -25,11 +25,17 @@
 //! gap exceeds `contact_release`, so every contact episode is already closed and none can
 //! open; standing still, every gap is what the last stepped step accounted).
 //!
-//! Rapier keeps state a skipped step would have touched: the broad phase's incremental
-//! tree optimisation runs per step, and a kinematic body's sleep timer and stored velocity
-//! advance only in steps. None of it moves a body, but it can change the order in which
-//! later contact pairs are visited, so final poses match stepping to within rounding
-//! rather than bit for bit; the tests compare metrics exactly and poses within 1e-6 m.
+//! Rapier keeps state a skipped step would have touched: its broad-phase tree follows
+//! each moved leaf step by step (and, per step, its incremental optimiser — off in this
+//! world), and a kinematic body's stored velocity advances only in steps. None of it moves
+//! a body, but it can change the order in which later contact pairs are visited, and with
+//! it the f32 rounding of a contact solve. Measured: every golden episode (both motions) is
+//! bit-identical — metrics, events, final-pose digest — and so are 1,997 of 2,000
+//! default-preset episodes (seeds 0..1000, min-rearrange and baseline); in the other three
+//! every count and time is the same, a penetration maximum differs by at most 0.07 mm and
+//! the travel by 0.01 mm, and the poses differ from the first contact after a skip at the
+//! f32 rounding level (3e-7 m), which later pushes can grow (to 0.9 mm in one). Tests:
+//! `tests/sim_golden.rs` (every golden both ways), `tests/fast_forward.rs` (the 1000 seeds).
 
 use crate::world::{TableWorld, PREDICTION};
 use declutter_geom::ObjIdx;
@@ -37,9 +43,10 @@ use nalgebra::Point2;
 
 /// How far (m) beyond their bounding boxes the gripper and a held object keep from every
 /// other body while coasting. Rapier's broad phase grows each collider's box by half the
-/// prediction distance plus a change-detection skin of 0.04 length units (0.4 mm), so two
-/// boxes meet at a gap of `PREDICTION` + 0.8 mm (5.8 mm); twice the prediction distance
-/// (10 mm) keeps 1.7 times that away. The executor keeps `contact_release` if that is more.
+/// prediction distance and keeps a change-detection skin of 0.04 length units (0.4 mm)
+/// round it, which can trail the body by up to twice the skin; so a pair forms at a box gap
+/// below `PREDICTION` + 1.6 mm at most. The margin is 2 mm over the prediction distance,
+/// 7 mm (the executor keeps `contact_release` if that is more).
 pub(crate) const COAST_MARGIN: f64 = PREDICTION + 0.002;
 
 /// The room a coasting gripper (and held object) has: the boxes their centres may move in

@@ -78,6 +78,11 @@ pub struct TableWorld {
     /// Bumped by everything that can change the physics other than a coasting kinematic
     /// pose (a step, a grasp, a removal, a velocity set): what a coast's room is valid for.
     revision: u64,
+    /// The dynamic objects awake, in index order: Rapier's active set after each step (plus
+    /// any woken since), so per-step work scales with what moves, not with the table.
+    awake: Vec<ObjIdx>,
+    /// The object held (kinematic), if any.
+    held: Option<ObjIdx>,
 }
 
 impl TableWorld {
@@ -125,6 +130,7 @@ impl TableWorld {
             let o = scene.object(i);
             let body = RigidBodyBuilder::dynamic()
                 .translation(to_rapier(scene.centre(i)))
+                .user_data(u128::from(i.0))
                 .can_sleep(true)
                 .build();
             let col = ColliderBuilder::ball(real(o.radius))
@@ -159,6 +165,9 @@ impl TableWorld {
             walls: scene.walls(),
             mu_g: cfg.table_friction * cfg.gravity,
             revision: 0,
+            // New bodies are awake until their first step.
+            awake: scene.indices().collect(),
+            held: None,
         }
     }
 
@@ -258,11 +267,24 @@ impl TableWorld {
     /// `out`.
     pub(crate) fn moving_objects(&self, out: &mut Vec<ObjIdx>) {
         out.clear();
-        out.extend(
-            (0..self.objects.len() as u32)
-                .map(ObjIdx)
-                .filter(|&i| self.is_moving(i)),
+        out.extend(self.awake.iter().copied());
+        if let Some(h) = self.held.filter(|&h| self.alive(h)) {
+            let at = out.partition_point(|&i| i < h);
+            if out.get(at) != Some(&h) {
+                out.insert(at, h);
+            }
+        }
+        debug_assert!(
+            out.iter()
+                .copied()
+                .eq(self.scene_indices().filter(|&i| self.is_moving(i))),
+            "the awake list disagrees with the bodies' flags"
         );
+    }
+
+    /// Every object index, alive or not.
+    fn scene_indices(&self) -> impl Iterator<Item = ObjIdx> {
+        (0..self.objects.len() as u32).map(ObjIdx)
     }
 
     /// Whether object `i` is in the world and can move now (awake, or held).
@@ -278,15 +300,18 @@ impl TableWorld {
         self.revision
     }
 
-    /// Whether every dynamic body is asleep. (Each body's own flag: Rapier's active set is
-    /// only brought up to date by a step, and new bodies and a grasp wake bodies between.)
+    /// Whether every dynamic body is asleep (the awake list is empty; debug builds check it
+    /// against every body's own flag).
     pub(crate) fn all_asleep(&self) -> bool {
-        self.objects.iter().flatten().all(|&h| {
-            self.pw
-                .bodies
-                .get(h)
-                .is_none_or(|b| !b.is_dynamic() || b.is_sleeping())
-        })
+        debug_assert_eq!(
+            self.awake.is_empty(),
+            self.objects.iter().flatten().all(|&h| {
+                let b = &self.pw.bodies[h];
+                !b.is_dynamic() || b.is_sleeping()
+            }),
+            "the awake list disagrees with the bodies' flags"
+        );
+        self.awake.is_empty()
     }
 
     /// The smallest L∞ gap (m) between the bounding box of the disc at `c` of radius `r`
@@ -330,6 +355,8 @@ impl TableWorld {
     /// Grasp object `i`: it becomes kinematic and follows [`TableWorld::move_held`].
     pub fn grasp(&mut self, i: ObjIdx) {
         self.revision += 1;
+        self.awake.retain(|&j| j != i);
+        self.held = Some(i);
         if let Some(h) = self.objects[i.index()] {
             let b = &mut self.pw.bodies[h];
             b.set_body_type(RigidBodyType::KinematicPositionBased, true);
@@ -349,13 +376,23 @@ impl TableWorld {
     pub fn set_velocity(&mut self, i: ObjIdx, v: nalgebra::Vector2<f64>) {
         self.revision += 1;
         if let Some(h) = self.objects[i.index()] {
-            self.pw.bodies[h].set_linvel(Vector::new(real(v.x), real(v.y)), true);
+            let b = &mut self.pw.bodies[h];
+            b.set_linvel(Vector::new(real(v.x), real(v.y)), true);
+            if b.is_dynamic() {
+                if let Err(at) = self.awake.binary_search(&i) {
+                    self.awake.insert(at, i);
+                }
+            }
         }
     }
 
     /// Take object `i` out of the physics (dropped into the bin).
     pub fn remove(&mut self, i: ObjIdx) {
         self.revision += 1;
+        self.awake.retain(|&j| j != i);
+        if self.held == Some(i) {
+            self.held = None;
+        }
         if let Some(h) = self.objects[i.index()].take() {
             self.pw.remove_body(h);
         }
@@ -367,8 +404,12 @@ impl TableWorld {
         self.revision += 1;
         let dt = f64::from(self.pw.integration_parameters.dt);
         let dv = self.mu_g * dt;
-        for (k, h) in self.objects.iter().enumerate() {
-            let Some(h) = *h else { continue };
+        // Only awake bodies slide (a sleeping one is at rest), and only those awake before
+        // or after the step can have moved off the table.
+        for &i in &self.awake {
+            let Some(h) = self.objects[i.index()] else {
+                continue;
+            };
             let b = &mut self.pw.bodies[h];
             if !b.is_dynamic() || b.is_sleeping() {
                 continue;
@@ -381,7 +422,7 @@ impl TableWorld {
                 v * real((speed - dv) / speed)
             };
             let w = f64::from(b.angvel());
-            let dw = 4.0 / 3.0 * dv / self.radii[k];
+            let dw = 4.0 / 3.0 * dv / self.radii[i.index()];
             let nw = if w.abs() <= dw {
                 0.0
             } else {
@@ -391,17 +432,33 @@ impl TableWorld {
             b.set_angvel(real(nw), false);
         }
         self.pw.step();
+        let mut was_awake = std::mem::take(&mut self.awake);
+        let bodies = &self.pw.bodies;
+        self.awake.extend(
+            self.pw
+                .islands
+                .active_bodies()
+                .filter_map(|h| bodies.get(h))
+                .filter(|b| b.is_dynamic())
+                .map(|b| ObjIdx(b.user_data as u32)),
+        );
+        self.awake.sort_unstable();
+        was_awake.extend(self.awake.iter().copied());
+        was_awake.sort_unstable();
+        was_awake.dedup();
         let mut fell = Vec::new();
-        for k in 0..self.objects.len() {
-            let Some(h) = self.objects[k] else { continue };
+        for i in was_awake {
+            let Some(h) = self.objects[i.index()] else {
+                continue;
+            };
             let b = &self.pw.bodies[h];
             if !b.is_dynamic() {
                 continue;
             }
             let p = from_rapier(b.translation());
             if self.walls.table().depth_of(&p) < 0.0 {
-                self.remove(ObjIdx(k as u32));
-                fell.push(ObjIdx(k as u32));
+                self.remove(i);
+                fell.push(i);
             }
         }
         fell
