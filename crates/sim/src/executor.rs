@@ -14,6 +14,9 @@
 //! overlap of two bodies are measured (`penetration.rs`), and the gripper or held object
 //! starting to touch a wall is an event.
 //!
+//! Steps in which nothing can interact coast: Rapier is not stepped, everything else a step
+//! does that could matter is (`coast.rs`).
+//!
 //! A collision is counted as in the paper: a contact episode between the gripper (or the
 //! object it carries) and any other object that displaces that object by more than
 //! `collision_threshold` between the contact's start and its end. The object being
@@ -35,7 +38,9 @@ use nalgebra::{Point2, Vector2};
 
 /// Watches an episode as it runs; the simulator never knows what it is for.
 pub trait Observer {
-    /// Called after every physics step.
+    /// Called after every step, simulated or coasted (fast-forward, `coast.rs`: the world
+    /// then shows the kinematic poses the step would have left and every object where it
+    /// rests), so an observer sampling at its own rate sees the true state at every time.
     fn on_step(&mut self, _t: f64, _world: &TableWorld) {}
     /// Called for every event, as it happens.
     fn on_event(&mut self, _event: &Event) {}

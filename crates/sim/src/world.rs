@@ -83,6 +83,9 @@ pub struct TableWorld {
     awake: Vec<ObjIdx>,
     /// The object held (kinematic), if any.
     held: Option<ObjIdx>,
+    /// Each object's centre as Rapier has it (`None` once it left the world), refreshed for
+    /// the bodies a step or a coast moves: read without a body lookup.
+    positions: Vec<Option<Point2<f64>>>,
 }
 
 impl TableWorld {
@@ -154,6 +157,10 @@ impl TableWorld {
             .user_data(Body::Gripper.tag())
             .build();
         let (gripper, gripper_collider) = pw.insert(body, col);
+        let positions = objects
+            .iter()
+            .map(|h| h.map(|h| from_rapier(pw.bodies[h].translation())))
+            .collect();
         TableWorld {
             pw,
             objects,
@@ -168,6 +175,7 @@ impl TableWorld {
             // New bodies are awake until their first step.
             awake: scene.indices().collect(),
             held: None,
+            positions,
         }
     }
 
@@ -178,7 +186,19 @@ impl TableWorld {
 
     /// Centre of object `i`, if it is still on the table.
     pub fn position(&self, i: ObjIdx) -> Option<Point2<f64>> {
-        self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation()))
+        let p = self.positions[i.index()];
+        debug_assert_eq!(
+            p,
+            self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation())),
+            "the position cache of object {i:?} is stale"
+        );
+        p
+    }
+
+    /// Refresh the cached centre of object `i` from Rapier.
+    fn refresh(&mut self, i: ObjIdx) {
+        self.positions[i.index()] =
+            self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation()));
     }
 
     /// Centre and heading of object `i`, if still on the table.
@@ -345,6 +365,7 @@ impl TableWorld {
         if let Some(h) = self.objects[i.index()] {
             self.pw.bodies[h].set_translation(to_rapier(p), true);
         }
+        self.refresh(i);
     }
 
     /// Command the gripper's position at the end of the next step.
@@ -396,6 +417,7 @@ impl TableWorld {
         if let Some(h) = self.objects[i.index()].take() {
             self.pw.remove_body(h);
         }
+        self.positions[i.index()] = None;
     }
 
     /// Apply table friction, step the physics once, and remove objects that fell off the
@@ -443,9 +465,14 @@ impl TableWorld {
                 .map(|b| ObjIdx(b.user_data as u32)),
         );
         self.awake.sort_unstable();
+        // What the step can have moved: the bodies awake before or after it, and the held one.
         was_awake.extend(self.awake.iter().copied());
+        was_awake.extend(self.held);
         was_awake.sort_unstable();
         was_awake.dedup();
+        for &i in &was_awake {
+            self.refresh(i);
+        }
         let mut fell = Vec::new();
         for i in was_awake {
             let Some(h) = self.objects[i.index()] else {
