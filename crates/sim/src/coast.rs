@@ -23,7 +23,10 @@
 //! debug builds check the step's invariants. Skipped are Rapier's step, the push limit (no
 //! object within reach: it would allow the whole move) and the contact accounting (every
 //! gap exceeds `contact_release`, so every contact episode is already closed and none can
-//! open; standing still, every gap is what the last stepped step accounted).
+//! open; standing still, every gap is what the last stepped step accounted). Once a dwell's
+//! step has coasted standing still, its remaining steps would all coast the same way (the
+//! world is as it was, the command the same), so they are only counted: the clock, the step
+//! count and the observer's call (`Run::rest`).
 //!
 //! Rapier keeps state a skipped step would have touched: its broad-phase tree follows
 //! each moved leaf step by step (and, per step, its incremental optimiser — off in this

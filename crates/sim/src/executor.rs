@@ -141,6 +141,8 @@ struct Run<'a> {
     room: Option<Room>,
     /// The world revision at which every object was last seen asleep.
     asleep_at: Option<u64>,
+    /// Whether the last step coasted standing still (nothing moved, nothing can).
+    resting: bool,
 }
 
 /// Execute `plan` on `scene` and measure it. Deterministic: the same scene, plan and config
@@ -203,6 +205,7 @@ impl<'a> Run<'a> {
             measured_at: None,
             room: None,
             asleep_at: None,
+            resting: false,
         }
     }
 
@@ -567,6 +570,7 @@ impl<'a> Run<'a> {
     /// cannot be, the gripper stays and [`Run::walled`] says which wall), and the fraction
     /// of the move the push limit let it make.
     fn step(&mut self, p: Point2<f64>) -> f64 {
+        self.resting = false;
         let before = self.world.gripper();
         let p = match self.out_of_walls(p) {
             Some(q) => q,
@@ -662,6 +666,8 @@ impl<'a> Run<'a> {
         held_at: Option<(ObjIdx, Point2<f64>)>,
     ) {
         let q = before + (p - before);
+        self.resting =
+            q == before && held_at.is_none_or(|(h, at)| self.world.position(h) == Some(at));
         self.world.coast_gripper(q);
         if let Some((h, at)) = held_at {
             self.world.coast_held(h, at);
@@ -907,8 +913,30 @@ impl<'a> Run<'a> {
     fn dwell(&mut self, secs: f64) -> bool {
         let p = self.world.gripper();
         let n = (secs / self.cfg.dt).round() as u64;
-        for _ in 0..n {
+        for k in 0..n {
             self.step(p);
+            if self.halted() {
+                return false;
+            }
+            if self.resting {
+                return self.rest(n - k - 1);
+            }
+        }
+        true
+    }
+
+    /// The last `n` steps of a dwell whose step coasted standing still: the world is as it
+    /// was and the command the same, so each would coast the same way, changing nothing but
+    /// the clock, the step count and what the observer is told (and the measurement, the
+    /// push limit and the accounting had nothing new to see). `false` if the time limit ran
+    /// out.
+    fn rest(&mut self, n: u64) -> bool {
+        for _ in 0..n {
+            self.t += self.cfg.dt;
+            self.steps += 1;
+            #[cfg(debug_assertions)]
+            self.sanity_check();
+            self.obs.on_step(self.t, &self.world);
             if self.halted() {
                 return false;
             }
