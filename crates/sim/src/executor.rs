@@ -73,6 +73,14 @@ const GRASP_REACH: f64 = 0.01;
 /// Guard against dividing by a zero distance when closing in on an object.
 const MIN_DISTANCE: f64 = 1e-12;
 
+/// Where a coasting step leaves the gripper and the held object, and whether neither moves.
+#[derive(Debug, Clone, Copy)]
+struct CoastStep {
+    gripper: Point2<f64>,
+    held: Option<(ObjIdx, Point2<f64>)>,
+    still: bool,
+}
+
 /// What the gripper holds, and at which offset (its coordinates' bits): what the walls'
 /// C-space of a step depends on.
 type HeldKey = Option<(ObjIdx, u64, u64)>;
@@ -139,8 +147,6 @@ struct Run<'a> {
     measured_at: Option<Point2<f64>>,
     /// The room the gripper coasts in, while nothing else changes (`coast.rs`).
     room: Option<Room>,
-    /// The world revision at which every object was last seen asleep.
-    asleep_at: Option<u64>,
     /// Whether the last step coasted standing still (nothing moved, nothing can).
     resting: bool,
 }
@@ -204,7 +210,6 @@ impl<'a> Run<'a> {
             moving: Vec::with_capacity(n),
             measured_at: None,
             room: None,
-            asleep_at: None,
             resting: false,
         }
     }
@@ -579,8 +584,8 @@ impl<'a> Run<'a> {
                 before
             }
         };
-        if let Some(held_at) = self.coastable(before, p) {
-            self.coast(before, p, held_at);
+        if let Some(step) = self.coastable(before, p) {
+            self.coast(before, step);
             return 1.0;
         }
         let (p, held_at, made) = self.limit_push(before, p);
@@ -610,13 +615,9 @@ impl<'a> Run<'a> {
     }
 
     /// Whether the step commanding the gripper to `p` (out of the walls) can coast
-    /// (`coast.rs`): `Some` with where the held object goes if so. The poses are those the
-    /// push limit would allow, the whole move: `before + (p − before) · 1`.
-    fn coastable(
-        &mut self,
-        before: Point2<f64>,
-        p: Point2<f64>,
-    ) -> Option<Option<(ObjIdx, Point2<f64>)>> {
+    /// (`coast.rs`), and if so where it leaves the gripper and the held object: the poses the
+    /// push limit would allow, the whole move (`before + (p − before) · 1`).
+    fn coastable(&mut self, before: Point2<f64>, p: Point2<f64>) -> Option<CoastStep> {
         if !self.cfg.fast_forward {
             return None;
         }
@@ -627,24 +628,26 @@ impl<'a> Run<'a> {
             }
             None => None,
         };
-        let held_at = held.map(|(h, _, at)| (h, at));
-        let q = before + (p - before);
+        let step = CoastStep {
+            gripper: before + (p - before),
+            held: held.map(|(h, _, at)| (h, at)),
+            still: false,
+        };
         if !self.room.is_some_and(|r| r.current(&self.world)) {
             self.room = None;
-            let rev = self.world.revision();
-            if self.asleep_at != Some(rev) {
-                if !self.world.all_asleep() {
-                    return None;
-                }
-                self.asleep_at = Some(rev);
+            if !self.world.all_asleep() {
+                return None;
             }
         }
-        if q == before && held.is_none_or(|(_, now, at)| now == at) {
-            return Some(held_at);
+        if step.gripper == before && held.is_none_or(|(_, now, at)| now == at) {
+            return Some(CoastStep {
+                still: true,
+                ..step
+            });
         }
         let to = held.map(|(_, _, at)| at);
-        if self.room.is_some_and(|r| r.covers(q, to)) {
-            return Some(held_at);
+        if self.room.is_some_and(|r| r.covers(step.gripper, to)) {
+            return Some(step);
         }
         let margin = COAST_MARGIN.max(self.cfg.contact_release);
         let room = Room::measure(
@@ -654,22 +657,16 @@ impl<'a> Run<'a> {
             margin,
         );
         self.room = Some(room);
-        room.covers(q, to).then_some(held_at)
+        room.covers(step.gripper, to).then_some(step)
     }
 
-    /// A coasting step (see [`Run::coastable`]): the kinematic poses set, the clock, the
-    /// travel and the measurement advanced as a simulated step would, Rapier not stepped.
-    fn coast(
-        &mut self,
-        before: Point2<f64>,
-        p: Point2<f64>,
-        held_at: Option<(ObjIdx, Point2<f64>)>,
-    ) {
-        let q = before + (p - before);
-        self.resting =
-            q == before && held_at.is_none_or(|(h, at)| self.world.position(h) == Some(at));
-        self.world.coast_gripper(q);
-        if let Some((h, at)) = held_at {
+    /// A coasting step from `before` (see [`Run::coastable`]): the kinematic poses set, the
+    /// clock, the travel and the measurement advanced as a simulated step would, Rapier not
+    /// stepped.
+    fn coast(&mut self, before: Point2<f64>, step: CoastStep) {
+        self.resting = step.still;
+        self.world.coast_gripper(step.gripper);
+        if let Some((h, at)) = step.held {
             self.world.coast_held(h, at);
         }
         self.stalled = (0.0, None);
@@ -677,7 +674,7 @@ impl<'a> Run<'a> {
         self.steps += 1;
         self.travel += (self.world.gripper() - before).norm();
         self.moving.clear();
-        self.moving.extend(held_at.map(|(h, _)| h));
+        self.moving.extend(step.held.map(|(h, _)| h));
         self.measure_penetration();
         #[cfg(debug_assertions)]
         self.sanity_check();

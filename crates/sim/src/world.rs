@@ -91,77 +91,13 @@ pub struct TableWorld {
 impl TableWorld {
     /// Build the world of `scene` with the gripper at `home`.
     pub fn new(scene: &Scene, cfg: &SimConfig) -> TableWorld {
-        let mut pw = PhysicsWorld::new();
-        // Rapier re-optimises a part of its broad-phase tree every few steps, a tree of a few
-        // dozen discs does not need it (moved leaves are re-inserted where they fit best
-        // anyway), and what it does depends on how many steps ran — which fast-forward
-        // changes. Off: a step is 8 % cheaper, and no episode of the goldens or of 1000
-        // default-preset seeds changed by a bit.
-        pw.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
-        pw.gravity = Vector::ZERO;
-        pw.integration_parameters.dt = real(cfg.dt);
-        // Recycled contact pairs keep contact points up to 5 cm stale (Rapier's default,
-        // tuned for metre-sized game objects): at our 2 cm scale they let the gripper drag
-        // objects it no longer touches (measured: a neighbour moved ~0.8 mm a step at a 3-7 mm
-        // gap). Every pair is therefore updated every step.
-        pw.integration_parameters.contact_recycling = false;
-        // Rapier's tolerances are relative to a length unit, 1 m by default: objects may
-        // then sink 5 mm into each other or a wall before the solver corrects it (its
-        // allowed linear error). Our objects are centimetres across, so the unit is
-        // [`LENGTH_UNIT`] (0.05 mm allowed error), and contacts are predicted
-        // [`PREDICTION`] ahead: more than anything moves in a step (a pushed object at
-        // 0.3 m/s), so a fast object meets its contact before it sinks into it.
-        pw.integration_parameters.length_unit = real(LENGTH_UNIT);
-        pw.integration_parameters.normalized_prediction_distance = real(PREDICTION / LENGTH_UNIT);
-        // Twice Rapier's default: with 4, a chain pushed against a wall by the gripper
-        // could spring 2 mm into it when the solver released it (1 episode in 8,000).
-        pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
-        for (side, wall) in scene.walls().boxes() {
-            let (c, hx, hy) = (wall.centre(), wall.width() / 2.0, wall.depth() / 2.0);
-            let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();
-            let col = ColliderBuilder::cuboid(real(hx), real(hy))
-                .friction(real(cfg.contact_friction))
-                .restitution(0.0)
-                .user_data(Body::Wall(side).tag())
-                .build();
-            pw.insert(body, col);
-        }
-        let mut objects = Vec::with_capacity(scene.len());
-        let mut object_colliders = Vec::with_capacity(scene.len());
-        let mut radii = Vec::with_capacity(scene.len());
-        for i in scene.indices() {
-            let o = scene.object(i);
-            let body = RigidBodyBuilder::dynamic()
-                .translation(to_rapier(scene.centre(i)))
-                .user_data(u128::from(i.0))
-                .can_sleep(true)
-                .build();
-            let col = ColliderBuilder::ball(real(o.radius))
-                .density(real(cfg.density))
-                .friction(real(cfg.contact_friction))
-                .restitution(0.0)
-                .user_data(Body::Object(i).tag())
-                .build();
-            let (h, ch) = pw.insert(body, col);
-            objects.push(Some(h));
-            object_colliders.push(ch);
-            radii.push(o.radius);
-        }
+        let mut pw = physics(cfg);
+        insert_walls(&mut pw, scene, cfg);
+        let (objects, object_colliders, radii) = insert_objects(&mut pw, scene, cfg);
         let g = scene.gripper_radius();
-        let body = RigidBodyBuilder::kinematic_position_based()
-            .translation(to_rapier(scene.home()))
-            .build();
-        let col = ColliderBuilder::ball(real(g))
-            .friction(real(cfg.contact_friction))
-            .restitution(0.0)
-            .user_data(Body::Gripper.tag())
-            .build();
-        let (gripper, gripper_collider) = pw.insert(body, col);
-        let positions = objects
-            .iter()
-            .map(|h| h.map(|h| from_rapier(pw.bodies[h].translation())))
-            .collect();
-        TableWorld {
+        let (gripper, gripper_collider) = insert_gripper(&mut pw, scene, cfg);
+        let n = objects.len();
+        let mut world = TableWorld {
             pw,
             objects,
             object_colliders,
@@ -175,8 +111,12 @@ impl TableWorld {
             // New bodies are awake until their first step.
             awake: scene.indices().collect(),
             held: None,
-            positions,
+            positions: vec![None; n],
+        };
+        for i in scene.indices() {
+            world.refresh(i);
         }
+        world
     }
 
     /// Whether object `i` is still on the table (not in the bin, not fallen off).
@@ -189,16 +129,20 @@ impl TableWorld {
         let p = self.positions[i.index()];
         debug_assert_eq!(
             p,
-            self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation())),
+            self.rapier_position(i),
             "the position cache of object {i:?} is stale"
         );
         p
     }
 
+    /// Centre of object `i` as Rapier's body has it.
+    fn rapier_position(&self, i: ObjIdx) -> Option<Point2<f64>> {
+        self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation()))
+    }
+
     /// Refresh the cached centre of object `i` from Rapier.
     fn refresh(&mut self, i: ObjIdx) {
-        self.positions[i.index()] =
-            self.objects[i.index()].map(|h| from_rapier(self.pw.bodies[h].translation()));
+        self.positions[i.index()] = self.rapier_position(i);
     }
 
     /// Centre and heading of object `i`, if still on the table.
@@ -337,8 +281,8 @@ impl TableWorld {
     /// The smallest L∞ gap (m) between the bounding box of the disc at `c` of radius `r`
     /// and that of every object on the table but `skip`, and every wall box.
     pub(crate) fn box_gap(&self, c: Point2<f64>, r: f64, skip: Option<ObjIdx>) -> f64 {
-        let objects = (0..self.objects.len() as u32)
-            .map(ObjIdx)
+        let objects = self
+            .scene_indices()
             .filter(|&i| Some(i) != skip)
             .filter_map(|i| {
                 self.position(i)
@@ -490,4 +434,95 @@ impl TableWorld {
         }
         fell
     }
+}
+
+/// Rapier's world with this tabletop's parameters (each explained where it is set).
+fn physics(cfg: &SimConfig) -> PhysicsWorld {
+    let mut pw = PhysicsWorld::new();
+    // Rapier re-optimises a part of its broad-phase tree every few steps, a tree of a few
+    // dozen discs does not need it (moved leaves are re-inserted where they fit best
+    // anyway), and what it does depends on how many steps ran — which fast-forward
+    // changes. Off: a step is 8 % cheaper, and no episode of the goldens or of 1000
+    // default-preset seeds changed by a bit.
+    pw.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
+    pw.gravity = Vector::ZERO;
+    pw.integration_parameters.dt = real(cfg.dt);
+    // Recycled contact pairs keep contact points up to 5 cm stale (Rapier's default,
+    // tuned for metre-sized game objects): at our 2 cm scale they let the gripper drag
+    // objects it no longer touches (measured: a neighbour moved ~0.8 mm a step at a 3-7 mm
+    // gap). Every pair is therefore updated every step.
+    pw.integration_parameters.contact_recycling = false;
+    // Rapier's tolerances are relative to a length unit, 1 m by default: objects may
+    // then sink 5 mm into each other or a wall before the solver corrects it (its
+    // allowed linear error). Our objects are centimetres across, so the unit is
+    // [`LENGTH_UNIT`] (0.05 mm allowed error), and contacts are predicted
+    // [`PREDICTION`] ahead: more than anything moves in a step (a pushed object at
+    // 0.3 m/s), so a fast object meets its contact before it sinks into it.
+    pw.integration_parameters.length_unit = real(LENGTH_UNIT);
+    pw.integration_parameters.normalized_prediction_distance = real(PREDICTION / LENGTH_UNIT);
+    // Twice Rapier's default: with 4, a chain pushed against a wall by the gripper
+    // could spring 2 mm into it when the solver released it (1 episode in 8,000).
+    pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
+    pw
+}
+
+/// The walls of the closed sides: fixed boxes.
+fn insert_walls(pw: &mut PhysicsWorld, scene: &Scene, cfg: &SimConfig) {
+    for (side, wall) in scene.walls().boxes() {
+        let (c, hx, hy) = (wall.centre(), wall.width() / 2.0, wall.depth() / 2.0);
+        let body = RigidBodyBuilder::fixed().translation(to_rapier(c)).build();
+        let col = ColliderBuilder::cuboid(real(hx), real(hy))
+            .friction(real(cfg.contact_friction))
+            .restitution(0.0)
+            .user_data(Body::Wall(side).tag())
+            .build();
+        pw.insert(body, col);
+    }
+}
+
+/// The objects, dynamic discs: their bodies, colliders and radii, in index order.
+fn insert_objects(
+    pw: &mut PhysicsWorld,
+    scene: &Scene,
+    cfg: &SimConfig,
+) -> (Vec<Option<RigidBodyHandle>>, Vec<ColliderHandle>, Vec<f64>) {
+    let mut objects = Vec::with_capacity(scene.len());
+    let mut object_colliders = Vec::with_capacity(scene.len());
+    let mut radii = Vec::with_capacity(scene.len());
+    for i in scene.indices() {
+        let o = scene.object(i);
+        let body = RigidBodyBuilder::dynamic()
+            .translation(to_rapier(scene.centre(i)))
+            .user_data(u128::from(i.0))
+            .can_sleep(true)
+            .build();
+        let col = ColliderBuilder::ball(real(o.radius))
+            .density(real(cfg.density))
+            .friction(real(cfg.contact_friction))
+            .restitution(0.0)
+            .user_data(Body::Object(i).tag())
+            .build();
+        let (h, ch) = pw.insert(body, col);
+        objects.push(Some(h));
+        object_colliders.push(ch);
+        radii.push(o.radius);
+    }
+    (objects, object_colliders, radii)
+}
+
+/// The gripper, a kinematic disc at `home`.
+fn insert_gripper(
+    pw: &mut PhysicsWorld,
+    scene: &Scene,
+    cfg: &SimConfig,
+) -> (RigidBodyHandle, ColliderHandle) {
+    let body = RigidBodyBuilder::kinematic_position_based()
+        .translation(to_rapier(scene.home()))
+        .build();
+    let col = ColliderBuilder::ball(real(scene.gripper_radius()))
+        .friction(real(cfg.contact_friction))
+        .restitution(0.0)
+        .user_data(Body::Gripper.tag())
+        .build();
+    pw.insert(body, col)
 }
