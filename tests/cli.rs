@@ -234,7 +234,12 @@ fn bad_inputs_get_one_line_errors_and_exit_2() {
 fn usage_errors_exit_2() {
     let o = run(&["plan", &scene("paper-fig2.json"), "--planner", "magic"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("unknown planner 'magic'"));
+    let e = stderr(&o);
+    assert!(e.contains("invalid value 'magic'"), "{e}");
+    assert!(
+        e.contains("[possible values: min-rearrange, baseline, exact, resilient, all]"),
+        "every planner is listed: {e}"
+    );
     let o = run(&["frobnicate"]);
     assert_eq!(o.status.code(), Some(2));
     let o = run(&["gen", "--seed", "1", "--obstacles", "9", "--table", "0.5"]);
@@ -829,7 +834,7 @@ fn render_writes_the_committed_figure_and_refuses_bad_arguments() {
     for (args, want) in [
         (
             vec!["--planner", "magic", "-o", out.to_str().unwrap()],
-            "unknown planner 'magic'",
+            "invalid value 'magic'",
         ),
         (vec!["-o", bad.to_str().unwrap()], "cannot write"),
     ] {
@@ -1029,10 +1034,25 @@ fn an_experiment_killed_with_sigkill_resumes_to_the_uninterrupted_files() {
     while rows() < 64 && start.elapsed() < std::time::Duration::from_secs(120) {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run finished before the kill: the test proves nothing"
+    );
     child.kill().unwrap(); // SIGKILL on Unix
-    child.wait().unwrap();
+    let status = child.wait().unwrap();
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(
+        status.signal(),
+        Some(9),
+        "not killed by SIGKILL: {status:?}"
+    );
     let at_kill = rows();
     assert!(at_kill >= 64, "no rows were written before the kill");
+    assert!(at_kill < 200, "every row was written before the kill");
+    assert!(
+        !cut.join("summary.json").exists(),
+        "the killed run wrote its summary: it had finished"
+    );
     let resumed = bin().args(args(&cut)).output().unwrap();
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     let fresh = bin().args(args(&whole)).output().unwrap();

@@ -3,8 +3,8 @@
 //! a proxy), and executing them neither panics nor produces a non-finite number.
 
 use declutter::geom::{generate, GenParams, Scene};
-use declutter::plan::{Error, Planner, PlannerKind};
-use declutter::sim::{run_episode, NoObserver, SimConfig};
+use declutter::plan::{Error, Plan, Planner, PlannerKind};
+use declutter::sim::{run_episode, FailureKind, NoObserver, SimConfig};
 
 fn scene(
     table: (f64, f64),
@@ -36,11 +36,10 @@ fn scene(
     Scene::from_json(&json).unwrap_or_else(|e| panic!("{e}: {json}"))
 }
 
-/// Plan with every planner (each plan feasible) and run each plan; everything finite, nothing
-/// panics. Returns
-/// whether every run succeeded.
-fn survives(name: &str, s: &Scene, run: bool) -> bool {
-    let mut all_succeeded = true;
+/// Every planner's plan of `s` is sound (finite, feasible when replayed) or the planner gave
+/// up within its budget; the plans, by planner.
+fn sound_plans(name: &str, s: &Scene) -> Vec<(PlannerKind, Plan)> {
+    let mut plans = Vec::new();
     for k in PlannerKind::ALL {
         let plan = match k.plan(s) {
             Ok(p) => p,
@@ -62,17 +61,29 @@ fn survives(name: &str, s: &Scene, run: bool) -> bool {
             "{name}: {} plan infeasible",
             k.name()
         );
-        if run {
-            let m = run_episode(s, &plan, &SimConfig::default(), &mut NoObserver).metrics;
-            assert!(
-                m.task_time.is_finite() && m.travel.is_finite(),
-                "{name} {k}"
-            );
-            assert!(m.min_clearance.is_none_or(f64::is_finite), "{name} {k}");
-            all_succeeded &= m.success;
+        plans.push((k, plan));
+    }
+    plans
+}
+
+/// [`sound_plans`], each then executed: every episode's numbers are finite. The planners
+/// whose episode did not retrieve the target, for the caller to compare with what it
+/// expects.
+fn failed_episodes(name: &str, s: &Scene) -> Vec<PlannerKind> {
+    let mut failed = Vec::new();
+    for (k, plan) in sound_plans(name, s) {
+        let m = run_episode(s, &plan, &SimConfig::default(), &mut NoObserver).metrics;
+        assert!(
+            m.task_time.is_finite() && m.travel.is_finite(),
+            "{name} {k}"
+        );
+        assert!(m.min_clearance.is_none_or(f64::is_finite), "{name} {k}");
+        if !m.success {
+            eprintln!("{name}: {k} failed: {:?}", m.failure);
+            failed.push(k);
         }
     }
-    all_succeeded
+    failed
 }
 
 const BOTTOM: &str = r#""bottom""#;
@@ -89,7 +100,7 @@ fn a_target_already_free_is_fetched_without_relocations() {
     for k in PlannerKind::ALL {
         assert!(k.plan(&s).unwrap().relocations.is_empty(), "{}", k.name());
     }
-    survives("free", &s, true);
+    assert_eq!(failed_episodes("free", &s), []);
 }
 
 #[test]
@@ -110,7 +121,7 @@ fn objects_touching_each_other_and_the_walls_exactly() {
             (0.1, 0.28, 0.02),
         ],
     );
-    survives("touching", &s, true);
+    assert_eq!(failed_episodes("touching", &s), []);
 }
 
 #[test]
@@ -128,20 +139,24 @@ fn cocircular_and_collinear_centroids() {
         (c - d, c + d, 0.02),
         (c + d, c - d, 0.02),
     ];
-    survives(
-        "cocircular",
-        &scene((0.5, 0.5), BOTTOM, 0.02, (0.25, -0.05), &ring),
-        true,
+    assert_eq!(
+        failed_episodes(
+            "cocircular",
+            &scene((0.5, 0.5), BOTTOM, 0.02, (0.25, -0.05), &ring)
+        ),
+        []
     );
     let line: Vec<(f64, f64, f64)> = (0..7)
         .map(|i| (0.25, 0.05 + 0.045 * i as f64, 0.02))
         .collect();
     let mut line = line;
     line.swap(0, 6); // the target at the far end
-    survives(
-        "collinear",
-        &scene((0.5, 0.4), BOTTOM, 0.02, (0.25, -0.05), &line),
-        true,
+    assert_eq!(
+        failed_episodes(
+            "collinear",
+            &scene((0.5, 0.4), BOTTOM, 0.02, (0.25, -0.05), &line)
+        ),
+        []
     );
 }
 
@@ -155,10 +170,12 @@ fn every_object_on_the_frontier_and_every_side_open() {
         (0.21, 0.15, 0.025),
     ];
     let all = r#""bottom","top","left","right""#;
-    survives(
-        "all open",
-        &scene((0.3, 0.3), all, 0.02, (0.15, -0.05), &spread),
-        true,
+    assert_eq!(
+        failed_episodes(
+            "all open",
+            &scene((0.3, 0.3), all, 0.02, (0.15, -0.05), &spread)
+        ),
+        []
     );
 }
 
@@ -173,10 +190,7 @@ fn huge_tiny_and_far_away() {
     );
     // The time limit scales with the way to `home` (a fixed 900 s would end every episode
     // on the way in; `declutter run` with `home` 1 km away succeeds too, in 15 s).
-    assert!(
-        survives("home 100 m away", &far, true),
-        "every episode succeeds"
-    );
+    assert_eq!(failed_episodes("home 100 m away", &far), []);
     let tiny = scene(
         (0.001, 0.001),
         BOTTOM,
@@ -184,7 +198,7 @@ fn huge_tiny_and_far_away() {
         (0.0005, -1e-4),
         &[(0.0005, 0.0005, 1e-5), (0.0005, 0.00047, 1e-5)],
     );
-    survives("1 mm table", &tiny, true);
+    assert_eq!(failed_episodes("1 mm table", &tiny), []);
     let huge = scene(
         (1000.0, 1000.0),
         BOTTOM,
@@ -192,13 +206,13 @@ fn huge_tiny_and_far_away() {
         (500.0, -50.0),
         &[(500.0, 500.0, 20.0), (500.0, 450.0, 25.0)],
     );
-    survives("1 km table", &huge, false);
+    sound_plans("1 km table", &huge);
 }
 
 #[test]
 fn ten_thousand_objects_plan_or_give_up_within_budget() {
     let s = Scene::new(generate(&GenParams::ring_scaled(3, 10_000)).unwrap()).unwrap();
-    survives("N = 10^4", &s, false);
+    sound_plans("N = 10^4", &s);
 }
 
 /// 10⁴ and 10⁵ objects: the fast planners plan (the others give up within budget, as
@@ -225,7 +239,7 @@ fn huge_scenes_plan_and_run_without_panic() {
             );
             assert_eq!(
                 m.failure.map(|f| f.kind()),
-                Some("time_limit"),
+                Some(FailureKind::TimeLimit),
                 "N = {n} {k}"
             );
         }
@@ -294,5 +308,5 @@ fn tangent_cspace_discs() {
         objs.push((0.01 + 0.02 + 0.08 * f64::from(k), 0.08, 0.02));
     }
     let s = scene((0.5, 0.5), BOTTOM, 0.02, (0.25, -0.05), &objs);
-    survives("tangent", &s, true);
+    assert_eq!(failed_episodes("tangent", &s), []);
 }

@@ -184,7 +184,9 @@ fn report(summary: &Summary, episodes: usize, dir: &Path) -> Result<()> {
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     let md = summary.markdown();
     write_atomic(&dir.join("summary.md"), md.as_bytes())?;
-    let plots = declutter_viz::to_text(&declutter_viz::experiment_plots(summary));
+    let plots = declutter_viz::to_text(&declutter_viz::experiment_plots(
+        &super::charts::histograms(summary),
+    ));
     write_atomic(&dir.join("plots.svg"), plots.as_bytes())?;
     println!(
         "{episodes} episodes -> {}/episodes.csv, episodes.jsonl, summary.json, summary.md, plots.svg",

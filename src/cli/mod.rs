@@ -1,10 +1,14 @@
-//! Subcommands, one file each.
+//! The command line: the clap definitions here, each command's work in its own file
+//! (`merge` in `experiment.rs`, `sweep-planner` in `render.rs`).
 
+mod charts;
 mod experiment;
 mod gen;
 mod layout;
 mod output;
 mod plan;
+#[cfg(test)]
+mod reference;
 mod render;
 mod replay;
 mod run;

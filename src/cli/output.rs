@@ -1,7 +1,8 @@
-//! Printing JSON results, and writing output files whole or not at all (through the recorder's [`AtomicFile`]), with
-//! the CLI's wording and exit code for a path that cannot be written.
+//! Printing JSON results, and writing output files whole or not at all (through
+//! `declutter-files`' [`AtomicFile`]), with the CLI's wording and exit code for a path that
+//! cannot be written.
 //!
-//! [`AtomicFile`]: declutter_record::AtomicFile
+//! [`AtomicFile`]: declutter_files::AtomicFile
 
 use super::InputError;
 use anyhow::Result;
@@ -14,12 +15,9 @@ use std::path::Path;
 /// An [`InputError`] "cannot write PATH: CAUSE" if the directory is missing or not
 /// writable (exit code 2).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    declutter_record::write_atomic(path, bytes).map_err(|e| {
-        let cause = match e {
-            declutter_record::Error::Io { source, .. } => source.to_string(),
-            other => other.to_string(),
-        };
-        InputError(format!("cannot write {}: {cause}", path.display())).into()
+    declutter_files::write_atomic(path, bytes).map_err(|e| {
+        let declutter_files::Error::Io { source, .. } = e;
+        InputError(format!("cannot write {}: {source}", path.display())).into()
     })
 }
 

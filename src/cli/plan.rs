@@ -28,14 +28,15 @@ impl PlannerChoice {
     }
 }
 
-/// Parse `--planner` for clap (a usage error, exit 2, when unknown).
-fn parse_planner(s: &str) -> std::result::Result<PlannerChoice, String> {
-    if s == "all" {
-        return Ok(PlannerChoice::All);
-    }
-    s.parse::<PlannerKind>()
-        .map(PlannerChoice::One)
-        .map_err(|e| e.to_string())
+/// `--planner`'s parser: every planner's name and `all`, listed in the help and in the
+/// usage error (exit 2) for anything else.
+fn planner_parser() -> impl clap::builder::TypedValueParser<Value = PlannerChoice> {
+    use clap::builder::TypedValueParser;
+    let names = PlannerKind::ALL.map(PlannerKind::name);
+    clap::builder::PossibleValuesParser::new(names.into_iter().chain(["all"])).map(|s| {
+        s.parse::<PlannerKind>()
+            .map_or(PlannerChoice::All, PlannerChoice::One)
+    })
 }
 
 /// The scene and the planner choice, shared by `plan` and `run`.
@@ -43,8 +44,8 @@ fn parse_planner(s: &str) -> std::result::Result<PlannerChoice, String> {
 pub struct Target {
     /// Scene JSON file.
     pub scene: PathBuf,
-    /// `min-rearrange`, `baseline` or `all`.
-    #[arg(long, default_value = "min-rearrange", value_parser = parse_planner)]
+    /// The planner, or `all` for every planner in turn.
+    #[arg(long, default_value = "min-rearrange", value_parser = planner_parser())]
     pub planner: PlannerChoice,
     /// Clearance margin, m, that routes keep from kept objects where they can (the
     /// planner's router and its carry-out check; with `run`, the routed moves too,

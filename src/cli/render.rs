@@ -102,7 +102,11 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
     let csv = a.out.join("planner-times.csv");
     let svg = a.out.join("planner-times.svg");
     write_atomic(&csv, timings_csv(&timings).as_bytes())?;
-    write_atomic(&svg, to_text(&planner_time_plot(&timings)).as_bytes())?;
+    let plot = planner_time_plot(
+        &super::charts::time_points(&timings),
+        super::charts::paper_table_i(),
+    );
+    write_atomic(&svg, to_text(&plot).as_bytes())?;
     println!("planner          N      median         min         max  repaired  with analyses");
     for t in &timings {
         let (med, lo, hi) = t.median_min_max();

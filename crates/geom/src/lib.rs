@@ -26,6 +26,7 @@ mod carry;
 mod cspace;
 mod csr;
 mod delaunay;
+mod digest;
 mod error;
 mod generate;
 mod grid;
@@ -41,6 +42,7 @@ mod walls;
 pub use carry::{extraction, pair_discs, EXTRACT, TOUCHING};
 pub use cspace::{CSpace, Disc, DiscIndex};
 pub use delaunay::DelaunayGraph;
+pub use digest::{Digest, Fnv1a, NotADigest};
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
 pub use reach::{

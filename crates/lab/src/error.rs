@@ -24,8 +24,10 @@ pub enum Error {
         /// Why.
         source: std::io::Error,
     },
-    /// Writing a file atomically or recording an episode failed (the message names the
-    /// file).
+    /// Writing a file atomically failed (the message names the file).
+    #[error(transparent)]
+    File(#[from] declutter_files::Error),
+    /// Recording an episode failed (the message names the file).
     #[error(transparent)]
     Record(#[from] declutter_record::Error),
     /// A row file is malformed.

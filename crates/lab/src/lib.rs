@@ -19,7 +19,7 @@ pub mod timing;
 
 pub use error::{Error, Result};
 pub use merge::{merge, Merged};
-pub use row::{fnv1a, Row, COLUMNS, NO_PLAN};
+pub use row::{PlanTime, Row, RowFailure};
 pub use stats::{Accumulator, Estimate, CONFIDENCE};
 pub use summary::{
     Paired, PlannerSummary, Summary, SummaryBuilder, PAIRED_BIN_PERCENT, PAPER_TABLE_IIA,

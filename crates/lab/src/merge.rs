@@ -8,7 +8,7 @@ use crate::error::{io, Error, Result};
 use crate::row::Row;
 use crate::summary::{Summary, SummaryBuilder};
 use crate::sweep::{complete_lines, for_each_row, RunFiles, Spec};
-use declutter_record::AtomicFile;
+use declutter_files::AtomicFile;
 use std::io::{BufWriter, Write};
 use std::ops::Range;
 use std::path::Path;
@@ -166,7 +166,7 @@ fn write(out: &Path, spec: &Spec, parts: &[Shard<'_>]) -> Result<Merged> {
     finish(csv, csv_file, &files.csv)?;
     finish(jsonl, jsonl_file, &files.jsonl)?;
     let manifest = serde_json::to_string_pretty(spec).expect("a spec serializes") + "\n";
-    declutter_record::write_atomic(&files.manifest, manifest.as_bytes())?;
+    declutter_files::write_atomic(&files.manifest, manifest.as_bytes())?;
     Ok(Merged {
         episodes,
         summary: summary.finish(),

@@ -3,8 +3,9 @@
 //! planner's paired difference against the baseline on the same seeds; the paper's Table IIb
 //! beside it.
 
-use crate::row::Row;
+use crate::row::{Row, RowFailure};
 use crate::stats::{Accumulator, Estimate};
+use declutter_plan::PlannerKind;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -12,7 +13,7 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlannerSummary {
     /// The planner.
-    pub planner: String,
+    pub planner: PlannerKind,
     /// Episodes.
     pub episodes: usize,
     /// A.
@@ -26,7 +27,7 @@ pub struct PlannerSummary {
     /// Share of episodes that succeeded.
     pub success_rate: f64,
     /// Failures by kind.
-    pub failures: BTreeMap<String, usize>,
+    pub failures: BTreeMap<RowFailure, usize>,
     /// Episodes by A (how many relocations), for the distribution beside the paper's
     /// Table IIa.
     pub a_counts: BTreeMap<usize, usize>,
@@ -216,13 +217,13 @@ pub struct SummaryBuilder {
 /// One planner's running sums.
 #[derive(Debug)]
 struct Acc {
-    planner: String,
+    planner: PlannerKind,
     a: Accumulator,
     b: Accumulator,
     a_plus_b: Accumulator,
     task_time: Accumulator,
     successes: usize,
-    failures: BTreeMap<String, usize>,
+    failures: BTreeMap<RowFailure, usize>,
     a_counts: BTreeMap<usize, usize>,
     b_counts: BTreeMap<usize, usize>,
     vs_time_bins: BTreeMap<i64, usize>,
@@ -246,13 +247,13 @@ impl SummaryBuilder {
         // Paired differences only between episodes that ran.
         let baseline = rows
             .iter()
-            .find(|r| r.planner == "baseline" && r.planned())
+            .find(|r| r.planner == PlannerKind::Baseline && r.planned())
             .cloned();
         for r in rows {
             let k = match self.planners.iter().position(|p| p.planner == r.planner) {
                 Some(k) => k,
                 None => {
-                    self.planners.push(Acc::new(&r.planner));
+                    self.planners.push(Acc::new(r.planner));
                     self.planners.len() - 1
                 }
             };
@@ -265,14 +266,15 @@ impl SummaryBuilder {
             acc.task_time.push(r.task_time);
             Extreme::fold(&mut acc.max_wall, r.wall_mm, r.seed, &r.wall_what);
             Extreme::fold(&mut acc.max_overlap, r.overlap_mm, r.seed, &r.overlap_what);
-            if r.success {
-                acc.successes += 1;
-            } else {
-                *acc.failures.entry(r.failure_kind.clone()).or_insert(0) += 1;
+            match (r.success, r.failure_kind) {
+                (true, _) => acc.successes += 1,
+                (false, Some(kind)) => *acc.failures.entry(kind).or_insert(0) += 1,
+                // A failed row always names its kind (Row::new, Row::no_plan).
+                (false, None) => {}
             }
             if let Some(b) = baseline
                 .as_ref()
-                .filter(|_| r.planner != "baseline" && r.planned())
+                .filter(|_| r.planner != PlannerKind::Baseline && r.planned())
             {
                 let percent = 100.0 * (r.task_time - b.task_time) / b.task_time;
                 acc.vs_time.push(percent);
@@ -293,9 +295,9 @@ impl SummaryBuilder {
 }
 
 impl Acc {
-    fn new(planner: &str) -> Acc {
+    fn new(planner: PlannerKind) -> Acc {
         Acc {
-            planner: planner.to_string(),
+            planner,
             a: Accumulator::default(),
             b: Accumulator::default(),
             a_plus_b: Accumulator::default(),

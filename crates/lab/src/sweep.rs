@@ -9,7 +9,7 @@
 //! and goes on from there; with other arguments it refuses.
 
 use crate::error::{io, Error, Result};
-use crate::row::{fnv1a, Row};
+use crate::row::{PlanTime, Row};
 use crate::summary::{Summary, SummaryBuilder};
 use declutter_geom::{generate, GenParams, Preset, Scene};
 use declutter_plan::{Planner, PlannerKind};
@@ -235,6 +235,28 @@ pub struct Outcome {
 /// # Errors
 /// Bad arguments, an unusable directory, another run's directory, I/O, or a seed whose
 /// scene cannot be generated or planned.
+///
+/// ```
+/// use declutter_lab::{run, Spec};
+/// use declutter_plan::PlannerKind;
+///
+/// let dir = std::env::temp_dir().join(format!("declutter-lab-doc-{}", std::process::id()));
+/// let spec = Spec {
+///     preset: declutter_geom::Preset::Paper,
+///     obstacles: 9,
+///     seed_start: 0,
+///     seed_end: 2,
+///     planners: vec![PlannerKind::MinRearrange, PlannerKind::Baseline],
+///     config: declutter_sim::SimConfig::default(),
+///     shard: None,
+///     time_plans: false,
+/// };
+/// let out = run(&spec, &dir, 2, None, &|_, _| {}).unwrap();
+/// assert_eq!(out.episodes, 4);
+/// assert_eq!(out.summary.planners[1].planner, PlannerKind::Baseline);
+/// assert!(dir.join("episodes.csv").exists() && dir.join("episodes.jsonl").exists());
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
 pub fn run(
     spec: &Spec,
     dir: &Path,
@@ -320,7 +342,7 @@ fn prepare(spec: &Spec, dir: &Path, files: &RunFiles) -> Result<usize> {
                     what: "episode files without a manifest".into(),
                 });
             }
-            declutter_record::write_atomic(&files.manifest, manifest.as_bytes())?;
+            declutter_files::write_atomic(&files.manifest, manifest.as_bytes())?;
             Ok(0)
         }
         Err(e) => Err(io("read", &files.manifest)(e)),
@@ -376,7 +398,7 @@ fn open_for_append(files: &RunFiles, rows: usize) -> Result<(File, File)> {
 /// Every planner's row on `seed`, recording the failures if asked.
 fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Result<Vec<Row>> {
     let scene = spec.scene(seed)?;
-    let digest = fnv1a(scene.doc().to_json_pretty().as_bytes());
+    let digest = declutter_geom::Fnv1a::of(scene.doc().to_json_pretty().as_bytes());
     let cfg = &spec.config;
     spec.planners
         .iter()
@@ -399,7 +421,7 @@ fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Re
                 &ep.metrics,
                 digest,
             );
-            row.plan_time_us = plan_time;
+            row.plan_time_us = PlanTime(plan_time);
             if let Some(f) = failures {
                 if !row.success || row.b > f.collisions_over {
                     let path = f.dir.join(format!("seed{seed}-{}.mcap", k.name()));

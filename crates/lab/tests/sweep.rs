@@ -46,7 +46,7 @@ fn rows_are_the_same_bytes_for_any_number_of_jobs() {
     let rows = declutter_lab::read_rows(&a.join("episodes.jsonl")).unwrap();
     assert_eq!(Summary::of(&rows), out.summary);
     // Seed-major, planners in the given order.
-    let order: Vec<(u64, &str)> = rows.iter().map(|r| (r.seed, r.planner.as_str())).collect();
+    let order: Vec<(u64, &str)> = rows.iter().map(|r| (r.seed, r.planner.name())).collect();
     assert_eq!(
         order[..3],
         [(0, "min-rearrange"), (0, "baseline"), (1, "min-rearrange")]
@@ -183,11 +183,11 @@ fn a_seed_a_planner_cannot_plan_becomes_a_failed_row_and_the_sweep_goes_on() {
     let rows = declutter_lab::read_rows(&d.join("episodes.jsonl")).unwrap();
     let r = &rows[0];
     assert!(!r.success && !r.planned(), "{r:?}");
-    assert_eq!(r.failure_kind, declutter_lab::NO_PLAN);
+    assert_eq!(r.failure_kind, Some(declutter_lab::RowFailure::NoPlan));
     assert!(r.failure.contains("gave up"), "{}", r.failure);
     assert_eq!((r.a, r.b, r.steps), (0, 0, 0));
     let p = &out.summary.planners[0];
     assert_eq!(p.success_rate, 0.0);
-    assert_eq!(p.failures.get(declutter_lab::NO_PLAN), Some(&1));
+    assert_eq!(p.failures.get(&declutter_lab::RowFailure::NoPlan), Some(&1));
     let _ = std::fs::remove_dir_all(d);
 }

@@ -21,10 +21,9 @@
 //! target that proves it (`reachable_by_crops`). Children come from the graph's frontier (the
 //! kept discs next to the zero-cost region), a superset of the reachable discs that costs a
 //! graph walk instead of a reachability; one walk per expanded set gives the bounds of all
-//! its children ([`CrossingGraph::expand`]). On the dense N = 100 scene (optimum 3) the
-//! search takes 0.5 ms where breadth-first by size expanded 966 sets with a whole-table
-//! reachability each (74 ms). Where the free-space boundary is too near tangency to build the graph, the
-//! search runs without a bound (breadth-first by size) with exact reachability for children.
+//! its children ([`CrossingGraph::expand`]). Where the free-space boundary is too near
+//! tangency to build the graph, the search runs without a bound (breadth-first by size)
+//! with exact reachability for children.
 //!
 //! **Which minimum set.** The minimum sets found at the optimal size — up to
 //! [`MAX_CANDIDATES`], found within the [`MORE_CANDIDATE_SETS`] budget after the first
@@ -34,8 +33,8 @@
 //! which is a valid order by the argument above, since a minimum set is minimal so every
 //! such path crosses each of its discs. The plan whose predicted collisions are fewest wins,
 //! then the shorter path. The search is exponential in the optimum in the worst case
-//! (MCR is NP-hard): it gives up past a budget ([`MAX_WORK`], [`MAX_SETS`]); the README gives measured
-//! times.
+//! (MCR is NP-hard): it gives up past a budget ([`MAX_WORK`], [`MAX_SETS`]); the book's
+//! Performance chapter gives measured times.
 
 use crate::error::{Error, Result};
 use crate::plan::{reachable_now, Plan, PlanOptions};

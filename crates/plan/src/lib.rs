@@ -107,6 +107,13 @@ impl Motion {
     }
 }
 
+impl std::fmt::Display for Motion {
+    /// The name, honouring width and alignment.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
 /// The planners by name, for command lines and configuration: serialized (and, with the
 /// `clap` feature, parsed by clap) as `min-rearrange`, `baseline`, `exact`, `resilient`.
 #[derive(

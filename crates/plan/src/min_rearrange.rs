@@ -10,14 +10,15 @@
 //! happens to return, so its `P*` is never longer than the paper's.
 //!
 //! **Repair (beyond the paper).** Delaunay adjacency does not promise that removing one
-//! obstacle exposes the next, and on 7 % of the paper-preset scenes at N = 9 (46 % at
-//! N = 30) removing the whole chain does not free the target. There (unless
-//! [`MinRearrange::repair`] is off, [`MinRearrange::PAPER`]) the plan relocates the chain's
-//! obstacles in chain order as each becomes reachable, then the fewest more that free the
-//! target (the exact planner's search from that state), along a path of the paper's form
-//! (the router's leg to the first, then the centroids in order). Where that search is past
-//! its budget (a huge scene) the extra relocations are greedy instead (`greedy.rs`: each a
-//! reachable disc lowering the crossing graph's bound most; executable, not minimum).
+//! obstacle exposes the next: on some scenes removing the whole chain does not free the
+//! target (the book's Performance chapter counts how often, per preset and size). There
+//! (unless [`MinRearrange::repair`] is off, [`MinRearrange::PAPER`]) the chain is walked
+//! step by step (`repair.rs`): a step that is not reachable gets a blocker relocated first
+//! that is reachable and exposes it, or else a new min-hop chain from where the walk got
+//! stuck; only if both fail, the chain's obstacles in order and then the fewest more that
+//! free the target (the exact planner's search from that state, or past its budget a greedy
+//! set, `greedy.rs`: executable, not minimum), along a path of the paper's form (the
+//! router's leg to the first, then the centroids in order).
 
 use crate::error::{Error, Result};
 use crate::exact::{feasible_order, minimum_sets_after, reachable_order};

@@ -15,6 +15,9 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// The output file could not be created or moved into place.
+    #[error(transparent)]
+    File(#[from] declutter_files::Error),
     /// The MCAP library refused a record, or the file is not valid MCAP.
     #[error("MCAP error: {0}")]
     Mcap(String),

@@ -30,14 +30,12 @@
 //!
 //! Cargo features: none.
 
-mod atomic;
 mod error;
 pub mod layout;
 mod messages;
 mod recorder;
 mod summary;
 
-pub use atomic::{write_atomic, AtomicFile};
 pub use error::{Error, Result};
 pub use recorder::{
     plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_GRIPPER,

@@ -1,11 +1,11 @@
 //! The MCAP recorder: an [`Observer`] of one episode that writes one file.
 
-use crate::atomic::{io, AtomicFile};
 use crate::error::{Error, Result};
 use crate::messages::{
     initial_roles, nanos, plan_update, stamp, table_transforms, table_update, Frame, Role,
     SceneDrawer, SceneTracker,
 };
+use declutter_files::AtomicFile;
 use declutter_geom::Scene;
 use declutter_plan::Plan;
 use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
@@ -123,6 +123,23 @@ impl Default for RecordOptions {
 /// recording frames them into MCAP records and compresses the chunks, so compression runs
 /// beside the physics. The writer takes the messages in the order they were produced and
 /// compresses single-threaded, so the bytes do not depend on scheduling or on the machine.
+///
+/// ```
+/// use declutter_geom::{generate, GenParams, Scene};
+/// use declutter_plan::{MinRearrange, Planner};
+/// use declutter_record::{RecordOptions, Recorder};
+/// use declutter_sim::{run_episode, SimConfig};
+///
+/// let scene = Scene::new(generate(&GenParams::paper(1, 9)).unwrap()).unwrap();
+/// let plan = MinRearrange::default().plan(&scene).unwrap();
+/// let cfg = SimConfig::default();
+/// let path = std::env::temp_dir().join(format!("declutter-doc-{}.mcap", std::process::id()));
+/// let mut rec = Recorder::create(&path, &scene, &plan, &cfg, RecordOptions::default()).unwrap();
+/// let episode = run_episode(&scene, &plan, &cfg, &mut rec);
+/// let written = rec.finish(&episode).unwrap();
+/// assert!(std::fs::metadata(&written).unwrap().len() > 0);
+/// # std::fs::remove_file(&written).unwrap();
+/// ```
 pub struct Recorder<'a> {
     scene: &'a Scene,
     plan: &'a Plan,
@@ -465,7 +482,7 @@ impl<'a> Recorder<'a> {
     /// Start a recording of `plan` executed on `scene` with `cfg`, to be written at `path`.
     ///
     /// # Errors
-    /// [`Error::Io`] if the temporary file beside `path` cannot be created (missing or
+    /// [`Error::File`] if the temporary file beside `path` cannot be created (missing or
     /// unwritable directory), [`Error::Mcap`] if the header cannot be written.
     pub fn create(
         path: &Path,
@@ -484,7 +501,11 @@ impl<'a> Recorder<'a> {
             let thread = std::thread::Builder::new()
                 .name("declutter-record".into())
                 .spawn(move || sink.run(rx))
-                .map_err(io("start a writer thread for", path))?;
+                .map_err(|source| Error::Io {
+                    action: "start a writer thread for",
+                    path: path.display().to_string(),
+                    source,
+                })?;
             SinkHandle::Thread { tx, thread }
         } else {
             SinkHandle::Inline(Box::new(sink))
@@ -630,7 +651,7 @@ impl<'a> Recorder<'a> {
             .take()
             .expect("a recording in progress has its file");
         match res {
-            Ok(()) => file.commit(),
+            Ok(()) => Ok(file.commit()?),
             Err(e) => {
                 file.discard();
                 Err(e)

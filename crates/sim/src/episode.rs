@@ -3,7 +3,7 @@
 use crate::config::Motion;
 use crate::failure::Failure;
 use crate::penetration::Penetrations;
-use declutter_geom::{ObjIdx, Scene};
+use declutter_geom::{Digest, ObjIdx, Scene};
 use declutter_plan::{PlannerKind, Stage};
 use serde::Serialize;
 
@@ -136,8 +136,8 @@ pub struct Metrics {
     /// The deepest penetration into a wall and overlap of two bodies over the episode
     /// (checked against `declutter_geom::tol`'s tolerances; not in the digest).
     pub penetration: Penetrations,
-    /// FNV-1a digest of the final state (every pose's bits) and the metrics, as hex.
-    pub digest: String,
+    /// FNV-1a digest of the final state (every pose's bits) and the metrics.
+    pub digest: Digest,
 }
 
 /// Everything an episode produced.
@@ -242,40 +242,5 @@ impl<'a> NamedEvent<'a> {
             EventKind::Failure { failure } => NamedKind::Failure { reason: failure },
         };
         NamedEvent { t: e.t, kind }
-    }
-}
-
-/// 64-bit FNV-1a.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Fnv(u64);
-
-impl Default for Fnv {
-    fn default() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv {
-    /// Feed bytes.
-    pub(crate) fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 ^= u64::from(x);
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-
-    /// Feed a u64 (little endian).
-    pub(crate) fn u64(&mut self, v: u64) {
-        self.bytes(&v.to_le_bytes());
-    }
-
-    /// Feed an f64's bit pattern.
-    pub(crate) fn f64(&mut self, v: f64) {
-        self.u64(v.to_bits());
-    }
-
-    /// The digest.
-    pub(crate) fn finish(self) -> u64 {
-        self.0
     }
 }

@@ -24,7 +24,7 @@
 
 use crate::coast::{Room, COAST_MARGIN};
 use crate::config::{Motion, SimConfig};
-use crate::episode::{Episode, Event, EventKind, Fnv, Metrics, StageCounts};
+use crate::episode::{Episode, Event, EventKind, Metrics, StageCounts};
 use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
@@ -32,7 +32,7 @@ use crate::moves;
 use crate::penetration::{self, Maxima};
 use crate::push::{push_limit, JAM_TIME, NO_PROGRESS, SQUEEZED};
 use crate::world::TableWorld;
-use declutter_geom::{ObjIdx, Scene, Side, Walls};
+use declutter_geom::{Digest, Fnv1a, ObjIdx, Scene, Side, Walls};
 use declutter_plan::{Plan, PlanOptions, Planner, Stage};
 use nalgebra::{Point2, Vector2};
 
@@ -157,6 +157,21 @@ struct Run<'a> {
 /// For each relocation in order, then the target, the phases of [`Phase`]: approach,
 /// grasp, carry out, release and (unless it was the target) return home. The first phase
 /// that fails ends the episode with a [`Failure`].
+///
+/// ```
+/// use declutter_geom::{generate, GenParams, Scene};
+/// use declutter_plan::{MinRearrange, Planner};
+/// use declutter_sim::{run_episode, NoObserver, SimConfig};
+///
+/// let scene = Scene::new(generate(&GenParams::paper(1, 9)).unwrap()).unwrap();
+/// let plan = MinRearrange::default().plan(&scene).unwrap();
+/// let episode = run_episode(&scene, &plan, &SimConfig::default(), &mut NoObserver);
+/// let m = &episode.metrics;
+/// assert_eq!(m.a_plus_b, m.relocated + m.collisions);
+/// // The same inputs give the same episode, bit for bit.
+/// let again = run_episode(&scene, &plan, &SimConfig::default(), &mut NoObserver);
+/// assert_eq!(again.metrics.digest, m.digest);
+/// ```
 pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Observer) -> Episode {
     let mut run = Run::new(scene, plan, cfg, obs);
     let outcome = run.retrieve_all();
@@ -976,7 +991,7 @@ impl<'a> Run<'a> {
             failure,
             steps: self.steps,
             penetration: self.depths.named(self.scene),
-            digest: format!("{:016x}", self.digest(success)),
+            digest: self.digest(success),
         };
         Episode {
             metrics,
@@ -985,8 +1000,8 @@ impl<'a> Run<'a> {
     }
 
     /// FNV-1a of every final pose's bits and the counts.
-    fn digest(&self, success: bool) -> u64 {
-        let mut h = Fnv::default();
+    fn digest(&self, success: bool) -> Digest {
+        let mut h = Fnv1a::default();
         for i in self.scene.indices() {
             match self.world.pose(i) {
                 Some((p, a)) => {

@@ -72,17 +72,55 @@ pub enum Failure {
     },
 }
 
-impl Failure {
-    /// A short machine-readable name of the kind: `time_limit`, `not_on_table`,
-    /// `fell_off`, `short_of`, `jammed`, `into_wall`.
-    pub fn kind(&self) -> &'static str {
+/// A [`Failure`]'s kind without its details: what rows and summaries count by. Serialized
+/// (and named) `time_limit`, `not_on_table`, `fell_off`, `short_of`, `jammed`, `into_wall`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// [`Failure::TimeLimit`].
+    TimeLimit,
+    /// [`Failure::NotOnTable`].
+    NotOnTable,
+    /// [`Failure::FellOff`].
+    FellOff,
+    /// [`Failure::ShortOf`].
+    ShortOf,
+    /// [`Failure::Jammed`].
+    Jammed,
+    /// [`Failure::IntoWall`].
+    IntoWall,
+}
+
+impl FailureKind {
+    /// The machine-readable name (as serialized).
+    pub fn name(self) -> &'static str {
         match self {
-            Failure::TimeLimit { .. } => "time_limit",
-            Failure::NotOnTable { .. } => "not_on_table",
-            Failure::FellOff { .. } => "fell_off",
-            Failure::ShortOf { .. } => "short_of",
-            Failure::Jammed { .. } => "jammed",
-            Failure::IntoWall { .. } => "into_wall",
+            FailureKind::TimeLimit => "time_limit",
+            FailureKind::NotOnTable => "not_on_table",
+            FailureKind::FellOff => "fell_off",
+            FailureKind::ShortOf => "short_of",
+            FailureKind::Jammed => "jammed",
+            FailureKind::IntoWall => "into_wall",
+        }
+    }
+}
+
+impl fmt::Display for FailureKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl Failure {
+    /// The kind of failure.
+    pub fn kind(&self) -> FailureKind {
+        match self {
+            Failure::TimeLimit { .. } => FailureKind::TimeLimit,
+            Failure::NotOnTable { .. } => FailureKind::NotOnTable,
+            Failure::FellOff { .. } => FailureKind::FellOff,
+            Failure::ShortOf { .. } => FailureKind::ShortOf,
+            Failure::Jammed { .. } => FailureKind::Jammed,
+            Failure::IntoWall { .. } => FailureKind::IntoWall,
         }
     }
 }

@@ -34,7 +34,7 @@ pub use declutter_plan::Stage;
 pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, StageCounts};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
-pub use failure::{Failure, Phase};
+pub use failure::{Failure, FailureKind, Phase};
 pub use legs::{approach_path, bin_position};
 pub use penetration::{Depth, Penetrations};
 pub use world::TableWorld;

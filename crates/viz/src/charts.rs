@@ -2,9 +2,8 @@
 //! experiment's histograms.
 
 use crate::axes::{frame, label, line, Axis};
+use crate::input::{PlannerHistograms, Reference, TimePoint};
 use crate::style::{colour, r};
-use declutter_lab::timing::{Timing, PAPER_TABLE_I};
-use declutter_lab::{PlannerSummary, Summary, PAIRED_BIN_PERCENT};
 use declutter_plan::PlannerKind;
 use std::collections::BTreeMap;
 use svg::node::element::{Circle, Group, Line, Polyline, Rectangle};
@@ -69,21 +68,20 @@ fn document(w: f64, h: f64) -> Document {
 }
 
 /// Median plan time against N on log–log axes, min–max whiskers, one series per planner,
-/// the paper's MATLAB times (Table I) overlaid.
-pub fn planner_time_plot(timings: &[Timing]) -> Document {
-    let stats: Vec<(PlannerKind, usize, (f64, f64, f64))> = timings
+/// a reference series (the paper's MATLAB times, Table I) overlaid dashed.
+pub fn planner_time_plot(points: &[TimePoint], reference: Reference<'_>) -> Document {
+    let stats: Vec<(PlannerKind, usize, (f64, f64, f64))> = points
         .iter()
-        .filter(|t| !t.seconds.is_empty())
-        .map(|t| (t.planner, t.n, t.median_min_max()))
+        .map(|t| (t.planner, t.n, (t.median, t.min, t.max)))
         .collect();
     let ns = stats
         .iter()
         .map(|s| s.1 as f64)
-        .chain(PAPER_TABLE_I.iter().map(|p| p.0 as f64));
+        .chain(reference.points.iter().map(|p| p.0 as f64));
     let ts = stats
         .iter()
         .flat_map(|s| [s.2 .1, s.2 .2])
-        .chain(PAPER_TABLE_I.iter().map(|p| p.1))
+        .chain(reference.points.iter().map(|p| p.1))
         .filter(|t| *t > 0.0);
     let (nlo, nhi) = ns.fold((f64::INFINITY, 0.0f64), |(a, b), n| (a.min(n), b.max(n)));
     let (tlo, thi) = ts.fold((f64::INFINITY, 0.0f64), |(a, b), t| (a.min(t), b.max(t)));
@@ -123,8 +121,8 @@ pub fn planner_time_plot(timings: &[Timing]) -> Document {
         doc = doc.add(planner_series(&mine, &x, &y, c));
         entries.push((format!("declutter {}", k.name()), c, false));
     }
-    let g = paper_series(&x, &y);
-    entries.push(("paper, Table I (MATLAB, mean)".into(), colour::PAPER, true));
+    let g = reference_series(reference.points, &x, &y);
+    entries.push((reference.label.to_string(), colour::PAPER, true));
     doc.add(g)
         .add(series_legend(LEFT + 12.0, TOP + 18.0, &entries))
 }
@@ -158,9 +156,9 @@ fn planner_series(
     g
 }
 
-/// The paper's Table I: squares joined by a dashed line.
-fn paper_series(x: &Axis, y: &Axis) -> Group {
-    let paper: Vec<String> = PAPER_TABLE_I
+/// A reference series: squares joined by a dashed line.
+fn reference_series(points: &[(usize, f64)], x: &Axis, y: &Axis) -> Group {
+    let paper: Vec<String> = points
         .iter()
         .map(|(n, t)| format!("{},{}", r(x.map(*n as f64)), r(y.map(*t))))
         .collect();
@@ -172,7 +170,7 @@ fn paper_series(x: &Axis, y: &Axis) -> Group {
             .set("stroke-width", 1.5)
             .set("stroke-dasharray", "5 3"),
     );
-    for (n, t) in PAPER_TABLE_I {
+    for &(n, t) in points {
         let (px, py) = (x.map(n as f64), y.map(t));
         g = g.add(
             Rectangle::new()
@@ -229,16 +227,13 @@ const CELL_W: f64 = 300.0;
 const CELL_H: f64 = 210.0;
 
 /// Per planner (a row each): histograms of A and of B, and of the paired task-time
-/// differences against the baseline (in [`PAIRED_BIN_PERCENT`] % bins).
-pub fn experiment_plots(summary: &Summary) -> Document {
-    let rows = summary.planners.len().max(1) as f64;
+/// differences against the baseline (in [`PlannerHistograms::bin_percent`] % bins).
+pub fn experiment_plots(planners: &[PlannerHistograms]) -> Document {
+    let rows = planners.len().max(1) as f64;
     let mut doc = document(3.0 * CELL_W, rows * CELL_H);
-    for (k, p) in summary.planners.iter().enumerate() {
+    for (k, p) in planners.iter().enumerate() {
         let oy = k as f64 * CELL_H;
-        let c = PlannerKind::ALL
-            .iter()
-            .find(|q| q.name() == p.planner)
-            .map_or(colour::SERIES[0], |q| planner_colour(*q));
+        let c = planner_colour(p.planner);
         let as_i64 = |m: &BTreeMap<usize, usize>| -> BTreeMap<i64, usize> {
             m.iter().map(|(a, n)| (*a as i64, *n)).collect()
         };
@@ -264,7 +259,7 @@ pub fn experiment_plots(summary: &Summary) -> Document {
     doc
 }
 
-fn paired_cell(p: &PlannerSummary, oy: f64, c: &str) -> Group {
+fn paired_cell(p: &PlannerHistograms, oy: f64, c: &str) -> Group {
     if p.task_time_percent_bins.is_empty() {
         return Group::new().add(label(
             2.5 * CELL_W,
@@ -278,7 +273,7 @@ fn paired_cell(p: &PlannerSummary, oy: f64, c: &str) -> Group {
         2.0 * CELL_W,
         oy,
         &p.task_time_percent_bins,
-        PAIRED_BIN_PERCENT,
+        p.bin_percent,
         c,
         [
             &format!("{}: task time vs baseline", p.planner),

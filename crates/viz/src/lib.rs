@@ -12,10 +12,12 @@
 
 mod axes;
 mod charts;
+mod input;
 mod scene_figure;
 mod style;
 
 pub use charts::{experiment_plots, planner_time_plot};
+pub use input::{PlannerHistograms, Reference, TimePoint};
 pub use scene_figure::{scene_figure, Panel};
 
 /// The document as text, with a trailing newline.

@@ -97,6 +97,17 @@ impl Frame {
 }
 
 /// The figure: `panels` side by side over a shared legend.
+///
+/// ```
+/// use declutter_geom::{generate, GenParams, Scene};
+/// use declutter_plan::{Baseline, MinRearrange, Planner};
+/// use declutter_viz::{scene_figure, to_text, Panel};
+///
+/// let scene = Scene::new(generate(&GenParams::paper(3, 9)).unwrap()).unwrap();
+/// let (mine, base) = (MinRearrange::default().plan(&scene).unwrap(), Baseline.plan(&scene).unwrap());
+/// let svg = to_text(&scene_figure(&scene, &[Panel { plan: &mine, baseline: Some(&base) }]));
+/// assert!(svg.starts_with("<svg") && svg.contains("min-rearrange"));
+/// ```
 pub fn scene_figure(scene: &Scene, panels: &[Panel<'_>]) -> Document {
     let e = Extent::of(scene);
     let gap = 0.04 * e.s;

@@ -7,9 +7,12 @@
 //! `declutter render scenes/paper-fig2.json --planner all -o docs/figures/paper-fig2.svg`).
 
 use declutter_geom::Scene;
-use declutter_lab::timing::Timing;
 use declutter_plan::{Planner, PlannerKind};
-use declutter_viz::{experiment_plots, planner_time_plot, scene_figure, to_text, Panel};
+use declutter_viz::{
+    experiment_plots, planner_time_plot, scene_figure, to_text, Panel, PlannerHistograms,
+    Reference, TimePoint,
+};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 fn root() -> PathBuf {
@@ -102,43 +105,53 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
 }
 
 #[test]
-fn the_planner_time_plot_has_a_series_per_planner_and_the_paper() {
-    let t: Vec<Timing> = [10, 100, 1000]
+fn the_planner_time_plot_has_a_series_per_planner_and_the_reference() {
+    let t: Vec<TimePoint> = [10, 100, 1000]
         .into_iter()
         .flat_map(|n| {
-            PlannerKind::ALL.into_iter().map(move |k| Timing {
+            PlannerKind::ALL.into_iter().map(move |k| TimePoint {
                 planner: k,
                 n,
-                seconds: vec![1e-6 * n as f64, 2e-6 * n as f64, 3e-6 * n as f64],
-                repaired: vec![false; 3],
-                with_analyses: Vec::new(),
+                median: 2e-6 * n as f64,
+                min: 1e-6 * n as f64,
+                max: 3e-6 * n as f64,
             })
         })
         .collect();
-    let text = to_text(&planner_time_plot(&t));
+    let reference = Reference {
+        label: "paper, Table I",
+        points: &[(10, 0.016), (100, 0.25)],
+    };
+    let text = to_text(&planner_time_plot(&t, reference));
     let doc = parse(&text);
-    // One line per planner and the paper's dashed line.
+    // One line per planner and the reference's dashed line.
     assert_eq!(count(&doc, "polyline"), PlannerKind::ALL.len() + 1);
     assert!(text.contains("paper, Table I"));
-    assert_eq!(text, to_text(&planner_time_plot(&t)), "not deterministic");
+    assert_eq!(
+        text,
+        to_text(&planner_time_plot(&t, reference)),
+        "not deterministic"
+    );
 }
 
 #[test]
 fn experiment_plots_have_three_cells_per_planner() {
-    let dir = std::env::temp_dir().join(format!("declutter-viz-exp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let spec = declutter_lab::Spec {
-        preset: declutter_geom::Preset::Paper,
-        obstacles: 9,
-        seed_start: 0,
-        seed_end: 4,
-        planners: PlannerKind::ALL.to_vec(),
-        config: declutter_sim::SimConfig::default(),
-        shard: None,
-        time_plans: false,
-    };
-    let out = declutter_lab::run(&spec, &dir, 1, None, &|_, _| {}).unwrap();
-    let text = to_text(&experiment_plots(&out.summary));
+    let counts = |pairs: &[(usize, usize)]| pairs.iter().copied().collect::<BTreeMap<_, _>>();
+    let planners: Vec<PlannerHistograms> = PlannerKind::ALL
+        .into_iter()
+        .map(|k| PlannerHistograms {
+            planner: k,
+            a_counts: counts(&[(1, 3), (2, 1)]),
+            b_counts: counts(&[(0, 2), (1, 2)]),
+            task_time_percent_bins: if k == PlannerKind::Baseline {
+                BTreeMap::new()
+            } else {
+                [(-3i64, 1usize), (0, 3)].into_iter().collect()
+            },
+            bin_percent: 5.0,
+        })
+        .collect();
+    let text = to_text(&experiment_plots(&planners));
     let doc = parse(&text);
     let titles: Vec<&str> = doc
         .descendants()
@@ -152,5 +165,11 @@ fn experiment_plots_have_three_cells_per_planner() {
         }
     }
     assert!(titles.contains(&"min-rearrange: task time vs baseline"));
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(titles.contains(&"baseline: no paired baseline"));
+    // The bars: two each for A and B of every planner, two paired ones for three planners.
+    let bars = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill-opacity") == Some("0.8"))
+        .count();
+    assert_eq!(bars, 4 * (2 + 2) + 3 * 2);
 }

@@ -1,6 +1,5 @@
-//! Writing a file so that it appears whole or not at all: a temporary file beside the
-//! target, renamed into place on success and removed on failure or drop. The recorder and
-//! every CLI output use it, so no failure leaves a partial file behind.
+//! [`AtomicFile`] and [`write_atomic`]: a temporary file `.<name>.partial-<pid>` beside the
+//! target, renamed into place on success and removed on failure or drop.
 
 use crate::error::{Error, Result};
 use std::fs::File;
@@ -107,10 +106,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// An [`Error::Io`] maker for `action` on `path`.
-pub(crate) fn io<'p>(
-    action: &'static str,
-    path: &'p Path,
-) -> impl FnOnce(std::io::Error) -> Error + 'p {
+fn io<'p>(action: &'static str, path: &'p Path) -> impl FnOnce(std::io::Error) -> Error + 'p {
     move |source| Error::Io {
         action,
         path: path.display().to_string(),
