@@ -898,7 +898,7 @@ fn a_missing_scene_file_names_its_cause_once() {
 fn strict_runs_exit_3_when_an_episode_fails() {
     let d = tmpdir("strict");
     let cfg = d.join("short.json");
-    std::fs::write(&cfg, r#"{ "time_limit": 5, "time_limit_fixed": true }"#).unwrap();
+    std::fs::write(&cfg, r#"{ "time_limit": { "fixed": 5 } }"#).unwrap();
     let s = scene("gen-s1-n9.json");
     let base = ["run", s.as_str(), "--config", cfg.to_str().unwrap()];
     let o = run(&base);

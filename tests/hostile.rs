@@ -223,8 +223,7 @@ fn ten_thousand_objects_plan_or_give_up_within_budget() {
 #[test]
 fn huge_scenes_plan_and_run_without_panic() {
     let short = SimConfig {
-        time_limit: 2.0,
-        time_limit_fixed: true,
+        time_limit: declutter::sim::TimeLimit::Fixed(2.0),
         ..SimConfig::default()
     };
     for n in [10_000usize, 100_000] {

@@ -6,9 +6,8 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use declutter_geom::{
-    reachability, CSpace, CrossingGraph, Gripper, Object, Scene, SceneDoc, Side, Table,
-};
+use declutter_geom::{reachability, CSpace, Gripper, Object, Scene, SceneDoc, Side, Table};
+use declutter_geom::internals::{CrossingGraph};
 use declutter_plan::{Planner, PlannerKind};
 use libfuzzer_sys::fuzz_target;
 
@@ -132,8 +131,11 @@ fuzz_target!(|inp: Input| {
                 assert_eq!(got, want, "exact {got} relocations, brute force {want}\n{json}");
                 let cs = CSpace::new(&scene);
                 if let Some(g) = CrossingGraph::new(&cs, &[]) {
-                    let bound = g.lower_bound(&[], scene.target()) as usize;
-                    assert!(bound <= want, "bound {bound} > minimum {want}\n{json}");
+                    let bound = g.lower_bound(&[], scene.target());
+                    assert!(
+                        bound.is_some_and(|b| b as usize <= want),
+                        "bound {bound:?} > minimum {want}\n{json}"
+                    );
                 }
             }
         }

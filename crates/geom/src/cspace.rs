@@ -187,7 +187,7 @@ impl CSpace {
     ///
     /// # Panics
     /// If `target` is out of range.
-    pub fn from_parts(discs: Vec<Disc>, walls: WallSpace, target: ObjIdx) -> CSpace {
+    pub(crate) fn from_parts(discs: Vec<Disc>, walls: WallSpace, target: ObjIdx) -> CSpace {
         assert!(target.index() < discs.len(), "target out of range");
         CSpace {
             discs,

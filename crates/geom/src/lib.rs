@@ -39,25 +39,45 @@ mod union_find;
 mod voronoi;
 mod walls;
 
-pub use carry::{extraction, pair_discs, EXTRACT, TOUCHING};
-pub use cspace::{CSpace, Disc, DiscIndex};
+pub use cspace::{CSpace, Disc};
 pub use delaunay::DelaunayGraph;
 pub use digest::{Digest, Fnv1a, NotADigest};
 pub use error::{Error, Result};
-pub use generate::{generate, GenParams, Preset, PAPER_SHELF, RING_SCALED_SIDE};
-pub use reach::{
-    boundary_report, crop_verdict, reachability, reachable_by_crops, BoundaryReport, CrossingGraph,
-    Expansion, Reachability, CROPS_FROM, CROP_GROWTH,
-};
-pub use reach::{reachability_with_touches, touch_from};
-pub use route::{
-    clearance_ladder, route_from, route_to_disc, route_to_disc_in, route_with_clearance, Route,
-};
+pub use generate::{generate, GenParams, Preset};
+pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
+pub use route::{route_from, route_to_disc, Route};
 pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
-pub use segment::{segment_box_distance, segment_distance};
-pub use tol::INTERIOR_TOL;
 pub use voronoi::voronoi_cells;
-pub use walls::{Aabb, WallContact, WallSpace, Walls, WALL_THICKNESS};
+pub use walls::{Aabb, Walls};
+
+/// What the other declutter crates build on beyond the public API above: the pieces of
+/// reachability, routing, carrying and the walls that the planners and the simulator
+/// share. Public so that they can, documented so that a reader knows what they are, but
+/// not part of the API this crate promises to keep (as spade's `internals`): they change
+/// whenever the planners need them to.
+pub mod internals {
+    pub use crate::carry::{extraction, pair_discs, EXTRACT, TOUCHING};
+    pub use crate::cspace::DiscIndex;
+    pub use crate::generate::PAPER_SHELF;
+    pub use crate::reach::{
+        crop_verdict, reachability_with_touches, reachable_by_crops, touch_from, CropVerdict,
+        CrossingGraph, Expansion, CROPS_FROM, CROP_GROWTH,
+    };
+    pub use crate::route::{clearance_ladder, route_to_disc_in, route_with_clearance};
+    pub use crate::segment::segment_box_distance;
+    pub use crate::walls::{WallContact, WallSpace, WALL_THICKNESS};
+
+    use crate::{CSpace, Disc, ObjIdx};
+
+    /// A C-space from raw parts: the discs, the walls (for a point of the C-space) and the
+    /// target — the carry-out's pair space and the tests' hand-made spaces.
+    ///
+    /// # Panics
+    /// If `target` is out of range.
+    pub fn cspace_from_parts(discs: Vec<Disc>, walls: WallSpace, target: ObjIdx) -> CSpace {
+        CSpace::from_parts(discs, walls, target)
+    }
+}
 
 /// Index of an object in its scene (and of its C-space disc), a typed `u32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -3,7 +3,8 @@
 //! target without relocation, the paper preset's target at the back behind a wall gap the
 //! gripper cannot pass, its shelf scaled with N; and the same bytes for the same seed.
 
-use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Scene, PAPER_SHELF};
+use declutter_geom::internals::PAPER_SHELF;
+use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Scene};
 
 fn scene(preset: Preset, seed: u64, n: usize) -> Scene {
     Scene::new(generate(&GenParams::new(preset, seed, n)).expect("generator")).expect("valid")

@@ -5,9 +5,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{
-    boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, Side, WallSpace, Walls,
-};
+use declutter_geom::internals::WallSpace;
+use declutter_geom::{boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, Side, Walls};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -47,7 +46,7 @@ fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
     } else {
         WallSpace::for_point(Aabb::table(w, d), open)
     };
-    CSpace::from_parts(discs, walls, ObjIdx(0))
+    declutter_geom::internals::cspace_from_parts(discs, walls, ObjIdx(0))
 }
 
 /// Whether the gripper point may be at `p`: out of the grown walls, and in the free box or
@@ -234,7 +233,7 @@ fn removing_discs_only_adds_reachability() {
         if keep.is_empty() {
             continue;
         }
-        let sub = CSpace::from_parts(
+        let sub = declutter_geom::internals::cspace_from_parts(
             keep.iter().map(|&i| cs.discs()[i]).collect(),
             cs.walls().clone(),
             ObjIdx(0),
@@ -258,7 +257,7 @@ fn ring_encloses_target_until_a_ring_disc_is_removed() {
             r: 0.045,
         });
     }
-    let cs = CSpace::from_parts(
+    let cs = declutter_geom::internals::cspace_from_parts(
         discs,
         table(0.5, 0.5, [true, false, false, false]),
         ObjIdx(0),
@@ -298,7 +297,7 @@ fn island_inside_pocket_is_not_reachable() {
         c: Point2::new(0.05, 0.05),
         r: 0.02,
     });
-    let cs = CSpace::from_parts(
+    let cs = declutter_geom::internals::cspace_from_parts(
         discs,
         table(0.5, 0.5, [true, false, false, false]),
         ObjIdx(0),

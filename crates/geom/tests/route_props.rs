@@ -40,7 +40,7 @@ fn random_world(rng: &mut ChaCha8Rng) -> (CSpace, Point2<f64>, (Walls, f64)) {
     let home = Point2::new(w * unit(rng), -(g + 0.02 + 0.1 * unit(rng)));
     let walls = Walls::new(w, d, open);
     (
-        CSpace::from_parts(discs, walls.space(g), ObjIdx(0)),
+        declutter_geom::internals::cspace_from_parts(discs, walls.space(g), ObjIdx(0)),
         home,
         (walls, g),
     )
@@ -248,7 +248,7 @@ fn route_from_works_inside_a_pocket_cut_off_from_the_open_sides() {
         });
     }
     let walls = Walls::new(1.0, 1.0, [true, false, false, false]).space(0.02);
-    let cs = CSpace::from_parts(discs, walls, ObjIdx(0));
+    let cs = declutter_geom::internals::cspace_from_parts(discs, walls, ObjIdx(0));
     let home = Point2::new(0.5, -0.1);
     assert!(route_to_disc(&cs, &[], home, ObjIdx(0)).is_none());
     assert!(declutter_geom::route_from(&cs, &[], home, ObjIdx(0)).is_none());

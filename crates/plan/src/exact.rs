@@ -39,9 +39,8 @@
 use crate::error::{Error, Result};
 use crate::plan::{reachable_now, Plan, PlanOptions};
 use crate::{Motion, Planner, PlannerKind};
-use declutter_geom::{
-    reachability, route_with_clearance, CSpace, CrossingGraph, DiscIndex, ObjIdx, Scene,
-};
+use declutter_geom::internals::{route_with_clearance, CrossingGraph, DiscIndex};
+use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
 use nalgebra::Point2;
 use std::collections::{BTreeSet, BinaryHeap};
 
@@ -85,7 +84,7 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
 ///
 /// # Errors
 /// As [`minimum_sets`].
-pub fn minimum_sets_after(
+pub(crate) fn minimum_sets_after(
     cs: &CSpace,
     target: ObjIdx,
     base: &[bool],
@@ -164,9 +163,9 @@ impl<'a> SetSearch<'a> {
         reachable_now(self.cs, &self.index, &self.removed(set), self.target)
     }
 
-    /// Queue `set` with its lower bound (`u32::MAX`: it cannot free the target; dropped)
-    /// unless it was queued before; an error past the [`MAX_WORK`] or [`MAX_SETS`] budget.
-    fn push(&mut self, set: Vec<u32>, bound: u32) -> Result<()> {
+    /// Queue `set` with its lower bound (`None`: it cannot free the target; dropped) unless
+    /// it was queued before; an error past the [`MAX_WORK`] or [`MAX_SETS`] budget.
+    fn push(&mut self, set: Vec<u32>, bound: Option<u32>) -> Result<()> {
         if !self.seen.insert(set.clone()) {
             return Ok(());
         }
@@ -178,7 +177,7 @@ impl<'a> SetSearch<'a> {
                 steps: self.seen.len(),
             });
         }
-        if bound != u32::MAX {
+        if let Some(bound) = bound {
             self.pushed += 1;
             self.queue.push(Entry {
                 f: set.len() as u32 + bound,
@@ -190,24 +189,25 @@ impl<'a> SetSearch<'a> {
         Ok(())
     }
 
-    /// The lower bound with `set` removed (0 without a graph).
-    fn bound(&self, set: &[u32]) -> u32 {
+    /// The lower bound with `set` removed (0 without a graph; `None`: no removal frees the
+    /// target).
+    fn bound(&self, set: &[u32]) -> Option<u32> {
         self.graph
             .as_ref()
-            .map_or(0, |g| g.lower_bound(&self.removed(set), self.target))
+            .map_or(Some(0), |g| g.lower_bound(&self.removed(set), self.target))
     }
 
     /// The discs that may be removed next after `set`, each with the lower bound once it
     /// is: every disc reachable with `set` gone (the crossing graph's frontier, a superset,
     /// where there is a graph; bound 0 without one), but the target.
-    fn children(&self, set: &[u32]) -> Vec<(ObjIdx, u32)> {
+    fn children(&self, set: &[u32]) -> Vec<(ObjIdx, Option<u32>)> {
         let removed = self.removed(set);
         let next = match &self.graph {
             Some(g) => g.expand(&removed, self.target).children,
             None => reachability(self.cs, &removed)
                 .reachable()
                 .into_iter()
-                .map(|d| (d, 0))
+                .map(|d| (d, Some(0)))
                 .collect(),
         };
         next.into_iter()

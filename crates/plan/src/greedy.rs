@@ -12,7 +12,8 @@
 
 use crate::exact::removed_flags;
 use crate::plan::reachable_now;
-use declutter_geom::{CSpace, CrossingGraph, ObjIdx};
+use declutter_geom::internals::CrossingGraph;
+use declutter_geom::{CSpace, ObjIdx};
 
 /// Budget: the crossing graph's bound on the steps times the discs. Each step proves its
 /// disc reachable, on crops where they suffice but on the whole table where the corridor
@@ -32,23 +33,27 @@ pub(crate) fn greedy_set_after(cs: &CSpace, target: ObjIdx, base: &[bool]) -> Op
     let mut removed = removed_flags(base, cs.len());
     let steps = graph
         .as_ref()
-        .map_or(1, |g| g.lower_bound(&removed, target));
+        .map_or(Some(1), |g| g.lower_bound(&removed, target))?;
     if (steps as usize).saturating_mul(cs.len()) > GREEDY_WORK {
         return None;
     }
     let reachable = |removed: &[bool], d: ObjIdx| reachable_now(cs, &index, removed, d);
     let mut order = Vec::new();
     while !reachable(&removed, target) {
-        let mut candidates: Vec<(u32, f64, ObjIdx)> = match &graph {
+        // By bound (no walk last), then distance to the target, then index.
+        let mut candidates: Vec<((bool, Option<u32>), f64, ObjIdx)> = match &graph {
             Some(g) => g.expand(&removed, target).children,
             None => (0..cs.len())
                 .filter(|&i| !removed[i])
-                .map(|i| (ObjIdx(i as u32), 0))
+                .map(|i| (ObjIdx(i as u32), Some(0)))
                 .collect(),
         }
         .into_iter()
         .filter(|&(d, _)| d != target)
-        .map(|(d, bound)| (bound, (cs.disc(d).c - cs.disc(target).c).norm(), d))
+        .map(|(d, bound)| {
+            let key = (bound.is_none(), bound);
+            (key, (cs.disc(d).c - cs.disc(target).c).norm(), d)
+        })
         .collect();
         candidates.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
         let (_, _, d) = candidates

@@ -43,14 +43,9 @@ mod resilient;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
-pub use exact::{
-    minimum_sets, minimum_sets_after, Exact, MAX_CANDIDATES, MAX_SETS, MAX_WORK,
-    MORE_CANDIDATE_SETS,
-};
+pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS, MAX_WORK, MORE_CANDIDATE_SETS};
 pub use min_rearrange::{min_hop_path, MinRearrange};
-pub use plan::{
-    path_hits, polyline_length, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE,
-};
+pub use plan::{path_hits, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE};
 pub use predict::{NamedPrediction, PredictedCollision, Stage};
 pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};
 

@@ -3,7 +3,8 @@
 use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::replay::Replay;
 use crate::{Motion, PlannerKind};
-use declutter_geom::{reachability, reachable_by_crops, CSpace, Disc, DiscIndex, ObjIdx, Scene};
+use declutter_geom::internals::{reachable_by_crops, DiscIndex};
+use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Scene};
 use nalgebra::Point2;
 
 /// The default clearance margin (m) a planner's router keeps from kept objects, and the
@@ -15,7 +16,7 @@ pub const DEFAULT_CLEARANCE: f64 = 0.003;
 pub struct PlanOptions {
     /// Margin (m) the router keeps between the gripper and every kept object, relaxed to
     /// half, a quarter and none only where no path has it (see
-    /// [`declutter_geom::clearance_ladder`]); also the margin a carry-out must keep for the
+    /// [`declutter_geom::internals::clearance_ladder`]); also the margin a carry-out must keep for the
     /// carried object to be predicted collision-free. 0 gives the paper's tangent paths.
     pub clearance: f64,
 }
@@ -44,7 +45,7 @@ pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
         c: scene.centre(t),
         r: scene.object(t).radius + scene.gripper_radius(),
     };
-    let alone = CSpace::from_parts(
+    let alone = declutter_geom::internals::cspace_from_parts(
         vec![disc],
         scene.walls().space(scene.gripper_radius()),
         ObjIdx(0),
@@ -205,7 +206,7 @@ impl Plan {
     /// Replay the relocations with exact reachability: each must be touchable with the ones
     /// before it removed, and the target at the end. Each step is decided on a crop: first
     /// through the hole the step before left (a closed crop round the object and a point
-    /// known reachable, [`touch_from`](declutter_geom::touch_from); for the first step, where the path first touches
+    /// known reachable, [`touch_from`](declutter_geom::internals::touch_from); for the first step, where the path first touches
     /// it), then on the smallest crop that proves it ([`reachable_by_crops`]). A chain costs
     /// about one small reachability per step, whatever the scene's size.
     pub fn check(&self, scene: &Scene) -> Check {
@@ -253,7 +254,7 @@ fn is_none(r: &Repair) -> bool {
 }
 
 /// Length of a polyline.
-pub fn polyline_length(path: &[Point2<f64>]) -> f64 {
+pub(crate) fn polyline_length(path: &[Point2<f64>]) -> f64 {
     path.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
 }
 

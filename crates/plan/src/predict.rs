@@ -21,10 +21,8 @@
 
 use crate::plan::path_hits_at;
 use crate::Motion;
-use declutter_geom::{
-    extraction, pair_discs, reachable_by_crops, route_to_disc, CSpace, Disc, DiscIndex, ObjIdx,
-    Scene, Side,
-};
+use declutter_geom::internals::{extraction, pair_discs, reachable_by_crops, DiscIndex};
+use declutter_geom::{route_to_disc, CSpace, Disc, ObjIdx, Scene, Side};
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
 
@@ -303,7 +301,7 @@ impl<'s> Carry<'s> {
             .collect();
         let discs = pair_discs(&objects, offset, g, Some(r));
         let walls = scene.walls().pair_space(g, r, offset);
-        let cs = CSpace::from_parts(discs, walls, scene.target());
+        let cs = declutter_geom::internals::cspace_from_parts(discs, walls, scene.target());
         let mut gone = removed.to_vec();
         gone[o.index()] = true;
         gone.extend_from_within(..);
@@ -398,7 +396,8 @@ fn way_back(scene: &Scene, disc: &Disc, path: &[Point2<f64>]) -> Vec<Point2<f64>
 mod tests {
     use super::*;
     use crate::{Planner, PlannerKind};
-    use declutter_geom::{crop_verdict, generate, reachability, GenParams, CROP_GROWTH};
+    use declutter_geom::internals::{crop_verdict, CROP_GROWTH};
+    use declutter_geom::{generate, reachability, GenParams};
 
     /// The oracle: exact reachability (the boundary-loop algorithm, not the router) of a
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
@@ -499,7 +498,8 @@ mod tests {
                         gone[carry.pin.index()] = false;
                         let mut half = CROP_START * carry.reach;
                         while half < scene.width() {
-                            if let Some(v) = crop_verdict(&carry.cs, &index, &gone, carry.pin, half)
+                            if let Some(v) =
+                                crop_verdict(&carry.cs, &index, &gone, carry.pin, half).proven()
                             {
                                 assert_eq!(v, out, "N {n} seed {seed} {k}: {o:?} at {half}");
                                 crops += 1;

@@ -19,7 +19,8 @@
 
 use crate::min_rearrange::min_hop_path_through;
 use crate::replay::Replay;
-use declutter_geom::{reachability_with_touches, CSpace, DelaunayGraph, ObjIdx};
+use declutter_geom::internals::reachability_with_touches;
+use declutter_geom::{CSpace, DelaunayGraph, ObjIdx};
 use nalgebra::Point2;
 
 /// The most blockers tried to unblock one step (each a small crop reachability or two).

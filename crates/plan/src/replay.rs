@@ -6,11 +6,12 @@
 //! the object and a free point known reachable (the *seed*: where the path first touches
 //! the first object, then where each step was touched) proves it reachable
 //! ([`touch_from`]). Where that crop proves nothing the step is decided on the smallest
-//! crop of the table that does ([`reachable_by_crops`](declutter_geom::reachable_by_crops)),
+//! crop of the table that does ([`reachable_by_crops`](declutter_geom::internals::reachable_by_crops)),
 //! exact either way.
 
 use crate::plan::{reachable_now, Check};
-use declutter_geom::{touch_from, CSpace, DiscIndex, ObjIdx};
+use declutter_geom::internals::{touch_from, DiscIndex};
+use declutter_geom::{CSpace, ObjIdx};
 use nalgebra::Point2;
 
 /// A replay of relocations on one C-space, removing each in turn: see [`Plan::check`].
@@ -51,7 +52,7 @@ impl<'a> Replay<'a> {
 
     /// Whether disc `d` can be touched now: through the hole the last step left when the
     /// crop round it proves so (the seed moves to `d`), else on crops
-    /// ([`reachable_by_crops`](declutter_geom::reachable_by_crops)).
+    /// ([`reachable_by_crops`](declutter_geom::internals::reachable_by_crops)).
     pub(crate) fn reachable(&mut self, d: ObjIdx) -> bool {
         if let Some(touch) = self.touch(d) {
             self.seed = Some(touch);

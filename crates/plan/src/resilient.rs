@@ -38,7 +38,8 @@ use crate::baseline::segment_clearance;
 use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{segment_box_distance, CSpace, DiscIndex, ObjIdx, Scene};
+use declutter_geom::internals::{segment_box_distance, DiscIndex};
+use declutter_geom::{CSpace, ObjIdx, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// The resilient planner.
@@ -104,20 +105,37 @@ impl SweptRadius {
     }
 }
 
+/// How far from the walls a swept disc's centre keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum WallMargin {
+    /// Its own radius: the disc stays out of the walls.
+    Disc,
+    /// The gripper's radius only, as in every other planner's C-space.
+    Gripper,
+}
+
+/// Which edges the swept graph has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Edges {
+    /// Only sweeps that cut no kept object (Nam et al.'s graph).
+    Free,
+    /// Also sweeps through kept objects, each object cut a hop.
+    Through,
+}
+
 impl<'a> SweptGraph<'a> {
-    /// The graph of `scene` for the disc whose C-space is `swept`; the disc keeps its
-    /// radius from the walls, or (`thin_walls`) only its centre out of them.
-    fn new(scene: &'a Scene, swept: &'a CSpace, thin_walls: bool) -> SweptGraph<'a> {
+    /// The graph of `scene` for the disc whose C-space is `swept`, keeping `margin` from
+    /// the walls.
+    fn new(scene: &'a Scene, swept: &'a CSpace, margin: WallMargin) -> SweptGraph<'a> {
         let i = scene.target();
         let radius = swept.disc(i).r - scene.object(i).radius;
         SweptGraph {
             scene,
             index: swept.index(),
             radius,
-            wall_margin: if thin_walls {
-                scene.gripper_radius()
-            } else {
-                radius
+            wall_margin: match margin {
+                WallMargin::Gripper => scene.gripper_radius(),
+                WallMargin::Disc => radius,
             },
             walls: scene
                 .walls()
@@ -197,12 +215,12 @@ impl<'a> SweptGraph<'a> {
 
     /// The cheapest path from `home` to the target, as nodes and the objects cut on the way
     /// to each: cost (hops, length), a hop per kept object entered (none for the places of
-    /// `gone` ones) and, if `through` is set, a hop per kept object an edge's sweep cuts
-    /// (otherwise such edges do not exist). The relocations it implies, in order.
+    /// `gone` ones) and, with [`Edges::Through`], a hop per kept object an edge's sweep cuts
+    /// (with [`Edges::Free`] such edges do not exist). The relocations it implies, in order.
     ///
     /// # Errors
     /// [`Error::SearchLimit`] past [`MAX_RELAXATIONS`].
-    fn path(&self, gone: &[bool], through: bool) -> Result<Option<Vec<ObjIdx>>> {
+    fn path(&self, gone: &[bool], edges: Edges) -> Result<Option<Vec<ObjIdx>>> {
         let n = self.scene.len();
         let target = self.scene.target().index();
         // Node k < n is object k; node n is home.
@@ -246,7 +264,7 @@ impl<'a> SweptGraph<'a> {
                 let reach = (self.scene.centre(ObjIdx(v as u32)) - pu).norm() / self.radius;
                 self.charge(SWEEP_COST + reach as usize)?;
                 match self.cuts(node(u), node(v), gone) {
-                    Some(cut) if cut.is_empty() || through => {
+                    Some(cut) if cut.is_empty() || edges == Edges::Through => {
                         let cand = (hops + hop + cut.len(), step);
                         if better(cand) {
                             best[v] = Some(cand);
@@ -297,14 +315,18 @@ impl Planner for Resilient {
         // even those find no way past the walls (a swept disc wider than a gap the gripper
         // fits), walls that keep only the gripper's radius, as in every other planner's
         // C-space.
-        let mut graph = SweptGraph::new(scene, &swept, false);
-        let through = graph.path(&gone, false)?.is_none();
-        if through && graph.path(&gone, true)?.is_none() {
-            graph = SweptGraph::new(scene, &swept, true);
+        let mut graph = SweptGraph::new(scene, &swept, WallMargin::Disc);
+        let edges = if graph.path(&gone, Edges::Free)?.is_some() {
+            Edges::Free
+        } else {
+            Edges::Through
+        };
+        if edges == Edges::Through && graph.path(&gone, Edges::Through)?.is_none() {
+            graph = SweptGraph::new(scene, &swept, WallMargin::Gripper);
         }
         loop {
             let order = graph
-                .path(&gone, through)?
+                .path(&gone, edges)?
                 .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
             match order.first() {
                 Some(&i) => {
@@ -339,8 +361,8 @@ mod tests {
         let gone = vec![false; s.len()];
         let wide = SweptRadius::LargestObject.cspace(&s);
         assert_eq!(
-            SweptGraph::new(&s, &wide, false)
-                .path(&gone, false)
+            SweptGraph::new(&s, &wide, WallMargin::Disc)
+                .path(&gone, Edges::Free)
                 .unwrap(),
             None
         );
@@ -352,8 +374,8 @@ mod tests {
         .unwrap();
         assert!(planned.check(&s).feasible());
         let narrow = SweptRadius::Gripper.cspace(&s);
-        assert!(SweptGraph::new(&s, &narrow, false)
-            .path(&gone, false)
+        assert!(SweptGraph::new(&s, &narrow, WallMargin::Disc)
+            .path(&gone, Edges::Free)
             .unwrap()
             .is_some());
         let plan = Resilient::default().plan(&s).unwrap();

@@ -18,9 +18,29 @@ pub enum Error {
     /// The output file could not be created or moved into place.
     #[error(transparent)]
     File(#[from] declutter_files::Error),
-    /// The MCAP library refused a record, or the file is not valid MCAP.
+    /// The MCAP library refused a record or could not write it (the message includes its
+    /// cause, an I/O error's own text: "File too large", "No space left on device").
+    #[error("MCAP error: {}", with_cause(.0))]
+    Mcap(#[source] mcap::McapError),
+    /// The bytes are not a recording this reader accepts.
     #[error("MCAP error: {0}")]
-    Mcap(String),
+    Malformed(String),
+    /// A message could not be encoded before the recording started.
+    #[error("MCAP error: {0}")]
+    Unencodable(String),
+    /// The recording's own life cycle broke: closed twice, abandoned, its writer thread
+    /// stopped or panicked.
+    #[error("MCAP error: the recording {0}")]
+    Stopped(&'static str),
+    /// The metadata could not be serialized.
+    #[error("cannot serialize the recording's {what}: {source}")]
+    Json {
+        /// What (`config`, `metrics`).
+        what: &'static str,
+        /// Why.
+        #[source]
+        source: serde_json::Error,
+    },
     /// A message could not be encoded.
     #[error("cannot encode {topic} message: {reason}")]
     Encode {
@@ -35,13 +55,16 @@ pub enum Error {
 }
 
 impl From<mcap::McapError> for Error {
-    /// The mcap error with its cause (an I/O error's own text: "File too large", "No
-    /// space left on device").
     fn from(e: mcap::McapError) -> Self {
-        match std::error::Error::source(&e) {
-            Some(cause) => Error::Mcap(format!("{e}: {cause}")),
-            None => Error::Mcap(e.to_string()),
-        }
+        Error::Mcap(e)
+    }
+}
+
+/// An error's text followed by its cause's, once.
+fn with_cause(e: &dyn std::error::Error) -> String {
+    match e.source() {
+        Some(cause) => format!("{e}: {cause}"),
+        None => e.to_string(),
     }
 }
 

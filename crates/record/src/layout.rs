@@ -8,7 +8,8 @@
 //! and its walls with a margin. Frame axes and their labels are hidden: the frames are
 //! bookkeeping, not something to look at.
 
-use declutter_geom::{Scene, WALL_THICKNESS};
+use declutter_geom::internals::WALL_THICKNESS;
+use declutter_geom::Scene;
 use serde_json::{json, Value};
 
 /// The committed layout's view height (m): tables up to about a metre across, walls

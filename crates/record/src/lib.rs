@@ -37,8 +37,5 @@ mod recorder;
 mod summary;
 
 pub use error::{Error, Result};
-pub use recorder::{
-    plan_json, RecordOptions, Recorder, Topic, METRICS_SCHEMA, TOPIC_EVENTS, TOPIC_GRIPPER,
-    TOPIC_METRICS, TOPIC_PLAN, TOPIC_SCENE, TOPIC_TABLE, TOPIC_TF,
-};
+pub use recorder::{RecordOptions, Recorder, Topic};
 pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary, MAX_CHUNK_BYTES};

@@ -70,23 +70,8 @@ impl Topic {
     }
 }
 
-/// Topic of the table and walls.
-pub const TOPIC_TABLE: &str = Topic::Table.name();
-/// Topic of the frame transforms.
-pub const TOPIC_TF: &str = Topic::Tf.name();
-/// Topic of the objects on the table.
-pub const TOPIC_SCENE: &str = Topic::Scene.name();
-/// Topic of the gripper and what it holds.
-pub const TOPIC_GRIPPER: &str = Topic::Gripper.name();
-/// Topic of the plan drawing.
-pub const TOPIC_PLAN: &str = Topic::Plan.name();
-/// Topic of the event log.
-pub const TOPIC_EVENTS: &str = Topic::Events.name();
-/// Topic of the running metrics.
-pub const TOPIC_METRICS: &str = Topic::Metrics.name();
-
 /// JSON Schema of the `/metrics` messages (JSON encoded; plottable as `/metrics.A` etc.).
-pub const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"},"wall_mm":{"type":"number","description":"the episode's deepest penetration into a wall, mm (final message only)"},"overlap_mm":{"type":"number","description":"the episode's deepest overlap of two bodies, mm (final message only)"}},"required":["t","A","B","A_plus_B"]}"#;
+pub(crate) const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"},"wall_mm":{"type":"number","description":"the episode's deepest penetration into a wall, mm (final message only)"},"overlap_mm":{"type":"number","description":"the episode's deepest overlap of two bodies, mm (final message only)"}},"required":["t","A","B","A_plus_B"]}"#;
 
 /// Options for a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -285,7 +270,7 @@ impl Sink {
                 return res;
             }
         }
-        Err(Error::Mcap("the recording was abandoned".into()))
+        Err(Error::Stopped("was abandoned"))
     }
 }
 
@@ -385,10 +370,10 @@ impl Outbox {
     fn close(&mut self, finish: Option<Cmd>) -> Result<()> {
         self.flush();
         match self.sink.take() {
-            None => Err(Error::Mcap("the recording was closed twice".into())),
+            None => Err(Error::Stopped("was closed twice")),
             Some(SinkHandle::Inline(mut sink)) => match finish.map(|cmd| sink.handle(cmd)) {
                 Some(Some(res)) => res,
-                _ => Err(Error::Mcap("the recording was abandoned".into())),
+                _ => Err(Error::Stopped("was abandoned")),
             },
             Some(SinkHandle::Thread { tx, thread }) => {
                 if let Some(cmd) = finish {
@@ -398,7 +383,7 @@ impl Outbox {
                 drop(tx);
                 match thread.join() {
                     Ok(res) => res,
-                    Err(_) => Err(Error::Mcap("the writer thread panicked".into())),
+                    Err(_) => Err(Error::Stopped("lost its writer thread (it panicked)")),
                 }
             }
         }
@@ -455,24 +440,24 @@ fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic
     };
     let scene_update = || SceneUpdate::get_schema();
     let scene_enc = SceneUpdate::get_message_encoding();
-    let table_ch = add(w, TOPIC_TABLE, scene_update(), &scene_enc)?;
+    let table_ch = add(w, Topic::Table.name(), scene_update(), &scene_enc)?;
     let tf_ch = add(
         w,
-        TOPIC_TF,
+        Topic::Tf.name(),
         FrameTransforms::get_schema(),
         &FrameTransforms::get_message_encoding(),
     )?;
-    let scene_ch = add(w, TOPIC_SCENE, scene_update(), &scene_enc)?;
-    let gripper_ch = add(w, TOPIC_GRIPPER, scene_update(), &scene_enc)?;
-    let plan_ch = add(w, TOPIC_PLAN, scene_update(), &scene_enc)?;
+    let scene_ch = add(w, Topic::Scene.name(), scene_update(), &scene_enc)?;
+    let gripper_ch = add(w, Topic::Gripper.name(), scene_update(), &scene_enc)?;
+    let plan_ch = add(w, Topic::Plan.name(), scene_update(), &scene_enc)?;
     let events_ch = add(
         w,
-        TOPIC_EVENTS,
+        Topic::Events.name(),
         Log::get_schema(),
         &Log::get_message_encoding(),
     )?;
     let msid = w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
-    let metrics_ch = w.add_channel(msid, TOPIC_METRICS, "json", &BTreeMap::new())?;
+    let metrics_ch = w.add_channel(msid, Topic::Metrics.name(), "json", &BTreeMap::new())?;
     Ok([
         table_ch, tf_ch, scene_ch, gripper_ch, plan_ch, events_ch, metrics_ch,
     ])
@@ -538,7 +523,7 @@ impl<'a> Recorder<'a> {
         r.write_metrics(0.0);
         if let Some(e) = r.out.error.take() {
             r.abort();
-            return Err(Error::Mcap(e));
+            return Err(Error::Unencodable(e));
         }
         Ok(r)
     }
@@ -618,11 +603,17 @@ impl<'a> Recorder<'a> {
             );
             md.insert(
                 "config".to_string(),
-                serde_json::to_string(self.cfg).map_err(|e| Error::Mcap(e.to_string()))?,
+                serde_json::to_string(self.cfg).map_err(|source| Error::Json {
+                    what: "config",
+                    source,
+                })?,
             );
             md.insert(
                 "metrics".to_string(),
-                serde_json::to_string(&episode.metrics).map_err(|e| Error::Mcap(e.to_string()))?,
+                serde_json::to_string(&episode.metrics).map_err(|source| Error::Json {
+                    what: "metrics",
+                    source,
+                })?,
             );
             let attachment = |name: &str, json: String| Attachment {
                 log_time: 0,
@@ -671,7 +662,7 @@ impl Drop for Recorder<'_> {
 
 /// The plan as JSON (the same keys as `declutter plan --json`, without the timings and the
 /// feasibility), its predicted collisions those of `motion`, the motion the recording runs.
-pub fn plan_json(scene: &Scene, plan: &Plan, motion: declutter_plan::Motion) -> String {
+pub(crate) fn plan_json(scene: &Scene, plan: &Plan, motion: declutter_plan::Motion) -> String {
     let predicted = plan.predict(scene, motion);
     // Through a `Value`, so the keys come out in the map's order, as they always have.
     let v = serde_json::to_value(plan.named_with(scene, &predicted)).expect("plan serializes");

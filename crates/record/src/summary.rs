@@ -99,7 +99,7 @@ fn check_chunk_sizes(buf: &[u8]) -> Result<()> {
         if op == OP_CHUNK {
             // Chunk: message start time, end time, then the uncompressed size.
             if let Some(size) = u64_at(body + 16).filter(|&s| s > MAX_CHUNK_BYTES) {
-                return Err(Error::Mcap(format!(
+                return Err(Error::Malformed(format!(
                     "chunk at byte {at} declares {size} uncompressed bytes (more than {MAX_CHUNK_BYTES})"
                 )));
             }
@@ -141,7 +141,7 @@ fn check_uncompressed_chunk(buf: &[u8], at: usize, body: usize) -> Result<()> {
             .and_then(|l| l.checked_add(9))
             .filter(|&l| l <= len - k);
         let Some(step) = inner else {
-            return Err(Error::Mcap(format!(
+            return Err(Error::Malformed(format!(
                 "chunk at byte {at}: the record at byte {rec} runs past the chunk's end"
             )));
         };
@@ -192,7 +192,7 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
             }
             Record::Message { header, data } => {
                 let Some(c) = channels.get_mut(&header.channel_id) else {
-                    return Err(Error::Mcap(format!(
+                    return Err(Error::Malformed(format!(
                         "message on channel {} before its channel record",
                         header.channel_id
                     )));
@@ -200,7 +200,7 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
                 c.count += 1;
                 first = first.min(header.log_time);
                 last = last.max(header.log_time);
-                if c.topic == crate::TOPIC_METRICS {
+                if c.topic == crate::Topic::Metrics.name() {
                     final_metrics = serde_json::from_slice(&data).ok();
                 }
             }

@@ -206,8 +206,7 @@ fn the_last_frame_is_the_end_of_the_episode() {
     assert_eq!(hand.keys().collect::<Vec<_>>(), ["gripper"]);
     // Failure: the state at the failure, with the target still on the table.
     let cfg = SimConfig {
-        time_limit: 20.0,
-        time_limit_fixed: true,
+        time_limit: declutter_sim::TimeLimit::Fixed(20.0),
         ..SimConfig::default()
     };
     let (ep, bytes) = record(&scene, PlannerKind::MinRearrange, &cfg, false);

@@ -44,12 +44,10 @@ pub struct SimConfig {
     /// A contact ends only when the gap grows beyond this, m (default 0.005), so a push that
     /// chatters on and off counts once.
     pub contact_release: f64,
-    /// An episode fails when simulated time exceeds this, s (default 900) — plus, unless
-    /// `time_limit_fixed`, an allowance for each object the plan fetches (see
-    /// [`SimConfig::episode_time_limit`]).
-    pub time_limit: f64,
-    /// Use `time_limit` as it is, not scaled with the plan (default false).
-    pub time_limit_fixed: bool,
+    /// When an episode fails for want of time (default `{"scaled": 900}`: 900 s plus an
+    /// allowance for each object the plan fetches; `{"fixed": S}`: S seconds whatever the
+    /// plan; see [`SimConfig::episode_time_limit`]).
+    pub time_limit: TimeLimit,
     /// How the gripper moves (default `routed`, every move planned in the perceived state;
     /// `paper` reproduces the paper's experiment).
     pub motion: Motion,
@@ -83,8 +81,7 @@ impl Default for SimConfig {
             collision_threshold: 0.002,
             contact_tolerance: 0.0005,
             contact_release: 0.005,
-            time_limit: 900.0,
-            time_limit_fixed: false,
+            time_limit: TimeLimit::default(),
             motion: Motion::Routed,
             clearance: DEFAULT_CLEARANCE,
             replan: false,
@@ -93,21 +90,48 @@ impl Default for SimConfig {
     }
 }
 
+/// An episode's time limit: scaled with the plan or fixed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum TimeLimit {
+    /// This many seconds plus 4 (`CYCLE_ALLOWANCE`) times each fetch cycle's unhindered
+    /// duration (the default, 900 s).
+    Scaled(f64),
+    /// This many seconds, whatever the plan.
+    Fixed(f64),
+}
+
+impl TimeLimit {
+    /// The seconds given (the whole limit when fixed, its base when scaled).
+    pub fn seconds(self) -> f64 {
+        match self {
+            TimeLimit::Scaled(s) | TimeLimit::Fixed(s) => s,
+        }
+    }
+}
+
+impl Default for TimeLimit {
+    fn default() -> Self {
+        TimeLimit::Scaled(900.0)
+    }
+}
+
 /// How many times its unhindered duration a fetch cycle may take before the episode's
 /// time limit ends it (see [`SimConfig::episode_time_limit`]).
-pub const CYCLE_ALLOWANCE: f64 = 4.0;
+pub(crate) const CYCLE_ALLOWANCE: f64 = 4.0;
 
 impl SimConfig {
     /// The simulated time (s) after which an episode of `plan` on `scene` fails:
-    /// `time_limit`, plus (unless `time_limit_fixed`) [`CYCLE_ALLOWANCE`] times the
+    /// the [`TimeLimit`]'s seconds, plus (when scaled) 4 (`CYCLE_ALLOWANCE`) times the
     /// unhindered duration of each fetch cycle the plan has — the relocations and the
     /// target: grasp and release dwells and the straight way from `home` to the object,
     /// to the bin and back at cruise speed. So a plan of many relocations, or a scene whose
     /// `home` is far away, gets time in proportion (with `replan`, the first plan's cycles).
     pub fn episode_time_limit(&self, scene: &Scene, plan: &Plan) -> f64 {
-        if self.time_limit_fixed {
-            return self.time_limit;
-        }
+        let base = match self.time_limit {
+            TimeLimit::Fixed(s) => return s,
+            TimeLimit::Scaled(s) => s,
+        };
         let home = scene.home();
         let cycles: f64 = plan
             .relocations
@@ -118,7 +142,7 @@ impl SimConfig {
                 self.grasp_time + self.release_time + way / self.gripper_speed
             })
             .sum();
-        self.time_limit + CYCLE_ALLOWANCE * cycles
+        base + CYCLE_ALLOWANCE * cycles
     }
 
     /// Parse a JSON override (any subset of the fields).
@@ -158,7 +182,7 @@ impl SimConfig {
             ("bin_offset", self.bin_offset),
             ("collision_threshold", self.collision_threshold),
             ("contact_tolerance", self.contact_tolerance),
-            ("time_limit", self.time_limit),
+            ("time_limit", self.time_limit.seconds()),
             ("table_friction", self.table_friction),
         ];
         for (field, value) in pos {
@@ -238,8 +262,7 @@ mod tests {
         assert!(cfg.episode_time_limit(&far, &plan) > 4.0 * 4000.0 / 0.1);
         // Fixed: as given.
         let fixed = SimConfig {
-            time_limit: 5.0,
-            time_limit_fixed: true,
+            time_limit: TimeLimit::Fixed(5.0),
             ..cfg
         };
         assert_eq!(fixed.episode_time_limit(&far, &plan), 5.0);

@@ -9,7 +9,7 @@
 //!
 //! No move enters a wall: every pose the executor commands keeps the gripper, and the object
 //! it holds, out of the walls grown by their radii (a pose inside is moved to the band's
-//! edge, [`declutter_geom::WallSpace::push_out`]; where that cannot be done the episode fails
+//! edge, [`declutter_geom::internals::WallSpace::push_out`]; where that cannot be done the episode fails
 //! with [`Failure::IntoWall`]). After every step the deepest penetration into a wall and
 //! overlap of two bodies are measured (`penetration.rs`), and the gripper or held object
 //! starting to touch a wall is an event.
@@ -140,7 +140,7 @@ struct Run<'a> {
     squeeze: Vec<f64>,
     /// The walls' C-space of what the gripper moves, for the held object and its offset
     /// (by bits) it was made for: made again only when those change.
-    wall_space: Option<(HeldKey, declutter_geom::WallSpace)>,
+    wall_space: Option<(HeldKey, declutter_geom::internals::WallSpace)>,
     /// The objects that can move this step (scratch for the measurement).
     moving: Vec<ObjIdx>,
     /// Where the gripper was at the last measurement.

@@ -6,7 +6,7 @@ use declutter_geom::{Scene, Side};
 use nalgebra::Point2;
 
 /// Where relocated objects go: `bin_offset` beyond `home`, away from the open side it faces.
-pub fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
+pub(crate) fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
     let h = scene.home();
     let table = scene.table_box();
     let side = [Side::Bottom, Side::Right, Side::Top, Side::Left]
@@ -19,7 +19,7 @@ pub fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
 /// The prefix of `path` up to the first point where a disc of radius `reach` around it
 /// touches `c`; if the path never gets that close, the prefix to its closest point and then
 /// straight to contact.
-pub fn approach_path(path: &[Point2<f64>], c: Point2<f64>, reach: f64) -> Vec<Point2<f64>> {
+pub(crate) fn approach_path(path: &[Point2<f64>], c: Point2<f64>, reach: f64) -> Vec<Point2<f64>> {
     let mut out = vec![path[0]];
     if (path[0] - c).norm() <= reach {
         return out;

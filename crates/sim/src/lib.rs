@@ -29,12 +29,11 @@ mod penetration;
 mod push;
 mod world;
 
-pub use config::{Motion, SimConfig, CYCLE_ALLOWANCE};
+pub use config::{Motion, SimConfig, TimeLimit};
 pub use declutter_plan::Stage;
 pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, StageCounts};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, FailureKind, Phase};
-pub use legs::{approach_path, bin_position};
 pub use penetration::{Depth, Penetrations};
 pub use world::TableWorld;

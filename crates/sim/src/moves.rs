@@ -13,10 +13,8 @@
 //! in the simulation would stop it at a wall; the routes keep it out.
 
 use crate::world::TableWorld;
-use declutter_geom::{
-    clearance_ladder, pair_discs, route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene,
-    WallSpace,
-};
+use declutter_geom::internals::{clearance_ladder, pair_discs, WallSpace};
+use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// Radius (m) of the pseudo-object at the bin that a carry-out route ends in contact with.
@@ -59,7 +57,7 @@ fn perceived(
 }
 
 fn cspace(scene: &Scene, discs: Vec<Disc>, walls: WallSpace) -> CSpace {
-    CSpace::from_parts(discs, walls, scene.target())
+    declutter_geom::internals::cspace_from_parts(discs, walls, scene.target())
 }
 
 /// The shortest path for the gripper from `from` to contact with object `o` at its
@@ -234,7 +232,7 @@ fn moved(r: Route, clearance: f64) -> RoutedMove {
     }
 }
 
-/// The first leg of a carry-out ([`declutter_geom::extraction`]) for the gripper at `g`
+/// The first leg of a carry-out ([`declutter_geom::internals::extraction`]) for the gripper at `g`
 /// holding `held` (centre `c`), among the objects still on the table where the world says
 /// they are.
 pub(crate) fn extraction(
@@ -258,7 +256,7 @@ pub(crate) fn extraction(
         c: g,
         r: world.gripper_radius(),
     };
-    declutter_geom::extraction(
+    declutter_geom::internals::extraction(
         &others,
         gripper,
         Disc {

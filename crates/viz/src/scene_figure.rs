@@ -9,9 +9,8 @@
 
 use crate::axes::label;
 use crate::style::{colour, r};
-use declutter_geom::{
-    reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Scene, Side, WALL_THICKNESS,
-};
+use declutter_geom::internals::WALL_THICKNESS;
+use declutter_geom::{reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Scene, Side};
 use declutter_plan::{Motion, Plan};
 use nalgebra::Point2;
 use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Rectangle};

@@ -34,10 +34,19 @@ use std::collections::VecDeque;
 /// What [`CrossingGraph::expand`] finds for a removal set.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Expansion {
-    /// The lower bound with the set removed.
-    pub bound: u32,
+    /// The lower bound with the set removed (`None`: no walk reaches the target at all).
+    pub bound: Option<u32>,
     /// The frontier discs, each with the lower bound once it is removed as well.
-    pub children: Vec<(ObjIdx, u32)>,
+    pub children: Vec<(ObjIdx, Option<u32>)>,
+}
+
+/// A node no walk reaches, in the search's distance table (never returned: [`walk`] makes it
+/// `None`).
+const NO_WALK: u32 = u32::MAX;
+
+/// A distance of the search's table as an answer.
+fn walk(d: u32) -> Option<u32> {
+    (d != NO_WALK).then_some(d)
 }
 
 /// The crossing graph of a C-space (see the module doc).
@@ -109,10 +118,10 @@ impl CrossingGraph {
 
     /// A lower bound on how many more discs must be removed, besides those flagged in
     /// `removed`, before the gripper can touch disc `target` from an open side (0 does not
-    /// promise it can; a positive bound proves it cannot yet). `u32::MAX` if the graph has
-    /// no walk to it at all.
-    pub fn lower_bound(&self, removed: &[bool], target: ObjIdx) -> u32 {
-        self.costs_from(removed, target)[self.outside()]
+    /// promise it can; a positive bound proves it cannot yet). `None` if the graph has no
+    /// walk to it at all (no removal frees it).
+    pub fn lower_bound(&self, removed: &[bool], target: ObjIdx) -> Option<u32> {
+        walk(self.costs_from(removed, target)[self.outside()])
     }
 
     /// The lower bound with `removed` gone and the [`CrossingGraph::frontier`] with each
@@ -124,13 +133,18 @@ impl CrossingGraph {
     /// (tested).
     pub fn expand(&self, removed: &[bool], target: ObjIdx) -> Expansion {
         let to_target = self.costs_from(removed, target);
-        let bound = to_target[self.outside()];
+        let bound = walk(to_target[self.outside()]);
         let children = self
             .frontier(removed)
             .into_iter()
             .map(|d| {
-                let through = to_target[d.index()].saturating_sub(1);
-                (d, if d == target { 0 } else { bound.min(through) })
+                let through = walk(to_target[d.index()]).map(|c| c.saturating_sub(1));
+                let child = match (bound, through) {
+                    _ if d == target => Some(0),
+                    (Some(b), Some(t)) => Some(b.min(t)),
+                    (b, t) => b.or(t),
+                };
+                (d, child)
             })
             .collect();
         Expansion { bound, children }
@@ -138,10 +152,10 @@ impl CrossingGraph {
 
     /// Each node's cheapest walk to `target`, counting the kept discs entered on the way
     /// (the node itself included when it is one, the target not), by a 0-1 breadth-first
-    /// search from the target; `u32::MAX` where there is no walk.
+    /// search from the target; [`NO_WALK`] where there is none.
     fn costs_from(&self, removed: &[bool], target: ObjIdx) -> Vec<u32> {
         let t = target.index();
-        let mut dist = vec![u32::MAX; self.adj.buckets()];
+        let mut dist = vec![NO_WALK; self.adj.buckets()];
         let mut queue = VecDeque::new();
         dist[t] = 0;
         queue.push_back(t);
@@ -265,13 +279,15 @@ mod tests {
                     .map(|k| step > 0 && k % step == 1 && k != target.index())
                     .collect();
                 let truth = brute_minimum(&cs, &removed, target);
-                let bound = graph.lower_bound(&removed, target);
+                let bound = graph
+                    .lower_bound(&removed, target)
+                    .expect("a generated scene's target can be freed");
                 assert!(bound <= truth, "seed {seed} step {step}: {bound} > {truth}");
                 tight += usize::from(bound == truth && truth > 0);
                 positive += usize::from(bound > 0);
                 let frontier = graph.frontier(&removed);
                 let expansion = graph.expand(&removed, target);
-                assert_eq!(expansion.bound, bound);
+                assert_eq!(expansion.bound, Some(bound));
                 for &(d, child) in &expansion.children {
                     let mut r = removed.clone();
                     r[d.index()] = true;
@@ -307,8 +323,8 @@ mod tests {
             after.sanity_check();
             let truth = brute_minimum(&cs, &base, target);
             let (b_after, b_whole) = (
-                after.lower_bound(&base, target),
-                whole.lower_bound(&base, target),
+                after.lower_bound(&base, target).unwrap(),
+                whole.lower_bound(&base, target).unwrap(),
             );
             assert!(b_after <= truth && b_whole <= truth);
             // Built without the base discs, the graph knows more and is at least as tight.

@@ -35,12 +35,35 @@ pub fn reachable_by_crops(
 ) -> bool {
     let mut half = first_half;
     while cs.len() >= CROPS_FROM && half > 0.0 && half < cs.bounds().size() {
-        if let Some(out) = crop_verdict(cs, index, removed, i, half) {
+        if let Some(out) = crop_verdict(cs, index, removed, i, half).proven() {
             return out;
         }
         half *= CROP_GROWTH;
     }
     reachability(cs, removed).is_reachable(i)
+}
+
+/// What a crop proves about a disc's reachability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CropVerdict {
+    /// Reachable: reachable in a strip to an open side, where the free space is the
+    /// table's.
+    Reachable,
+    /// Not reachable: enclosed even in the box round it with its edges open.
+    Enclosed,
+    /// Neither crop decides.
+    Unproven,
+}
+
+impl CropVerdict {
+    /// `Some(reachable)` for a proof, `None` when unproven.
+    pub fn proven(self) -> Option<bool> {
+        match self {
+            CropVerdict::Reachable => Some(true),
+            CropVerdict::Enclosed => Some(false),
+            CropVerdict::Unproven => None,
+        }
+    }
 }
 
 /// What crops of half-size `half` round disc `i`'s centre prove, if anything. The box
@@ -55,7 +78,7 @@ pub fn crop_verdict(
     removed: &[bool],
     i: ObjIdx,
     half: f64,
-) -> Option<bool> {
+) -> CropVerdict {
     let b = cs.bounds();
     let p = cs.disc(i).c;
     let lo = Point2::new((p.x - half).max(b.lo.x), (p.y - half).max(b.lo.y));
@@ -69,7 +92,7 @@ pub fn crop_verdict(
     let open = Side::ALL.map(|s| !at_edge[s.index()] || cs.is_open(s));
     let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
     if !reachability(&crop, &[]).is_reachable(at) {
-        return Some(false);
+        return CropVerdict::Enclosed;
     }
     for side in Side::ALL.into_iter().filter(|&s| cs.is_open(s)) {
         let (lo, hi) = strip(p, half, side, b);
@@ -77,10 +100,10 @@ pub fn crop_verdict(
         open[side.index()] = true;
         let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
         if reachability(&crop, &[]).is_reachable(at) {
-            return Some(true);
+            return CropVerdict::Reachable;
         }
     }
-    None
+    CropVerdict::Unproven
 }
 
 /// The box from `p` to `side` of the free box `b`, `half` wide on either side of `p` and
@@ -121,7 +144,7 @@ mod tests {
                     assert_eq!(reachable_by_crops(&cs, &index, &removed, i, 2.0 * r), truth);
                     let mut half = 2.0 * r;
                     while half < cs.bounds().width() {
-                        if let Some(v) = crop_verdict(&cs, &index, &removed, i, half) {
+                        if let Some(v) = crop_verdict(&cs, &index, &removed, i, half).proven() {
                             assert_eq!(v, truth, "seed {seed} disc {k} half {half}");
                             verdicts[usize::from(v)] += 1;
                         }

@@ -30,7 +30,7 @@ mod local;
 mod loops;
 
 pub use bound::{CrossingGraph, Expansion};
-pub use local::{crop_verdict, reachable_by_crops, CROPS_FROM, CROP_GROWTH};
+pub use local::{crop_verdict, reachable_by_crops, CropVerdict, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 mod seeded;
 

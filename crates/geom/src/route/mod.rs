@@ -2,7 +2,7 @@
 //! point (normally `home`) to contact with one C-space disc.
 //!
 //! Obstacles are the open interiors of the kept C-space discs (inside and beyond the table)
-//! and the walls grown by the C-space's dilation ([`crate::WallSpace`]: on the table the
+//! and the walls grown by the C-space's dilation ([`crate::walls::WallSpace`]: on the table the
 //! band along each closed side, beyond it the grown wall box, whose corners are point nodes
 //! a path round a wall's end wraps). Outside the table the gripper may go anywhere else
 //! (the arm can reach round a shelf, so every open side can be reached from `home`), but it
@@ -220,7 +220,7 @@ mod tests {
     fn cs(discs: Vec<Disc>, open: [bool; 4]) -> CSpace {
         CSpace::from_parts(
             discs,
-            crate::WallSpace::for_point(crate::Aabb::table(1.0, 1.0), open),
+            crate::walls::WallSpace::for_point(crate::Aabb::table(1.0, 1.0), open),
             ObjIdx(0),
         )
     }

@@ -1,5 +1,5 @@
 //! The router's obstacles: the relevant kept discs in a grid and the walls grown by the
-//! dilation (boxes, [`crate::WallSpace`]), with the exact tests the search asks of them
+//! dilation (boxes, [`crate::walls::WallSpace`]), with the exact tests the search asks of them
 //! (segments, arcs, where the gripper may touch the goal).
 
 use super::geometry::{unit, wall_crossings, Sense};
