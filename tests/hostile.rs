@@ -221,6 +221,10 @@ fn ten_thousand_objects_plan_or_give_up_within_budget() {
 /// each step, asleep or not), so a whole episode there takes hours (the README says so).
 /// The run must end on its time limit with everything finite and nothing lost.
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in a debug build (40 s): .ci/run runs it in release"
+)]
 fn huge_scenes_plan_and_run_without_panic() {
     let short = SimConfig {
         time_limit: declutter::sim::TimeLimit::Fixed(2.0),

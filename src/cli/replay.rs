@@ -33,10 +33,7 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(m) = &s.final_metrics {
         println!(
             "  final metrics: A = {}, B = {}, A+B = {}, t = {:.2} s",
-            m["A"],
-            m["B"],
-            m["A_plus_B"],
-            m["t"].as_f64().unwrap_or(0.0)
+            m.a, m.b, m.a_plus_b, m.t
         );
     }
     if let Some(m) = s.metadata.get("metrics") {

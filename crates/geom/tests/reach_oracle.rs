@@ -155,6 +155,10 @@ fn flood(
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in a debug build (20 s): .ci/run runs it in release"
+)]
 fn exact_reachability_matches_pixel_oracle() {
     let mut rng = ChaCha8Rng::seed_from_u64(SEED);
     let h = 0.0004;

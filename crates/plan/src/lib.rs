@@ -35,6 +35,7 @@ mod error;
 mod exact;
 mod greedy;
 mod min_rearrange;
+mod motion;
 mod plan;
 mod predict;
 mod repair;
@@ -45,8 +46,9 @@ pub use baseline::Baseline;
 pub use error::{Error, Result};
 pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS, MAX_WORK, MORE_CANDIDATE_SETS};
 pub use min_rearrange::{min_hop_path, MinRearrange};
+pub use motion::{Motion, Stage};
 pub use plan::{path_hits, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE};
-pub use predict::{NamedPrediction, PredictedCollision, Stage};
+pub use predict::{NamedPrediction, PredictedCollision};
 pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};
 
 use declutter_geom::Scene;
@@ -69,44 +71,6 @@ pub trait Planner {
     /// # Errors
     /// Planner specific; see each implementation.
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan>;
-}
-
-/// How the gripper moves between grasps: what the simulator executes and what a plan's
-/// prediction ([`Plan::predict`]) models, one definition for both.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
-pub enum Motion {
-    /// The plan's polyline, as in the paper's experiment: approach each object along it,
-    /// correct with straight moves if the object was pushed, carry out along the reversed
-    /// approach.
-    Paper,
-    /// Every move planned in the current perceived state: the approach from `home` (with
-    /// the earlier relocations gone and pushed objects where they are) with `clearance`
-    /// from every kept object, re-routed if the object moved, stopping on contact; the
-    /// carry-out as an exact shortest path for the gripper-and-object pair (rigid, or towed
-    /// where it must turn) keeping `clearance` to the bin, after a short extraction away
-    /// from the objects they touch.
-    #[default]
-    Routed,
-}
-
-impl Motion {
-    /// The name used on the command line and in files (`paper`, `routed`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Motion::Paper => "paper",
-            Motion::Routed => "routed",
-        }
-    }
-}
-
-impl std::fmt::Display for Motion {
-    /// The name, honouring width and alignment.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.pad(self.name())
-    }
 }
 
 /// The planners by name, for command lines and configuration: serialized (and, with the

@@ -19,38 +19,12 @@
 //! (as the paper's execution does), and the kept objects that way brings the object into
 //! are the ones it sweeps.
 
+use crate::motion::{Motion, Stage};
 use crate::plan::path_hits_at;
-use crate::Motion;
 use declutter_geom::internals::{extraction, pair_discs, reachable_by_crops, DiscIndex};
 use declutter_geom::{route_to_disc, CSpace, Disc, ObjIdx, Scene, Side};
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
-
-/// Where a move happens, for predictions and for the breakdown of collisions: on the way in
-/// to an obstacle (and while grasping it), while carrying an obstacle out (and releasing
-/// it, and returning home), or while fetching the target (its approach, grasp and
-/// carry-out).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Stage {
-    /// Approaching or grasping an obstacle to relocate.
-    Approach,
-    /// Carrying an obstacle out, releasing it, going home.
-    CarryOut,
-    /// Fetching the target.
-    FinalFetch,
-}
-
-impl Stage {
-    /// The name used in JSON and logs.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stage::Approach => "approach",
-            Stage::CarryOut => "carry_out",
-            Stage::FinalFetch => "final_fetch",
-        }
-    }
-}
 
 impl PredictedCollision {
     /// With the object's id from `scene`.

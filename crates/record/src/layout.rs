@@ -8,6 +8,7 @@
 //! and its walls with a margin. Frame axes and their labels are hidden: the frames are
 //! bookkeeping, not something to look at.
 
+use crate::{MetricsMessage, Topic};
 use declutter_geom::internals::WALL_THICKNESS;
 use declutter_geom::Scene;
 use serde_json::{json, Value};
@@ -179,11 +180,12 @@ fn scene_panel(camera: Camera) -> Value {
 fn plot_panel() -> Value {
     json!({
       "title": "A (relocated) and B (collisions)",
-      "paths": [
-        { "value": "/metrics.A", "enabled": true, "timestampMethod": "receiveTime", "label": "A relocated" },
-        { "value": "/metrics.B", "enabled": true, "timestampMethod": "receiveTime", "label": "B collisions" },
-        { "value": "/metrics.A_plus_B", "enabled": true, "timestampMethod": "receiveTime", "label": "A+B" }
-      ],
+      "paths": MetricsMessage::PLOTTED.map(|(field, label)| json!({
+        "value": format!("{}.{field}", Topic::Metrics.name()),
+        "enabled": true,
+        "timestampMethod": "receiveTime",
+        "label": label,
+      })),
       "showXAxisLabels": true,
       "showYAxisLabels": true,
       "showLegend": true,

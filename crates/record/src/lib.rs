@@ -33,9 +33,11 @@
 mod error;
 pub mod layout;
 mod messages;
+mod metrics;
 mod recorder;
 mod summary;
 
 pub use error::{Error, Result};
+pub use metrics::MetricsMessage;
 pub use recorder::{RecordOptions, Recorder, Topic};
 pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary, MAX_CHUNK_BYTES};

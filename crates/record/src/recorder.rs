@@ -5,6 +5,7 @@ use crate::messages::{
     initial_roles, nanos, plan_update, stamp, table_transforms, table_update, Frame, Role,
     SceneDrawer, SceneTracker,
 };
+use crate::metrics::{MetricsMessage, METRICS_SCHEMA};
 use declutter_files::AtomicFile;
 use declutter_geom::Scene;
 use declutter_plan::Plan;
@@ -69,9 +70,6 @@ impl Topic {
         self as usize
     }
 }
-
-/// JSON Schema of the `/metrics` messages (JSON encoded; plottable as `/metrics.A` etc.).
-pub(crate) const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"object","properties":{"t":{"type":"number","description":"simulated time, s"},"A":{"type":"integer","description":"obstacles relocated"},"B":{"type":"integer","description":"collisions that moved an object"},"A_plus_B":{"type":"integer"},"wall_mm":{"type":"number","description":"the episode's deepest penetration into a wall, mm (final message only)"},"overlap_mm":{"type":"number","description":"the episode's deepest overlap of two bodies, mm (final message only)"}},"required":["t","A","B","A_plus_B"]}"#;
 
 /// Options for a recording.
 #[derive(Debug, Clone, PartialEq)]
@@ -538,23 +536,18 @@ impl<'a> Recorder<'a> {
 
     fn write_metrics(&mut self, t: f64) {
         let (a, b) = (self.relocated, self.collisions);
-        let mut data = format!(
-            r#"{{"t":{},"A":{a},"B":{b},"A_plus_B":{}"#,
-            serde_json::Value::from(t),
-            a + b
-        );
         // The final message: the episode's deepest penetrations, mm.
-        if let Some(p) = &self.penetration {
-            let mm = |d: &Option<declutter_sim::Depth>| {
-                serde_json::Value::from(d.as_ref().map_or(0.0, |d| d.depth.max(0.0) * 1e3))
-            };
-            data.push_str(&format!(
-                r#","wall_mm":{},"overlap_mm":{}"#,
-                mm(&p.wall),
-                mm(&p.bodies)
-            ));
-        }
-        data.push('}');
+        let mm =
+            |d: &Option<declutter_sim::Depth>| d.as_ref().map_or(0.0, |d| d.depth.max(0.0) * 1e3);
+        let msg = MetricsMessage {
+            t,
+            a,
+            b,
+            a_plus_b: a + b,
+            wall_mm: self.penetration.as_ref().map(|p| mm(&p.wall)),
+            overlap_mm: self.penetration.as_ref().map(|p| mm(&p.bodies)),
+        };
+        let data = msg.to_json();
         self.out.queue(Topic::Metrics, t, |buf| {
             buf.extend_from_slice(data.as_bytes());
             Ok(())

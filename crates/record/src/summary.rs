@@ -29,7 +29,7 @@ pub struct RecordingSummary {
     /// Attachment names.
     pub attachments: Vec<String>,
     /// The last `/metrics` message.
-    pub final_metrics: Option<serde_json::Value>,
+    pub final_metrics: Option<crate::MetricsMessage>,
 }
 
 /// The largest uncompressed chunk (bytes) a recording may declare. The mcap reader

@@ -221,8 +221,13 @@ fn round_trip_schemas_counts_and_poses() {
     assert!(s.metadata.contains_key("config"));
     assert_eq!(s.attachments, ["scene.json", "plan.json"]);
     let fm = s.final_metrics.unwrap();
-    assert_eq!(fm["A"], ep.metrics.relocated);
-    assert_eq!(fm["B"], ep.metrics.collisions);
+    assert_eq!(fm.a, ep.metrics.relocated);
+    assert_eq!(fm.b, ep.metrics.collisions);
+    assert_eq!(fm.a_plus_b, fm.a + fm.b);
+    assert!(
+        fm.wall_mm.is_some() && fm.overlap_mm.is_some(),
+        "the final message has the maxima"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

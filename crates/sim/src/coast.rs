@@ -38,7 +38,7 @@
 //! every count and time is the same, a penetration maximum differs by at most 0.07 mm and
 //! the travel by 0.01 mm, and the poses differ from the first contact after a skip at the
 //! f32 rounding level (3e-7 m), which later pushes can grow (to 0.9 mm in one). Tests:
-//! `tests/sim_golden.rs` (every golden both ways), `tests/fast_forward.rs` (the 1000 seeds).
+//! `crates/sim/tests/golden.rs` (every golden both ways), `tests/fast_forward.rs` (the 1000 seeds).
 
 use crate::world::{TableWorld, PREDICTION};
 use declutter_geom::ObjIdx;
