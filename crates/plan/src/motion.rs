@@ -17,7 +17,7 @@
 use serde::Serialize;
 
 /// How the gripper moves between grasps: what the simulator executes and what a plan's
-/// prediction ([`Plan::predict`]) models, one definition for both.
+/// prediction ([`Plan::predict`](crate::Plan::predict)) models, one definition for both.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]
