@@ -5,7 +5,7 @@
 //! so that the obstacles fit (0.5 m × 0.5 m up to N ≈ 60).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use declutter::geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, Scene};
+use declutter::geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, Removed, Scene};
 use declutter::plan::{
     min_hop_path, minimum_sets, Baseline, Exact, MinRearrange, Planner, Resilient,
 };
@@ -26,7 +26,7 @@ fn table_one(c: &mut Criterion) {
         let s = scene(n);
         let cs = CSpace::new(&s);
         let pts: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
-        let frontier = reachability(&cs, &[]);
+        let frontier = reachability(&cs, &Removed::NONE);
         let repair = MinRearrange::default().plan(&s).unwrap().repair;
         eprintln!("table1/{n}: min-rearrange repair {repair:?}");
         g.bench_with_input(BenchmarkId::new("core_delaunay_search", n), &n, |b, _| {
@@ -38,7 +38,7 @@ fn table_one(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("frontier_plus_core", n), &n, |b, _| {
             b.iter(|| {
                 let cs = CSpace::new(black_box(&s));
-                let t = reachability(&cs, &[]);
+                let t = reachability(&cs, &Removed::NONE);
                 let graph = DelaunayGraph::new(&pts);
                 min_hop_path(&graph, &pts, s.target(), t.flags())
             })
@@ -73,7 +73,7 @@ fn large(c: &mut Criterion) {
             b.iter(|| MinRearrange::default().plan(black_box(&s)).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("frontier", n), &n, |b, _| {
-            b.iter(|| reachability(&CSpace::new(black_box(&s)), &[]))
+            b.iter(|| reachability(&CSpace::new(black_box(&s)), &Removed::NONE))
         });
         let pts: Vec<Point2<f64>> = CSpace::new(&s).discs().iter().map(|d| d.c).collect();
         g.bench_with_input(BenchmarkId::new("delaunay", n), &n, |b, _| {
@@ -82,7 +82,7 @@ fn large(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("frontier_plus_core", n), &n, |b, _| {
             b.iter(|| {
                 let cs = CSpace::new(black_box(&s));
-                let t = reachability(&cs, &[]);
+                let t = reachability(&cs, &Removed::NONE);
                 let pts: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
                 let graph = DelaunayGraph::new(&pts);
                 min_hop_path(&graph, &pts, s.target(), t.flags())

@@ -10,7 +10,7 @@
 //! the criterion benches (`cargo bench --bench planner -- exact_search`) are the reference.
 
 use declutter::geom::internals::CrossingGraph;
-use declutter::geom::{generate, CSpace, GenParams, Scene};
+use declutter::geom::{generate, CSpace, GenParams, Removed, Scene};
 use declutter::plan::minimum_sets;
 use std::time::Instant;
 
@@ -28,8 +28,8 @@ fn main() {
             let doc = generate(&GenParams::ring_scaled(seed + n as u64, n)).expect("generator");
             let scene = Scene::new(doc).expect("a generated scene is valid");
             let cs = CSpace::new(&scene);
-            let bound =
-                CrossingGraph::new(&cs, &[]).and_then(|g| g.lower_bound(&[], scene.target()));
+            let bound = CrossingGraph::new(&cs, &Removed::NONE)
+                .and_then(|g| g.lower_bound(&Removed::NONE, scene.target()));
             let start = Instant::now();
             let sets = minimum_sets(&cs, scene.target(), 1);
             times.push(start.elapsed().as_secs_f64());

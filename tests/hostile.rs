@@ -256,7 +256,7 @@ fn huge_scenes_plan_and_run_without_panic() {
 /// with every side closed is still bad input.
 #[test]
 fn a_target_no_relocation_can_free_is_a_finding_of_every_planner() {
-    use declutter::geom::{reachability, CSpace, Preset};
+    use declutter::geom::{reachability, CSpace, Preset, Removed};
     let closed = r#"{"name":"c","table":{"width":0.5,"depth":0.5,"open":[]},
         "gripper":{"radius":0.02,"home":[0.25,-0.05]},
         "objects":[{"id":"t","pos":[0.25,0.25],"radius":0.02,"target":true}]}"#;
@@ -288,7 +288,7 @@ fn a_target_no_relocation_can_free_is_a_finding_of_every_planner() {
     }
     for s in &scenes {
         let cs = CSpace::new(s);
-        let all: Vec<bool> = s.indices().map(|i| i != s.target()).collect();
+        let all: Removed = s.indices().filter(|&i| i != s.target()).collect();
         assert!(
             reachability(&cs, &all).is_reachable(s.target()),
             "{}",

@@ -1,7 +1,8 @@
 //! Configuration space: every object disc dilated by the gripper radius, the gripper a point.
 
 use crate::grid::SpatialGrid;
-use crate::scene::{Scene, Side};
+use crate::removed::Removed;
+use crate::scene::{OpenSides, Scene, Side};
 use crate::tol::INTERIOR_TOL;
 use crate::walls::{Aabb, WallSpace};
 use crate::ObjIdx;
@@ -141,10 +142,10 @@ impl CSpace {
     /// lacks.
     pub fn crop(
         &self,
-        removed: &[bool],
+        removed: &Removed,
         lo: Point2<f64>,
         hi: Point2<f64>,
-        open: [bool; 4],
+        open: OpenSides,
         keep: ObjIdx,
     ) -> (CSpace, ObjIdx) {
         self.crop_among(0..self.len(), removed, lo, hi, open, keep)
@@ -155,10 +156,10 @@ impl CSpace {
     fn crop_among(
         &self,
         candidates: impl Iterator<Item = usize>,
-        removed: &[bool],
+        removed: &Removed,
         lo: Point2<f64>,
         hi: Point2<f64>,
-        open: [bool; 4],
+        open: OpenSides,
         keep: ObjIdx,
     ) -> (CSpace, ObjIdx) {
         let meets = |d: &Disc| {
@@ -172,7 +173,7 @@ impl CSpace {
         let mut discs = vec![moved(&self.discs[keep.index()])];
         discs.extend(
             candidates
-                .filter(|&i| i != keep.index() && !removed.get(i).copied().unwrap_or(false))
+                .filter(|&i| i != keep.index() && !removed.contains_index(i))
                 .map(|i| &self.discs[i])
                 .filter(|d| meets(d))
                 .map(moved),
@@ -232,9 +233,9 @@ impl CSpace {
         self.walls.is_open(side)
     }
 
-    /// The open flags, indexed by [`Side::index`].
-    pub fn open_flags(&self) -> [bool; 4] {
-        self.walls.open_flags()
+    /// The open sides.
+    pub fn open_sides(&self) -> OpenSides {
+        self.walls.open_sides()
     }
 
     /// The target.
@@ -254,13 +255,13 @@ impl CSpace {
         &self,
         a: &Point2<f64>,
         b: &Point2<f64>,
-        removed: &[bool],
+        removed: &Removed,
     ) -> Vec<(f64, ObjIdx)> {
         let mut hits: Vec<(f64, ObjIdx)> = self
             .discs
             .iter()
             .enumerate()
-            .filter(|(i, _)| !removed.get(*i).copied().unwrap_or(false))
+            .filter(|(i, _)| !removed.contains_index(*i))
             .filter_map(|(i, d)| d.segment_entry(a, b).map(|t| (t, ObjIdx(i as u32))))
             .collect();
         sort_by_entry(&mut hits);
@@ -297,7 +298,7 @@ impl DiscIndex<'_> {
         &self,
         a: &Point2<f64>,
         b: &Point2<f64>,
-        removed: &[bool],
+        removed: &Removed,
     ) -> Vec<(f64, ObjIdx)> {
         self.segment_hits_of(self.cs, a, b, removed)
     }
@@ -332,10 +333,10 @@ impl DiscIndex<'_> {
     pub fn crop_of(
         &self,
         other: &CSpace,
-        removed: &[bool],
+        removed: &Removed,
         lo: Point2<f64>,
         hi: Point2<f64>,
-        open: [bool; 4],
+        open: OpenSides,
         keep: ObjIdx,
     ) -> (CSpace, ObjIdx) {
         let mut near = Vec::new();
@@ -352,12 +353,12 @@ impl DiscIndex<'_> {
         other: &CSpace,
         a: &Point2<f64>,
         b: &Point2<f64>,
-        removed: &[bool],
+        removed: &Removed,
     ) -> Vec<(f64, ObjIdx)> {
         debug_assert!(other.len() >= self.cs.len());
         let mut hits = Vec::new();
         self.grid.any_near_segment(*a, *b, |i| {
-            if !removed.get(i).copied().unwrap_or(false) {
+            if !removed.contains_index(i) {
                 let d = other.discs[i];
                 debug_assert!(d.c == self.cs.discs[i].c && d.r <= self.cs.discs[i].r);
                 if let Some(t) = d.segment_entry(a, b) {
@@ -386,7 +387,10 @@ mod tests {
             (p.width, p.depth) = (side, side);
             let cs = CSpace::new(&Scene::new(generate(&p).unwrap()).unwrap());
             let idx = cs.index();
-            let removed: Vec<bool> = (0..cs.len()).map(|i| i % 5 == 0).collect();
+            let removed: Removed = (0..cs.len() as u32)
+                .filter(|i| i % 5 == 0)
+                .map(ObjIdx)
+                .collect();
             let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
             let mut next = || {
                 x ^= x << 13;
@@ -396,7 +400,7 @@ mod tests {
             };
             for _ in 0..50 {
                 let (a, b) = (Point2::new(next(), next()), Point2::new(next(), next()));
-                for rm in [&[][..], &removed[..]] {
+                for rm in [&Removed::NONE, &removed] {
                     assert_eq!(idx.segment_hits(&a, &b, rm), cs.segment_hits(&a, &b, rm));
                     checked += 1;
                 }

@@ -7,6 +7,7 @@
 use crate::cspace::CSpace;
 use crate::error::{Error, Result};
 use crate::reach::reachability;
+use crate::removed::Removed;
 use crate::scene::{Gripper, Object, Scene, SceneDoc, Side, Table};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -249,7 +250,7 @@ fn attempt(p: &GenParams, rng: &mut Uniform) -> std::result::Result<SceneDoc, St
     let doc = packing.into_doc(p);
     let scene = Scene::new(doc.clone()).map_err(|e| format!("generated an invalid scene ({e})"))?;
     let cs = CSpace::new(&scene);
-    if reachability(&cs, &[]).is_reachable(scene.target()) {
+    if reachability(&cs, &Removed::NONE).is_reachable(scene.target()) {
         return Err("could not enclose the target".into());
     }
     Ok(doc)

@@ -9,7 +9,7 @@
 //! All geometry is `f64` with `nalgebra` points. Lengths are metres.
 //!
 //! ```
-//! use declutter_geom::{CSpace, Scene, reachability};
+//! use declutter_geom::{reachability, CSpace, Removed, Scene};
 //! let scene = Scene::from_json(r#"{
 //!   "name": "tiny",
 //!   "table": { "width": 0.5, "depth": 0.5, "open": ["bottom"] },
@@ -17,7 +17,7 @@
 //!   "objects": [ { "id": "t", "pos": [0.25, 0.25], "radius": 0.02, "target": true } ]
 //! }"#).unwrap();
 //! let cs = CSpace::new(&scene);
-//! assert!(reachability(&cs, &[]).is_reachable(scene.target()));
+//! assert!(reachability(&cs, &Removed::NONE).is_reachable(scene.target()));
 //! ```
 //!
 //! Cargo features: none.
@@ -31,6 +31,7 @@ mod error;
 mod generate;
 mod grid;
 mod reach;
+mod removed;
 mod route;
 mod scene;
 mod segment;
@@ -45,8 +46,9 @@ pub use digest::{Digest, Fnv1a, NotADigest};
 pub use error::{Error, Result};
 pub use generate::{generate, GenParams, Preset};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
+pub use removed::Removed;
 pub use route::{route_from, route_to_disc, Route};
-pub use scene::{scene_schema_json, Gripper, Object, Scene, SceneDoc, Side, Table};
+pub use scene::{scene_schema_json, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};
 

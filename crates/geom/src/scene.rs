@@ -75,6 +75,48 @@ impl Side {
     }
 }
 
+/// Which sides of a table are open (the others are walls): a small set of [`Side`]s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct OpenSides([bool; 4]);
+
+impl OpenSides {
+    /// No side open (a crop of a C-space around a disc, say: nothing leaves it).
+    pub const NONE: OpenSides = OpenSides([false; 4]);
+
+    /// Only `side` open.
+    pub fn only(side: Side) -> OpenSides {
+        OpenSides::NONE.with(side)
+    }
+
+    /// These sides and `side`.
+    #[must_use]
+    pub fn with(mut self, side: Side) -> OpenSides {
+        self.0[side.index()] = true;
+        self
+    }
+
+    /// Whether `side` is open.
+    pub fn contains(self, side: Side) -> bool {
+        self.0[side.index()]
+    }
+
+    /// Whether no side is open.
+    pub fn is_empty(self) -> bool {
+        self == OpenSides::NONE
+    }
+
+    /// The open sides, in [`Side::ALL`]'s order.
+    pub fn iter(self) -> impl Iterator<Item = Side> {
+        Side::ALL.into_iter().filter(move |&s| self.contains(s))
+    }
+}
+
+impl FromIterator<Side> for OpenSides {
+    fn from_iter<I: IntoIterator<Item = Side>>(sides: I) -> OpenSides {
+        sides.into_iter().fold(OpenSides::NONE, OpenSides::with)
+    }
+}
+
 impl fmt::Display for Side {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -146,7 +188,7 @@ impl SceneDoc {
 pub struct Scene {
     doc: SceneDoc,
     target: ObjIdx,
-    open: [bool; 4],
+    open: OpenSides,
 }
 
 fn finite(field: impl FnOnce() -> String, v: f64) -> Result<()> {
@@ -319,11 +361,11 @@ impl Scene {
 
     /// Whether `side` is open.
     pub fn is_open(&self, side: Side) -> bool {
-        self.open[side.index()]
+        self.open.contains(side)
     }
 
-    /// The open flags, indexed by [`Side::index`].
-    pub fn open_flags(&self) -> [bool; 4] {
+    /// The open sides.
+    pub fn open_sides(&self) -> OpenSides {
         self.open
     }
 
@@ -353,19 +395,19 @@ impl Scene {
     }
 }
 
-/// `table.width`, `table.depth` and `table.open`: the open flags, indexed by [`Side::index`].
-fn validate_table(t: &Table) -> Result<[bool; 4]> {
+/// `table.width`, `table.depth` and `table.open`: the open sides.
+fn validate_table(t: &Table) -> Result<OpenSides> {
     positive(|| "table.width".into(), t.width)?;
     positive(|| "table.depth".into(), t.depth)?;
     if t.open.is_empty() {
         return Err(Error::NoOpenSide);
     }
-    let mut open = [false; 4];
-    for s in &t.open {
-        if open[s.index()] {
+    let mut open = OpenSides::NONE;
+    for &s in &t.open {
+        if open.contains(s) {
             return Err(Error::DuplicateSide(s.name().into()));
         }
-        open[s.index()] = true;
+        open = open.with(s);
     }
     Ok(open)
 }
@@ -463,7 +505,7 @@ fn check_overlaps(doc: &SceneDoc) -> Result<()> {
 }
 
 /// `gripper.home` lies outside the table, beyond an open side, clear of every object.
-fn check_home(doc: &SceneDoc, open: [bool; 4]) -> Result<()> {
+fn check_home(doc: &SceneDoc, open: OpenSides) -> Result<()> {
     let (t, g) = (&doc.table, &doc.gripper);
     let [hx, hy] = g.home;
     if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
@@ -472,7 +514,7 @@ fn check_home(doc: &SceneDoc, open: [bool; 4]) -> Result<()> {
     let home = Point2::new(hx, hy);
     if !Side::ALL
         .iter()
-        .any(|&s| open[s.index()] && Aabb::table(t.width, t.depth).is_beyond(s, &home))
+        .any(|&s| open.contains(s) && Aabb::table(t.width, t.depth).is_beyond(s, &home))
     {
         let names: Vec<&str> = t.open.iter().map(|s| s.name()).collect();
         return Err(Error::HomeNotBeyondOpenSide {

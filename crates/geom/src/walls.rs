@@ -15,7 +15,7 @@
 //! ([`WallSpace::rects`]): exact along the faces, and conservative by at most
 //! `(√2 − 1) · radius` at a wall's outer corners, where the true grown shape is rounded.
 
-use crate::scene::Side;
+use crate::scene::{OpenSides, Side};
 use crate::tol::ON_BOUNDARY;
 use nalgebra::{Point2, Vector2};
 
@@ -178,7 +178,7 @@ impl Aabb {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Walls {
     table: Aabb,
-    open: [bool; 4],
+    open: OpenSides,
     /// The wall boxes, by [`Side::index`] (computed once: the simulator asks every step).
     boxes: [Option<Aabb>; 4],
 }
@@ -194,13 +194,13 @@ pub struct WallContact {
 
 impl Walls {
     /// The walls of a `width` × `depth` table at the origin whose sides are open where
-    /// `open` says (indexed by [`Side::index`]).
-    pub fn new(width: f64, depth: f64, open: [bool; 4]) -> Walls {
+    /// `open` says.
+    pub fn new(width: f64, depth: f64, open: OpenSides) -> Walls {
         Walls::of_box(Aabb::table(width, depth), open)
     }
 
     /// The walls of the box `table` (anywhere) whose sides are open where `open` says.
-    fn of_box(table: Aabb, open: [bool; 4]) -> Walls {
+    fn of_box(table: Aabb, open: OpenSides) -> Walls {
         let mut w = Walls {
             table,
             open,
@@ -215,14 +215,14 @@ impl Walls {
         self.table
     }
 
-    /// The open flags, indexed by [`Side::index`].
-    pub fn open_flags(&self) -> [bool; 4] {
+    /// The open sides.
+    pub fn open_sides(&self) -> OpenSides {
         self.open
     }
 
     /// Whether `side` is open.
     pub fn is_open(&self, side: Side) -> bool {
-        self.open[side.index()]
+        self.open.contains(side)
     }
 
     /// The wall along `side` (none when it is open): [`WALL_THICKNESS`] thick outside the
@@ -325,7 +325,7 @@ impl Walls {
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallSpace {
     bounds: Aabb,
-    open: [bool; 4],
+    open: OpenSides,
     rects: Vec<(Side, Aabb)>,
 }
 
@@ -333,7 +333,7 @@ impl WallSpace {
     /// The walls of the box `bounds` for a point (no dilation): each closed side a line
     /// the point may reach but not cross, a wall box beyond it. A crop of a C-space, or a
     /// test's table.
-    pub fn for_point(bounds: Aabb, open: [bool; 4]) -> WallSpace {
+    pub fn for_point(bounds: Aabb, open: OpenSides) -> WallSpace {
         Walls::of_box(bounds, open).space(0.0)
     }
 
@@ -343,14 +343,14 @@ impl WallSpace {
         self.bounds
     }
 
-    /// The open flags, indexed by [`Side::index`].
-    pub fn open_flags(&self) -> [bool; 4] {
+    /// The open sides.
+    pub fn open_sides(&self) -> OpenSides {
         self.open
     }
 
     /// Whether `side` is open.
     pub fn is_open(&self, side: Side) -> bool {
-        self.open[side.index()]
+        self.open.contains(side)
     }
 
     /// The grown wall boxes, each with its wall's side: the centre may not enter one.
@@ -415,7 +415,7 @@ mod tests {
 
     fn shelf() -> Walls {
         // Bottom open, the other three closed.
-        Walls::new(0.4, 0.3, [true, false, false, false])
+        Walls::new(0.4, 0.3, OpenSides::only(Side::Bottom))
     }
 
     #[test]
@@ -491,7 +491,7 @@ mod tests {
             Some(Point2::new(0.2, 0.1))
         );
         // A 3 cm wide slot for a 2 cm gripper: no way out of the walls.
-        let slot = Walls::new(0.03, 0.3, [true, false, false, false]).space(0.02);
+        let slot = Walls::new(0.03, 0.3, OpenSides::only(Side::Bottom)).space(0.02);
         assert_eq!(slot.push_out(&Point2::new(0.015, 0.1)), None);
     }
 }

@@ -4,7 +4,7 @@
 //! gripper cannot pass, its shelf scaled with N; and the same bytes for the same seed.
 
 use declutter_geom::internals::PAPER_SHELF;
-use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Scene};
+use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Removed, Scene};
 
 fn scene(preset: Preset, seed: u64, n: usize) -> Scene {
     Scene::new(generate(&GenParams::new(preset, seed, n)).expect("generator")).expect("valid")
@@ -40,7 +40,7 @@ fn every_preset_gives_enclosed_scenes_that_meet_the_density_condition() {
             }
             let cs = CSpace::new(&s);
             assert!(
-                !reachability(&cs, &[]).is_reachable(s.target()),
+                !reachability(&cs, &Removed::NONE).is_reachable(s.target()),
                 "{preset} seed {seed}: the target is reachable without relocation"
             );
         }

@@ -6,7 +6,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use declutter_geom::internals::WallSpace;
-use declutter_geom::{boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, Side, Walls};
+use declutter_geom::{
+    boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, OpenSides, Removed, Side, Walls,
+};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -34,11 +36,12 @@ fn random_cspace(rng: &mut ChaCha8Rng) -> CSpace {
             phys.push((c, r));
         }
     }
-    let mut open = [false; 4];
-    while !open.iter().any(|&o| o) {
-        for o in open.iter_mut() {
-            *o = rng.next_u32() % 3 == 0;
-        }
+    let mut open = OpenSides::NONE;
+    while open.is_empty() {
+        open = Side::ALL
+            .into_iter()
+            .filter(|_| rng.next_u32() % 3 == 0)
+            .collect();
     }
     let discs = phys.iter().map(|&(c, r)| Disc { c, r: r + g }).collect();
     let walls = if rng.next_u32() % 2 == 0 {
@@ -166,9 +169,9 @@ fn exact_reachability_matches_pixel_oracle() {
     for case in 0..300 {
         let cs = random_cspace(&mut rng);
         scenes += 1;
-        let exact = reachability(&cs, &[]);
+        let exact = reachability(&cs, &Removed::NONE);
         // The boundary's invariants hold, and no vertex needed the nearest-point fallback.
-        let report = boundary_report(&cs, &[]);
+        let report = boundary_report(&cs, &Removed::NONE);
         assert_eq!(report.fallback_links, 0, "case {case}: {report:?} {cs:?}");
         assert!(report.loops >= report.components, "case {case}: {report:?}");
         // Lower bound: grown world; the last straight step to the circle is checked exactly.
@@ -217,12 +220,15 @@ fn removing_discs_only_adds_reachability() {
     let mut rng = ChaCha8Rng::seed_from_u64(SEED + 1);
     for _ in 0..200 {
         let cs = random_cspace(&mut rng);
-        let base = reachability(&cs, &[]);
-        let removed: Vec<bool> = (0..cs.len()).map(|_| rng.next_u32() % 4 == 0).collect();
+        let base = reachability(&cs, &Removed::NONE);
+        let removed: Removed = (0..cs.len() as u32)
+            .filter(|_| rng.next_u32() % 4 == 0)
+            .map(ObjIdx)
+            .collect();
         let more = reachability(&cs, &removed);
         assert_eq!(boundary_report(&cs, &removed).fallback_links, 0, "{cs:?}");
         for i in 0..cs.len() {
-            if removed[i] {
+            if removed.contains_index(i) {
                 assert!(!more.flags()[i]);
                 continue;
             } else {
@@ -233,7 +239,9 @@ fn removing_discs_only_adds_reachability() {
             }
         }
         // Removing discs is the same as building the C-space without them.
-        let keep: Vec<usize> = (0..cs.len()).filter(|&i| !removed[i]).collect();
+        let keep: Vec<usize> = (0..cs.len())
+            .filter(|&i| !removed.contains_index(i))
+            .collect();
         if keep.is_empty() {
             continue;
         }
@@ -242,7 +250,7 @@ fn removing_discs_only_adds_reachability() {
             cs.walls().clone(),
             ObjIdx(0),
         );
-        let sub_r = reachability(&sub, &[]);
+        let sub_r = reachability(&sub, &Removed::NONE);
         for (k, &i) in keep.iter().enumerate() {
             assert_eq!(sub_r.flags()[k], more.flags()[i]);
         }
@@ -263,14 +271,13 @@ fn ring_encloses_target_until_a_ring_disc_is_removed() {
     }
     let cs = declutter_geom::internals::cspace_from_parts(
         discs,
-        table(0.5, 0.5, [true, false, false, false]),
+        table(0.5, 0.5, OpenSides::only(Side::Bottom)),
         ObjIdx(0),
     );
-    let r = reachability(&cs, &[]);
+    let r = reachability(&cs, &Removed::NONE);
     assert!(!r.is_reachable(ObjIdx(0)));
     assert!((1..9).all(|i| r.is_reachable(ObjIdx(i))));
-    let mut removed = vec![false; 9];
-    removed[3] = true;
+    let removed = Removed::NONE.with(ObjIdx(3));
     assert!(reachability(&cs, &removed).is_reachable(ObjIdx(0)));
 }
 
@@ -303,10 +310,10 @@ fn island_inside_pocket_is_not_reachable() {
     });
     let cs = declutter_geom::internals::cspace_from_parts(
         discs,
-        table(0.5, 0.5, [true, false, false, false]),
+        table(0.5, 0.5, OpenSides::only(Side::Bottom)),
         ObjIdx(0),
     );
-    let r = reachability(&cs, &[]);
+    let r = reachability(&cs, &Removed::NONE);
     assert!(!r.is_reachable(ObjIdx(0)));
     assert!(!r.is_reachable(ObjIdx(1)));
     assert!(r.is_reachable(ObjIdx(14)));
@@ -326,8 +333,9 @@ fn generated_dense_scenes_need_no_fallback_links() {
         let scene = Scene::new(generate(&p).expect("generator")).expect("valid scene");
         let cs = CSpace::new(&scene);
         for round in 0..3 {
-            let removed: Vec<bool> = (0..cs.len())
-                .map(|_| round > 0 && rng.next_u32() % 3 == 0)
+            let removed: Removed = (0..cs.len() as u32)
+                .filter(|_| round > 0 && rng.next_u32() % 3 == 0)
+                .map(ObjIdx)
                 .collect();
             let report = boundary_report(&cs, &removed);
             assert_eq!(
@@ -344,6 +352,6 @@ fn generated_dense_scenes_need_no_fallback_links() {
 }
 
 /// A `w` × `d` box whose closed sides are lines (no wall thickness, no dilation).
-fn table(w: f64, d: f64, open: [bool; 4]) -> WallSpace {
+fn table(w: f64, d: f64, open: OpenSides) -> WallSpace {
     WallSpace::for_point(Aabb::table(w, d), open)
 }

@@ -6,7 +6,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{reachability, route_to_disc, CSpace, Disc, ObjIdx, Side, Walls};
+use declutter_geom::{
+    reachability, route_to_disc, CSpace, Disc, ObjIdx, OpenSides, Removed, Side, Walls,
+};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -32,9 +34,11 @@ fn random_world(rng: &mut ChaCha8Rng) -> (CSpace, Point2<f64>, (Walls, f64)) {
             phys.push((c, r));
         }
     }
-    let mut open = [true, false, false, false];
-    for o in open.iter_mut().skip(1) {
-        *o = rng.next_u32() % 3 == 0;
+    let mut open = OpenSides::only(Side::Bottom);
+    for s in [Side::Right, Side::Top, Side::Left] {
+        if rng.next_u32() % 3 == 0 {
+            open = open.with(s);
+        }
     }
     let discs = phys.iter().map(|&(c, r)| Disc { c, r: r + g }).collect();
     let home = Point2::new(w * unit(rng), -(g + 0.02 + 0.1 * unit(rng)));
@@ -74,10 +78,10 @@ fn routes_exist_iff_reachable_and_are_collision_free() {
         if cs.discs().iter().any(|d| d.contains_strictly(&home)) {
             continue;
         }
-        let reach = reachability(&cs, &[]);
+        let reach = reachability(&cs, &Removed::NONE);
         for i in 0..cs.len() {
             let goal = ObjIdx(i as u32);
-            let r = route_to_disc(&cs, &[], home, goal);
+            let r = route_to_disc(&cs, &Removed::NONE, home, goal);
             if r.is_some() != reach.is_reachable(goal) {
                 eprintln!("home {home:?} cs {cs:?} route {r:?}");
             }
@@ -203,7 +207,7 @@ fn route_is_no_longer_than_a_grid_path() {
                 }
             }
         }
-        let reach = reachability(&cs, &[]);
+        let reach = reachability(&cs, &Removed::NONE);
         for i in 0..cs.len() {
             let goal = ObjIdx(i as u32);
             if !reach.is_reachable(goal) {
@@ -218,7 +222,7 @@ fn route_is_no_longer_than_a_grid_path() {
             if !best.is_finite() {
                 continue;
             }
-            let r = route_to_disc(&cs, &[], home, goal).unwrap();
+            let r = route_to_disc(&cs, &Removed::NONE, home, goal).unwrap();
             // Start snapping costs at most one pixel.
             assert!(
                 r.length <= best + 2.0 * h,
@@ -247,13 +251,14 @@ fn route_from_works_inside_a_pocket_cut_off_from_the_open_sides() {
             r: 0.07,
         });
     }
-    let walls = Walls::new(1.0, 1.0, [true, false, false, false]).space(0.02);
+    let walls = Walls::new(1.0, 1.0, OpenSides::only(Side::Bottom)).space(0.02);
     let cs = declutter_geom::internals::cspace_from_parts(discs, walls, ObjIdx(0));
     let home = Point2::new(0.5, -0.1);
-    assert!(route_to_disc(&cs, &[], home, ObjIdx(0)).is_none());
-    assert!(declutter_geom::route_from(&cs, &[], home, ObjIdx(0)).is_none());
+    assert!(route_to_disc(&cs, &Removed::NONE, home, ObjIdx(0)).is_none());
+    assert!(declutter_geom::route_from(&cs, &Removed::NONE, home, ObjIdx(0)).is_none());
     let inside = Point2::new(0.5, 0.4);
-    let r = declutter_geom::route_from(&cs, &[], inside, ObjIdx(0)).expect("a route in the pocket");
+    let r = declutter_geom::route_from(&cs, &Removed::NONE, inside, ObjIdx(0))
+        .expect("a route in the pocket");
     assert!(
         (r.length - (0.1 - 0.02)).abs() < 1e-9,
         "straight up: {}",

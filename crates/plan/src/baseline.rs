@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
-use declutter_geom::{CSpace, Scene};
+use declutter_geom::{CSpace, Removed, Scene};
 use nalgebra::Point2;
 
 /// The straight-line baseline.
@@ -35,8 +35,7 @@ impl Planner for Baseline {
         if let Some(side) = cs.crosses_wall(&home, &contact) {
             return Err(Error::CrossesWall(side.name().into()));
         }
-        let mut skip = vec![false; cs.len()];
-        skip[scene.target().index()] = true;
+        let skip = Removed::NONE.with(scene.target());
         let relocations: Vec<_> = cs
             .segment_hits(&home, &contact, &skip)
             .into_iter()
@@ -44,7 +43,7 @@ impl Planner for Baseline {
             .collect();
         let mut gone = skip;
         for &o in &relocations {
-            gone[o.index()] = true;
+            gone.insert(o);
         }
         let clearance = segment_clearance(&cs, &gone, home, contact).min(opts.clearance);
         Ok(Plan::new(
@@ -57,11 +56,16 @@ impl Planner for Baseline {
 }
 
 /// The smallest gap between segment `a → b` and the kept (not `gone`) C-space discs.
-pub(crate) fn segment_clearance(cs: &CSpace, gone: &[bool], a: Point2<f64>, b: Point2<f64>) -> f64 {
+pub(crate) fn segment_clearance(
+    cs: &CSpace,
+    gone: &Removed,
+    a: Point2<f64>,
+    b: Point2<f64>,
+) -> f64 {
     cs.discs()
         .iter()
         .enumerate()
-        .filter(|(i, _)| !gone[*i])
+        .filter(|(i, _)| !gone.contains_index(*i))
         .map(|(_, d)| d.segment_gap(&a, &b))
         .fold(f64::INFINITY, f64::min)
 }

@@ -40,7 +40,7 @@ use crate::error::{Error, Result};
 use crate::plan::{reachable_now, Plan, PlanOptions};
 use crate::{Motion, Planner, PlannerKind};
 use declutter_geom::internals::{route_with_clearance, CrossingGraph, DiscIndex};
-use declutter_geom::{reachability, CSpace, ObjIdx, Scene};
+use declutter_geom::{reachability, CSpace, ObjIdx, Removed, Scene};
 use nalgebra::Point2;
 use std::collections::{BTreeSet, BinaryHeap};
 
@@ -76,7 +76,7 @@ pub struct Exact;
 /// [`Error::NoFrontier`] when no set frees the target; [`Error::SearchLimit`] past the
 /// [`MAX_WORK`] or [`MAX_SETS`] budgets.
 pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
-    minimum_sets_after(cs, target, &[], limit)
+    minimum_sets_after(cs, target, &Removed::NONE, limit)
 }
 
 /// [`minimum_sets`] of the discs to remove besides those flagged in `base` (already gone;
@@ -87,7 +87,7 @@ pub fn minimum_sets(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec
 pub(crate) fn minimum_sets_after(
     cs: &CSpace,
     target: ObjIdx,
-    base: &[bool],
+    base: &Removed,
     limit: usize,
 ) -> Result<Vec<Vec<ObjIdx>>> {
     SetSearch::new(cs, target, base, CrossingGraph::new(cs, base)).solve(limit)
@@ -121,7 +121,7 @@ struct SetSearch<'a> {
     cs: &'a CSpace,
     index: DiscIndex<'a>,
     target: ObjIdx,
-    base: &'a [bool],
+    base: &'a Removed,
     /// The lower bound's graph; `None` on a boundary too near tangency to build it, where
     /// the search runs without a bound (breadth-first) and expands with exact reachability.
     graph: Option<CrossingGraph>,
@@ -134,7 +134,7 @@ impl<'a> SetSearch<'a> {
     fn new(
         cs: &'a CSpace,
         target: ObjIdx,
-        base: &'a [bool],
+        base: &'a Removed,
         graph: Option<CrossingGraph>,
     ) -> SetSearch<'a> {
         SetSearch {
@@ -149,12 +149,10 @@ impl<'a> SetSearch<'a> {
         }
     }
 
-    /// The removed flags with `set` gone besides `base`.
-    fn removed(&self, set: &[u32]) -> Vec<bool> {
-        let mut r = removed_flags(self.base, self.cs.len());
-        for &i in set {
-            r[i as usize] = true;
-        }
+    /// `base` and `set`.
+    fn removed(&self, set: &[u32]) -> Removed {
+        let mut r = self.base.clone();
+        r.extend(set.iter().map(|&i| ObjIdx(i)));
         r
     }
 
@@ -310,15 +308,12 @@ impl Planner for Exact {
 /// the order the path first enters it.
 fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> Result<Plan> {
     let target = scene.target();
-    let mut removed = vec![false; cs.len()];
-    for o in set {
-        removed[o.index()] = true;
-    }
+    let removed: Removed = set.iter().copied().collect();
     let reach = reachability(cs, &removed);
     let (route, clearance) =
         route_with_clearance(cs, &removed, &reach, scene.home(), target, max_clearance)
             .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
-    let relocations = feasible_order(cs, &[], entry_order(cs, &route.points, set));
+    let relocations = feasible_order(cs, &Removed::NONE, entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,
         relocations,
@@ -337,7 +332,7 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
 /// its discs (fewer would free the target), so ordering by entry along any path gives an
 /// order in which each is reachable at its turn, and removing more never makes a disc
 /// unreachable.
-pub(crate) fn feasible_order(cs: &CSpace, base: &[bool], preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
+pub(crate) fn feasible_order(cs: &CSpace, base: &Removed, preferred: Vec<ObjIdx>) -> Vec<ObjIdx> {
     let (mut order, _) = reachable_order(cs, base, &preferred);
     // (None is left for a set the search built; any would go last, as given.)
     order.extend(
@@ -351,15 +346,15 @@ pub(crate) fn feasible_order(cs: &CSpace, base: &[bool], preferred: Vec<ObjIdx>)
 }
 
 /// Those of `preferred` that can be removed one at a time with `base` gone, each the first
-/// of those left that is reachable at its turn, until none is; and the removed flags after
-/// them (`base` with the order's discs set).
+/// of those left that is reachable at its turn, until none is; and the removed set after
+/// them (`base` and the order's discs).
 pub(crate) fn reachable_order(
     cs: &CSpace,
-    base: &[bool],
+    base: &Removed,
     preferred: &[ObjIdx],
-) -> (Vec<ObjIdx>, Vec<bool>) {
+) -> (Vec<ObjIdx>, Removed) {
     let index = cs.index();
-    let mut removed = removed_flags(base, cs.len());
+    let mut removed = base.clone();
     let mut left = preferred.to_vec();
     let mut order = Vec::with_capacity(left.len());
     while let Some(k) = left
@@ -367,17 +362,10 @@ pub(crate) fn reachable_order(
         .position(|&o| reachable_now(cs, &index, &removed, o))
     {
         let o = left.remove(k);
-        removed[o.index()] = true;
+        removed.insert(o);
         order.push(o);
     }
     (order, removed)
-}
-
-/// `base` (removed flags, possibly shorter: missing entries kept) as `n` flags.
-pub(crate) fn removed_flags(base: &[bool], n: usize) -> Vec<bool> {
-    (0..n)
-        .map(|i| base.get(i).copied().unwrap_or(false))
-        .collect()
 }
 
 /// `set` in the order `path` first enters each disc (by arc length; discs it never enters,
@@ -409,7 +397,7 @@ mod tests {
     /// The search without the bound (breadth-first by size, children by exact
     /// reachability): the path taken where the crossing graph cannot be built.
     fn unbounded(cs: &CSpace, target: ObjIdx, limit: usize) -> Result<Vec<Vec<ObjIdx>>> {
-        SetSearch::new(cs, target, &[], None).solve(limit)
+        SetSearch::new(cs, target, &Removed::NONE, None).solve(limit)
     }
 
     #[test]
@@ -426,10 +414,7 @@ mod tests {
             assert_eq!(fast[0].len(), slow[0].len(), "{preset} seed {seed} N {n}");
             for set in &fast {
                 assert_eq!(set.len(), fast[0].len());
-                let mut removed = vec![false; cs.len()];
-                for o in set {
-                    removed[o.index()] = true;
-                }
+                let removed: Removed = set.iter().copied().collect();
                 assert!(reachability(&cs, &removed).is_reachable(target));
             }
             above_two += usize::from(fast[0].len() > 2);

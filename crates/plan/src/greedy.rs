@@ -10,10 +10,9 @@
 //! reachable at its turn by construction. Each step costs one walk of the crossing graph
 //! and a few crop reachabilities.
 
-use crate::exact::removed_flags;
 use crate::plan::reachable_now;
 use declutter_geom::internals::CrossingGraph;
-use declutter_geom::{CSpace, ObjIdx};
+use declutter_geom::{CSpace, ObjIdx, Removed};
 
 /// Budget: the crossing graph's bound on the steps times the discs. Each step proves its
 /// disc reachable, on crops where they suffice but on the whole table where the corridor
@@ -27,24 +26,24 @@ pub(crate) const GREEDY_WORK: usize = 5_000_000;
 /// past the [`GREEDY_WORK`] budget, or when some step finds no reachable disc — impossible
 /// in a valid scene (an open side, so the target is reachable once everything else is
 /// gone), kept as an answer rather than a panic.
-pub(crate) fn greedy_set_after(cs: &CSpace, target: ObjIdx, base: &[bool]) -> Option<Vec<ObjIdx>> {
+pub(crate) fn greedy_set_after(cs: &CSpace, target: ObjIdx, base: &Removed) -> Option<Vec<ObjIdx>> {
     let index = cs.index();
     let graph = CrossingGraph::new(cs, base);
-    let mut removed = removed_flags(base, cs.len());
+    let mut removed = base.clone();
     let steps = graph
         .as_ref()
         .map_or(Some(1), |g| g.lower_bound(&removed, target))?;
     if (steps as usize).saturating_mul(cs.len()) > GREEDY_WORK {
         return None;
     }
-    let reachable = |removed: &[bool], d: ObjIdx| reachable_now(cs, &index, removed, d);
+    let reachable = |removed: &Removed, d: ObjIdx| reachable_now(cs, &index, removed, d);
     let mut order = Vec::new();
     while !reachable(&removed, target) {
         // By bound (no walk last), then distance to the target, then index.
         let mut candidates: Vec<((bool, Option<u32>), f64, ObjIdx)> = match &graph {
             Some(g) => g.expand(&removed, target).children,
             None => (0..cs.len())
-                .filter(|&i| !removed[i])
+                .filter(|&i| !removed.contains_index(i))
                 .map(|i| (ObjIdx(i as u32), Some(0)))
                 .collect(),
         }
@@ -59,7 +58,7 @@ pub(crate) fn greedy_set_after(cs: &CSpace, target: ObjIdx, base: &[bool]) -> Op
         let (_, _, d) = candidates
             .into_iter()
             .find(|&(_, _, d)| reachable(&removed, d))?;
-        removed[d.index()] = true;
+        removed.insert(d);
         order.push(d);
     }
     Some(order)
@@ -80,14 +79,14 @@ mod tests {
             let scene = Scene::new(generate(&GenParams::new(preset, seed, n)).unwrap()).unwrap();
             let cs = CSpace::new(&scene);
             let target = scene.target();
-            let order = greedy_set_after(&cs, target, &[]).expect("a valid scene");
-            let mut removed = vec![false; cs.len()];
+            let order = greedy_set_after(&cs, target, &Removed::NONE).expect("a valid scene");
+            let mut removed = Removed::with_capacity(cs.len());
             for &d in &order {
                 assert!(
                     reachability(&cs, &removed).is_reachable(d),
                     "{preset} seed {seed}: {d:?} not reachable at its turn"
                 );
-                removed[d.index()] = true;
+                removed.insert(d);
             }
             assert!(reachability(&cs, &removed).is_reachable(target));
             let minimum = minimum_sets(&cs, target, 1).unwrap()[0].len();

@@ -27,7 +27,7 @@ use crate::plan::{Plan, PlanOptions, Repair};
 use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
 use declutter_geom::internals::route_with_clearance;
-use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Scene};
+use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Removed, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -168,10 +168,10 @@ impl Planner for MinRearrange {
         crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let target = scene.target();
-        let reach = reachability(&cs, &[]);
+        let reach = reachability(&cs, &Removed::NONE);
         let home = scene.home();
         let route = |goal: ObjIdx| {
-            route_with_clearance(&cs, &[], &reach, home, goal, opts.clearance)
+            route_with_clearance(&cs, &Removed::NONE, &reach, home, goal, opts.clearance)
                 .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
@@ -236,7 +236,7 @@ impl Planner for MinRearrange {
 fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) -> Option<Plan> {
     let target = scene.target();
     // Chain order, each as soon as it is reachable.
-    let (mut order, removed) = reachable_order(cs, &[], chain);
+    let (mut order, removed) = reachable_order(cs, &Removed::NONE, chain);
     let extra = match minimum_sets_after(cs, target, &removed, 1) {
         Ok(sets) => feasible_order(cs, &removed, sets.into_iter().next()?),
         Err(Error::SearchLimit { .. }) => greedy_set_after(cs, target, &removed)?,
@@ -245,9 +245,15 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
     order.extend(extra);
     // The paper's form of path: the router's leg to the first, then the centroids in order.
     let first = *order.first()?;
-    let reach = reachability(cs, &[]);
-    let (leg, clearance) =
-        route_with_clearance(cs, &[], &reach, scene.home(), first, opts.clearance)?;
+    let reach = reachability(cs, &Removed::NONE);
+    let (leg, clearance) = route_with_clearance(
+        cs,
+        &Removed::NONE,
+        &reach,
+        scene.home(),
+        first,
+        opts.clearance,
+    )?;
     let mut path = leg.points;
     path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));
     Some(Plan::new(PlannerKind::MinRearrange, order, path, clearance))

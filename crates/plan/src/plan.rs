@@ -4,7 +4,7 @@ use crate::predict::{predict, NamedPrediction, PredictedCollision};
 use crate::replay::Replay;
 use crate::{Motion, PlannerKind};
 use declutter_geom::internals::{reachable_by_crops, DiscIndex};
-use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Scene};
+use declutter_geom::{reachability, CSpace, Disc, ObjIdx, Removed, Scene};
 use nalgebra::Point2;
 
 /// The default clearance margin (m) a planner's router keeps from kept objects, and the
@@ -50,14 +50,14 @@ pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
         scene.walls().space(scene.gripper_radius()),
         ObjIdx(0),
     );
-    if reachability(&alone, &[]).is_reachable(ObjIdx(0)) {
+    if reachability(&alone, &Removed::NONE).is_reachable(ObjIdx(0)) {
         Ok(())
     } else {
         Err(crate::error::Error::Unfreeable(scene.id(t).into()))
     }
 }
 
-pub(crate) fn reachable_now(cs: &CSpace, index: &DiscIndex, removed: &[bool], d: ObjIdx) -> bool {
+pub(crate) fn reachable_now(cs: &CSpace, index: &DiscIndex, removed: &Removed, d: ObjIdx) -> bool {
     reachable_by_crops(cs, index, removed, d, FIRST_CROP * cs.disc(d).r)
 }
 
@@ -259,7 +259,7 @@ pub(crate) fn polyline_length(path: &[Point2<f64>]) -> f64 {
 }
 
 /// Discs not in `skip` whose interior `path` enters, in order of first entry along the path.
-pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &[bool]) -> Vec<ObjIdx> {
+pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &Removed) -> Vec<ObjIdx> {
     path_hits_at(cs, path, skip)
         .into_iter()
         .map(|(_, i)| i)
@@ -271,7 +271,7 @@ pub fn path_hits(cs: &CSpace, path: &[Point2<f64>], skip: &[bool]) -> Vec<ObjIdx
 pub(crate) fn path_hits_at(
     cs: &CSpace,
     path: &[Point2<f64>],
-    skip: &[bool],
+    skip: &Removed,
 ) -> Vec<((usize, f64), ObjIdx)> {
     let mut seen = vec![false; cs.len()];
     let mut out = Vec::new();
@@ -296,13 +296,13 @@ mod tests {
     /// The replay with a whole-table reachability per step.
     fn check_by_full_replay(plan: &Plan, scene: &Scene) -> Check {
         let cs = CSpace::new(scene);
-        let mut removed = vec![false; cs.len()];
+        let mut removed = Removed::with_capacity(cs.len());
         let mut unreachable_steps = Vec::new();
         for (k, &o) in plan.relocations.iter().enumerate() {
             if !reachability(&cs, &removed).is_reachable(o) {
                 unreachable_steps.push(k);
             }
-            removed[o.index()] = true;
+            removed.insert(o);
         }
         Check {
             unreachable_steps,

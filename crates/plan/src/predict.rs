@@ -22,7 +22,7 @@
 use crate::motion::{Motion, Stage};
 use crate::plan::path_hits_at;
 use declutter_geom::internals::{extraction, pair_discs, reachable_by_crops, DiscIndex};
-use declutter_geom::{route_to_disc, CSpace, Disc, ObjIdx, Scene, Side};
+use declutter_geom::{route_to_disc, CSpace, Disc, ObjIdx, Removed, Scene, Side};
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
 
@@ -68,10 +68,10 @@ pub(crate) fn predict(
 ) -> Vec<PredictedCollision> {
     let cs = CSpace::new(scene);
     let target = scene.target();
-    let mut gone = vec![false; cs.len()];
-    gone[target.index()] = true;
+    let mut gone = Removed::with_capacity(cs.len());
+    gone.insert(target);
     for &o in relocations {
-        gone[o.index()] = true;
+        gone.insert(o);
     }
     // Paper motion follows the plan's path, so what it enters is touched; routed motion
     // routes every approach afresh among the kept objects, entering none.
@@ -86,7 +86,7 @@ pub(crate) fn predict(
         .fold(scene.gripper_radius(), f64::max);
     let widest = CSpace::with_dilation(scene, rmax);
     let index = widest.index();
-    let mut removed = vec![false; cs.len()];
+    let mut removed = Removed::with_capacity(cs.len());
     for &o in relocations.iter().chain([&target]) {
         let stage = if o == target {
             Stage::FinalFetch
@@ -114,7 +114,7 @@ pub(crate) fn predict(
                 }
             }
         }
-        removed[o.index()] = true;
+        removed.insert(o);
     }
     out
 }
@@ -125,7 +125,7 @@ fn path_entries(
     cs: &CSpace,
     relocations: &[ObjIdx],
     path: &[Point2<f64>],
-    gone: &[bool],
+    gone: &Removed,
 ) -> Vec<PredictedCollision> {
     let last_contact = relocations
         .last()
@@ -149,7 +149,7 @@ fn path_entries(
 fn routed_approach(
     scene: &Scene,
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     o: ObjIdx,
 ) -> Option<Vec<Point2<f64>>> {
     route_to_disc(cs, removed, scene.home(), o).map(|r| r.points)
@@ -186,7 +186,7 @@ fn first_entry(disc: &Disc, path: &[Point2<f64>]) -> Option<(usize, f64)> {
 /// Without a grasp (a path that never reaches the object) the object alone from its centre.
 fn pair_gets_out(
     scene: &Scene,
-    removed: &[bool],
+    removed: &Removed,
     o: ObjIdx,
     grasp: Option<Point2<f64>>,
     back: &[Point2<f64>],
@@ -214,14 +214,19 @@ fn pair_gets_out(
 
 /// The executor's first leg of the carry-out of `o` grasped at `grasp`, in the plan's state
 /// (`removed` gone): backing the pair out of contact ([`extraction`]), or not moving.
-fn extraction_step(scene: &Scene, removed: &[bool], o: ObjIdx, grasp: Point2<f64>) -> Vector2<f64> {
+fn extraction_step(
+    scene: &Scene,
+    removed: &Removed,
+    o: ObjIdx,
+    grasp: Point2<f64>,
+) -> Vector2<f64> {
     let disc = |i: ObjIdx| Disc {
         c: scene.centre(i),
         r: scene.object(i).radius,
     };
     let others: Vec<Disc> = scene
         .indices()
-        .filter(|&i| i != o && !removed[i.index()])
+        .filter(|&i| i != o && !removed.contains(i))
         .map(disc)
         .collect();
     let gripper = Disc {
@@ -242,17 +247,15 @@ struct Carry<'s> {
     cs: CSpace,
     pin: ObjIdx,
     /// Removed objects (every copy of them), the carried one and the pin.
-    gone: Vec<bool>,
+    gone: Removed,
 }
 
 impl<'s> Carry<'s> {
     /// A disc of `radius` centred at `at` (the carried object alone, or towed with the
     /// gripper), carrying `o`.
-    fn disc(scene: &'s Scene, removed: &[bool], o: ObjIdx, radius: f64, at: Point2<f64>) -> Self {
+    fn disc(scene: &'s Scene, removed: &Removed, o: ObjIdx, radius: f64, at: Point2<f64>) -> Self {
         let cs = CSpace::with_dilation(scene, radius);
-        let mut gone = removed.to_vec();
-        gone[o.index()] = true;
-        Carry::pinned(scene, radius, cs, gone, at)
+        Carry::pinned(scene, radius, cs, removed.clone().with(o), at)
     }
 
     /// The gripper at `at` holding `o` at `offset` from it, translating: the C-space of
@@ -260,7 +263,7 @@ impl<'s> Carry<'s> {
     /// index serves its sweeps only up to them — use the pair's own index).
     fn pair(
         scene: &'s Scene,
-        removed: &[bool],
+        removed: &Removed,
         o: ObjIdx,
         at: Point2<f64>,
         offset: Vector2<f64>,
@@ -276,19 +279,22 @@ impl<'s> Carry<'s> {
         let discs = pair_discs(&objects, offset, g, Some(r));
         let walls = scene.walls().pair_space(g, r, offset);
         let cs = declutter_geom::internals::cspace_from_parts(discs, walls, scene.target());
-        let mut gone = removed.to_vec();
-        gone[o.index()] = true;
-        gone.extend_from_within(..);
+        // Both copies of each removed object and of the carried one.
+        let n = scene.len() as u32;
+        let gone: Removed = removed
+            .iter()
+            .chain([o])
+            .flat_map(|i| [i, ObjIdx(i.0 + n)])
+            .collect();
         Carry::pinned(scene, offset.norm() + r, cs, gone, at)
     }
 
-    fn pinned(scene: &'s Scene, reach: f64, cs: CSpace, gone: Vec<bool>, at: Point2<f64>) -> Self {
+    fn pinned(scene: &'s Scene, reach: f64, cs: CSpace, gone: Removed, at: Point2<f64>) -> Self {
         let (cs, pin) = cs.with_goal(Disc {
             c: at,
             r: PIN_RADIUS,
         });
-        let mut gone = gone;
-        gone.push(true);
+        let gone = gone.with(pin);
         Carry {
             scene,
             reach,
@@ -324,7 +330,7 @@ impl<'s> Carry<'s> {
             return true;
         }
         let mut gone = self.gone.clone();
-        gone[self.pin.index()] = false;
+        gone.remove(self.pin);
         reachable_by_crops(&self.cs, index, &gone, self.pin, CROP_START * self.reach)
     }
 
@@ -376,7 +382,7 @@ mod tests {
     /// The oracle: exact reachability (the boundary-loop algorithm, not the router) of a
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
     /// the `removed` objects gone — whether `o` could slide out through an open side.
-    fn escapes(scene: &Scene, removed: &[bool], o: ObjIdx) -> bool {
+    fn escapes(scene: &Scene, removed: &Removed, o: ObjIdx) -> bool {
         let carry = Carry::disc(scene, removed, o, scene.object(o).radius, scene.centre(o));
         reaches_out(&carry)
     }
@@ -384,7 +390,7 @@ mod tests {
     /// Exact reachability of `carry`'s pin on the whole table, nothing else.
     fn reaches_out(carry: &Carry) -> bool {
         let mut gone = carry.gone.clone();
-        gone[carry.pin.index()] = false;
+        gone.remove(carry.pin);
         reachability(&carry.cs, &gone).is_reachable(carry.pin)
     }
 
@@ -400,7 +406,7 @@ mod tests {
                 // (The exact search gives up on the dense N = 200 scenes.)
                 let k = [PlannerKind::Exact, PlannerKind::MinRearrange][usize::from(n > 30)];
                 let plan = k.plan(&scene).unwrap();
-                let mut removed = vec![false; scene.len()];
+                let mut removed = Removed::with_capacity(scene.len());
                 for &o in plan.relocations.iter().chain([&scene.target()]) {
                     let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
                     let centre = scene.centre(o);
@@ -420,7 +426,7 @@ mod tests {
                         (false, true) => rigid += 1,
                         (false, false) => stuck += 1,
                     }
-                    removed[o.index()] = true;
+                    removed.insert(o);
                 }
             }
         }
@@ -456,7 +462,7 @@ mod tests {
                     let cs = CSpace::new(&scene);
                     let widest = CSpace::with_dilation(&scene, 0.025);
                     let index = widest.index();
-                    let mut removed = vec![false; scene.len()];
+                    let mut removed = Removed::with_capacity(scene.len());
                     for &o in plan.relocations.iter().chain([&scene.target()]) {
                         let out = escapes(&scene, &removed, o);
                         let r = scene.object(o).radius;
@@ -469,7 +475,7 @@ mod tests {
                         );
                         // Every crop that claims an answer claims the right one.
                         let mut gone = carry.gone.clone();
-                        gone[carry.pin.index()] = false;
+                        gone.remove(carry.pin);
                         let mut half = CROP_START * carry.reach;
                         while half < scene.width() {
                             if let Some(v) =
@@ -485,7 +491,7 @@ mod tests {
                         } else {
                             swept += 1;
                         }
-                        removed[o.index()] = true;
+                        removed.insert(o);
                     }
                 }
             }

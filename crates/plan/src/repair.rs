@@ -20,7 +20,7 @@
 use crate::min_rearrange::min_hop_path_through;
 use crate::replay::Replay;
 use declutter_geom::internals::reachability_with_touches;
-use declutter_geom::{CSpace, DelaunayGraph, ObjIdx};
+use declutter_geom::{CSpace, DelaunayGraph, ObjIdx, Removed};
 use nalgebra::Point2;
 
 /// The most blockers tried to unblock one step (each a small crop reachability or two).
@@ -116,7 +116,7 @@ impl<'a> ChainRepair<'a> {
             return Some(Vec::new());
         }
         let removed = self.replay.removed();
-        let hop = |k: usize| match (removed[k], barred[k]) {
+        let hop = |k: usize| match (removed.contains_index(k), barred[k]) {
             (true, _) => Some(0),
             (false, true) => None,
             (false, false) => Some(1),
@@ -185,7 +185,7 @@ impl<'a> ChainRepair<'a> {
         let index = self.replay.index();
         let gone = |e: ObjIdx| e == self.target || e == d || self.replay.is_removed(e);
         let mut blockers: Vec<ObjIdx> = index
-            .segment_hits(&seed, &cs.disc(d).c, &[])
+            .segment_hits(&seed, &cs.disc(d).c, &Removed::NONE)
             .into_iter()
             .map(|(_, e)| e)
             .filter(|&e| !gone(e))
@@ -206,7 +206,7 @@ impl<'a> ChainRepair<'a> {
 #[cfg(test)]
 mod tests {
     use crate::{MinRearrange, Planner, Repair};
-    use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Scene};
+    use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Removed, Scene};
 
     /// Every relocation of a repaired plan is reachable at its turn and the target at the
     /// end, by whole-table reachability (the slow, obviously right replay).
@@ -223,7 +223,7 @@ mod tests {
             let scene = Scene::new(generate(&p).unwrap()).unwrap();
             let plan = MinRearrange::default().plan(&scene).unwrap();
             let cs = CSpace::new(&scene);
-            let mut removed = vec![false; cs.len()];
+            let mut removed = Removed::with_capacity(cs.len());
             for &o in &plan.relocations {
                 assert!(
                     reachability(&cs, &removed).is_reachable(o),
@@ -231,7 +231,7 @@ mod tests {
                     scene.id(o),
                     plan.repair
                 );
-                removed[o.index()] = true;
+                removed.insert(o);
             }
             assert!(
                 reachability(&cs, &removed).is_reachable(scene.target()),

@@ -11,14 +11,14 @@
 
 use crate::plan::{reachable_now, Check};
 use declutter_geom::internals::{touch_from, DiscIndex};
-use declutter_geom::{CSpace, ObjIdx};
+use declutter_geom::{CSpace, ObjIdx, Removed};
 use nalgebra::Point2;
 
 /// A replay of relocations on one C-space, removing each in turn: see [`Plan::check`].
 pub(crate) struct Replay<'a> {
     cs: &'a CSpace,
     index: DiscIndex<'a>,
-    removed: Vec<bool>,
+    removed: Removed,
     /// A free point known reachable with `removed` gone: where the last step was touched.
     seed: Option<Point2<f64>>,
 }
@@ -34,7 +34,7 @@ impl<'a> Replay<'a> {
         Replay {
             cs,
             index,
-            removed: vec![false; cs.len()],
+            removed: Removed::with_capacity(cs.len()),
             seed,
         }
     }
@@ -63,12 +63,12 @@ impl<'a> Replay<'a> {
 
     /// Take disc `d` away.
     pub(crate) fn remove(&mut self, d: ObjIdx) {
-        self.removed[d.index()] = true;
+        self.removed.insert(d);
     }
 
     /// Put disc `d` back (undo [`Replay::remove`] of a disc that did not help).
     pub(crate) fn restore(&mut self, d: ObjIdx) {
-        self.removed[d.index()] = false;
+        self.removed.remove(d);
     }
 
     /// Move the seed to `p`, a reachable free point with the current removals.
@@ -82,13 +82,13 @@ impl<'a> Replay<'a> {
     }
 
     /// The removed flags.
-    pub(crate) fn removed(&self) -> &[bool] {
+    pub(crate) fn removed(&self) -> &Removed {
         &self.removed
     }
 
     /// Whether disc `d` is removed.
     pub(crate) fn is_removed(&self, d: ObjIdx) -> bool {
-        self.removed[d.index()]
+        self.removed.contains(d)
     }
 
     /// The C-space replayed.
@@ -141,7 +141,7 @@ fn first_touch(
             return None;
         }
         let length = (w[1] - w[0]).norm();
-        if let Some(&(t, hit)) = index.segment_hits(&w[0], &w[1], &[]).first() {
+        if let Some(&(t, hit)) = index.segment_hits(&w[0], &w[1], &Removed::NONE).first() {
             let at = walked + t * length;
             let back = (SEED_BACKOFF * cs.disc(d).r).min(0.5 * at);
             return (hit == d && back > 0.0).then(|| point_at(&path[..=k + 1], at - back));

@@ -39,7 +39,7 @@ use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::internals::{segment_box_distance, DiscIndex};
-use declutter_geom::{CSpace, ObjIdx, Scene};
+use declutter_geom::{CSpace, ObjIdx, Removed, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// The resilient planner.
@@ -180,7 +180,7 @@ impl<'a> SweptGraph<'a> {
     /// The kept objects (not `gone`, not an end) the swept disc cuts travelling `a → b`
     /// between the ends' footprints, in order along it; `None` when it would cut a wall or
     /// the target.
-    fn cuts(&self, a: Node, b: Node, gone: &[bool]) -> Option<Vec<ObjIdx>> {
+    fn cuts(&self, a: Node, b: Node, gone: &Removed) -> Option<Vec<ObjIdx>> {
         let (pa, pb) = (self.position(a), self.position(b));
         let len = (pb - pa).norm();
         let (ra, rb) = (self.footprint(a), self.footprint(b));
@@ -196,10 +196,10 @@ impl<'a> SweptGraph<'a> {
         {
             return None;
         }
-        let mut skip = gone.to_vec();
+        let mut skip = gone.clone();
         for n in [a, b] {
             if let Node::Object(i) = n {
-                skip[i.index()] = true;
+                skip.insert(i);
             }
         }
         let cut: Vec<ObjIdx> = self
@@ -220,7 +220,7 @@ impl<'a> SweptGraph<'a> {
     ///
     /// # Errors
     /// [`Error::SearchLimit`] past [`MAX_RELAXATIONS`].
-    fn path(&self, gone: &[bool], edges: Edges) -> Result<Option<Vec<ObjIdx>>> {
+    fn path(&self, gone: &Removed, edges: Edges) -> Result<Option<Vec<ObjIdx>>> {
         let n = self.scene.len();
         let target = self.scene.target().index();
         // Node k < n is object k; node n is home.
@@ -253,7 +253,7 @@ impl<'a> SweptGraph<'a> {
             let (hops, len) = best[u].unwrap_or_default();
             let pu = self.position(node(u));
             for v in (0..n).filter(|&v| !done[v]) {
-                let hop = usize::from(!gone[v]);
+                let hop = usize::from(!gone.contains_index(v));
                 let step = len + (self.scene.centre(ObjIdx(v as u32)) - pu).norm();
                 let better = |c: (usize, f64)| {
                     best[v].is_none_or(|b| c.0 < b.0 || (c.0 == b.0 && c.1 < b.1))
@@ -280,7 +280,7 @@ impl<'a> SweptGraph<'a> {
         let mut k = target;
         while k != n {
             let (p, cut) = &prev[k];
-            if k != target && !gone[k] {
+            if k != target && !gone.contains_index(k) {
                 order.push(ObjIdx(k as u32));
             }
             order.extend(cut.iter().rev());
@@ -308,7 +308,7 @@ impl Planner for Resilient {
         crate::plan::ensure_freeable(scene)?;
         let swept = self.swept.cspace(scene);
         let target = scene.target();
-        let mut gone = vec![false; scene.len()];
+        let mut gone = Removed::with_capacity(scene.len());
         let mut relocations = Vec::new();
         // Nam et al.'s graph (free edges only) while it connects; where it does not (a
         // disc that fits no gap), edges through kept objects, each cut object a hop; where
@@ -331,7 +331,7 @@ impl Planner for Resilient {
             match order.first() {
                 Some(&i) => {
                     relocations.push(i);
-                    gone[i.index()] = true;
+                    gone.insert(i);
                 }
                 None => break,
             }
@@ -341,7 +341,7 @@ impl Planner for Resilient {
         path.push(scene.centre(target));
         let cs = CSpace::new(scene);
         let mut kept_gone = gone.clone();
-        kept_gone[target.index()] = true;
+        kept_gone.insert(target);
         let clearance = segment_clearance(&cs, &kept_gone, path[0], path[1]).min(opts.clearance);
         Ok(Plan::new(self.kind(), relocations, path, clearance))
     }
@@ -358,7 +358,7 @@ mod tests {
             "/../../scenes/gen-s1-n9.json"
         ))
         .unwrap();
-        let gone = vec![false; s.len()];
+        let gone = Removed::NONE;
         let wide = SweptRadius::LargestObject.cspace(&s);
         assert_eq!(
             SweptGraph::new(&s, &wide, WallMargin::Disc)

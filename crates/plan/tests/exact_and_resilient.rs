@@ -4,7 +4,7 @@
 //! feasible (MINREARRANGE's where the paper's Voronoi chain does not free the target
 //! repaired: see `min_rearrange::repaired`).
 
-use declutter_geom::{generate, reachability, CSpace, GenParams, ObjIdx, Preset, Scene};
+use declutter_geom::{generate, reachability, CSpace, GenParams, ObjIdx, Preset, Removed, Scene};
 use declutter_plan::{minimum_sets, Exact, Planner, PlannerKind};
 
 fn scene(preset: Preset, seed: u64, n: usize) -> Scene {
@@ -20,10 +20,7 @@ fn brute_force_minimum(scene: &Scene) -> usize {
     for k in 0..=others.len() {
         let mut pick: Vec<usize> = (0..k).collect();
         loop {
-            let mut removed = vec![false; scene.len()];
-            for &p in &pick {
-                removed[others[p]] = true;
-            }
+            let removed: Removed = pick.iter().map(|&p| ObjIdx(others[p] as u32)).collect();
             if reachability(&cs, &removed).is_reachable(scene.target()) {
                 return k;
             }
@@ -73,10 +70,7 @@ fn exact_equals_brute_force_on_500_small_scenes() {
         let cs = CSpace::new(s);
         for set in minimum_sets(&cs, s.target(), 8).unwrap() {
             assert_eq!(set.len(), want, "{name}");
-            let mut removed = vec![false; s.len()];
-            for o in &set {
-                removed[o.index()] = true;
-            }
+            let removed: Removed = set.iter().copied().collect();
             assert!(
                 reachability(&cs, &removed).is_reachable(s.target()),
                 "{name}"

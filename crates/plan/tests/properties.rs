@@ -2,7 +2,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::{generate, reachability, CSpace, DelaunayGraph, GenParams, ObjIdx, Scene};
+use declutter_geom::{
+    generate, reachability, CSpace, DelaunayGraph, GenParams, ObjIdx, Removed, Scene,
+};
 use declutter_plan::{min_hop_path, Baseline, MinRearrange, Motion, Plan, Planner};
 use nalgebra::Point2;
 use rand_chacha::ChaCha8Rng;
@@ -94,7 +96,7 @@ fn brute_min_len(
 
 fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
     let cs = CSpace::new(scene);
-    let reach = reachability(&cs, &[]);
+    let reach = reachability(&cs, &Removed::NONE);
     let target = scene.target();
     assert_eq!(plan.path[0], scene.home());
     if reach.is_reachable(target) {
@@ -102,7 +104,7 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
         assert_eq!(plan.hops, 0);
         for w in plan.path.windows(2) {
             assert!(
-                cs.segment_hits(&w[0], &w[1], &[]).is_empty(),
+                cs.segment_hits(&w[0], &w[1], &Removed::NONE).is_empty(),
                 "route to a reachable target collides"
             );
         }
@@ -170,16 +172,15 @@ fn check_min_rearrange(scene: &Scene, plan: &Plan, exhaustive: bool) {
         .position(|p| *p == c_first)
         .expect("path visits the first centroid");
     for w in plan.path[..k].windows(2) {
-        let hits = cs.segment_hits(&w[0], &w[1], &[]);
+        let hits = cs.segment_hits(&w[0], &w[1], &Removed::NONE);
         assert!(hits.is_empty(), "router segment enters {hits:?}");
     }
     // Predicted collisions start with exactly the kept discs the path enters; the rest are
     // carry-out sweeps.
-    let mut skip = vec![false; cs.len()];
-    skip[target.index()] = true;
-    for &o in &plan.relocations {
-        skip[o.index()] = true;
-    }
+    let skip: Removed = [target]
+        .into_iter()
+        .chain(plan.relocations.iter().copied())
+        .collect();
     let hits = declutter_plan::path_hits(&cs, &plan.path, &skip);
     // Paper motion follows the path: its prediction starts with what the path enters.
     let all = plan.predict(scene, Motion::Paper);
@@ -201,15 +202,14 @@ fn check_baseline(scene: &Scene, plan: &Plan) {
     // The segment ends on the target's C-space circle, on the line to its centre.
     let t = cs.disc(scene.target());
     assert!(((b - t.c).norm() - t.r).abs() < 1e-9);
-    let mut removed = vec![false; cs.len()];
-    removed[scene.target().index()] = true;
+    let mut removed = Removed::NONE.with(scene.target());
     let all = cs.segment_hits(&a, &b, &removed);
     assert_eq!(
         all.iter().map(|h| h.1).collect::<Vec<_>>(),
         plan.relocations
     );
     for &o in &plan.relocations {
-        removed[o.index()] = true;
+        removed.insert(o);
     }
     assert!(
         cs.segment_hits(&a, &b, &removed).is_empty(),

@@ -14,7 +14,7 @@
 
 use crate::world::TableWorld;
 use declutter_geom::internals::{clearance_ladder, pair_discs, WallSpace};
-use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Route, Scene};
+use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Removed, Route, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// Radius (m) of the pseudo-object at the bin that a carry-out route ends in contact with.
@@ -41,9 +41,9 @@ fn perceived(
     world: &TableWorld,
     skip: Option<ObjIdx>,
     dilation: impl Fn(ObjIdx) -> f64,
-) -> (Vec<Disc>, Vec<bool>) {
+) -> (Vec<Disc>, Removed) {
     let mut discs = Vec::with_capacity(scene.len() + 1);
-    let mut removed = Vec::with_capacity(scene.len() + 1);
+    let mut removed = Removed::with_capacity(scene.len() + 1);
     for i in scene.indices() {
         let pos = world.position(i).filter(|_| Some(i) != skip);
         let c = pos.unwrap_or_else(|| scene.centre(i));
@@ -51,7 +51,9 @@ fn perceived(
             c,
             r: world.radius(i) + dilation(i),
         });
-        removed.push(pos.is_none());
+        if pos.is_none() {
+            removed.insert(i);
+        }
     }
     (discs, removed)
 }
@@ -176,7 +178,8 @@ fn leg_clear(scene: &Scene, world: &TableWorld, held: ObjIdx, d: Disc, to: Point
     let walls = scene.walls().space(world.radius(held));
     let (discs, removed) = perceived(scene, world, Some(held), |_| d.r);
     walls.segment_enters(&d.c, &to).is_none()
-        && (discs.iter().zip(removed)).all(|(k, gone)| gone || k.segment_entry(&d.c, &to).is_none())
+        && (discs.iter().enumerate())
+            .all(|(k, disc)| removed.contains_index(k) || disc.segment_entry(&d.c, &to).is_none())
 }
 
 /// The route with the bin appended, as a move keeping `clearance`.
@@ -189,7 +192,7 @@ fn to_bin(route: Route, clearance: f64, bin: Point2<f64>) -> RoutedMove {
 /// The translating pair's C-space and the bin goal in it.
 struct PairSpace {
     cspace: CSpace,
-    removed: Vec<bool>,
+    removed: Removed,
     goal: ObjIdx,
 }
 
@@ -208,16 +211,18 @@ fn pair_cspace(
 ) -> PairSpace {
     let (objects, gone) = perceived(scene, world, Some(held), |_| 0.0);
     let mut discs = pair_discs(&objects, offset, gripper, object);
-    let mut removed = gone.clone();
-    if object.is_some() {
-        removed.extend(gone);
-    }
+    // The object's copies follow the gripper's (see `pair_discs`): both gone with it.
+    let n = objects.len() as u32;
+    let copies = if object.is_some() { 2 } else { 1 };
+    let removed: Removed = gone
+        .iter()
+        .flat_map(|i| (0..copies).map(move |c| ObjIdx(i.0 + c * n)))
+        .collect();
     let goal = ObjIdx(discs.len() as u32);
     discs.push(Disc {
         c: bin,
         r: BIN_GOAL_RADIUS,
     });
-    removed.push(false);
     PairSpace {
         cspace: cspace(scene, discs, walls),
         removed,

@@ -10,7 +10,9 @@
 use crate::axes::label;
 use crate::style::{colour, r};
 use declutter_geom::internals::WALL_THICKNESS;
-use declutter_geom::{reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Scene, Side};
+use declutter_geom::{
+    reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Removed, Scene, Side,
+};
 use declutter_plan::{Motion, Plan};
 use nalgebra::Point2;
 use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Rectangle};
@@ -148,7 +150,7 @@ struct Shared {
 impl Shared {
     fn of(scene: &Scene) -> Shared {
         let cs = CSpace::new(scene);
-        let frontier = reachability(&cs, &[]).flags().to_vec();
+        let frontier = reachability(&cs, &Removed::NONE).flags().to_vec();
         let pts: Vec<Point2<f64>> = scene.indices().map(|i| scene.centre(i)).collect();
         let graph = DelaunayGraph::new(&pts);
         let cells = voronoi_cells(&pts, &graph, scene.width(), scene.depth());

@@ -26,6 +26,7 @@ use super::PieceGeom;
 use super::{shrunk_for_tangency, FreeBoundary};
 use crate::cspace::{CSpace, Disc};
 use crate::csr::Csr;
+use crate::removed::Removed;
 use crate::scene::Side;
 use crate::tol::TOUCH;
 use crate::ObjIdx;
@@ -58,18 +59,17 @@ pub struct CrossingGraph {
 }
 
 impl CrossingGraph {
-    /// The crossing graph of `cs` with the discs flagged in `base` gone for good (they
-    /// are part of the free space and have no node of their own; `base` may be shorter
-    /// than the disc list). `None` where the free-space boundary comes out inconsistent
+    /// The crossing graph of `cs` with the discs in `base` gone for good (they are part
+    /// of the free space and have no node of their own). `None` where the free-space boundary comes out inconsistent
     /// even on shrunk discs (circles within rounding of tangency on both scales).
-    pub fn new(cs: &CSpace, base: &[bool]) -> Option<CrossingGraph> {
+    pub fn new(cs: &CSpace, base: &Removed) -> Option<CrossingGraph> {
         let fb = FreeBoundary::new(&shrunk_for_tangency(cs), base);
         if !fb.has_one_outer_loop_per_component() {
             return None;
         }
         let n = cs.len();
         let outside = (n + fb.ncomp) as u32;
-        let gone = |i: usize| base.get(i).copied().unwrap_or(false);
+        let gone = |i: usize| base.contains_index(i);
         let mut edges: Vec<(u32, u32)> = Vec::new();
         let mut link = |a: u32, b: u32| {
             edges.push((a, b));
@@ -112,15 +112,15 @@ impl CrossingGraph {
 
     /// The cost of entering node `v` with the discs flagged in `removed` gone: 1 for a kept
     /// disc, 0 for a removed one, a component or the outside.
-    fn cost(&self, removed: &[bool], v: usize) -> u32 {
-        u32::from(v < self.discs && !removed.get(v).copied().unwrap_or(false))
+    fn cost(&self, removed: &Removed, v: usize) -> u32 {
+        u32::from(v < self.discs && !removed.contains_index(v))
     }
 
     /// A lower bound on how many more discs must be removed, besides those flagged in
     /// `removed`, before the gripper can touch disc `target` from an open side (0 does not
     /// promise it can; a positive bound proves it cannot yet). `None` if the graph has no
     /// walk to it at all (no removal frees it).
-    pub fn lower_bound(&self, removed: &[bool], target: ObjIdx) -> Option<u32> {
+    pub fn lower_bound(&self, removed: &Removed, target: ObjIdx) -> Option<u32> {
         walk(self.costs_from(removed, target)[self.outside()])
     }
 
@@ -131,7 +131,7 @@ impl CrossingGraph {
     /// it with it removed costs its cost to the target less one, and the new bound is the
     /// smaller of that and the old. Equal to [`CrossingGraph::lower_bound`] of each child
     /// (tested).
-    pub fn expand(&self, removed: &[bool], target: ObjIdx) -> Expansion {
+    pub fn expand(&self, removed: &Removed, target: ObjIdx) -> Expansion {
         let to_target = self.costs_from(removed, target);
         let bound = walk(to_target[self.outside()]);
         let children = self
@@ -153,7 +153,7 @@ impl CrossingGraph {
     /// Each node's cheapest walk to `target`, counting the kept discs entered on the way
     /// (the node itself included when it is one, the target not), by a 0-1 breadth-first
     /// search from the target; [`NO_WALK`] where there is none.
-    fn costs_from(&self, removed: &[bool], target: ObjIdx) -> Vec<u32> {
+    fn costs_from(&self, removed: &Removed, target: ObjIdx) -> Vec<u32> {
         let t = target.index();
         let mut dist = vec![NO_WALK; self.adj.buckets()];
         let mut queue = VecDeque::new();
@@ -180,7 +180,7 @@ impl CrossingGraph {
     /// The kept discs (not flagged in `removed`) adjacent to the region reachable at no
     /// cost — the outside, the components and the removed discs joined to it — in index
     /// order: a superset of the discs [`super::reachability`] calls reachable.
-    pub fn frontier(&self, removed: &[bool]) -> Vec<ObjIdx> {
+    pub fn frontier(&self, removed: &Removed) -> Vec<ObjIdx> {
         let mut seen = vec![false; self.adj.buckets()];
         let mut stack = vec![self.outside()];
         seen[self.outside()] = true;
@@ -238,9 +238,9 @@ mod tests {
 
     /// The fewest discs besides `removed` whose removal makes `target` reachable, by trying
     /// every subset of the kept discs in increasing size (small scenes only).
-    fn brute_minimum(cs: &CSpace, removed: &[bool], target: ObjIdx) -> u32 {
+    fn brute_minimum(cs: &CSpace, removed: &Removed, target: ObjIdx) -> u32 {
         let kept: Vec<usize> = (0..cs.len())
-            .filter(|&i| i != target.index() && !removed[i])
+            .filter(|&i| i != target.index() && !removed.contains_index(i))
             .collect();
         let mut best = u32::MAX;
         for mask in 0u32..(1 << kept.len()) {
@@ -248,9 +248,11 @@ mod tests {
             if k >= best {
                 continue;
             }
-            let mut r = removed.to_vec();
+            let mut r = removed.clone();
             for (b, &i) in kept.iter().enumerate() {
-                r[i] |= mask & (1 << b) != 0;
+                if mask & (1 << b) != 0 {
+                    r.insert(ObjIdx(i as u32));
+                }
             }
             if reachability(cs, &r).is_reachable(target) {
                 best = k;
@@ -272,11 +274,13 @@ mod tests {
             let scene = Scene::new(generate(&p).unwrap()).unwrap();
             let cs = CSpace::new(&scene);
             let target = scene.target();
-            let graph = CrossingGraph::new(&cs, &[]).expect("generated scenes are not tangent");
+            let graph =
+                CrossingGraph::new(&cs, &Removed::NONE).expect("generated scenes are not tangent");
             graph.sanity_check();
             for step in [0usize, 3, 4] {
-                let removed: Vec<bool> = (0..cs.len())
-                    .map(|k| step > 0 && k % step == 1 && k != target.index())
+                let removed: Removed = (0..cs.len() as u32)
+                    .map(ObjIdx)
+                    .filter(|&k| step > 0 && k.index() % step == 1 && k != target)
                     .collect();
                 let truth = brute_minimum(&cs, &removed, target);
                 let bound = graph
@@ -289,8 +293,7 @@ mod tests {
                 let expansion = graph.expand(&removed, target);
                 assert_eq!(expansion.bound, Some(bound));
                 for &(d, child) in &expansion.children {
-                    let mut r = removed.clone();
-                    r[d.index()] = true;
+                    let r = removed.clone().with(d);
                     assert_eq!(
                         child,
                         graph.lower_bound(&r, target),
@@ -315,10 +318,11 @@ mod tests {
             let scene = Scene::new(generate(&GenParams::paper(seed, 12)).unwrap()).unwrap();
             let cs = CSpace::new(&scene);
             let target = scene.target();
-            let base: Vec<bool> = (0..cs.len())
-                .map(|k| k % 5 == 2 && k != target.index())
+            let base: Removed = (0..cs.len() as u32)
+                .map(ObjIdx)
+                .filter(|&k| k.index() % 5 == 2 && k != target)
                 .collect();
-            let whole = CrossingGraph::new(&cs, &[]).unwrap();
+            let whole = CrossingGraph::new(&cs, &Removed::NONE).unwrap();
             let after = CrossingGraph::new(&cs, &base).unwrap();
             after.sanity_check();
             let truth = brute_minimum(&cs, &base, target);

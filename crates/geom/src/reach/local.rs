@@ -6,7 +6,8 @@
 
 use super::reachability;
 use crate::cspace::{CSpace, DiscIndex};
-use crate::scene::Side;
+use crate::removed::Removed;
+use crate::scene::{OpenSides, Side};
 use crate::walls::Aabb;
 use crate::ObjIdx;
 use nalgebra::Point2;
@@ -29,7 +30,7 @@ pub const CROPS_FROM: usize = 48;
 pub fn reachable_by_crops(
     cs: &CSpace,
     index: &DiscIndex,
-    removed: &[bool],
+    removed: &Removed,
     i: ObjIdx,
     first_half: f64,
 ) -> bool {
@@ -75,7 +76,7 @@ impl CropVerdict {
 pub fn crop_verdict(
     cs: &CSpace,
     index: &DiscIndex,
-    removed: &[bool],
+    removed: &Removed,
     i: ObjIdx,
     half: f64,
 ) -> CropVerdict {
@@ -89,17 +90,19 @@ pub fn crop_verdict(
         hi.y >= b.hi.y,
         lo.x <= b.lo.x,
     ];
-    let open = Side::ALL.map(|s| !at_edge[s.index()] || cs.is_open(s));
+    let open: OpenSides = Side::ALL
+        .into_iter()
+        .filter(|&s| !at_edge[s.index()] || cs.is_open(s))
+        .collect();
     let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
-    if !reachability(&crop, &[]).is_reachable(at) {
+    if !reachability(&crop, &Removed::NONE).is_reachable(at) {
         return CropVerdict::Enclosed;
     }
     for side in Side::ALL.into_iter().filter(|&s| cs.is_open(s)) {
         let (lo, hi) = strip(p, half, side, b);
-        let mut open = [false; 4];
-        open[side.index()] = true;
+        let open = OpenSides::only(side);
         let (crop, at) = index.crop_of(cs, removed, lo, hi, open, i);
-        if reachability(&crop, &[]).is_reachable(at) {
+        if reachability(&crop, &Removed::NONE).is_reachable(at) {
             return CropVerdict::Reachable;
         }
     }
@@ -135,9 +138,13 @@ mod tests {
             let index = cs.index();
             // Removed sets: none, every seventh, every third.
             for step in [0usize, 7, 3] {
-                let removed: Vec<bool> = (0..cs.len()).map(|k| step > 0 && k % step == 1).collect();
+                let removed: Removed = (0..cs.len() as u32)
+                    .filter(|k| step > 0 && *k as usize % step == 1)
+                    .map(ObjIdx)
+                    .collect();
                 let full = reachability(&cs, &removed);
-                for k in (0..cs.len()).filter(|&k| !removed[k]).step_by(1 + n / 40) {
+                let kept = (0..cs.len()).filter(|&k| !removed.contains_index(k));
+                for k in kept.step_by(1 + n / 40) {
                     let i = ObjIdx(k as u32);
                     let r = cs.disc(i).r;
                     let truth = full.is_reachable(i);

@@ -20,7 +20,8 @@
 //! tangency are handled exactly.
 
 use crate::cspace::{CSpace, Disc};
-use crate::scene::Side;
+use crate::removed::Removed;
+use crate::scene::{OpenSides, Side};
 use crate::ObjIdx;
 use nalgebra::Point2;
 
@@ -115,17 +116,15 @@ pub(crate) struct FreeBoundary {
     /// vertex key (rounding near tangency).
     fallback_links: Vec<u32>,
     discs: Vec<Disc>,
-    open: [bool; 4],
+    open: OpenSides,
 }
 
 impl FreeBoundary {
     /// Build the boundary of the free space of `cs` with the discs flagged in `removed` taken
     /// away (`removed` may be shorter than the disc list; missing entries mean kept): cut
     /// the pieces, link them into loops, join the holes to their components.
-    pub(crate) fn new(cs: &CSpace, removed: &[bool]) -> FreeBoundary {
-        let kept: Vec<bool> = (0..cs.len())
-            .map(|i| !removed.get(i).copied().unwrap_or(false))
-            .collect();
+    pub(crate) fn new(cs: &CSpace, removed: &Removed) -> FreeBoundary {
+        let kept: Vec<bool> = (0..cs.len()).map(|i| !removed.contains_index(i)).collect();
         let cut = Cutter::new(cs, cs.discs(), &kept).cut();
         let mut fb = FreeBoundary {
             pieces: cut.pieces,
@@ -135,7 +134,7 @@ impl FreeBoundary {
             ncomp: 0,
             fallback_links: Vec::new(),
             discs: cs.discs().to_vec(),
-            open: cs.open_flags(),
+            open: cs.open_sides(),
         };
         fb.link();
         fb.join_holes();
@@ -173,7 +172,7 @@ impl FreeBoundary {
     fn entry_components(&self) -> Vec<bool> {
         let open_side = |k: u32| {
             matches!(self.pieces[k as usize].geom,
-                PieceGeom::Side { side, .. } if self.open[side.index()])
+                PieceGeom::Side { side, .. } if self.open.contains(side))
         };
         let mut entry = vec![false; self.ncomp];
         for (l, lp) in self.loops.iter().enumerate() {
@@ -260,7 +259,7 @@ pub struct BoundaryReport {
 /// # Panics
 /// If an invariant of the boundary is broken (a bug): a piece in no loop or two, a loop
 /// that does not close, a component without exactly one outer loop.
-pub fn boundary_report(cs: &CSpace, removed: &[bool]) -> BoundaryReport {
+pub fn boundary_report(cs: &CSpace, removed: &Removed) -> BoundaryReport {
     let fb = FreeBoundary::new(cs, removed);
     fb.sanity_check();
     BoundaryReport {
@@ -273,7 +272,7 @@ pub fn boundary_report(cs: &CSpace, removed: &[bool]) -> BoundaryReport {
 
 /// Which C-space discs the gripper point can touch from an open side, with the discs
 /// flagged in `removed` taken away. Exact (see the module docs).
-pub fn reachability(cs: &CSpace, removed: &[bool]) -> Reachability {
+pub fn reachability(cs: &CSpace, removed: &Removed) -> Reachability {
     let fb = FreeBoundary::new(cs, removed);
     if fb.has_one_outer_loop_per_component() {
         return fb.reachability();

@@ -10,7 +10,8 @@
 
 use super::{FreeBoundary, PieceGeom};
 use crate::cspace::{CSpace, DiscIndex};
-use crate::scene::Side;
+use crate::removed::Removed;
+use crate::scene::{OpenSides, Side};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
@@ -29,7 +30,7 @@ const ARC_NUDGE: f64 = 1e-9;
 pub fn touch_from(
     cs: &CSpace,
     index: &DiscIndex,
-    removed: &[bool],
+    removed: &Removed,
     i: ObjIdx,
     seed: Point2<f64>,
 ) -> Option<Point2<f64>> {
@@ -61,7 +62,7 @@ pub fn touch_from(
     if !inside(seed) {
         return None;
     }
-    let (crop, at) = index.crop_of(cs, removed, lo, hi, [false; 4], i);
+    let (crop, at) = index.crop_of(cs, removed, lo, hi, OpenSides::NONE, i);
     let shift = lo - Point2::origin();
     if crop
         .discs()
@@ -70,7 +71,7 @@ pub fn touch_from(
     {
         return None;
     }
-    let fb = FreeBoundary::new(&crop, &[]);
+    let fb = FreeBoundary::new(&crop, &Removed::NONE);
     if !fb.has_one_outer_loop_per_component() {
         return None;
     }
@@ -85,7 +86,7 @@ pub fn touch_from(
 /// reachability decides on shrunk discs, whose arcs lie inside the real ones).
 pub fn reachability_with_touches(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
 ) -> (super::Reachability, Vec<Option<Point2<f64>>>) {
     let fb = FreeBoundary::new(cs, removed);
     if !fb.has_one_outer_loop_per_component() {

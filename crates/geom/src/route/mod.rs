@@ -27,6 +27,7 @@
 
 use crate::cspace::{CSpace, Disc};
 use crate::reach::{reachability, Reachability};
+use crate::removed::Removed;
 use crate::scene::Side;
 use crate::tol::ROUTE_BOUND_SLACK;
 use crate::walls::Aabb;
@@ -66,7 +67,7 @@ pub struct Route {
 /// it is at hand.
 pub fn route_to_disc(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
@@ -84,7 +85,7 @@ pub fn route_to_disc(
 /// must lie outside the table (like `home`) or in the free space reachable from it.
 pub fn route_to_disc_in(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     reach: &Reachability,
     start: Point2<f64>,
     goal: ObjIdx,
@@ -110,7 +111,7 @@ pub fn route_to_disc_in(
 /// a rung whose goal is not reachable costs no search.
 pub fn route_with_clearance(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     reach: &Reachability,
     start: Point2<f64>,
     goal: ObjIdx,
@@ -125,11 +126,11 @@ pub fn route_with_clearance(
             return route_to_disc_in(cs, removed, reach, start, goal).map(|r| (r, c));
         }
         let grown = cs.dilated(c, Some(goal));
-        let out_of_play: Vec<bool> = (0..cs.len())
-            .map(|i| {
-                let exposed = reach.is_reachable(ObjIdx(i as u32))
-                    || pokes_past_a_side(&b, &grown.disc(ObjIdx(i as u32)));
-                removed.get(i).copied().unwrap_or(false) || !exposed
+        let out_of_play: Removed = (0..cs.len() as u32)
+            .map(ObjIdx)
+            .filter(|&o| {
+                let exposed = reach.is_reachable(o) || pokes_past_a_side(&b, &grown.disc(o));
+                removed.contains(o) || !exposed
             })
             .collect();
         let grown_reach = reachability(&grown, &out_of_play);
@@ -155,7 +156,7 @@ fn pokes_past_a_side(b: &Aabb, d: &Disc) -> bool {
 /// others.
 pub fn route_from(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
@@ -165,13 +166,13 @@ pub fn route_from(
 /// The ellipse-bounded search with the discs for which `relevant` holds as obstacles.
 fn route_among(
     cs: &CSpace,
-    removed: &[bool],
+    removed: &Removed,
     start: Point2<f64>,
     goal: ObjIdx,
     relevant: impl Fn(usize, &Disc) -> bool,
 ) -> Option<Route> {
     let goal_disc = cs.disc(goal);
-    let is_kept = |i: usize| !removed.get(i).copied().unwrap_or(false);
+    let is_kept = |i: usize| !removed.contains_index(i);
     if cs
         .discs()
         .iter()
@@ -215,9 +216,10 @@ fn route_among(
 mod tests {
     use super::*;
     use crate::route::geometry::unit;
+    use crate::scene::OpenSides;
     use std::f64::consts::TAU;
 
-    fn cs(discs: Vec<Disc>, open: [bool; 4]) -> CSpace {
+    fn cs(discs: Vec<Disc>, open: OpenSides) -> CSpace {
         CSpace::from_parts(
             discs,
             crate::walls::WallSpace::for_point(crate::Aabb::table(1.0, 1.0), open),
@@ -232,9 +234,9 @@ mod tests {
                 c: Point2::new(0.5, 0.5),
                 r: 0.1,
             }],
-            [true, false, false, false],
+            OpenSides::only(Side::Bottom),
         );
-        let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        let r = route_to_disc(&c, &Removed::NONE, Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
         assert!((r.length - 0.5).abs() < 1e-12);
         assert_eq!(r.points.len(), 2);
         assert!((r.contact - Point2::new(0.5, 0.4)).norm() < 1e-12);
@@ -254,9 +256,9 @@ mod tests {
                     r: 0.1,
                 },
             ],
-            [true, false, false, false],
+            OpenSides::only(Side::Bottom),
         );
-        let r = route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        let r = route_to_disc(&c, &Removed::NONE, Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
         let straight = 0.9 - 0.05;
         assert!(r.length > straight);
         assert!(r.length < straight + 0.05);
@@ -271,7 +273,13 @@ mod tests {
             );
         }
         // Removing the blocker gives the straight path back.
-        let r2 = route_to_disc(&c, &[false, true], Point2::new(0.5, -0.1), ObjIdx(0)).unwrap();
+        let r2 = route_to_disc(
+            &c,
+            &Removed::NONE.with(ObjIdx(1)),
+            Point2::new(0.5, -0.1),
+            ObjIdx(0),
+        )
+        .unwrap();
         assert!((r2.length - straight).abs() < 1e-12);
     }
 
@@ -284,9 +292,9 @@ mod tests {
                 c: Point2::new(0.5, 0.1),
                 r: 0.05,
             }],
-            [false, false, false, true],
+            OpenSides::only(Side::Left),
         );
-        let r = route_to_disc(&c, &[], Point2::new(-0.1, -0.1), ObjIdx(0)).unwrap();
+        let r = route_to_disc(&c, &Removed::NONE, Point2::new(-0.1, -0.1), ObjIdx(0)).unwrap();
         for w in r.points.windows(2) {
             assert!(
                 !(w[0].y < 0.0 && w[1].y > 0.0 && w[0].x > 0.0),
@@ -314,10 +322,9 @@ mod tests {
                 r: 0.045,
             });
         }
-        let c = cs(discs, [true, false, false, false]);
-        assert!(route_to_disc(&c, &[], Point2::new(0.5, -0.1), ObjIdx(0)).is_none());
-        let mut removed = vec![false; 9];
-        removed[6] = true; // the ring disc straight below the target
+        let c = cs(discs, OpenSides::only(Side::Bottom));
+        assert!(route_to_disc(&c, &Removed::NONE, Point2::new(0.5, -0.1), ObjIdx(0)).is_none());
+        let removed = Removed::NONE.with(ObjIdx(6)); // the ring disc straight below the target
         assert!(route_to_disc(&c, &removed, Point2::new(0.5, -0.1), ObjIdx(0)).is_some());
     }
 }
