@@ -636,7 +636,7 @@ mod tests {
     }
 
     impl Observer for Check<'_> {
-        fn on_event(&mut self, e: &declutter_sim::Event) {
+        fn on_event(&mut self, e: &declutter_sim::Event, _: &declutter_sim::Tally) {
             match e.kind {
                 declutter_sim::EventKind::Grasp { object } => self.held = Some(object),
                 declutter_sim::EventKind::Release { .. } => self.held = None,

@@ -9,7 +9,7 @@ use crate::metrics::{MetricsMessage, METRICS_SCHEMA};
 use declutter_files::AtomicFile;
 use declutter_geom::Scene;
 use declutter_plan::Plan;
-use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld};
+use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld, Tally};
 use foxglove::messages::{log, FrameTransforms, Log, SceneUpdate};
 use foxglove::Encode;
 use mcap::records::{MessageHeader, Metadata};
@@ -135,8 +135,8 @@ pub struct Recorder<'a> {
     held: Option<declutter_geom::ObjIdx>,
     tracker: SceneTracker,
     frames: u32,
-    relocated: usize,
-    collisions: usize,
+    /// The executor's counts as of the last event (A, B and B by stage).
+    tally: Tally,
     /// The episode's deepest penetrations, once it has finished (for the final `/metrics`).
     penetration: Option<declutter_sim::Penetrations>,
     last_t: f64,
@@ -508,8 +508,7 @@ impl<'a> Recorder<'a> {
             held: None,
             tracker: SceneTracker::new(scene.len()),
             frames: 0,
-            relocated: 0,
-            collisions: 0,
+            tally: Tally::default(),
             penetration: None,
             last_t: 0.0,
             file: Some(atomic),
@@ -535,7 +534,7 @@ impl<'a> Recorder<'a> {
     }
 
     fn write_metrics(&mut self, t: f64) {
-        let (a, b) = (self.relocated, self.collisions);
+        let (a, b) = (self.tally.relocated, self.tally.collisions);
         // The final message: the episode's deepest penetrations, mm.
         let mm =
             |d: &Option<declutter_sim::Depth>| d.as_ref().map_or(0.0, |d| d.depth.max(0.0) * 1e3);
@@ -572,8 +571,11 @@ impl<'a> Recorder<'a> {
     /// file is removed.
     pub fn finish(mut self, episode: &Episode) -> Result<PathBuf> {
         let t = episode.metrics.task_time.max(self.last_t);
-        self.relocated = episode.metrics.relocated;
-        self.collisions = episode.metrics.collisions;
+        self.tally = Tally {
+            relocated: episode.metrics.relocated,
+            collisions: episode.metrics.collisions,
+            by_stage: episode.metrics.collisions_by_stage,
+        };
         self.penetration = Some(episode.metrics.penetration.clone());
         self.write_metrics(t);
         if let Some(e) = self.out.error.take() {
@@ -696,7 +698,7 @@ impl Observer for Recorder<'_> {
         }
     }
 
-    fn on_event(&mut self, e: &Event) {
+    fn on_event(&mut self, e: &Event, tally: &Tally) {
         // The values just before the event, then after it: the Plot shows clean steps.
         self.write_metrics(e.t);
         let id = |o: &declutter_geom::ObjIdx| self.scene.id(*o);
@@ -707,11 +709,10 @@ impl Observer for Recorder<'_> {
             }
             EventKind::Release { object } => {
                 self.held = None;
-                let text = format!("release {} into the bin", id(object));
-                if *object != self.scene.target() {
-                    self.relocated += 1;
-                }
-                (log::Level::Info, text)
+                (
+                    log::Level::Info,
+                    format!("release {} into the bin", id(object)),
+                )
             }
             EventKind::Collision {
                 object,
@@ -726,7 +727,6 @@ impl Observer for Recorder<'_> {
                     ),
                     None => format!("collision with {who} ({during}): pushed off the table"),
                 };
-                self.collisions += 1;
                 if self.roles[object.index()] == Role::Kept {
                     self.roles[object.index()] = Role::Disturbed;
                 }
@@ -765,6 +765,7 @@ impl Observer for Recorder<'_> {
             line: 0,
         };
         self.write_msg(Topic::Events, e.t, &msg);
+        self.tally = *tally;
         self.write_metrics(e.t);
     }
 }

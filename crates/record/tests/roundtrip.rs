@@ -5,7 +5,7 @@ mod common;
 use declutter_geom::{generate, GenParams, ObjIdx, Scene};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{summarize, RecordOptions, Recorder};
-use declutter_sim::{run_episode, Event, Observer, SimConfig, TableWorld};
+use declutter_sim::{run_episode, Event, Observer, SimConfig, TableWorld, Tally};
 use foxglove::messages::SceneUpdate;
 use foxglove::Decode;
 use sha2::{Digest, Sha256};
@@ -38,8 +38,8 @@ impl Observer for Tee<'_, '_> {
         self.on_step_poses(t, w);
         self.rec.on_step(t, w);
     }
-    fn on_event(&mut self, e: &Event) {
-        self.rec.on_event(e);
+    fn on_event(&mut self, e: &Event, tally: &Tally) {
+        self.rec.on_event(e, tally);
     }
     fn on_finish(&mut self, t: f64, w: &TableWorld) {
         // The final state replaces the last step's (a release takes the object out).

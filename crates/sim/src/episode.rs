@@ -29,6 +29,25 @@ impl StageCounts {
     }
 }
 
+/// The episode's counts so far, as the executor keeps them: what every observer is handed
+/// with each event (the counts just after it) and what [`Metrics`] reports at the end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Tally {
+    /// A: obstacles released into the bin (the target not counted).
+    pub relocated: usize,
+    /// B: collisions that moved an object (see [`EventKind::Collision`]).
+    pub collisions: usize,
+    /// B split by where the contact began.
+    pub by_stage: StageCounts,
+}
+
+impl Tally {
+    /// A + B.
+    pub fn a_plus_b(&self) -> usize {
+        self.relocated + self.collisions
+    }
+}
+
 /// Something that happened during an episode. Objects are scene indices; [`Episode::named`]
 /// gives the form with ids that `run --json` prints.
 #[derive(Debug, Clone, PartialEq)]

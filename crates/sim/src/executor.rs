@@ -24,7 +24,7 @@
 
 use crate::coast::{Room, COAST_MARGIN};
 use crate::config::{Motion, SimConfig};
-use crate::episode::{Episode, Event, EventKind, Metrics, StageCounts};
+use crate::episode::{Episode, Event, EventKind, Metrics, Tally};
 use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
@@ -42,8 +42,10 @@ pub trait Observer {
     /// then shows the kinematic poses the step would have left and every object where it
     /// rests), so an observer sampling at its own rate sees the true state at every time.
     fn on_step(&mut self, _t: f64, _world: &TableWorld) {}
-    /// Called for every event, as it happens.
-    fn on_event(&mut self, _event: &Event) {}
+    /// Called for every event, as it happens, with the episode's counts just after it
+    /// (the executor's own: a release into the bin has counted its obstacle, a collision
+    /// itself).
+    fn on_event(&mut self, _event: &Event, _tally: &Tally) {}
     /// Called once at the end, after the last event (the final release and the success, or
     /// the failure), with the final world: the state after the last step may not be it
     /// (a release takes the object out of the world without a step).
@@ -103,7 +105,8 @@ struct Run<'a> {
     contact: Vec<Option<(Point2<f64>, Stage)>>,
     /// What the gripper is doing now, for the collision breakdown.
     stage: Stage,
-    by_stage: StageCounts,
+    /// A, B and B by stage so far.
+    tally: Tally,
     /// Smallest clearance kept by a routed move, m.
     min_clearance: Option<f64>,
     /// Routed moves that found no path and fell back to the plan's path.
@@ -117,10 +120,8 @@ struct Run<'a> {
     busy: Option<ObjIdx>,
     /// The carried object and its offset from the gripper.
     held: Option<(ObjIdx, Vector2<f64>)>,
-    relocated: usize,
     /// Objects dropped into the bin (the relocated ones and, at the end, the target).
     in_bin: usize,
-    collisions: usize,
     disturbed: Vec<bool>,
     pushed_off: usize,
     walls: Walls,
@@ -200,7 +201,7 @@ impl<'a> Run<'a> {
             events: Vec::new(),
             contact: vec![None; n],
             stage: Stage::Approach,
-            by_stage: StageCounts::default(),
+            tally: Tally::default(),
             min_clearance: None,
             unrouted: 0,
             reapproaches: 0,
@@ -209,9 +210,7 @@ impl<'a> Run<'a> {
             plan_changes: 0,
             busy: None,
             held: None,
-            relocated: 0,
             in_bin: 0,
-            collisions: 0,
             disturbed: vec![false; n],
             pushed_off: 0,
             walls: scene.walls(),
@@ -246,7 +245,6 @@ impl<'a> Run<'a> {
                 return Ok(());
             }
             pending.remove(0);
-            self.relocated += 1;
             self.return_home()?;
             if self.cfg.replan {
                 self.replan(&mut pending);
@@ -546,6 +544,9 @@ impl<'a> Run<'a> {
         self.in_bin += 1;
         self.held = None;
         self.busy = None;
+        if o != self.scene.target() {
+            self.tally.relocated += 1;
+        }
         self.event(EventKind::Release { object: o });
         Ok(())
     }
@@ -560,7 +561,7 @@ impl<'a> Run<'a> {
 
     fn event(&mut self, kind: EventKind) {
         let e = Event { t: self.t, kind };
-        self.obs.on_event(&e);
+        self.obs.on_event(&e, &self.tally);
         self.events.push(e);
     }
 
@@ -834,8 +835,8 @@ impl<'a> Run<'a> {
     /// off the table) if that is more than the collision threshold.
     fn count_collision(&mut self, i: ObjIdx, displacement: Option<f64>, stage: Stage) {
         if displacement.is_none_or(|d| d > self.cfg.collision_threshold) {
-            self.collisions += 1;
-            *self.by_stage.get_mut(stage) += 1;
+            self.tally.collisions += 1;
+            *self.tally.by_stage.get_mut(stage) += 1;
             self.disturbed[i.index()] = true;
             self.event(EventKind::Collision {
                 object: i,
@@ -973,10 +974,10 @@ impl<'a> Run<'a> {
         let success = failure.is_none();
         let metrics = Metrics {
             planner: self.plan.planner,
-            relocated: self.relocated,
-            collisions: self.collisions,
-            a_plus_b: self.relocated + self.collisions,
-            collisions_by_stage: self.by_stage,
+            relocated: self.tally.relocated,
+            collisions: self.tally.collisions,
+            a_plus_b: self.tally.a_plus_b(),
+            collisions_by_stage: self.tally.by_stage,
             motion: self.cfg.motion,
             min_clearance: self.min_clearance,
             unrouted_moves: self.unrouted,
@@ -1014,8 +1015,8 @@ impl<'a> Run<'a> {
             }
         }
         for v in [
-            self.relocated as u64,
-            self.collisions as u64,
+            self.tally.relocated as u64,
+            self.tally.collisions as u64,
             self.pushed_off as u64,
             self.steps,
             u64::from(success),

@@ -99,7 +99,7 @@ impl Observer for Carry {
             }
         }
     }
-    fn on_event(&mut self, e: &Event) {
+    fn on_event(&mut self, e: &Event, _: &declutter_sim::Tally) {
         match &e.kind {
             EventKind::Grasp { .. } => self.holding = true,
             EventKind::Release { .. } => self.holding = false,
@@ -185,7 +185,7 @@ impl Observer for Tow {
             }
         }
     }
-    fn on_event(&mut self, e: &Event) {
+    fn on_event(&mut self, e: &Event, _: &declutter_sim::Tally) {
         match &e.kind {
             EventKind::Grasp { object } => {
                 self.held = Some(*object);
@@ -289,4 +289,60 @@ fn a_gripper_passing_at_a_gap_does_not_move_an_object() {
         let moved = (w.position(ObjIdx(0)).unwrap() - c).norm();
         assert!(moved < 1e-6, "gap {gap}: the disc moved {moved} m");
     }
+}
+
+/// Checks each tally it is handed against the events so far.
+#[derive(Default)]
+struct TallyCheck {
+    target: Option<ObjIdx>,
+    last: declutter_sim::Tally,
+    events: usize,
+}
+
+impl Observer for TallyCheck {
+    fn on_event(&mut self, e: &Event, tally: &declutter_sim::Tally) {
+        let mut want = self.last;
+        match &e.kind {
+            EventKind::Release { object } if Some(*object) != self.target => want.relocated += 1,
+            EventKind::Collision { stage, .. } => {
+                want.collisions += 1;
+                *want.by_stage.get_mut(*stage) += 1;
+            }
+            _ => {}
+        }
+        assert_eq!(*tally, want, "after {e:?}");
+        self.last = *tally;
+        self.events += 1;
+    }
+}
+
+#[test]
+fn observers_get_the_executors_counts_and_they_end_as_the_metrics() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/");
+    let mut collided = 0;
+    for name in ["paper-fig2", "gen-s5-n30", "gen-s1-n9", "paper-fig1-shelf"] {
+        let s = Scene::from_json(&std::fs::read_to_string(format!("{dir}{name}.json")).unwrap())
+            .unwrap();
+        for (kind, cfg) in [
+            (PlannerKind::MinRearrange, SimConfig::default()),
+            (PlannerKind::Baseline, paper()),
+        ] {
+            let plan = kind.plan(&s).unwrap();
+            let mut obs = TallyCheck {
+                target: Some(s.target()),
+                ..TallyCheck::default()
+            };
+            let ep = run_episode(&s, &plan, &cfg, &mut obs);
+            let m = &ep.metrics;
+            assert!(obs.events > 0, "{name} {kind}");
+            assert_eq!(
+                (obs.last.relocated, obs.last.collisions, obs.last.by_stage),
+                (m.relocated, m.collisions, m.collisions_by_stage),
+                "{name} {kind}"
+            );
+            assert_eq!(obs.last.a_plus_b(), m.a_plus_b);
+            collided += m.collisions;
+        }
+    }
+    assert!(collided > 0, "no episode collided: the stage counts went unchecked");
 }
