@@ -1165,3 +1165,52 @@ fn a_full_disk_leaves_no_partial_file_and_prints_one_line() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_closed_stdout_ends_every_printing_command_quietly() {
+    let (fig2, s9) = (scene("paper-fig2.json"), scene("gen-s1-n9.json"));
+    let d = tmpdir("pipe");
+    let rec = d.join("r.mcap");
+    let rec_s = rec.to_str().unwrap();
+    assert!(run(&["run", &s9, "--mcap", rec_s]).status.success());
+    let commands: [&[&str]; 9] = [
+        &["plan", &fig2, "--json"],
+        &["plan", &fig2, "--planner", "all"],
+        &["run", &s9],
+        &[
+            "gen",
+            "--preset",
+            "ring",
+            "--seed",
+            "1",
+            "--obstacles",
+            "30",
+        ],
+        &["schema"],
+        &["layout"],
+        &["validate", &fig2],
+        &["replay", rec_s],
+        &[
+            "sweep-planner",
+            "--sizes",
+            "10",
+            "--reps",
+            "1",
+            "--out",
+            d.to_str().unwrap(),
+        ],
+    ];
+    for args in commands {
+        // The reader is gone before the command writes: every write fails with EPIPE.
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        let o = bin()
+            .args(args)
+            .stdout(writer)
+            .output()
+            .expect("binary runs");
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        assert!(o.stderr.is_empty(), "{args:?}: {}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

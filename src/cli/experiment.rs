@@ -188,11 +188,11 @@ fn report(summary: &Summary, episodes: usize, dir: &Path) -> Result<()> {
         &super::charts::histograms(summary),
     ));
     write_atomic(&dir.join("plots.svg"), plots.as_bytes())?;
-    println!(
+    outln!(
         "{episodes} episodes -> {}/episodes.csv, episodes.jsonl, summary.json, summary.md, plots.svg",
         dir.display()
-    );
-    print!("{md}");
+    )?;
+    out!("{md}")?;
     Ok(())
 }
 

@@ -91,7 +91,7 @@ pub fn run(a: Args) -> Result<()> {
     let text = doc.to_json_pretty();
     match a.out {
         Some(path) => write_atomic(&path, text.as_bytes())?,
-        None => print!("{text}"),
+        None => out!("{text}")?,
     }
     Ok(())
 }

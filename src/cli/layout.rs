@@ -26,7 +26,7 @@ pub fn run(a: Args) -> Result<()> {
     let text = layout_text(camera);
     match a.out {
         Some(path) => write_atomic(&path, text.as_bytes())?,
-        None => print!("{text}"),
+        None => out!("{text}")?,
     }
     Ok(())
 }

@@ -1,5 +1,25 @@
 //! The command line: the clap definitions here, each command's work in its own file
 //! (`merge` in `experiment.rs`, `sweep-planner` in `render.rs`).
+//!
+//! Everything a command prints goes through [`outln!`] / [`out!`], which return the write's
+//! error instead of panicking as `println!` does: a closed stdout (`declutter plan … | head`)
+//! ends the command quietly with exit code 0, as `cat` ends.
+
+/// `println!` to stdout that returns the write's [`std::io::Result`].
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
+/// `print!` to stdout that returns the write's [`std::io::Result`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
 
 mod charts;
 mod experiment;
@@ -98,6 +118,15 @@ pub fn strict_check(strict: bool, failed: usize, total: usize) -> anyhow::Result
 
 /// Exit code for an error: 3 for failed episodes under `--strict`, 2 for bad input, 1
 /// otherwise.
+/// Whether `e` is stdout (or any pipe) closed by the reader: the command's output was cut
+/// short by the reader's choice, not by a failure.
+fn closed_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 fn exit_code(e: &anyhow::Error) -> u8 {
     if e.downcast_ref::<EpisodesFailed>().is_some() {
         return 3;
@@ -151,6 +180,7 @@ pub fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if closed_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", one_line(&e));
             ExitCode::from(exit_code(&e))

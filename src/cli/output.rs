@@ -35,6 +35,6 @@ pub fn print_json<T: Serialize>(items: &[T], all: bool) -> Result<()> {
         [one] if !all => serde_json::to_string_pretty(one)?,
         _ => serde_json::to_string_pretty(items)?,
     };
-    println!("{text}");
+    outln!("{text}")?;
     Ok(())
 }

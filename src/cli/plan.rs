@@ -178,14 +178,14 @@ pub fn run(a: Args) -> Result<()> {
         print_json(&js, a.target.all())?;
         return failed.map_or(Ok(()), Err);
     }
-    println!(
+    outln!(
         "scene '{}': {} obstacles + target '{}', table {} x {} m",
         scene.name(),
         scene.len() - 1,
         scene.id(scene.target()),
         scene.width(),
         scene.depth()
-    );
+    )?;
     for ((p, us), an) in results.iter().zip(&analyses) {
         let check = &an.check;
         let feas = if check.feasible() {
@@ -209,7 +209,7 @@ pub fn run(a: Args) -> Result<()> {
             .iter()
             .map(|c| format!("{} ({})", scene.id(c.object), c.stage.name()))
             .collect();
-        println!(
+        outln!(
             "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m  predicted collisions ({}) {} [{}]  {}  (plan {} us, analysis {} us)",
             p.planner,
             ids.len(),
@@ -223,7 +223,7 @@ pub fn run(a: Args) -> Result<()> {
             feas,
             us,
             an.us
-        );
+        )?;
     }
     failed.map_or(Ok(()), Err)
 }

@@ -36,12 +36,12 @@ pub fn run(a: Args) -> Result<()> {
     let panels = Panel::each(&plans, &baseline);
     let text = to_text(&scene_figure(&scene, &panels));
     write_atomic(&a.out, text.as_bytes())?;
-    println!(
+    outln!(
         "{} panel{} -> {}",
         panels.len(),
         if panels.len() == 1 { "" } else { "s" },
         a.out.display()
-    );
+    )?;
     Ok(())
 }
 
@@ -107,7 +107,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         super::charts::paper_table_i(),
     );
     write_atomic(&svg, to_text(&plot).as_bytes())?;
-    println!("planner          N      median         min         max  repaired  with analyses");
+    outln!("planner          N      median         min         max  repaired  with analyses")?;
     for t in &timings {
         let (med, lo, hi) = t.median_min_max();
         let with = if t.with_analyses.is_empty() {
@@ -115,7 +115,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         } else {
             format!("{:.1} us", median_min_max(&t.with_analyses).0 * 1e6)
         };
-        println!(
+        outln!(
             "{:<14} {:>6} {:>9.1} us {:>9.1} us {:>9.1} us  {:>3} of {:<3} {with}",
             t.planner.name(),
             t.n,
@@ -124,8 +124,8 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
             hi * 1e6,
             t.repairs(),
             t.seconds.len()
-        );
+        )?;
     }
-    println!("-> {}, {}", csv.display(), svg.display());
+    outln!("-> {}, {}", csv.display(), svg.display())?;
     Ok(())
 }

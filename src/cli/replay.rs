@@ -12,32 +12,38 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let s = declutter_record::summarize(&a.file).map_err(|e| InputError(e.to_string()))?;
-    println!(
+    outln!(
         "{}: {:.2} s of simulated time",
         a.file.display(),
         s.duration
-    );
+    )?;
     for k in ["planner", "scene", "seed", "declutter_version"] {
         if let Some(v) = s.metadata.get(k) {
-            println!("  {k}: {v}");
+            outln!("  {k}: {v}")?;
         }
     }
-    println!("  topics:");
+    outln!("  topics:")?;
     for t in &s.topics {
-        println!(
+        outln!(
             "    {:<10} {:>6} messages  {} ({})",
-            t.topic, t.count, t.schema, t.encoding
-        );
+            t.topic,
+            t.count,
+            t.schema,
+            t.encoding
+        )?;
     }
-    println!("  attachments: {}", s.attachments.join(", "));
+    outln!("  attachments: {}", s.attachments.join(", "))?;
     if let Some(m) = &s.final_metrics {
-        println!(
+        outln!(
             "  final metrics: A = {}, B = {}, A+B = {}, t = {:.2} s",
-            m.a, m.b, m.a_plus_b, m.t
-        );
+            m.a,
+            m.b,
+            m.a_plus_b,
+            m.t
+        )?;
     }
     if let Some(m) = s.metadata.get("metrics") {
-        println!("  episode: {m}");
+        outln!("  episode: {m}")?;
     }
     Ok(())
 }

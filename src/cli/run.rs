@@ -138,7 +138,7 @@ pub fn run(a: Args) -> Result<()> {
             eprintln!("recorded {}", w.display());
         }
     } else {
-        print_table(&scene, &out);
+        print_table(&scene, &out)?;
     }
     strict
 }
@@ -195,14 +195,14 @@ fn recorded_episode(
 }
 
 /// The Table II rows, one per planner.
-fn print_table(scene: &Scene, out: &[(Episode, u64)]) {
-    println!(
+fn print_table(scene: &Scene, out: &[(Episode, u64)]) -> std::io::Result<()> {
+    outln!(
         "scene '{}': {} obstacles + target '{}'",
         scene.name(),
         scene.len() - 1,
         scene.id(scene.target())
-    );
-    println!(
+    )?;
+    outln!(
         "{:<14} {:<6} {:>3} {:>3} {:>14} {:>5} {:>10}  {:>8}  {:>9}  {:>8}  result",
         "planner",
         "motion",
@@ -214,7 +214,7 @@ fn print_table(scene: &Scene, out: &[(Episode, u64)]) {
         "travel",
         "disturbed",
         "plan"
-    );
+    )?;
     for (e, us) in out {
         let m = &e.metrics;
         let result = match &m.failure {
@@ -222,7 +222,7 @@ fn print_table(scene: &Scene, out: &[(Episode, u64)]) {
             Some(r) => format!("FAILED: {r}"),
         };
         let by = m.collisions_by_stage;
-        println!(
+        outln!(
             "{:<14} {:<6} {:>3} {:>3} {:>14} {:>5} {:>10.1}  {:>6.2} m  {:>9}  {:>5} us  {}  digest {}",
             m.planner,
             m.motion.name(),
@@ -236,6 +236,7 @@ fn print_table(scene: &Scene, out: &[(Episode, u64)]) {
             us,
             result,
             m.digest
-        );
+        )?;
     }
+    Ok(())
 }

@@ -3,6 +3,6 @@
 use anyhow::Result;
 
 pub fn run() -> Result<()> {
-    print!("{}", declutter_geom::scene_schema_json());
+    out!("{}", declutter_geom::scene_schema_json())?;
     Ok(())
 }

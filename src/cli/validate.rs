@@ -13,7 +13,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let s = Scene::from_path(&a.scene)?;
     let open: Vec<&str> = s.doc().table.open.iter().map(|x| x.name()).collect();
-    println!(
+    outln!(
         "ok: {} ({} objects, target '{}', table {} x {} m, open: {}, gripper radius {} m)",
         s.name(),
         s.len(),
@@ -22,6 +22,6 @@ pub fn run(a: Args) -> Result<()> {
         s.depth(),
         open.join(","),
         s.gripper_radius()
-    );
+    )?;
     Ok(())
 }

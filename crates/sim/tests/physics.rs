@@ -344,5 +344,8 @@ fn observers_get_the_executors_counts_and_they_end_as_the_metrics() {
             collided += m.collisions;
         }
     }
-    assert!(collided > 0, "no episode collided: the stage counts went unchecked");
+    assert!(
+        collided > 0,
+        "no episode collided: the stage counts went unchecked"
+    );
 }
