@@ -5,7 +5,9 @@
 mod common;
 
 use common::{committed_scene_files, load_scene, root, tmpdir};
-use declutter::record::layout::{footprint, Camera, GENERIC_VIEW, MIN_ASPECT};
+use declutter::record::layout::{Camera, GENERIC_VIEW, MIN_ASPECT};
+use declutter::record::view::View;
+use declutter::sim::SimConfig;
 use serde_json::Value;
 use std::process::Command;
 
@@ -29,8 +31,14 @@ fn camera_of(layout: &Value) -> (f64, &str, bool) {
     )
 }
 
-/// Whether a top-down view `distance` tall, centred on the table, shows its table and walls
-/// whole in panels of every shape from [`MIN_ASPECT`] to 2.5.
+/// The width and depth of what a recording of `name` frames: table, walls, home, bin, legend.
+fn footprint(name: &str) -> (f64, f64) {
+    let b = View::new(&load_scene(name), &SimConfig::default()).bounds;
+    (b.width(), b.depth())
+}
+
+/// Whether a top-down view `distance` tall, centred on the view, shows it whole in panels
+/// of every shape from [`MIN_ASPECT`] to 2.5.
 fn holds(distance: f64, footprint: (f64, f64)) -> bool {
     [MIN_ASPECT, 1.3, 1.8, 2.5].iter().all(|&aspect| {
         let (hw, hh) = Camera { distance }.half_extent(aspect);
@@ -53,21 +61,20 @@ fn the_committed_layout_is_the_generated_one_and_frames_every_committed_scene() 
     let (distance, frame, perspective) = camera_of(&layout);
     assert_eq!(
         (distance, frame, perspective),
-        (GENERIC_VIEW, "table_centre", false)
+        (GENERIC_VIEW, "view_centre", false)
     );
     // Frame axes and labels are hidden.
     let panel = &layout["configById"]["3D!declutter"];
     assert_eq!(panel["scene"]["transforms"]["showLabel"], false);
-    for f in ["frame:table", "frame:table_centre"] {
+    for f in ["frame:table", "frame:view_centre"] {
         assert_eq!(panel["transforms"][f]["visible"], false, "{f}");
     }
     for topic in ["/table", "/scene", "/gripper", "/plan"] {
         assert_eq!(panel["topics"][topic]["visible"], true, "{topic}");
     }
     for name in committed_scene_files() {
-        let s = load_scene(&name);
         assert!(
-            holds(distance, footprint(&s)),
+            holds(distance, footprint(&name)),
             "{name} does not fit the committed view"
         );
     }
@@ -92,8 +99,8 @@ fn a_fitted_layout_frames_its_table() {
         );
         let layout: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
         let (distance, frame, _) = camera_of(&layout);
-        assert_eq!(frame, "table_centre");
-        let fp = footprint(&load_scene(&name));
+        assert_eq!(frame, "view_centre");
+        let fp = footprint(&name);
         assert!(
             holds(distance, fp),
             "{name}: the view misses part of the table"
@@ -103,8 +110,9 @@ fn a_fitted_layout_frames_its_table() {
         let fill = (fp.0 / (2.0 * hw)).max(fp.1 / (2.0 * hh));
         assert!(
             fill > 0.8,
-            "{name}: the table fills only {fill:.2} of the view"
+            "{name}: the view fills only {fill:.2} of the panel"
         );
+        eprintln!("{name}: {fp:?}, distance {distance:.3}");
     }
     // A missing scene is a clear error with exit code 2 and no file.
     let out = dir.join("none.json");

@@ -10,8 +10,10 @@ message counts against what was read, that log times never go backwards per topi
 the metadata and attachments are there. It also replays every entity topic under a viewer's
 seek rule — at every message time, between them and past the end, the last message at or
 before that time taken alone must show exactly the entities that playing from the start
-shows — and checks that the last /scene and /gripper messages come at the episode's end,
-after the last event. Exits 1 with one line per problem.
+shows — and checks that the last /scene and /gripper messages come after the last event
+(the final state held). /progress is checked the same way: after a seek anywhere, its last
+message alone counts every event so far, carries the latest 20 with their Log texts and
+times, and A and B as /metrics says. Exits 1 with one line per problem.
 """
 
 import json
@@ -30,7 +32,9 @@ EXPECTED = {
     "/plan": ("protobuf", "foxglove.SceneUpdate", "protobuf"),
     "/events": ("protobuf", "foxglove.Log", "protobuf"),
     "/metrics": ("json", "declutter.Metrics", "jsonschema"),
+    "/progress": ("json", "declutter.Progress", "jsonschema"),
 }
+RECENT_EVENTS = 20
 METADATA_KEYS = {"planner", "scene", "seed", "declutter_version", "config", "metrics"}
 
 
@@ -72,6 +76,43 @@ def seek_problems(path, updates):
     return problems
 
 
+def progress_problems(path, events, progress, metrics):
+    """After a seek to any time, the last /progress message alone tells the episode so far:
+    every event up to then counted, the latest 20 with their times and Log texts, and the
+    counts of the last /metrics message; the episode's end is held (done, after the last
+    event)."""
+    problems = []
+    times = sorted({t for t, _ in events} | {t for t, _ in progress})
+    seeks = sorted(set(times) | {(a + b) // 2 for a, b in zip(times, times[1:])})
+    for t in seeks:
+        shown = [m for mt, m in progress if mt <= t]
+        if not shown:
+            problems.append(f"{path}: no /progress message at or before {t} ns")
+            break
+        p = shown[-1]
+        happened = [e for et, e in events if et <= t]
+        want = [(e.timestamp.seconds * 10**9 + e.timestamp.nanos, e.message)
+                for e in happened[-RECENT_EVENTS:]]
+        got = [(round(x["t"] * 1e9), x["text"]) for x in p["recent_events"]]
+        if p["events_total"] != len(happened) or got != want:
+            problems.append(f"{path}: /progress after a seek to {t} ns shows "
+                            f"{p['events_total']} events {got[-2:]} instead of "
+                            f"{len(happened)} {want[-2:]}")
+            break
+        m = [x for mt, x in metrics if mt <= t][-1]
+        if (p["A"], p["B"]) != (m["A"], m["B"]):
+            problems.append(f"{path}: /progress at {t} ns has A, B = {p['A']}, {p['B']}; "
+                            f"/metrics {m['A']}, {m['B']}")
+            break
+        if sum(p["b_by_stage"].values()) != p["B"]:
+            problems.append(f"{path}: /progress at {t} ns: B by stage {p['b_by_stage']} != B")
+            break
+    last_t, last = progress[-1]
+    if not last["done"] or last_t <= max(t for t, _ in events):
+        problems.append(f"{path}: the final state is not held after the last event")
+    return problems
+
+
 class JsonDecoderFactory(_Base):
     def decoder_for(self, message_encoding, schema):
         if message_encoding == "json":
@@ -97,6 +138,7 @@ def check(path):
             problems.append(f"{path}: channels {topics} != {EXPECTED}")
         counts, last_time, scene_entities = {}, {}, 0
         final_metrics = None
+        events, progress, metrics = [], [], []
         updates = {t: [] for t in ENTITY_TOPICS}
         for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
             topic = channel.topic
@@ -113,6 +155,11 @@ def check(path):
                 scene_entities += len(decoded.entities)
             elif topic == "/metrics":
                 final_metrics = decoded
+                metrics.append((message.log_time, decoded))
+            elif topic == "/events":
+                events.append((message.log_time, decoded))
+            elif topic == "/progress":
+                progress.append((message.log_time, decoded))
         if counts != dict(summary.statistics.channel_message_counts):
             problems.append(f"{path}: counts read {counts} != summary "
                             f"{dict(summary.statistics.channel_message_counts)}")
@@ -121,6 +168,7 @@ def check(path):
         for topic in ENTITY_TOPICS:
             updates[topic].sort(key=lambda m: m[0])
         problems += seek_problems(path, updates)
+        problems += progress_problems(path, events, progress, metrics)
         end = last_time.get("/events", 0)
         for topic in ("/scene", "/gripper"):
             if last_time.get(topic, -1) < end:
@@ -143,7 +191,8 @@ def check(path):
             n = sum(counts.values())
             seeks = sum(len(m) for m in updates.values())
             print(f"{path}: ok ({records} records, {n} messages, {scene_entities} scene entities, "
-                  f"seek rule held on {len(ENTITY_TOPICS)} entity topics, {seeks} updates)")
+                  f"seek rule held on {len(ENTITY_TOPICS)} entity topics, {seeks} updates, "
+                  f"/progress whole after every seek over {len(events)} events)")
     return problems
 
 

@@ -1,22 +1,23 @@
 //! The Foxglove/Lichtblick layout for declutter recordings: a top-down 3D panel on the
-//! table, a Plot of A and B, and the event log.
+//! table (with the bin, home, labels and a legend, all from the recording), a Plot of A, B
+//! and A+B, a Raw Messages panel on `/progress` (the episode so far, whole after a seek)
+//! and the event log.
 //!
-//! The 3D panel follows the `table_centre` frame (the recording's `/tf` puts the table's
-//! frame in it), so the camera is centred on any table; the orthographic camera shows a
-//! `distance`-high strip of the plane (Lichtblick: the view is `distance` tall and
-//! `distance × aspect` wide), so [`Camera::for_scene`] picks the distance that fits the table
-//! and its walls with a margin. Frame axes and their labels are hidden: the frames are
-//! bookkeeping, not something to look at.
+//! The 3D panel follows the `view_centre` frame (the recording's `/tf` puts it at the centre
+//! of the [`View`]: table, walls, `home`, the bin and the legend), so the camera is centred
+//! on any recording; the orthographic camera shows a `distance`-high strip of the plane
+//! (Lichtblick: the view is `distance` tall and `distance × aspect` wide), so
+//! [`Camera::for_view`] picks the distance that fits the view with a margin. Frame axes and
+//! their labels are hidden: the frames are bookkeeping, not something to look at.
 
+use crate::view::View;
 use crate::{MetricsMessage, Topic};
-use declutter_geom::internals::WALL_THICKNESS;
-use declutter_geom::Scene;
 use serde_json::{json, Value};
 
-/// The committed layout's view height (m): tables up to about a metre across, walls
-/// included, fit in a panel at least as wide as it is tall. `declutter layout SCENE`
-/// writes one fitted to any other table.
-pub const GENERIC_VIEW: f64 = 1.3;
+/// The committed layout's view height (m): every committed scene's view (a table up to
+/// about 0.9 m across with its walls, home, bin and legend) fits in a panel at least as wide
+/// as it is tall. `declutter layout SCENE` writes one fitted to any other scene.
+pub const GENERIC_VIEW: f64 = 1.6;
 
 /// The margin round the table and its walls, as a fraction of the view.
 const MARGIN: f64 = 0.08;
@@ -32,11 +33,11 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// The camera that shows `scene`'s table and walls whole, with a margin, in a panel at
-    /// least [`MIN_ASPECT`] wide for its height.
-    pub fn for_scene(scene: &Scene) -> Camera {
-        let (w, d) = footprint(scene);
-        let need = (d).max(w / MIN_ASPECT);
+    /// The camera that shows `view` whole, with a margin, in a panel at least
+    /// [`MIN_ASPECT`] wide for its height.
+    pub fn for_view(view: &View) -> Camera {
+        let b = &view.bounds;
+        let need = b.depth().max(b.width() / MIN_ASPECT);
         Camera {
             distance: need / (1.0 - 2.0 * MARGIN),
         }
@@ -47,22 +48,6 @@ impl Camera {
     pub fn half_extent(&self, aspect: f64) -> (f64, f64) {
         (self.distance * aspect / 2.0, self.distance / 2.0)
     }
-}
-
-/// The table's width and depth with the walls on its closed sides, m.
-pub fn footprint(scene: &Scene) -> (f64, f64) {
-    use declutter_geom::Side;
-    let wall = |s: Side| {
-        if scene.is_open(s) {
-            0.0
-        } else {
-            WALL_THICKNESS
-        }
-    };
-    (
-        scene.width() + wall(Side::Left) + wall(Side::Right),
-        scene.depth() + wall(Side::Bottom) + wall(Side::Top),
-    )
 }
 
 /// A square grid under the table, centred on it, covering the widest view.
@@ -98,6 +83,7 @@ pub fn layout(camera: Camera) -> Value {
       "configById": {
         "3D!declutter": scene_panel(camera),
         "Plot!declutter": plot_panel(),
+        "RawMessages!declutter": progress_panel(),
         "RosOut!declutter": log_panel()
       },
       "globalVariables": {},
@@ -107,9 +93,14 @@ pub fn layout(camera: Camera) -> Value {
         "first": "3D!declutter",
         "second": {
           "first": "Plot!declutter",
-          "second": "RosOut!declutter",
+          "second": {
+            "first": "RawMessages!declutter",
+            "second": "RosOut!declutter",
+            "direction": "column",
+            "splitPercentage": 62
+          },
           "direction": "column",
-          "splitPercentage": 50
+          "splitPercentage": 30
         },
         "direction": "row",
         "splitPercentage": 62
@@ -134,14 +125,14 @@ fn scene_panel(camera: Camera) -> Value {
         "far": 100
       },
       "followMode": "follow-pose",
-      "followTf": "table_centre",
+      "followTf": "view_centre",
       "scene": {
         "enableStats": false,
         "backgroundColor": "#1e1e24",
         "transforms": { "showLabel": false, "axisScale": 0.2 }
       },
       "transforms": {
-        "frame:table_centre": { "visible": false },
+        "frame:view_centre": { "visible": false },
         "frame:table": { "visible": false }
       },
       "topics": {
@@ -157,7 +148,7 @@ fn scene_panel(camera: Camera) -> Value {
           "label": "Grid",
           "instanceId": "grid",
           "layerId": "foxglove.Grid",
-          "frameId": "table_centre",
+          "frameId": "view_centre",
           "size": grid.size,
           "divisions": grid.divisions,
           "lineWidth": 1,
@@ -176,32 +167,68 @@ fn scene_panel(camera: Camera) -> Value {
     })
 }
 
-/// The Plot panel: A, B and A+B over time.
+/// How each plotted `/metrics` field is drawn: colour and line width (px). A+B is drawn
+/// first, wide and pale, so that where it equals A (no collisions) both stay visible.
+fn series_style(field: &str) -> (&'static str, f64) {
+    match field {
+        "A_plus_B" => ("#9fb4ff", 6.0),
+        "A" => ("#f28c1a", 2.0),
+        _ => ("#e23b3b", 2.0),
+    }
+}
+
+/// The Plot panel: A+B, A and B over time. The y axis starts at −1 so that a series at 0
+/// is not drawn on the border (and the ticks stay whole numbers), and the legend sits above the chart, off the lines.
 fn plot_panel() -> Value {
+    let mut fields = MetricsMessage::PLOTTED;
+    fields.sort_by_key(|(f, _)| *f != "A_plus_B");
     json!({
-      "title": "A (relocated) and B (collisions)",
-      "paths": MetricsMessage::PLOTTED.map(|(field, label)| json!({
-        "value": format!("{}.{field}", Topic::Metrics.name()),
-        "enabled": true,
-        "timestampMethod": "receiveTime",
-        "label": label,
-      })),
+      "foxglovePanelTitle": "A (relocated), B (collisions), A+B",
+      "paths": fields.map(|(field, label)| {
+        let (color, width) = series_style(field);
+        json!({
+          "value": format!("{}.{field}", Topic::Metrics.name()),
+          "enabled": true,
+          "timestampMethod": "receiveTime",
+          "label": label,
+          "color": color,
+          "lineSize": width,
+          "showLine": true,
+        })
+      }),
+      "minYValue": -1,
       "showXAxisLabels": true,
       "showYAxisLabels": true,
       "showLegend": true,
-      "legendDisplay": "floating",
+      "legendDisplay": "top",
+      "showPlotValuesInLegend": true,
       "isSynced": true,
       "xAxisVal": "timestamp",
       "sidebarDimension": 240
     })
 }
 
+/// The Raw Messages panel on `/progress`: the episode so far, whole after any seek.
+fn progress_panel() -> Value {
+    json!({
+      "foxglovePanelTitle": "Episode so far (/progress)",
+      "topicPath": Topic::Progress.name(),
+      "diffEnabled": false,
+      "diffMethod": "custom",
+      "diffTopicPath": "",
+      "showFullMessageForDiff": false,
+      "expansion": "all",
+      "fontSize": 12
+    })
+}
+
 /// The Log panel on `/events`.
 fn log_panel() -> Value {
     json!({
+      "foxglovePanelTitle": "Events (/events: the latest only after a seek)",
       "searchTerms": [],
       "minLogLevel": 1,
-      "topicToRender": "/events"
+      "topicToRender": Topic::Events.name()
     })
 }
 
@@ -215,6 +242,8 @@ pub fn layout_text(camera: Camera) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use declutter_geom::Scene;
+    use declutter_sim::SimConfig;
 
     fn scene(w: f64, d: f64, open: &str) -> Scene {
         Scene::from_json(&format!(
@@ -229,7 +258,7 @@ mod tests {
     }
 
     #[test]
-    fn the_fitted_view_holds_the_table_and_walls_and_fills_the_panel() {
+    fn the_fitted_view_holds_the_table_walls_home_bin_and_legend_and_fills_the_panel() {
         for (w, d) in [
             (0.5, 0.5),
             (1.0, 1.0),
@@ -239,8 +268,9 @@ mod tests {
             (25.0, 25.0),
         ] {
             let s = scene(w, d, r#""bottom""#);
-            let cam = Camera::for_scene(&s);
-            let (fw, fd) = footprint(&s);
+            let view = View::new(&s, &SimConfig::default());
+            let cam = Camera::for_view(&view);
+            let (fw, fd) = (view.bounds.width(), view.bounds.depth());
             for aspect in [MIN_ASPECT, 1.3, 1.8, 2.5] {
                 let (hw, hh) = cam.half_extent(aspect);
                 assert!(fw / 2.0 <= hw && fd / 2.0 <= hh, "{w}x{d} at {aspect}");
@@ -248,7 +278,7 @@ mod tests {
             // Tight in the limiting direction at the narrowest panel.
             let (hw, hh) = cam.half_extent(MIN_ASPECT);
             let fill = (fw / (2.0 * hw)).max(fd / (2.0 * hh));
-            assert!(fill > 0.8, "{w}x{d}: the table fills {fill} of the view");
+            assert!(fill > 0.8, "{w}x{d}: the view fills {fill} of the panel");
         }
     }
 }

@@ -6,18 +6,20 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/table` | `foxglove.SceneUpdate` | the table top and the walls on its closed sides, once at t = 0 |
-//! | `/tf` | `foxglove.FrameTransforms` | the `table` frame (origin at the table's bottom-left corner) in `table_centre`, once at t = 0 |
+//! | `/table` | `foxglove.SceneUpdate` | the table top, the walls on its closed sides, the bin, `home` and a colour legend, once at t = 0 |
+//! | `/tf` | `foxglove.FrameTransforms` | the `table` frame (origin at the table's bottom-left corner) in `view_centre` (the centre of the [`view::View`]), once at t = 0 |
 //! | `/scene` | `foxglove.SceneUpdate` | every object lying on the table (flat cylinders coloured by role, optional C-space rings), whole in every message, sent when any of them changed (at most 30 Hz of simulated time) |
 //! | `/gripper` | `foxglove.SceneUpdate` | the gripper and the object it holds, whole in every message, sent when they moved (at most 30 Hz) |
 //! | `/plan` | `foxglove.SceneUpdate` | the planned path; for min-rearrange also the Delaunay graph and P* |
 //! | `/events` | `foxglove.Log` | grasp, release, collision (id, displacement), success or failure |
 //! | `/metrics` | JSON with a JSON Schema (`declutter.Metrics`) | running A, B, A+B and time, for the Plot panel (at every event, before and after, and every 2 s) |
+//! | `/progress` | JSON with a JSON Schema (`declutter.Progress`) | the episode so far in every message: A, B by stage, stage, object, held, the latest 20 events ([`ProgressMessage`]) |
 //!
 //! Every entity topic is whole in each message (it deletes everything and draws its whole
 //! part of the world), so after a seek — when a viewer shows per topic only the last message
 //! at or before that time — the scene is complete; the last `/scene` and `/gripper` messages
-//! are at the episode's end, after the final release. [`layout`] builds the viewer layout.
+//! are at the episode's end, after the final release, and again [`FINAL_HOLD`] later (the
+//! final state held). [`layout`] builds the viewer layout.
 //!
 //! `log_time` is simulated time, so the same inputs give byte-identical files. A
 //! [`Recorder`] is a [`declutter_sim::Observer`]; the simulator never knows it is recorded.
@@ -34,10 +36,13 @@ mod error;
 pub mod layout;
 mod messages;
 mod metrics;
+mod progress;
 mod recorder;
 mod summary;
+pub mod view;
 
 pub use error::{Error, Result};
 pub use metrics::MetricsMessage;
-pub use recorder::{RecordOptions, Recorder, Topic};
+pub use progress::{ByStage, EventLine, ProgressMessage, RECENT_EVENTS};
+pub use recorder::{RecordOptions, Recorder, Topic, FINAL_HOLD};
 pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary, MAX_CHUNK_BYTES};

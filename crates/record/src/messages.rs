@@ -1,12 +1,13 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
-use declutter_geom::{DelaunayGraph, ObjIdx, Scene};
+use crate::view::View;
+use declutter_geom::{Aabb, DelaunayGraph, ObjIdx, Scene};
 use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
     line_primitive, scene_entity_deletion, Color, CubePrimitive, CylinderPrimitive, FrameTransform,
     FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion,
-    SceneUpdate, Timestamp, Vector3,
+    SceneUpdate, TextPrimitive, Timestamp, Vector3,
 };
 use nalgebra::Point2;
 
@@ -14,9 +15,10 @@ use nalgebra::Point2;
 /// the table's bottom-left corner, as in the scene file).
 pub(crate) const FRAME: &str = "table";
 
-/// The root frame, at the table's centre: the layout's 3D panel follows it, so the camera
-/// is centred on any table. `/tf` places [`FRAME`] in it.
-pub(crate) const CENTRE_FRAME: &str = "table_centre";
+/// The root frame, at the centre of the [`View`] (table, walls, home, bin and legend): the
+/// layout's 3D panel follows it, so the camera is centred on any recording. `/tf` places
+/// [`FRAME`] in it.
+pub(crate) const CENTRE_FRAME: &str = "view_centre";
 
 /// An object or the gripper that moved less than this (m) since it was last drawn is not
 /// drawn again (a disc looks the same at any heading).
@@ -136,6 +138,142 @@ fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
+/// A flat box (a table-top patch, a legend swatch) from `b`, `height` tall at `z`.
+fn flat_box(b: &Aabb, z: f64, height: f64, color: Color) -> CubePrimitive {
+    CubePrimitive {
+        pose: Some(pose(b.centre(), z, 0.0)),
+        size: Some(Vector3 {
+            x: b.width(),
+            y: b.depth(),
+            z: height,
+        }),
+        color: Some(color),
+    }
+}
+
+/// Text at `p`, facing up, `size` m tall (it scales with the view, as the table does).
+fn world_text(p: Point2<f64>, size: f64, text: &str, color: Color) -> TextPrimitive {
+    TextPrimitive {
+        pose: Some(pose(p, 0.06, 0.0)),
+        billboard: false,
+        font_size: size,
+        scale_invariant: false,
+        color: Some(color),
+        text: text.into(),
+    }
+}
+
+/// An object's label: its id in screen pixels ([`LABEL_PX`]), facing the camera, above it.
+pub(crate) fn label(text: &str) -> TextPrimitive {
+    TextPrimitive {
+        pose: Some(pose(Point2::origin(), LABEL_Z, 0.0)),
+        billboard: true,
+        font_size: LABEL_PX,
+        scale_invariant: true,
+        color: Some(LABEL_COLOR),
+        text: text.into(),
+    }
+}
+
+/// How high above the table labels float, m (above every object and the gripper).
+const LABEL_Z: f64 = 0.08;
+/// Object labels' height on screen, px.
+const LABEL_PX: f64 = 13.0;
+const LABEL_COLOR: Color = Color {
+    r: 1.0,
+    g: 1.0,
+    b: 1.0,
+    a: 1.0,
+};
+const BIN_COLOR: Color = Color {
+    r: 0.25,
+    g: 0.22,
+    b: 0.3,
+    a: 1.0,
+};
+const HOME_COLOR: Color = Color {
+    r: 0.75,
+    g: 0.8,
+    b: 1.0,
+    a: 1.0,
+};
+const PATH_COLOR: Color = Color {
+    r: 0.1,
+    g: 0.3,
+    b: 1.0,
+    a: 1.0,
+};
+const CHAIN_COLOR: Color = Color {
+    r: 0.9,
+    g: 0.1,
+    b: 0.1,
+    a: 1.0,
+};
+
+/// The legend: a swatch and a name for each colour the 3D view uses.
+fn legend(v: &View) -> SceneEntity {
+    let rows = [
+        (Role::Target.color(), "target"),
+        (Role::ToRelocate.color(), "to relocate"),
+        (Role::Kept.color(), "kept"),
+        (Role::Disturbed.color(), "moved by a collision"),
+        (GRIPPER_COLOR, "gripper (+ held object)"),
+        (BIN_COLOR, "bin"),
+        (HOME_COLOR, "home"),
+        (PATH_COLOR, "planned path"),
+        (CHAIN_COLOR, "P* (min-rearrange)"),
+    ];
+    let b = &v.legend;
+    let row = (b.depth() / 14.0).min(b.width() / 7.0);
+    let mut e = entity(0.0, "legend".into());
+    for (k, (color, name)) in rows.into_iter().enumerate() {
+        let y = b.hi.y - row * (k as f64 + 0.5);
+        let swatch = Aabb {
+            lo: Point2::new(b.lo.x, y - 0.35 * row),
+            hi: Point2::new(b.lo.x + 0.7 * row, y + 0.35 * row),
+        };
+        e.cubes.push(flat_box(&swatch, 0.001, 0.002, color));
+        // Lichtblick centres text on its pose: half a name's width right of the swatch.
+        let w = 0.66 * 0.6 * row * name.len() as f64;
+        e.texts.push(world_text(
+            Point2::new(swatch.hi.x + 0.3 * row + w / 2.0, y),
+            0.6 * row,
+            name,
+            LABEL_COLOR,
+        ));
+    }
+    e
+}
+
+/// The bin (a dark square where relocated objects drop) and `home` (a ring of the
+/// gripper's radius), each named.
+fn bin_and_home(v: &View, gripper_radius: f64) -> SceneEntity {
+    let mut e = entity(0.0, "bin_and_home".into());
+    e.cubes.push(flat_box(&v.bin_box, 0.001, 0.002, BIN_COLOR));
+    e.lines.push(line(
+        line_primitive::Type::LineLoop,
+        &ring(v.home, gripper_radius),
+        0.003,
+        2.0,
+        HOME_COLOR,
+    ));
+    let size = 0.3 * v.bin_box.depth();
+    let below = |p: Point2<f64>, gap: f64| Point2::new(p.x, p.y - gap - 0.7 * size);
+    e.texts.push(world_text(
+        below(v.bin, v.bin_box.depth() / 2.0),
+        size,
+        "bin",
+        LABEL_COLOR,
+    ));
+    e.texts.push(world_text(
+        below(v.home, gripper_radius),
+        size,
+        "home",
+        LABEL_COLOR,
+    ));
+    e
+}
+
 fn table_entity(t: f64, scene: &Scene) -> SceneEntity {
     let (w, d) = (scene.width(), scene.depth());
     let mut table = entity(t, "table".into());
@@ -173,25 +311,31 @@ fn table_entity(t: f64, scene: &Scene) -> SceneEntity {
     table
 }
 
-/// What `/table` shows, once at the start: the table top and the walls on its closed sides.
-pub(crate) fn table_update(scene: &Scene) -> SceneUpdate {
+/// What `/table` shows, once at the start: the table top and the walls on its closed sides,
+/// the bin, `home` and the legend.
+pub(crate) fn table_update(scene: &Scene, view: &View) -> SceneUpdate {
     SceneUpdate {
         deletions: vec![delete_all(0.0)],
-        entities: vec![table_entity(0.0, scene)],
+        entities: vec![
+            table_entity(0.0, scene),
+            bin_and_home(view, scene.gripper_radius()),
+            legend(view),
+        ],
     }
 }
 
-/// What `/tf` says, once at the start: [`FRAME`] placed in [`CENTRE_FRAME`], so the table's
+/// What `/tf` says, once at the start: [`FRAME`] placed in [`CENTRE_FRAME`], so the view's
 /// centre is that frame's origin.
-pub(crate) fn table_transforms(scene: &Scene) -> FrameTransforms {
+pub(crate) fn table_transforms(view: &View) -> FrameTransforms {
+    let c = view.bounds.centre();
     FrameTransforms {
         transforms: vec![FrameTransform {
             timestamp: Some(stamp(0.0)),
             parent_frame_id: CENTRE_FRAME.into(),
             child_frame_id: FRAME.into(),
             translation: Some(Vector3 {
-                x: -scene.width() / 2.0,
-                y: -scene.depth() / 2.0,
+                x: -c.x,
+                y: -c.y,
                 z: 0.0,
             }),
             rotation: Some(Quaternion {
@@ -348,6 +492,8 @@ pub(crate) struct SceneDrawer {
     cspace_rings: bool,
     gripper_radius: f64,
     ids: Vec<String>,
+    /// The objects' scene ids, their labels.
+    names: Vec<String>,
     objects: Vec<Option<Drawn>>,
     gripper: Drawn,
 }
@@ -427,6 +573,7 @@ impl SceneDrawer {
                 .indices()
                 .map(|i| format!("object/{}", scene.id(i)))
                 .collect(),
+            names: scene.indices().map(|i| scene.id(i).to_string()).collect(),
             objects: vec![None; scene.len()],
             gripper: Drawn::new(gripper),
         }
@@ -496,6 +643,17 @@ impl SceneDrawer {
         if let Some(l) = e.lines.first_mut() {
             set_pose(&mut l.pose, m.p, 0.0, 0.0);
         }
+        // The objects the Log names are labelled: the target, those to relocate (and so the
+        // held one) and those a collision moved; the kept clutter is not.
+        let labelled = m.role != Role::Kept;
+        if labelled && e.texts.is_empty() {
+            e.texts.push(label(&self.names[k]));
+        } else if !labelled {
+            e.texts.clear();
+        }
+        if let Some(t) = e.texts.first_mut() {
+            set_pose(&mut t.pose, m.p, LABEL_Z, 0.0);
+        }
         o.encoded(m.p, m.role);
     }
 
@@ -554,12 +712,7 @@ pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
         &plan.path,
         0.03,
         3.0,
-        Color {
-            r: 0.1,
-            g: 0.3,
-            b: 1.0,
-            a: 1.0,
-        },
+        PATH_COLOR,
     ));
     if plan.planner == PlannerKind::MinRearrange {
         let pts: Vec<Point2<f64>> = scene.indices().map(|i| scene.centre(i)).collect();
@@ -588,12 +741,7 @@ pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
             &chain,
             0.035,
             4.0,
-            Color {
-                r: 0.9,
-                g: 0.1,
-                b: 0.1,
-                a: 1.0,
-            },
+            CHAIN_COLOR,
         ));
     }
     SceneUpdate {
@@ -636,7 +784,7 @@ mod tests {
     }
 
     impl Observer for Check<'_> {
-        fn on_event(&mut self, e: &declutter_sim::Event, _: &declutter_sim::Tally) {
+        fn on_event(&mut self, e: &declutter_sim::Event, _: &declutter_sim::Progress) {
             match e.kind {
                 declutter_sim::EventKind::Grasp { object } => self.held = Some(object),
                 declutter_sim::EventKind::Release { .. } => self.held = None,

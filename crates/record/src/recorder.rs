@@ -6,10 +6,12 @@ use crate::messages::{
     SceneDrawer, SceneTracker,
 };
 use crate::metrics::{MetricsMessage, METRICS_SCHEMA};
+use crate::progress::{ByStage, EventLine, ProgressMessage, PROGRESS_SCHEMA, RECENT_EVENTS};
+use crate::view::View;
 use declutter_files::AtomicFile;
 use declutter_geom::Scene;
 use declutter_plan::Plan;
-use declutter_sim::{Episode, Event, EventKind, Observer, SimConfig, TableWorld, Tally};
+use declutter_sim::{Episode, Event, EventKind, Observer, Progress, SimConfig, TableWorld};
 use foxglove::messages::{log, FrameTransforms, Log, SceneUpdate};
 use foxglove::Encode;
 use mcap::records::{MessageHeader, Metadata};
@@ -38,11 +40,13 @@ pub enum Topic {
     Events,
     /// The running metrics (JSON).
     Metrics,
+    /// The episode so far: counts, stage, object and the latest events (JSON).
+    Progress,
 }
 
 impl Topic {
     /// Every topic, in channel order.
-    pub const ALL: [Topic; 7] = [
+    pub const ALL: [Topic; 8] = [
         Topic::Table,
         Topic::Tf,
         Topic::Scene,
@@ -50,6 +54,7 @@ impl Topic {
         Topic::Plan,
         Topic::Events,
         Topic::Metrics,
+        Topic::Progress,
     ];
 
     /// The topic name.
@@ -62,6 +67,7 @@ impl Topic {
             Topic::Plan => "/plan",
             Topic::Events => "/events",
             Topic::Metrics => "/metrics",
+            Topic::Progress => "/progress",
         }
     }
 
@@ -135,8 +141,14 @@ pub struct Recorder<'a> {
     held: Option<declutter_geom::ObjIdx>,
     tracker: SceneTracker,
     frames: u32,
-    /// The executor's counts as of the last event (A, B and B by stage).
-    tally: Tally,
+    /// The executor's account of the episode as of the last event or approach.
+    progress: Progress,
+    /// The latest events as the Log shows them (at most [`RECENT_EVENTS`]), and how many
+    /// there were in all.
+    recent: std::collections::VecDeque<EventLine>,
+    events_total: usize,
+    /// The final frame, drawn again [`FINAL_HOLD`] later.
+    last_frame: Option<Frame>,
     /// The episode's deepest penetrations, once it has finished (for the final `/metrics`).
     penetration: Option<declutter_sim::Penetrations>,
     last_t: f64,
@@ -399,6 +411,11 @@ const METRICS_EVERY: u32 = 60;
 /// times are sums of `dt` and carry rounding).
 const FRAME_TIME_SLACK: f64 = 1e-9;
 
+/// How long (s of log time) the final state is held after the episode ends: the last
+/// `/scene`, `/gripper`, `/metrics` and `/progress` are sent again then, so clicking the
+/// timeline's end lands after every event, on the final state.
+pub const FINAL_HOLD: f64 = 1.0;
+
 impl Sink {
     /// The MCAP writer on `file` (zstd level 1, single-threaded so that the bytes do not
     /// depend on the machine) with every channel declared, in [`Topic::ALL`] order.
@@ -423,7 +440,8 @@ impl Sink {
     }
 }
 
-/// Declare the schemas and channels: table, tf, scene, gripper, plan, events, metrics.
+/// Declare the schemas and channels: table, tf, scene, gripper, plan, events, metrics,
+/// progress.
 fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic::ALL.len()]> {
     let add = |w: &mut mcap::Writer<BufWriter<File>>,
                topic: &str,
@@ -456,8 +474,21 @@ fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic
     )?;
     let msid = w.add_schema("declutter.Metrics", "jsonschema", METRICS_SCHEMA.as_bytes())?;
     let metrics_ch = w.add_channel(msid, Topic::Metrics.name(), "json", &BTreeMap::new())?;
+    let psid = w.add_schema(
+        "declutter.Progress",
+        "jsonschema",
+        PROGRESS_SCHEMA.as_bytes(),
+    )?;
+    let progress_ch = w.add_channel(psid, Topic::Progress.name(), "json", &BTreeMap::new())?;
     Ok([
-        table_ch, tf_ch, scene_ch, gripper_ch, plan_ch, events_ch, metrics_ch,
+        table_ch,
+        tf_ch,
+        scene_ch,
+        gripper_ch,
+        plan_ch,
+        events_ch,
+        metrics_ch,
+        progress_ch,
     ])
 }
 
@@ -508,16 +539,21 @@ impl<'a> Recorder<'a> {
             held: None,
             tracker: SceneTracker::new(scene.len()),
             frames: 0,
-            tally: Tally::default(),
+            progress: Progress::default(),
+            recent: std::collections::VecDeque::with_capacity(RECENT_EVENTS),
+            events_total: 0,
+            last_frame: None,
             penetration: None,
             last_t: 0.0,
             file: Some(atomic),
         };
-        r.write_msg(Topic::Table, 0.0, &table_update(scene));
-        r.write_msg(Topic::Tf, 0.0, &table_transforms(scene));
+        let view = View::new(scene, cfg);
+        r.write_msg(Topic::Table, 0.0, &table_update(scene, &view));
+        r.write_msg(Topic::Tf, 0.0, &table_transforms(&view));
         let up = plan_update(0.0, scene, plan);
         r.write_msg(Topic::Plan, 0.0, &up);
         r.write_metrics(0.0);
+        r.write_progress(0.0, false);
         if let Some(e) = r.out.error.take() {
             r.abort();
             return Err(Error::Unencodable(e));
@@ -534,7 +570,7 @@ impl<'a> Recorder<'a> {
     }
 
     fn write_metrics(&mut self, t: f64) {
-        let (a, b) = (self.tally.relocated, self.tally.collisions);
+        let (a, b) = (self.progress.relocated, self.progress.collisions);
         // The final message: the episode's deepest penetrations, mm.
         let mm =
             |d: &Option<declutter_sim::Depth>| d.as_ref().map_or(0.0, |d| d.depth.max(0.0) * 1e3);
@@ -548,6 +584,32 @@ impl<'a> Recorder<'a> {
         };
         let data = msg.to_json();
         self.out.queue(Topic::Metrics, t, |buf| {
+            buf.extend_from_slice(data.as_bytes());
+            Ok(())
+        });
+    }
+
+    fn write_progress(&mut self, t: f64, done: bool) {
+        let p = &self.progress;
+        let id = |o: declutter_geom::ObjIdx| self.scene.id(o).to_string();
+        let msg = ProgressMessage {
+            t,
+            a: p.relocated,
+            b: p.collisions,
+            b_by_stage: ByStage {
+                approach: p.by_stage.approach,
+                carry_out: p.by_stage.carry_out,
+                final_fetch: p.by_stage.final_fetch,
+            },
+            stage: p.stage.name().to_string(),
+            object: p.object.map(id),
+            held: self.held.map(id),
+            events_total: self.events_total,
+            recent_events: self.recent.iter().cloned().collect(),
+            done,
+        };
+        let data = msg.to_json();
+        self.out.queue(Topic::Progress, t, |buf| {
             buf.extend_from_slice(data.as_bytes());
             Ok(())
         });
@@ -571,13 +633,20 @@ impl<'a> Recorder<'a> {
     /// file is removed.
     pub fn finish(mut self, episode: &Episode) -> Result<PathBuf> {
         let t = episode.metrics.task_time.max(self.last_t);
-        self.tally = Tally {
-            relocated: episode.metrics.relocated,
-            collisions: episode.metrics.collisions,
-            by_stage: episode.metrics.collisions_by_stage,
-        };
+        self.progress.relocated = episode.metrics.relocated;
+        self.progress.collisions = episode.metrics.collisions;
+        self.progress.by_stage = episode.metrics.collisions_by_stage;
         self.penetration = Some(episode.metrics.penetration.clone());
         self.write_metrics(t);
+        self.write_progress(t, true);
+        // The final state held: the same frame, metrics and progress, FINAL_HOLD later.
+        let hold = t + FINAL_HOLD;
+        if let Some(mut d) = self.last_frame.take() {
+            d.t = hold;
+            self.out.queue_scene(d);
+        }
+        self.write_metrics(hold);
+        self.write_progress(hold, true);
         if let Some(e) = self.out.error.take() {
             self.abort();
             return Err(Error::Poisoned(e));
@@ -693,12 +762,18 @@ impl Observer for Recorder<'_> {
                 self.tracker
                     .frame(self.last_t, self.scene, world, &self.roles, self.held, true)
             {
+                self.last_frame = Some(d.clone());
                 self.out.queue_scene(d);
             }
         }
     }
 
-    fn on_event(&mut self, e: &Event, tally: &Tally) {
+    fn on_progress(&mut self, t: f64, progress: &Progress) {
+        self.progress = *progress;
+        self.write_progress(t, false);
+    }
+
+    fn on_event(&mut self, e: &Event, progress: &Progress) {
         // The values just before the event, then after it: the Plot shows clean steps.
         self.write_metrics(e.t);
         let id = |o: &declutter_geom::ObjIdx| self.scene.id(*o);
@@ -765,7 +840,16 @@ impl Observer for Recorder<'_> {
             line: 0,
         };
         self.write_msg(Topic::Events, e.t, &msg);
-        self.tally = *tally;
+        if self.recent.len() == RECENT_EVENTS {
+            self.recent.pop_front();
+        }
+        self.recent.push_back(EventLine {
+            t: e.t,
+            text: msg.message,
+        });
+        self.events_total += 1;
+        self.progress = *progress;
         self.write_metrics(e.t);
+        self.write_progress(e.t, false);
     }
 }

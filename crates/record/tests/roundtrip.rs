@@ -5,7 +5,7 @@ mod common;
 use declutter_geom::{generate, GenParams, ObjIdx, Scene};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{summarize, RecordOptions, Recorder};
-use declutter_sim::{run_episode, Event, Observer, SimConfig, TableWorld, Tally};
+use declutter_sim::{run_episode, Event, Observer, Progress, SimConfig, TableWorld};
 use foxglove::messages::SceneUpdate;
 use foxglove::Decode;
 use sha2::{Digest, Sha256};
@@ -38,8 +38,8 @@ impl Observer for Tee<'_, '_> {
         self.on_step_poses(t, w);
         self.rec.on_step(t, w);
     }
-    fn on_event(&mut self, e: &Event, tally: &Tally) {
-        self.rec.on_event(e, tally);
+    fn on_event(&mut self, e: &Event, progress: &Progress) {
+        self.rec.on_event(e, progress);
     }
     fn on_finish(&mut self, t: f64, w: &TableWorld) {
         // The final state replaces the last step's (a release takes the object out).
@@ -105,6 +105,7 @@ fn round_trip_schemas_counts_and_poses() {
     let mut compared = 0;
     let mut scene_frames = 0usize;
     let mut last_scene_time = 0u64;
+    let mut held_frames = 0;
     // What a viewer playing from the start shows on each entity topic, and the world state
     // at the time of each batch of `/scene`/`/gripper` messages.
     let mut state: BTreeMap<&str, common::Entities> = BTreeMap::new();
@@ -147,13 +148,24 @@ fn round_trip_schemas_counts_and_poses() {
                 .or_default();
             common::apply(st, &up);
         }
+        // The final state is held FINAL_HOLD after the end: those messages show the end.
+        let end = *poses.last_key_value().expect("steps were observed").0;
+        let t_sim = if *t > end {
+            let hold = ((ep.metrics.task_time + declutter_record::FINAL_HOLD) * 1e9).round();
+            assert_eq!(*t, hold as u64, "only the held final state follows the end");
+            held_frames += 1;
+            &end
+        } else {
+            t
+        };
         let sim = poses
-            .get(t)
+            .get(t_sim)
             .expect("a scene update at a simulated step time");
+
         let hand = &state["/gripper"];
         let lying = state.get("/scene").cloned().unwrap_or_default();
         let gp = hand["gripper"].cylinders[0].pose.unwrap().position.unwrap();
-        let (gx, gy) = grip[t];
+        let (gx, gy) = grip[t_sim];
         assert!(
             (gp.x - gx).abs() <= 1e-6 && (gp.y - gy).abs() <= 1e-6,
             "gripper pose differs"
@@ -184,6 +196,10 @@ fn round_trip_schemas_counts_and_poses() {
         assert!(!lying.contains_key("table") && !lying.contains_key("gripper"));
     }
     assert!(compared > 1000, "compared only {compared} poses");
+    assert_eq!(
+        held_frames, 1,
+        "the final state is held once, FINAL_HOLD after the end"
+    );
     assert_eq!(counts["/scene"].0, "foxglove.SceneUpdate");
     assert_eq!(counts["/scene"].1, "protobuf");
     assert_eq!(counts["/gripper"].0, "foxglove.SceneUpdate");
@@ -208,11 +224,14 @@ fn round_trip_schemas_counts_and_poses() {
     let frames = counts["/scene"].2 as f64;
     let t = ep.metrics.task_time;
     assert!(
-        frames <= t * 30.0 + 2.0 && frames >= t / 2.0,
+        frames <= t * 30.0 + 3.0 && frames >= t / 2.0,
         "{frames} scene updates for {t} s"
     );
-    // The last frame is the end of the episode: the target is in the bin.
-    assert_eq!(last_scene_time, (t * 1e9).round() as u64);
+    // The last frame is the end of the episode, held: the target is in the bin.
+    let hold = t + declutter_record::FINAL_HOLD;
+    assert_eq!(last_scene_time, (hold * 1e9).round() as u64);
+    assert_eq!(counts["/progress"].0, "declutter.Progress");
+    assert_eq!(counts["/progress"].1, "json");
     let target = format!("object/{}", scene.id(scene.target()));
     assert!(!state["/scene"].contains_key(&target) && !state["/gripper"].contains_key(&target));
     let s = summarize(&path).unwrap();

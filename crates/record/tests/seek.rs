@@ -7,7 +7,7 @@ mod common;
 use common::{apply, Entities};
 use declutter_geom::Scene;
 use declutter_plan::{Planner, PlannerKind};
-use declutter_record::{RecordOptions, Recorder};
+use declutter_record::{RecordOptions, Recorder, FINAL_HOLD};
 use declutter_sim::{run_episode, Episode, Motion, SimConfig};
 use foxglove::messages::{FrameTransforms, SceneUpdate};
 use foxglove::Decode;
@@ -186,6 +186,47 @@ fn last_scene(bytes: &[u8]) -> (u64, Entities, Entities) {
     (ts, lying, hand)
 }
 
+/// Simulated seconds as MCAP nanoseconds.
+fn ns(t: f64) -> u64 {
+    (t * 1e9).round() as u64
+}
+
+/// Every event is at or before `end`; `/scene`, `/gripper`, `/metrics` and `/progress` each
+/// have a message at `end` and their last one [`FINAL_HOLD`] later, the same state.
+fn held_after_the_last_event(bytes: &[u8], end: u64) {
+    let all = messages(bytes);
+    assert!(all["/events"].iter().all(|(t, _)| *t <= end));
+    let hold = end + ns(FINAL_HOLD);
+    for topic in ["/scene", "/gripper", "/metrics", "/progress"] {
+        let msgs = &all[topic];
+        let (t_last, last) = msgs.last().unwrap();
+        assert_eq!(*t_last, hold, "{topic}");
+        let at_end = msgs.iter().rev().find(|(t, _)| *t == end);
+        let (_, at_end) = at_end.unwrap_or_else(|| panic!("{topic} has no message at the end"));
+        if topic.starts_with("/s") || topic.starts_with("/g") {
+            let shows = |d: &[u8]| {
+                let mut e = Entities::new();
+                apply(&mut e, &SceneUpdate::decode(d).unwrap());
+                e.into_iter()
+                    .map(|(id, e)| (id, e.cylinders.first().and_then(|c| c.pose)))
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(
+                shows(last),
+                shows(at_end),
+                "{topic}: the held state is the end's"
+            );
+        } else {
+            let strip_t = |d: &[u8]| {
+                let mut v: serde_json::Value = serde_json::from_slice(d).unwrap();
+                v.as_object_mut().unwrap().remove("t");
+                v
+            };
+            assert_eq!(strip_t(last), strip_t(at_end), "{topic}");
+        }
+    }
+}
+
 #[test]
 fn the_last_frame_is_the_end_of_the_episode() {
     // Success: the target has gone into the bin at the last event's time.
@@ -199,7 +240,8 @@ fn the_last_frame_is_the_end_of_the_episode() {
     assert!(ep.metrics.success);
     let (t, lying, hand) = last_scene(&bytes);
     let end = ep.events.last().unwrap().t;
-    assert_eq!(t, (end * 1e9).round() as u64);
+    assert_eq!(t, ns(end + FINAL_HOLD), "the final state is held");
+    held_after_the_last_event(&bytes, ns(end));
     assert!(!lying.contains_key("object/target") && !hand.contains_key("object/target"));
     let kept = scene.len() - 1 - ep.metrics.relocated - ep.metrics.pushed_off;
     assert_eq!(lying.len(), kept, "the kept objects");
@@ -212,7 +254,8 @@ fn the_last_frame_is_the_end_of_the_episode() {
     let (ep, bytes) = record(&scene, PlannerKind::MinRearrange, &cfg, false);
     assert!(!ep.metrics.success);
     let (t, lying, hand) = last_scene(&bytes);
-    assert_eq!(t, (ep.metrics.task_time * 1e9).round() as u64);
+    assert_eq!(t, ns(ep.metrics.task_time + FINAL_HOLD));
+    held_after_the_last_event(&bytes, ns(ep.metrics.task_time));
     assert!(lying.contains_key("object/target") || hand.contains_key("object/target"));
     assert!(hand.contains_key("gripper"));
 }

@@ -121,6 +121,12 @@ impl Default for TimeLimit {
 pub(crate) const CYCLE_ALLOWANCE: f64 = 4.0;
 
 impl SimConfig {
+    /// Where relocated objects (and at the end the target) are dropped: `bin_offset`
+    /// beyond `home`, away from the open side `home` faces.
+    pub fn bin_position(&self, scene: &Scene) -> nalgebra::Point2<f64> {
+        crate::legs::bin_position(scene, self)
+    }
+
     /// The simulated time (s) after which an episode of `plan` on `scene` fails:
     /// the [`TimeLimit`]'s seconds, plus (when scaled) 4 (`CYCLE_ALLOWANCE`) times the
     /// unhindered duration of each fetch cycle the plan has — the relocations and the

@@ -29,19 +29,38 @@ impl StageCounts {
     }
 }
 
-/// The episode's counts so far, as the executor keeps them: what every observer is handed
-/// with each event (the counts just after it) and what [`Metrics`] reports at the end.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-pub struct Tally {
+/// The episode so far, as the executor keeps it: what every observer is handed with each
+/// event (the state just after it); its counts are what [`Metrics`] reports at the end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
     /// A: obstacles released into the bin (the target not counted).
     pub relocated: usize,
     /// B: collisions that moved an object (see [`EventKind::Collision`]).
     pub collisions: usize,
     /// B split by where the contact began.
     pub by_stage: StageCounts,
+    /// The stage a contact beginning now is counted in: `approach` on the way to an
+    /// obstacle, `carry_out` from its grasp until the next approach (the way back home
+    /// included), `final_fetch` from the start of the target's approach.
+    pub stage: Stage,
+    /// The object being fetched or carried; `None` before the first approach and while
+    /// returning home.
+    pub object: Option<ObjIdx>,
 }
 
-impl Tally {
+impl Default for Progress {
+    fn default() -> Progress {
+        Progress {
+            relocated: 0,
+            collisions: 0,
+            by_stage: StageCounts::default(),
+            stage: Stage::Approach,
+            object: None,
+        }
+    }
+}
+
+impl Progress {
     /// A + B.
     pub fn a_plus_b(&self) -> usize {
         self.relocated + self.collisions

@@ -24,7 +24,7 @@
 
 use crate::coast::{Room, COAST_MARGIN};
 use crate::config::{Motion, SimConfig};
-use crate::episode::{Episode, Event, EventKind, Metrics, Tally};
+use crate::episode::{Episode, Event, EventKind, Metrics, Progress};
 use crate::failure::{Failure, Phase};
 use crate::legs::{approach_path, bin_position};
 use crate::motion::Mover;
@@ -42,10 +42,14 @@ pub trait Observer {
     /// then shows the kinematic poses the step would have left and every object where it
     /// rests), so an observer sampling at its own rate sees the true state at every time.
     fn on_step(&mut self, _t: f64, _world: &TableWorld) {}
-    /// Called for every event, as it happens, with the episode's counts just after it
-    /// (the executor's own: a release into the bin has counted its obstacle, a collision
+    /// Called for every event, as it happens, with the episode so far just after it (the
+    /// executor's own counts: a release into the bin has counted its obstacle, a collision
     /// itself).
-    fn on_event(&mut self, _event: &Event, _tally: &Tally) {}
+    fn on_event(&mut self, _event: &Event, _progress: &Progress) {}
+    /// Called when an approach or an obstacle's carry-out begins — the changes of
+    /// [`Progress::stage`] and [`Progress::object`] that no event marks — with the episode
+    /// so far.
+    fn on_progress(&mut self, _t: f64, _progress: &Progress) {}
     /// Called once at the end, after the last event (the final release and the success, or
     /// the failure), with the final world: the state after the last step may not be it
     /// (a release takes the object out of the world without a step).
@@ -103,10 +107,8 @@ struct Run<'a> {
     events: Vec<Event>,
     /// Contact start positions and the stage they started in, per object.
     contact: Vec<Option<(Point2<f64>, Stage)>>,
-    /// What the gripper is doing now, for the collision breakdown.
-    stage: Stage,
-    /// A, B and B by stage so far.
-    tally: Tally,
+    /// A, B and B by stage so far, the stage and the object being fetched or carried.
+    progress: Progress,
     /// Smallest clearance kept by a routed move, m.
     min_clearance: Option<f64>,
     /// Routed moves that found no path and fell back to the plan's path.
@@ -116,8 +118,6 @@ struct Run<'a> {
     path: Vec<Point2<f64>>,
     replans: usize,
     plan_changes: usize,
-    /// The object being fetched or carried (not a collision partner).
-    busy: Option<ObjIdx>,
     /// The carried object and its offset from the gripper.
     held: Option<(ObjIdx, Vector2<f64>)>,
     /// Objects dropped into the bin (the relocated ones and, at the end, the target).
@@ -200,15 +200,13 @@ impl<'a> Run<'a> {
             travel: 0.0,
             events: Vec::new(),
             contact: vec![None; n],
-            stage: Stage::Approach,
-            tally: Tally::default(),
+            progress: Progress::default(),
             min_clearance: None,
             unrouted: 0,
             reapproaches: 0,
             path: plan.path.clone(),
             replans: 0,
             plan_changes: 0,
-            busy: None,
             held: None,
             in_bin: 0,
             disturbed: vec![false; n],
@@ -330,12 +328,13 @@ impl<'a> Run<'a> {
     /// then close in on it if it was pushed meanwhile. Returns the path travelled.
     fn approach(&mut self, o: ObjIdx) -> Result<Vec<Point2<f64>>, Failure> {
         let c = (self.world.position(o)).ok_or_else(|| Failure::NotOnTable { id: self.id(o) })?;
-        self.busy = Some(o);
-        self.stage = if o == self.scene.target() {
+        self.progress.object = Some(o);
+        self.progress.stage = if o == self.scene.target() {
             Stage::FinalFetch
         } else {
             Stage::Approach
         };
+        self.obs.on_progress(self.t, &self.progress);
         let reach = self.scene.gripper_radius() + self.world.radius(o);
         let routed = self.cfg.motion == Motion::Routed;
         let planned = approach_path(&self.path, c, reach);
@@ -465,7 +464,8 @@ impl<'a> Run<'a> {
         approach: &[Point2<f64>],
     ) -> Result<(), Failure> {
         if o != self.scene.target() {
-            self.stage = Stage::CarryOut;
+            self.progress.stage = Stage::CarryOut;
+            self.obs.on_progress(self.t, &self.progress);
         }
         let mut moved = if self.cfg.motion == Motion::Routed {
             self.routed_carry(o, c)
@@ -543,9 +543,9 @@ impl<'a> Run<'a> {
         self.world.remove(o);
         self.in_bin += 1;
         self.held = None;
-        self.busy = None;
+        self.progress.object = None;
         if o != self.scene.target() {
-            self.tally.relocated += 1;
+            self.progress.relocated += 1;
         }
         self.event(EventKind::Release { object: o });
         Ok(())
@@ -561,7 +561,7 @@ impl<'a> Run<'a> {
 
     fn event(&mut self, kind: EventKind) {
         let e = Event { t: self.t, kind };
-        self.obs.on_event(&e, &self.tally);
+        self.obs.on_event(&e, &self.progress);
         self.events.push(e);
     }
 
@@ -835,8 +835,8 @@ impl<'a> Run<'a> {
     /// off the table) if that is more than the collision threshold.
     fn count_collision(&mut self, i: ObjIdx, displacement: Option<f64>, stage: Stage) {
         if displacement.is_none_or(|d| d > self.cfg.collision_threshold) {
-            self.tally.collisions += 1;
-            *self.tally.by_stage.get_mut(stage) += 1;
+            self.progress.collisions += 1;
+            *self.progress.by_stage.get_mut(stage) += 1;
             self.disturbed[i.index()] = true;
             self.event(EventKind::Collision {
                 object: i,
@@ -856,7 +856,7 @@ impl<'a> Run<'a> {
         let (on, off) = (self.cfg.contact_tolerance, self.cfg.contact_release);
         for k in 0..self.world.len() {
             let i = ObjIdx(k as u32);
-            if Some(i) == self.busy || self.held.map(|h| h.0) == Some(i) {
+            if Some(i) == self.progress.object || self.held.map(|h| h.0) == Some(i) {
                 continue;
             }
             let Some(p) = self.world.position(i) else {
@@ -866,7 +866,7 @@ impl<'a> Run<'a> {
             let gap = ((p - g).norm() - gr - r)
                 .min(held.map_or(f64::INFINITY, |(hp, hr)| (p - hp).norm() - hr - r));
             match (self.contact[k], gap) {
-                (None, gap) if gap <= on => self.contact[k] = Some((p, self.stage)),
+                (None, gap) if gap <= on => self.contact[k] = Some((p, self.progress.stage)),
                 (Some((start, stage)), gap) if gap > off => {
                     self.contact[k] = None;
                     self.count_collision(i, Some((p - start).norm()), stage);
@@ -974,10 +974,10 @@ impl<'a> Run<'a> {
         let success = failure.is_none();
         let metrics = Metrics {
             planner: self.plan.planner,
-            relocated: self.tally.relocated,
-            collisions: self.tally.collisions,
-            a_plus_b: self.tally.a_plus_b(),
-            collisions_by_stage: self.tally.by_stage,
+            relocated: self.progress.relocated,
+            collisions: self.progress.collisions,
+            a_plus_b: self.progress.a_plus_b(),
+            collisions_by_stage: self.progress.by_stage,
             motion: self.cfg.motion,
             min_clearance: self.min_clearance,
             unrouted_moves: self.unrouted,
@@ -1015,8 +1015,8 @@ impl<'a> Run<'a> {
             }
         }
         for v in [
-            self.tally.relocated as u64,
-            self.tally.collisions as u64,
+            self.progress.relocated as u64,
+            self.progress.collisions as u64,
             self.pushed_off as u64,
             self.steps,
             u64::from(success),

@@ -31,7 +31,7 @@ mod world;
 
 pub use config::{Motion, SimConfig, TimeLimit};
 pub use declutter_plan::Stage;
-pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, StageCounts, Tally};
+pub use episode::{Episode, Event, EventKind, Metrics, NamedEpisode, Progress, StageCounts};
 pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, FailureKind, Phase};

@@ -99,7 +99,7 @@ impl Observer for Carry {
             }
         }
     }
-    fn on_event(&mut self, e: &Event, _: &declutter_sim::Tally) {
+    fn on_event(&mut self, e: &Event, _: &declutter_sim::Progress) {
         match &e.kind {
             EventKind::Grasp { .. } => self.holding = true,
             EventKind::Release { .. } => self.holding = false,
@@ -185,7 +185,7 @@ impl Observer for Tow {
             }
         }
     }
-    fn on_event(&mut self, e: &Event, _: &declutter_sim::Tally) {
+    fn on_event(&mut self, e: &Event, _: &declutter_sim::Progress) {
         match &e.kind {
             EventKind::Grasp { object } => {
                 self.held = Some(*object);
@@ -291,17 +291,19 @@ fn a_gripper_passing_at_a_gap_does_not_move_an_object() {
     }
 }
 
-/// Checks each tally it is handed against the events so far.
+/// Checks the counts it is handed with each event against the events so far.
 #[derive(Default)]
 struct TallyCheck {
     target: Option<ObjIdx>,
-    last: declutter_sim::Tally,
+    last: declutter_sim::Progress,
+    stages: Vec<(declutter_sim::Stage, Option<ObjIdx>)>,
     events: usize,
 }
 
 impl Observer for TallyCheck {
-    fn on_event(&mut self, e: &Event, tally: &declutter_sim::Tally) {
+    fn on_event(&mut self, e: &Event, progress: &declutter_sim::Progress) {
         let mut want = self.last;
+        (want.stage, want.object) = (progress.stage, progress.object);
         match &e.kind {
             EventKind::Release { object } if Some(*object) != self.target => want.relocated += 1,
             EventKind::Collision { stage, .. } => {
@@ -310,8 +312,9 @@ impl Observer for TallyCheck {
             }
             _ => {}
         }
-        assert_eq!(*tally, want, "after {e:?}");
-        self.last = *tally;
+        assert_eq!(*progress, want, "after {e:?}");
+        self.last = *progress;
+        self.stages.push((progress.stage, progress.object));
         self.events += 1;
     }
 }

@@ -205,7 +205,7 @@ impl declutter_sim::Observer for Overlap {
         }
     }
 
-    fn on_event(&mut self, e: &declutter_sim::Event, _: &declutter_sim::Tally) {
+    fn on_event(&mut self, e: &declutter_sim::Event, _: &declutter_sim::Progress) {
         match e.kind {
             EventKind::Grasp { object } => self.held = Some(object),
             EventKind::Release { .. } => self.held = None,
