@@ -703,16 +703,39 @@ impl SceneDrawer {
     }
 }
 
+/// How far the executor has got through the plan, for what `/plan` shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct PlanDone {
+    /// Relocations released into the bin.
+    pub relocated: usize,
+    /// Whether the target is in the bin.
+    pub target: bool,
+}
+
+/// `color` at a quarter of its opacity: what is done.
+fn faded(color: Color) -> Color {
+    Color {
+        a: color.a * 0.25,
+        ..color
+    }
+}
+
 /// What `/plan` shows: the planned path as a line strip and, for min-rearrange, the
 /// Voronoi/Delaunay graph of the centroids with the chosen chain P* highlighted (Fig. 2).
-pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
+/// What is done fades, so that the overlay never points at empty spots as if they were
+/// still to come: after k relocations the chain's first k edges (with `--replan`, of the
+/// plan recorded), the graph once the first object has left (it is the graph of the
+/// initial centroids), and the path once the target is in the bin. Sent at t = 0 and again
+/// at each release.
+pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan, done: PlanDone) -> SceneUpdate {
     let mut e = entity(t, format!("plan/{}", plan.planner));
+    let fade = |c: Color, yes: bool| if yes { faded(c) } else { c };
     e.lines.push(line(
         line_primitive::Type::LineStrip,
         &plan.path,
         0.03,
         3.0,
-        PATH_COLOR,
+        fade(PATH_COLOR, done.target),
     ));
     if plan.planner == PlannerKind::MinRearrange {
         let pts: Vec<Point2<f64>> = scene.indices().map(|i| scene.centre(i)).collect();
@@ -722,27 +745,41 @@ pub(crate) fn plan_update(t: f64, scene: &Scene, plan: &Plan) -> SceneUpdate {
             seg.push(pts[a.index()]);
             seg.push(pts[b.index()]);
         }
+        let grey = Color {
+            r: 0.5,
+            g: 0.5,
+            b: 0.5,
+            a: 0.6,
+        };
         e.lines.push(line(
             line_primitive::Type::LineList,
             &seg,
             0.025,
             1.0,
-            Color {
-                r: 0.5,
-                g: 0.5,
-                b: 0.5,
-                a: 0.6,
-            },
+            fade(grey, done.relocated > 0),
         ));
         let mut chain: Vec<Point2<f64>> = plan.relocations.iter().map(|o| pts[o.index()]).collect();
         chain.push(pts[scene.target().index()]);
-        e.lines.push(line(
-            line_primitive::Type::LineStrip,
-            &chain,
-            0.035,
-            4.0,
-            CHAIN_COLOR,
-        ));
+        // The chain's edges out of relocated objects, faded; the rest as planned.
+        let split = done.relocated.min(chain.len() - 1);
+        if split > 0 {
+            e.lines.push(line(
+                line_primitive::Type::LineStrip,
+                &chain[..=split],
+                0.035,
+                4.0,
+                faded(CHAIN_COLOR),
+            ));
+        }
+        if !done.target && chain.len() - split >= 2 {
+            e.lines.push(line(
+                line_primitive::Type::LineStrip,
+                &chain[split..],
+                0.035,
+                4.0,
+                CHAIN_COLOR,
+            ));
+        }
     }
     SceneUpdate {
         deletions: vec![delete_all(t)],
@@ -854,6 +891,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_plan_overlay_fades_what_is_done() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/");
+        let scene = Scene::from_path(format!("{dir}paper-fig2.json")).unwrap();
+        let plan = PlannerKind::MinRearrange.plan(&scene).unwrap();
+        let k = plan.relocations.len();
+        assert!(k >= 2);
+        // (line points, opaque) of the chain lines (the thick ones).
+        let chain = |done| -> Vec<(usize, bool)> {
+            let up = plan_update(1.0, &scene, &plan, done);
+            up.entities[0].lines[2..]
+                .iter()
+                .map(|l| (l.points.len(), l.color.unwrap().a == 1.0))
+                .collect()
+        };
+        let done = |relocated, target| PlanDone { relocated, target };
+        assert_eq!(chain(done(0, false)), [(k + 1, true)]);
+        assert_eq!(chain(done(1, false)), [(2, false), (k, true)]);
+        assert_eq!(chain(done(k, false)), [(k + 1, false)]);
+        assert_eq!(chain(done(k, true)), [(k + 1, false)]);
+        let up = plan_update(1.0, &scene, &plan, done(k, true));
+        assert!(up.entities[0].lines[..2]
+            .iter()
+            .all(|l| l.color.unwrap().a < 0.5));
     }
 
     #[test]

@@ -2,8 +2,8 @@
 
 use crate::error::{Error, Result};
 use crate::messages::{
-    initial_roles, nanos, plan_update, stamp, table_transforms, table_update, Frame, Role,
-    SceneDrawer, SceneTracker,
+    initial_roles, nanos, plan_update, stamp, table_transforms, table_update, Frame, PlanDone,
+    Role, SceneDrawer, SceneTracker,
 };
 use crate::metrics::{MetricsMessage, METRICS_SCHEMA};
 use crate::progress::{ByStage, EventLine, ProgressMessage, PROGRESS_SCHEMA, RECENT_EVENTS};
@@ -550,7 +550,7 @@ impl<'a> Recorder<'a> {
         let view = View::new(scene, cfg);
         r.write_msg(Topic::Table, 0.0, &table_update(scene, &view));
         r.write_msg(Topic::Tf, 0.0, &table_transforms(&view));
-        let up = plan_update(0.0, scene, plan);
+        let up = plan_update(0.0, scene, plan, PlanDone::default());
         r.write_msg(Topic::Plan, 0.0, &up);
         r.write_metrics(0.0);
         r.write_progress(0.0, false);
@@ -784,6 +784,12 @@ impl Observer for Recorder<'_> {
             }
             EventKind::Release { object } => {
                 self.held = None;
+                let done = PlanDone {
+                    relocated: progress.relocated,
+                    target: *object == self.scene.target(),
+                };
+                let up = plan_update(e.t, self.scene, self.plan, done);
+                self.write_msg(Topic::Plan, e.t, &up);
                 (
                     log::Level::Info,
                     format!("release {} into the bin", id(object)),

@@ -204,13 +204,24 @@ fn round_trip_schemas_counts_and_poses() {
     assert_eq!(counts["/scene"].1, "protobuf");
     assert_eq!(counts["/gripper"].0, "foxglove.SceneUpdate");
     assert!(counts["/gripper"].2 > 4 * counts["/scene"].2);
-    for once in ["/plan", "/table"] {
-        assert_eq!(
-            counts[once],
-            ("foxglove.SceneUpdate".into(), "protobuf".into(), 1),
-            "{once}"
-        );
-    }
+    assert_eq!(
+        counts["/table"],
+        ("foxglove.SceneUpdate".into(), "protobuf".into(), 1)
+    );
+    // The plan at t = 0 and again at each release, what is done faded.
+    let releases = ep
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, declutter_sim::EventKind::Release { .. }))
+        .count();
+    assert_eq!(
+        counts["/plan"],
+        (
+            "foxglove.SceneUpdate".into(),
+            "protobuf".into(),
+            1 + releases
+        )
+    );
     assert_eq!(
         counts["/tf"],
         ("foxglove.FrameTransforms".into(), "protobuf".into(), 1)
