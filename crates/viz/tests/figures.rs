@@ -59,7 +59,8 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
     let doc = parse(&text);
     let svg = doc.root_element();
     assert!(svg.has_tag_name("svg"));
-    // User units are metres: a panel per planner side by side, each wider than the 1 m table.
+    // User units are metres: a panel per planner side by side, each cropped to the clutter
+    // and the paths (narrower than the 1 m table, wider than the clutter's 0.3 m).
     let k = PlannerKind::ALL.len() as f64;
     let panels = PlannerKind::ALL.len();
     let vb: Vec<f64> = svg
@@ -68,10 +69,7 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
         .split_whitespace()
         .map(|v| v.parse().unwrap())
         .collect();
-    assert!(
-        vb[2] > k * scene.width() && vb[2] < (k + 1.0) * scene.width(),
-        "{vb:?}"
-    );
+    assert!(vb[2] > k * 0.3 && vb[2] < k * scene.width(), "{vb:?}");
     let n = scene.len();
     // Per panel: a physical and a C-space disc per object, the home disc.
     assert!(
@@ -89,7 +87,7 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
     for want in [
         "min-rearrange: relocate 2",
         "baseline: relocate 5",
-        "20 cm",
+        "10 cm",
         "frontier (reachable)",
     ] {
         assert!(
@@ -102,6 +100,87 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
     assert!(doc
         .descendants()
         .any(|c| c.has_tag_name("circle") && c.attribute("r") == Some(r.as_str())));
+}
+
+/// Every text of `doc` with its font size and the right edge its glyphs reach at a
+/// generous 0.6 em per character (SVG units), for `start`-anchored texts.
+fn text_boxes<'a>(doc: &'a roxmltree::Document<'a>) -> Vec<(&'a str, f64, f64, f64, f64)> {
+    doc.descendants()
+        .filter(|t| t.has_tag_name("text") && t.attribute("text-anchor") == Some("start"))
+        .map(|t| {
+            let num = |a: &str| t.attribute(a).unwrap().parse::<f64>().unwrap();
+            let text = t.text().unwrap_or("").trim();
+            let size = num("font-size");
+            let x = num("x");
+            (
+                text,
+                x,
+                x + 0.6 * size * text.chars().count() as f64,
+                size,
+                num("y"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn titles_fit_their_panels_and_text_reads_at_the_figures_own_size() {
+    for name in [
+        "paper-fig2.json",
+        "paper-fig1-shelf.json",
+        "gen-s11-n100.json",
+    ] {
+        let scene = Scene::from_path(root().join("scenes").join(name)).unwrap();
+        let plans: Vec<_> = PlannerKind::ALL
+            .iter()
+            .map(|k| k.plan(&scene).unwrap())
+            .collect();
+        let baseline = PlannerKind::Baseline.plan(&scene).unwrap();
+        let text = to_text(&scene_figure(&scene, &Panel::each(&plans, &baseline)));
+        let doc = parse(&text);
+        let svg = doc.root_element();
+        let vb: Vec<f64> = svg
+            .attribute("viewBox")
+            .unwrap()
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let px_per_unit = svg.attribute("width").unwrap().parse::<f64>().unwrap() / vb[2];
+        // The panels' clip rectangles: where each panel is.
+        let clips: Vec<(f64, f64, f64)> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("clipPath"))
+            .map(|c| {
+                let rect = c.first_element_child().unwrap();
+                let num = |a: &str| rect.attribute(a).unwrap().parse::<f64>().unwrap();
+                (num("x"), num("x") + num("width"), num("y"))
+            })
+            .collect();
+        assert_eq!(clips.len(), plans.len(), "{name}");
+        let boxes = text_boxes(&doc);
+        for (text, _, x1, size, _) in &boxes {
+            let px = size * px_per_unit;
+            assert!(
+                (10.0..=16.0).contains(&px),
+                "{name}: '{text}' is {px:.1} px"
+            );
+            assert!(*x1 <= vb[2] + 1e-9, "{name}: '{text}' runs off the figure");
+        }
+        // Each title line (above the panels) starts in a panel and ends inside it.
+        let mut titles = 0;
+        for (text, x0, x1, _, y) in boxes.iter().filter(|b| b.4 < clips[0].2) {
+            let (_, hi, _) = clips
+                .iter()
+                .find(|(lo, hi, _)| x0 >= lo && x0 < hi)
+                .unwrap_or_else(|| panic!("{name}: '{text}' starts outside every panel"));
+            assert!(
+                x1 <= hi,
+                "{name}: '{text}' runs out of its panel ({x1} > {hi}, y {y})"
+            );
+            titles += 1;
+        }
+        assert!(titles >= plans.len(), "{name}: {titles} title lines");
+    }
 }
 
 #[test]
