@@ -3,7 +3,7 @@
 
 use declutter_lab::timing::{Timing, PAPER_TABLE_I};
 use declutter_lab::{Summary, PAIRED_BIN_PERCENT};
-use declutter_viz::{PlannerHistograms, Reference, TimePoint};
+use declutter_viz::{Interval, PlannerHistograms, Reference, TimePoint};
 
 /// Each timed planner and size as a point with whiskers (sizes never timed left out).
 pub fn time_points(timings: &[Timing]) -> Vec<TimePoint> {
@@ -31,7 +31,16 @@ pub fn paper_table_i() -> Reference<'static> {
     }
 }
 
-/// Each planner's histograms, in the summary's order.
+/// A mean and its 95 % interval, as the chart draws it.
+fn interval(e: &declutter_lab::Estimate) -> Interval {
+    Interval {
+        mean: e.mean,
+        lo: e.lo,
+        hi: e.hi,
+    }
+}
+
+/// Each planner's histograms and means, in the summary's order.
 pub fn histograms(summary: &Summary) -> Vec<PlannerHistograms> {
     summary
         .planners
@@ -42,6 +51,10 @@ pub fn histograms(summary: &Summary) -> Vec<PlannerHistograms> {
             b_counts: p.b_counts.clone(),
             task_time_percent_bins: p.task_time_percent_bins.clone(),
             bin_percent: PAIRED_BIN_PERCENT,
+            a: interval(&p.a),
+            b: interval(&p.b),
+            a_plus_b: interval(&p.a_plus_b),
+            task_time: interval(&p.task_time),
         })
         .collect()
 }

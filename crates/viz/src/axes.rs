@@ -12,6 +12,8 @@ pub(crate) struct Axis {
     pub log: bool,
     pub from: f64,
     pub to: f64,
+    /// Whole-number data (counts): ticks at whole numbers only, at least 1 apart.
+    pub whole: bool,
 }
 
 impl Axis {
@@ -32,7 +34,10 @@ impl Axis {
             );
             return (a..=b).map(|k| 10f64.powi(k)).collect();
         }
-        let step = nice_step((self.hi - self.lo) / 5.0);
+        let mut step = nice_step((self.hi - self.lo) / 5.0);
+        if self.whole {
+            step = step.max(1.0).round();
+        }
         let first = (self.lo / step).ceil() as i64;
         let last = (self.hi / step).floor() as i64;
         (first..=last).map(|k| k as f64 * step).collect()
@@ -149,6 +154,7 @@ mod tests {
             log: false,
             from: 0.0,
             to: 70.0,
+            whole: false,
         };
         assert_eq!(a.ticks(), vec![0.0, 2.0, 4.0, 6.0]);
         assert_eq!(a.map(3.5), 35.0);
@@ -158,9 +164,20 @@ mod tests {
             log: true,
             from: 100.0,
             to: 0.0,
+            whole: false,
         };
         assert_eq!(l.ticks(), vec![10.0, 100.0, 1e3, 1e4, 1e5]);
         assert!((l.map(5.0) - 100.0).abs() < 1e-9 && l.map(2e5).abs() < 1e-9);
+        // Counts from -0.5 to 1.5 (B of 0 and 1): whole ticks, each once.
+        let b = Axis {
+            lo: -1.0,
+            hi: 1.5,
+            log: false,
+            from: 0.0,
+            to: 100.0,
+            whole: true,
+        };
+        assert_eq!(b.ticks(), vec![-1.0, 0.0, 1.0]);
         assert_eq!(nice_step(0.3), 0.5);
         assert_eq!(nice_step(12.0), 20.0);
     }

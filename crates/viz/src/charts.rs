@@ -2,7 +2,7 @@
 //! experiment's histograms.
 
 use crate::axes::{frame, label, line, Axis};
-use crate::input::{PlannerHistograms, Reference, TimePoint};
+use crate::input::{Interval, PlannerHistograms, Reference, TimePoint};
 use crate::style::{colour, r};
 use declutter_plan::PlannerKind;
 use std::collections::BTreeMap;
@@ -91,6 +91,7 @@ pub fn planner_time_plot(points: &[TimePoint], reference: Reference<'_>) -> Docu
         log: true,
         from: LEFT,
         to: W - RIGHT,
+        whole: false,
     };
     let y = Axis {
         lo: tlo / 2.0,
@@ -98,6 +99,7 @@ pub fn planner_time_plot(points: &[TimePoint], reference: Reference<'_>) -> Docu
         log: true,
         from: H - BOTTOM,
         to: TOP,
+        whole: false,
     };
     let mut doc = document(W, H).add(frame(
         &x,
@@ -225,55 +227,168 @@ fn series_legend(x: f64, y: f64, entries: &[(String, &str, bool)]) -> Group {
 /// Histogram cell size, pixels.
 const CELL_W: f64 = 300.0;
 const CELL_H: f64 = 210.0;
+/// The comparison row's height (two charts of planners' means a row), pixels.
+const COMPARE_H: f64 = 2.0 * COMPARE_CELL_H;
+const COMPARE_CELL_H: f64 = 190.0;
 
-/// Per planner (a row each): histograms of A and of B, and of the paired task-time
-/// differences against the baseline (in [`PlannerHistograms::bin_percent`] % bins).
+/// The ranges every planner's cell of one column shares, so that the planners' histograms
+/// can be compared: the bins from `lo` to `hi` and the tallest share, %.
+#[derive(Debug, Clone, Copy)]
+struct Shared {
+    lo: i64,
+    hi: i64,
+    share: f64,
+}
+
+impl Shared {
+    fn over<'a>(columns: impl Iterator<Item = &'a BTreeMap<i64, usize>>) -> Shared {
+        let mut s = Shared {
+            lo: i64::MAX,
+            hi: i64::MIN,
+            share: 0.0,
+        };
+        for bins in columns.filter(|b| !b.is_empty()) {
+            let total = bins.values().sum::<usize>().max(1) as f64;
+            s.lo = s.lo.min(*bins.keys().next().unwrap_or(&0));
+            s.hi = s.hi.max(*bins.keys().last().unwrap_or(&0));
+            let most = bins.values().copied().max().unwrap_or(0) as f64;
+            s.share = s.share.max(100.0 * most / total);
+        }
+        if s.lo > s.hi {
+            (s.lo, s.hi) = (0, 0);
+        }
+        s
+    }
+}
+
+/// A comparison of the planners like Table II (means with 95 % intervals of A, B, A+B and
+/// task time, a row per planner), then per planner (a row each) histograms of A and of B
+/// and of the paired task-time differences against the baseline (in
+/// [`PlannerHistograms::bin_percent`] % bins). Each column's histograms share their axes.
 pub fn experiment_plots(planners: &[PlannerHistograms]) -> Document {
     let rows = planners.len().max(1) as f64;
-    let mut doc = document(3.0 * CELL_W, rows * CELL_H);
+    let as_i64 = |m: &BTreeMap<usize, usize>| -> BTreeMap<i64, usize> {
+        m.iter().map(|(a, n)| (*a as i64, *n)).collect()
+    };
+    let a: Vec<_> = planners.iter().map(|p| as_i64(&p.a_counts)).collect();
+    let b: Vec<_> = planners.iter().map(|p| as_i64(&p.b_counts)).collect();
+    let (sa, sb) = (Shared::over(a.iter()), Shared::over(b.iter()));
+    let st = Shared::over(planners.iter().map(|p| &p.task_time_percent_bins));
+    let mut doc = document(3.0 * CELL_W, COMPARE_H + rows * CELL_H).add(comparison(planners));
     for (k, p) in planners.iter().enumerate() {
-        let oy = k as f64 * CELL_H;
+        let oy = COMPARE_H + k as f64 * CELL_H;
         let c = planner_colour(p.planner);
-        let as_i64 = |m: &BTreeMap<usize, usize>| -> BTreeMap<i64, usize> {
-            m.iter().map(|(a, n)| (*a as i64, *n)).collect()
-        };
         doc = doc
             .add(histogram(
-                0.0,
-                oy,
-                &as_i64(&p.a_counts),
-                1.0,
+                (0.0, oy),
+                &a[k],
+                (1.0, sa),
                 c,
                 [&format!("{}: relocations A", p.planner), "A"],
             ))
             .add(histogram(
-                CELL_W,
-                oy,
-                &as_i64(&p.b_counts),
-                1.0,
+                (CELL_W, oy),
+                &b[k],
+                (1.0, sb),
                 c,
                 [&format!("{}: collisions B", p.planner), "B"],
-            ));
-        doc = doc.add(paired_cell(p, oy, c));
+            ))
+            .add(paired_cell(p, oy, c, st));
     }
     doc
 }
 
-fn paired_cell(p: &PlannerHistograms, oy: f64, c: &str) -> Group {
+/// Which of a planner's intervals a chart draws.
+type Measure = fn(&PlannerHistograms) -> Interval;
+
+/// The four charts of means with their 95 % intervals, a row per planner.
+fn comparison(planners: &[PlannerHistograms]) -> Group {
+    let w = 1.5 * CELL_W;
+    let cells: [(&str, Measure, f64, f64); 4] = [
+        ("A: relocations (mean, 95 % CI)", |p| p.a, 0.0, 0.0),
+        ("B: collisions", |p| p.b, w, 0.0),
+        ("A + B", |p| p.a_plus_b, 0.0, COMPARE_CELL_H),
+        ("task time, s", |p| p.task_time, w, COMPARE_CELL_H),
+    ];
+    let mut g = Group::new();
+    for (title, get, ox, oy) in cells {
+        g = g.add(means_chart(planners, title, get, (ox, oy), w));
+    }
+    g
+}
+
+/// One chart of planners' means with their intervals, in the cell at `at`, `w` wide.
+fn means_chart(
+    planners: &[PlannerHistograms],
+    title: &str,
+    get: Measure,
+    at: (f64, f64),
+    w: f64,
+) -> Group {
+    let (ox, oy) = at;
+    let hi = planners
+        .iter()
+        .map(|p| get(p).hi.max(get(p).mean))
+        .fold(0.0f64, f64::max);
+    let n = planners.len().max(1) as f64;
+    let x = Axis {
+        lo: 0.0,
+        hi: if hi > 0.0 { hi * 1.15 } else { 1.0 },
+        log: false,
+        from: ox + 112.0,
+        to: ox + w - 16.0,
+        whole: false,
+    };
+    let y = Axis {
+        lo: 0.0,
+        hi: n,
+        log: false,
+        from: oy + COMPARE_CELL_H - 44.0,
+        to: oy + 30.0,
+        whole: true,
+    };
+    let mut g = Group::new().add(frame(
+        &x,
+        &y,
+        [title, "", ""],
+        &|v| format!("{}", r(v)),
+        &|_| String::new(),
+    ));
+    for (k, p) in planners.iter().enumerate() {
+        let v = get(p);
+        let c = planner_colour(p.planner);
+        let py = y.map(n - k as f64 - 0.5);
+        g = g
+            .add(label(ox + 104.0, py + 4.0, 12.0, "end", p.planner.name()))
+            .add(line(x.map(v.lo), py, x.map(v.hi), py, c, 2.0))
+            .add(line(x.map(v.lo), py - 5.0, x.map(v.lo), py + 5.0, c, 2.0))
+            .add(line(x.map(v.hi), py - 5.0, x.map(v.hi), py + 5.0, c, 2.0))
+            .add(dot(x.map(v.mean), py, c))
+            .add(label(
+                x.map(v.hi) + 6.0,
+                py + 4.0,
+                11.0,
+                "start",
+                &format!("{}", r((v.mean * 100.0).round() / 100.0)),
+            ));
+    }
+    g
+}
+
+fn paired_cell(p: &PlannerHistograms, oy: f64, c: &str, shared: Shared) -> Group {
     if p.task_time_percent_bins.is_empty() {
         return Group::new().add(label(
             2.5 * CELL_W,
             oy + CELL_H / 2.0,
-            12.0,
+            13.0,
             "middle",
             &format!("{}: no paired baseline", p.planner),
         ));
     }
     histogram(
-        2.0 * CELL_W,
-        oy,
+        (2.0 * CELL_W, oy),
         &p.task_time_percent_bins,
-        p.bin_percent,
+        (p.bin_percent, shared),
         c,
         [
             &format!("{}: task time vs baseline", p.planner),
@@ -282,38 +397,36 @@ fn paired_cell(p: &PlannerHistograms, oy: f64, c: &str) -> Group {
     )
 }
 
-/// A histogram in the cell at `(ox, oy)`: bar `k` covers `[k, k + 1) · width` and holds
-/// `bins[k]` episodes; the y axis is the share of episodes in %.
+/// A histogram in the cell at `at`: bar `k` covers `[k, k + 1) · width` and holds
+/// `bins[k]` episodes; the y axis is the share of episodes in %; both axes span `shared`
+/// (the column's range over every planner).
 fn histogram(
-    ox: f64,
-    oy: f64,
+    at: (f64, f64),
     bins: &BTreeMap<i64, usize>,
-    width: f64,
+    (width, shared): (f64, Shared),
     c: &str,
     titles: [&str; 2],
 ) -> Group {
+    let (ox, oy) = at;
     let total: usize = bins.values().sum();
-    let (lo, hi) = (
-        *bins.keys().next().unwrap_or(&0),
-        *bins.keys().last().unwrap_or(&0),
-    );
     let integer = width == 1.0;
     // Integer counts are centred on their value; percent bins start at theirs.
     let shift = if integer { -0.5 } else { 0.0 };
     let x = Axis {
-        lo: (lo as f64 + shift) * width - 0.5 * width,
-        hi: (hi as f64 + 1.0 + shift) * width + 0.5 * width,
+        lo: (shared.lo as f64 + shift) * width - 0.25 * width,
+        hi: (shared.hi as f64 + 1.0 + shift) * width + 0.25 * width,
         log: false,
-        from: ox + 56.0,
+        from: ox + 64.0,
         to: ox + CELL_W - 12.0,
+        whole: integer,
     };
-    let most = bins.values().copied().max().unwrap_or(0) as f64;
     let y = Axis {
         lo: 0.0,
-        hi: (100.0 * most / total.max(1) as f64 * 1.1).max(1.0),
+        hi: (shared.share * 1.1).max(1.0),
         log: false,
         from: oy + CELL_H - 44.0,
         to: oy + 30.0,
+        whole: false,
     };
     let fx = move |v: f64| {
         if integer {

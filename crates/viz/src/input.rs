@@ -46,4 +46,23 @@ pub struct PlannerHistograms {
     pub task_time_percent_bins: BTreeMap<i64, usize>,
     /// Width of those bins, percent.
     pub bin_percent: f64,
+    /// A's mean and 95 % interval.
+    pub a: Interval,
+    /// B's.
+    pub b: Interval,
+    /// A + B's.
+    pub a_plus_b: Interval,
+    /// Task time's, s.
+    pub task_time: Interval,
+}
+
+/// A mean with the ends of its 95 % interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The mean.
+    pub mean: f64,
+    /// The interval's lower end.
+    pub lo: f64,
+    /// Its upper end.
+    pub hi: f64,
 }

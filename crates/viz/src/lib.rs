@@ -17,7 +17,7 @@ mod scene_figure;
 mod style;
 
 pub use charts::{experiment_plots, planner_time_plot};
-pub use input::{PlannerHistograms, Reference, TimePoint};
+pub use input::{Interval, PlannerHistograms, Reference, TimePoint};
 pub use scene_figure::{scene_figure, Panel};
 
 /// The document as text, with a trailing newline.

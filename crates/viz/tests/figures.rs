@@ -9,7 +9,7 @@
 use declutter_geom::Scene;
 use declutter_plan::{Planner, PlannerKind};
 use declutter_viz::{
-    experiment_plots, planner_time_plot, scene_figure, to_text, Panel, PlannerHistograms,
+    experiment_plots, planner_time_plot, scene_figure, to_text, Interval, Panel, PlannerHistograms,
     Reference, TimePoint,
 };
 use std::collections::BTreeMap;
@@ -228,6 +228,26 @@ fn experiment_plots_have_three_cells_per_planner() {
                 [(-3i64, 1usize), (0, 3)].into_iter().collect()
             },
             bin_percent: 5.0,
+            a: Interval {
+                mean: 1.25,
+                lo: 0.5,
+                hi: 2.0,
+            },
+            b: Interval {
+                mean: 0.5,
+                lo: -0.1,
+                hi: 1.1,
+            },
+            a_plus_b: Interval {
+                mean: 1.75,
+                lo: 0.9,
+                hi: 2.6,
+            },
+            task_time: Interval {
+                mean: 80.0,
+                lo: 70.0,
+                hi: 90.0,
+            },
         })
         .collect();
     let text = to_text(&experiment_plots(&planners));
@@ -251,4 +271,39 @@ fn experiment_plots_have_three_cells_per_planner() {
         .filter(|n| n.has_tag_name("rect") && n.attribute("fill-opacity") == Some("0.8"))
         .count();
     assert_eq!(bars, 4 * (2 + 2) + 3 * 2);
+    // The comparison like Table II: a chart each for A, B, A+B and time, a planner a row.
+    for chart in [
+        "A: relocations (mean, 95 % CI)",
+        "B: collisions",
+        "A + B",
+        "task time, s",
+    ] {
+        assert!(titles.contains(&chart), "no '{chart}'");
+    }
+    assert_eq!(titles.iter().filter(|t| **t == "min-rearrange").count(), 4);
+    // Shared axes, whole ticks: every B histogram's tick labels are the same, each once.
+    let ticks_of = |cell_x: f64, cell_y: f64| -> Vec<String> {
+        doc.descendants()
+            .filter(|t| t.has_tag_name("text") && t.attribute("text-anchor") == Some("middle"))
+            .filter(|t| {
+                let x: f64 = t.attribute("x").unwrap().parse().unwrap();
+                let y: f64 = t.attribute("y").unwrap().parse().unwrap();
+                x > cell_x && x < cell_x + 300.0 && y > cell_y + 160.0 && y < cell_y + 190.0
+            })
+            .map(|t| t.text().unwrap().trim().to_string())
+            .collect()
+    };
+    let first = ticks_of(300.0, 380.0);
+    assert!(!first.is_empty());
+    let mut unique = first.clone();
+    unique.dedup();
+    assert_eq!(unique, first, "repeated tick labels {first:?}");
+    assert!(first.iter().all(|t| t.parse::<i64>().is_ok()), "{first:?}");
+    for k in 1..PlannerKind::ALL.len() {
+        assert_eq!(
+            ticks_of(300.0, 380.0 + 210.0 * k as f64),
+            first,
+            "planner row {k}"
+        );
+    }
 }
