@@ -259,3 +259,65 @@ fn the_last_frame_is_the_end_of_the_episode() {
     assert!(lying.contains_key("object/target") || hand.contains_key("object/target"));
     assert!(hand.contains_key("gripper"));
 }
+
+#[test]
+fn the_table_topic_draws_the_bin_home_walls_and_a_legend_and_the_view_frames_them() {
+    for (name, bin_offset) in [("paper-fig2.json", 0.25), ("paper-fig1-shelf.json", 0.4)] {
+        let scene = committed(name);
+        let cfg = SimConfig {
+            bin_offset,
+            ..SimConfig::default()
+        };
+        let (_, bytes) = record(&scene, PlannerKind::Baseline, &cfg, false);
+        let all = messages(&bytes);
+        let mut table = Entities::new();
+        apply(
+            &mut table,
+            &SceneUpdate::decode(&all["/table"][0].1[..]).unwrap(),
+        );
+        let ids: Vec<&str> = table.keys().map(String::as_str).collect();
+        assert_eq!(ids, ["bin_and_home", "legend", "table"], "{name}");
+        // The bin's square is where the simulator drops objects, named; home's ring too.
+        let bh = &table["bin_and_home"];
+        let bin = cfg.bin_position(&scene);
+        let c = bh.cubes[0].pose.unwrap().position.unwrap();
+        assert!(
+            (c.x - bin.x).abs() < 1e-9 && (c.y - bin.y).abs() < 1e-9,
+            "{name}"
+        );
+        let texts: Vec<&str> = bh.texts.iter().map(|t| t.text.as_str()).collect();
+        assert_eq!(texts, ["bin", "home"]);
+        // The walls are the simulator's boxes, one cube each beside the table top.
+        assert_eq!(
+            table["table"].cubes.len(),
+            1 + scene.walls().boxes().count()
+        );
+        // The legend names every colour the view uses.
+        let legend: Vec<&str> = table["legend"]
+            .texts
+            .iter()
+            .map(|t| t.text.as_str())
+            .collect();
+        for want in [
+            "target",
+            "to relocate",
+            "kept",
+            "moved by a collision",
+            "bin",
+            "home",
+        ] {
+            assert!(
+                legend.iter().any(|l| l.starts_with(want)),
+                "{name}: no {want}"
+            );
+        }
+        // `/tf` centres the view on the bounds of table, walls, home, bin and legend.
+        let view = declutter_record::view::View::new(&scene, &cfg);
+        let tf = FrameTransforms::decode(&all["/tf"][0].1[..]).unwrap();
+        let t = tf.transforms[0].translation.unwrap();
+        let centre = view.bounds.centre();
+        assert_eq!(tf.transforms[0].parent_frame_id, "view_centre");
+        assert!((t.x + centre.x).abs() < 1e-12 && (t.y + centre.y).abs() < 1e-12);
+        assert!(view.bounds.contains(&bin, 0.0) && view.bounds.contains(&scene.home(), 0.0));
+    }
+}
