@@ -65,13 +65,6 @@ fn mcap_path(base: &Path, all: bool, scene: &Scene, planner: &str) -> PathBuf {
     }
 }
 
-/// The generator seed in a scene name like `gen-s7-n28`, for the recording's metadata.
-fn seed_of(scene: &Scene) -> Option<u64> {
-    let n = scene.name();
-    let rest = n.split("-s").nth(1)?;
-    rest.split('-').next()?.parse().ok()
-}
-
 /// Parse `--motion` for clap (a usage error, exit 2, when unknown).
 pub(super) fn parse_motion(s: &str) -> std::result::Result<Motion, String> {
     [Motion::Routed, Motion::Paper]
@@ -182,7 +175,7 @@ fn recorded_episode(
     let opts = RecordOptions {
         scene_rate_hz: a.scene_rate,
         cspace_rings: a.cspace_rings,
-        seed: seed_of(scene),
+        seed: scene.generated().map(|g| g.seed),
         ..RecordOptions::default()
     };
     let mut rec =

@@ -8,7 +8,7 @@ use crate::cspace::CSpace;
 use crate::error::{Error, Result};
 use crate::reach::reachability;
 use crate::removed::Removed;
-use crate::scene::{Gripper, Object, Scene, SceneDoc, Side, Table};
+use crate::scene::{Generated, Gripper, Object, Scene, SceneDoc, Side, Table};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 
@@ -22,7 +22,17 @@ const MIN_SQUARED_NORM: f64 = 1e-6;
 /// smallest target diameter (3.5 cm), so neighbours satisfy the paper's density condition
 /// (Eq. 1, `d_ij < r`), and every accepted scene is checked to have no collision-free way to
 /// the target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
     /// The paper's Section V.B setting (Fig. 4, Table IIa): a shelf [`PAPER_SHELF`] deep,
@@ -395,6 +405,11 @@ impl Packing {
                 home: [q(p.width / 2.0), q(-(g + 0.01))],
             },
             objects,
+            generated: Some(Generated {
+                preset: p.preset,
+                seed: p.seed,
+                obstacles: p.obstacles,
+            }),
         }
     }
 }

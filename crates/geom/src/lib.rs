@@ -48,7 +48,9 @@ pub use generate::{generate, GenParams, Preset};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use removed::Removed;
 pub use route::{route_from, route_to_disc, Route};
-pub use scene::{scene_schema_json, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table};
+pub use scene::{
+    scene_schema_json, Generated, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table,
+};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};
 

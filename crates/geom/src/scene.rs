@@ -172,6 +172,24 @@ pub struct SceneDoc {
     pub gripper: Gripper,
     /// The objects, the target among them.
     pub objects: Vec<Object>,
+    /// How the generator made it (absent for scenes made otherwise): what recordings and
+    /// rows report as the scene's seed. Not part of [`SceneDoc::digest`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<Generated>,
+}
+
+/// How [`generate`](crate::generate) made a scene: its preset, seed and obstacle count. With
+/// the table's size and the gripper's radius (in the scene itself) these are the parameters
+/// that make it again (`declutter gen` takes no others; diameters and gaps are the preset's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Generated {
+    /// The preset.
+    pub preset: crate::Preset,
+    /// The seed.
+    pub seed: u64,
+    /// Obstacles (the target not counted).
+    pub obstacles: usize,
 }
 
 impl SceneDoc {
@@ -180,6 +198,16 @@ impl SceneDoc {
         let mut s = serde_json::to_string_pretty(self).expect("scene documents always serialize");
         s.push('\n');
         s
+    }
+
+    /// FNV-1a of the scene's pretty JSON without [`SceneDoc::generated`]: the scene, not how
+    /// it was made (a generated scene and the same scene written by hand have one digest).
+    pub fn digest(&self) -> crate::Digest {
+        let doc = SceneDoc {
+            generated: None,
+            ..self.clone()
+        };
+        crate::Fnv1a::of(doc.to_json_pretty().as_bytes())
     }
 }
 
@@ -304,6 +332,11 @@ impl Scene {
     /// The scene's name.
     pub fn name(&self) -> &str {
         &self.doc.name
+    }
+
+    /// How the generator made it, if it did.
+    pub fn generated(&self) -> Option<Generated> {
+        self.doc.generated
     }
 
     /// Number of objects, the target included.

@@ -398,7 +398,7 @@ fn open_for_append(files: &RunFiles, rows: usize) -> Result<(File, File)> {
 /// Every planner's row on `seed`, recording the failures if asked.
 fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Result<Vec<Row>> {
     let scene = spec.scene(seed)?;
-    let digest = declutter_geom::Fnv1a::of(scene.doc().to_json_pretty().as_bytes());
+    let digest = scene.doc().digest();
     let cfg = &spec.config;
     spec.planners
         .iter()
