@@ -187,8 +187,8 @@ impl Frame {
 
 /// The figure: `panels` side by side, each cropped to the clutter and the paths, a title
 /// above each (wrapped to the panel), a scale bar under each, and a shared legend. Text is
-/// sized in output pixels ([`TITLE_PX`], [`LABEL_PX`], [`LEGEND_PX`]) at the figure's own
-/// width, [`PANEL_PX`] per panel.
+/// sized in output pixels (13 px titles, 11 px labels, 12 px legend) at the figure's own
+/// width, 330 px per panel.
 ///
 /// ```
 /// use declutter_geom::{generate, GenParams, Scene};
