@@ -20,6 +20,23 @@
 //! assert!(reachability(&cs, &Removed::NONE).is_reachable(scene.target()));
 //! ```
 //!
+//! The root is the user's API, by the module each name comes from:
+//!
+//! | module | names |
+//! |---|---|
+//! | scene | [`Scene`], [`SceneDoc`], [`Object`], [`Table`], [`Gripper`], [`Generated`], [`Side`], [`OpenSides`], [`scene_schema_json`] |
+//! | C-space | [`CSpace`], [`Disc`], [`Removed`], [`ObjIdx`] |
+//! | walls | [`Walls`], [`Aabb`] |
+//! | reachability | [`reachability`], [`Reachability`], [`boundary_report`], [`BoundaryReport`] |
+//! | routing | [`route_to_disc`], [`route_from`], [`Route`] |
+//! | graph | [`DelaunayGraph`], [`voronoi_cells`] |
+//! | generator | [`generate`], [`GenParams`], [`Preset`] |
+//! | digest | [`Digest`], [`Fnv1a`], [`NotADigest`] |
+//! | errors, tolerances | [`Error`], [`Result`], [`tol`] |
+//!
+//! What only the other declutter crates use is in [`internals`]; the module map is in
+//! `ARCHITECTURE.md`.
+//!
 //! Cargo features: none.
 
 mod carry;
