@@ -126,3 +126,49 @@ fn a_fitted_layout_frames_its_table() {
     assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_layout_for_a_recording_frames_its_scene_and_gives_the_plot_headroom() {
+    let dir = tmpdir("layout-rec");
+    let rec = dir.join("shelf.mcap");
+    let scene = root().join("scenes/paper-fig1-shelf.json");
+    let o = declutter(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--mcap",
+        rec.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ep: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a_plus_b = ep["metrics"]["a_plus_b"]
+        .as_u64()
+        .or_else(|| ep[0]["metrics"]["a_plus_b"].as_u64())
+        .expect("a_plus_b in run --json");
+    let by_rec = declutter(&["layout", "--recording", rec.to_str().unwrap()]);
+    assert!(
+        by_rec.status.success(),
+        "{}",
+        String::from_utf8_lossy(&by_rec.stderr)
+    );
+    let by_rec: Value = serde_json::from_slice(&by_rec.stdout).unwrap();
+    let by_scene: Value =
+        serde_json::from_slice(&declutter(&["layout", scene.to_str().unwrap()]).stdout).unwrap();
+    assert_eq!(camera_of(&by_rec), camera_of(&by_scene));
+    let max = by_rec["configById"]["Plot!declutter"]["maxYValue"]
+        .as_f64()
+        .expect("a fixed top");
+    assert!(
+        max >= a_plus_b as f64 + 1.0 && max == max.round(),
+        "{max} for A+B {a_plus_b}"
+    );
+    // Without a recording the top is Lichtblick's automatic one.
+    assert!(by_scene["configById"]["Plot!declutter"]
+        .get("maxYValue")
+        .is_none());
+    // Not a recording: one line, exit 2.
+    let o = declutter(&["layout", "--recording", scene.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&o.stderr).lines().count(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

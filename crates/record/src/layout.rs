@@ -76,13 +76,33 @@ impl Grid {
 /// Views taller than this (m) get a coarser grid.
 const COARSE_VIEW: f64 = 5.0;
 
-/// The layout, with the 3D panel's camera at `camera`: the 3D view, the Plot and the Log,
-/// and how they are arranged.
-pub fn layout(camera: Camera) -> Value {
+/// The Plot's y range: from −1 (a series at 0 off the border) to `max` when known — for a
+/// layout made for one recording, a whole number above its final A+B, so the highest
+/// series has headroom — or to what the data reaches (Lichtblick's automatic range, whose
+/// top is the data's maximum).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlotRange {
+    /// The top of the y axis, if fixed.
+    pub max: Option<f64>,
+}
+
+impl PlotRange {
+    /// Room above a final A+B of `a_plus_b`: a fifth more, at least one, a whole number.
+    pub fn above(a_plus_b: usize) -> PlotRange {
+        let top = a_plus_b as f64;
+        PlotRange {
+            max: Some((top + (top / 5.0).max(1.0)).ceil()),
+        }
+    }
+}
+
+/// The layout, with the 3D panel's camera at `camera` and the Plot's y range `plot`: the 3D
+/// view, the Plot, the episode so far and the Log, and how they are arranged.
+pub fn layout(camera: Camera, plot: PlotRange) -> Value {
     json!({
       "configById": {
         "3D!declutter": scene_panel(camera),
-        "Plot!declutter": plot_panel(),
+        "Plot!declutter": plot_panel(plot),
         "RawMessages!declutter": progress_panel(),
         "RosOut!declutter": log_panel()
       },
@@ -179,10 +199,10 @@ fn series_style(field: &str) -> (&'static str, f64) {
 
 /// The Plot panel: A+B, A and B over time. The y axis starts at −1 so that a series at 0
 /// is not drawn on the border (and the ticks stay whole numbers), and the legend sits above the chart, off the lines.
-fn plot_panel() -> Value {
+fn plot_panel(range: PlotRange) -> Value {
     let mut fields = MetricsMessage::PLOTTED;
     fields.sort_by_key(|(f, _)| *f != "A_plus_B");
-    json!({
+    let mut panel = json!({
       "foxglovePanelTitle": "A (relocated), B (collisions), A+B",
       "paths": fields.map(|(field, label)| {
         let (color, width) = series_style(field);
@@ -205,7 +225,11 @@ fn plot_panel() -> Value {
       "isSynced": true,
       "xAxisVal": "timestamp",
       "sidebarDimension": 240
-    })
+    });
+    if let Some(max) = range.max {
+        panel["maxYValue"] = json!(max);
+    }
+    panel
 }
 
 /// The Raw Messages panel on `/progress`: the episode so far, whole after any seek.
@@ -233,8 +257,8 @@ fn log_panel() -> Value {
 }
 
 /// [`layout`] as the text written to a file (pretty JSON, a final newline).
-pub fn layout_text(camera: Camera) -> String {
-    let mut s = serde_json::to_string_pretty(&layout(camera)).expect("a layout serializes");
+pub fn layout_text(camera: Camera, plot: PlotRange) -> String {
+    let mut s = serde_json::to_string_pretty(&layout(camera, plot)).expect("a layout serializes");
     s.push('\n');
     s
 }

@@ -30,6 +30,8 @@ pub struct RecordingSummary {
     pub attachments: Vec<String>,
     /// The last `/metrics` message.
     pub final_metrics: Option<crate::MetricsMessage>,
+    /// The `scene.json` attachment: the scene the episode ran on.
+    pub scene_json: Option<String>,
 }
 
 /// The largest uncompressed chunk (bytes) a recording may declare. The mcap reader
@@ -176,6 +178,7 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
     let mut final_metrics = None;
     let mut metadata = BTreeMap::new();
     let mut attachments = Vec::new();
+    let mut scene_json = None;
     for rec in Records::new(buf) {
         match rec? {
             Record::Schema { header, .. } => {
@@ -205,7 +208,12 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
                 }
             }
             Record::Metadata(md) if md.name == "declutter" => metadata = md.metadata,
-            Record::Attachment { header, .. } => attachments.push(header.name),
+            Record::Attachment { header, data, .. } => {
+                if header.name == "scene.json" {
+                    scene_json = String::from_utf8(data.into_owned()).ok();
+                }
+                attachments.push(header.name);
+            }
             _ => {}
         }
     }
@@ -228,5 +236,6 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
         metadata,
         attachments,
         final_metrics,
+        scene_json,
     })
 }
