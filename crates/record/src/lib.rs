@@ -38,6 +38,8 @@ mod messages;
 mod metrics;
 mod progress;
 mod recorder;
+#[cfg(test)]
+mod schema_shape;
 mod summary;
 pub mod view;
 

@@ -49,47 +49,18 @@ pub(crate) const METRICS_SCHEMA: &str = r#"{"title":"declutter.Metrics","type":"
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::schema_shape::{defs, properties, required};
     use serde_json::Value;
-
-    /// A property's JSON type: `type` or, for an optional, the non-null member of it.
-    fn json_type(p: &Value) -> String {
-        match &p["type"] {
-            Value::String(s) => s.clone(),
-            Value::Array(a) => a
-                .iter()
-                .filter_map(Value::as_str)
-                .find(|t| *t != "null")
-                .unwrap_or("?")
-                .to_string(),
-            _ => "?".into(),
-        }
-    }
 
     #[test]
     fn the_schema_recordings_carry_describes_the_struct() {
         let carried: Value = serde_json::from_str(METRICS_SCHEMA).unwrap();
         let derived = serde_json::to_value(schemars::schema_for!(MetricsMessage)).unwrap();
-        let props = |s: &Value| -> Vec<(String, String)> {
-            let mut v: Vec<(String, String)> = s["properties"]
-                .as_object()
-                .unwrap()
-                .iter()
-                .map(|(k, p)| (k.clone(), json_type(p)))
-                .collect();
-            v.sort();
-            v
-        };
-        assert_eq!(props(&carried), props(&derived));
-        let required = |s: &Value| -> Vec<String> {
-            let mut v: Vec<String> = s["required"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_str().unwrap().to_string())
-                .collect();
-            v.sort();
-            v
-        };
+        let defs = defs(&derived);
+        assert_eq!(
+            properties(&carried, &Value::Null),
+            properties(&derived, &defs)
+        );
         assert_eq!(required(&carried), required(&derived));
         let plotted: Vec<&str> = MetricsMessage::PLOTTED.iter().map(|p| p.0).collect();
         assert!(plotted

@@ -75,57 +75,14 @@ pub(crate) const PROGRESS_SCHEMA: &str = r#"{"title":"declutter.Progress","type"
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::schema_shape::{defs, properties as shape, required};
     use serde_json::Value;
-
-    /// The property names and JSON types of an object schema, sorted (`$ref`s resolved in
-    /// `defs`, nullable types as their non-null member).
-    fn shape(s: &Value, defs: &Value) -> Vec<(String, String)> {
-        let s = match s.get("$ref").and_then(Value::as_str) {
-            Some(r) => &defs[r.rsplit('/').next().unwrap()],
-            None => s,
-        };
-        let mut v: Vec<(String, String)> = s["properties"]
-            .as_object()
-            .map(|m| {
-                m.iter()
-                    .map(|(k, p)| {
-                        let p = match p.get("$ref").and_then(Value::as_str) {
-                            Some(r) => &defs[r.rsplit('/').next().unwrap()],
-                            None => p,
-                        };
-                        let t = match &p["type"] {
-                            Value::String(t) => t.clone(),
-                            Value::Array(a) => a
-                                .iter()
-                                .filter_map(Value::as_str)
-                                .find(|t| *t != "null")
-                                .unwrap_or("?")
-                                .into(),
-                            _ => p
-                                .get("anyOf")
-                                .and_then(|a| a.as_array())
-                                .and_then(|a| a.iter().find_map(|x| x["type"].as_str()))
-                                .unwrap_or("?")
-                                .into(),
-                        };
-                        (k.clone(), t)
-                    })
-                    .collect()
-            })
-            .unwrap_or_default();
-        v.sort();
-        v
-    }
 
     #[test]
     fn the_schema_recordings_carry_describes_the_struct() {
         let carried: Value = serde_json::from_str(PROGRESS_SCHEMA).unwrap();
         let derived = serde_json::to_value(schemars::schema_for!(ProgressMessage)).unwrap();
-        let defs = derived
-            .get("$defs")
-            .or_else(|| derived.get("definitions"))
-            .cloned()
-            .unwrap_or(Value::Null);
+        let defs = defs(&derived);
         assert_eq!(shape(&carried, &Value::Null), shape(&derived, &defs));
         let nested = |s: &Value, d: &Value, key: &str| shape(&s["properties"][key], d);
         assert_eq!(
@@ -143,16 +100,6 @@ mod tests {
             carried["properties"]["recent_events"]["maxItems"],
             RECENT_EVENTS
         );
-        let required = |s: &Value| {
-            let mut v: Vec<String> = s["required"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_str().unwrap().into())
-                .collect();
-            v.sort();
-            v
-        };
         assert_eq!(required(&carried), required(&derived));
         // Lichtblick 1.10 refuses a topic whose schema has a type union anywhere.
         assert!(!PROGRESS_SCHEMA.contains("\"type\":["), "a type union");

@@ -27,8 +27,9 @@ fn count(doc: &roxmltree::Document<'_>, tag: &str) -> usize {
     doc.descendants().filter(|n| n.has_tag_name(tag)).count()
 }
 
-fn fig2() -> (Scene, String) {
-    let scene = Scene::from_path(root().join("scenes/paper-fig2.json")).unwrap();
+/// The committed scene `name` and its figure with every planner's panel.
+fn figure_of(name: &str) -> (Scene, String) {
+    let scene = Scene::from_path(root().join("scenes").join(name)).unwrap();
     let plans: Vec<_> = PlannerKind::ALL
         .iter()
         .map(|k| k.plan(&scene).unwrap())
@@ -37,6 +38,19 @@ fn fig2() -> (Scene, String) {
     let panels = Panel::each(&plans, &baseline);
     let text = to_text(&scene_figure(&scene, &panels));
     (scene, text)
+}
+
+fn fig2() -> (Scene, String) {
+    figure_of("paper-fig2.json")
+}
+
+/// The root `<svg>`'s viewBox numbers.
+fn view_box(svg: roxmltree::Node<'_, '_>) -> Vec<f64> {
+    svg.attribute("viewBox")
+        .unwrap()
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
 }
 
 #[test]
@@ -63,12 +77,7 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
     // and the paths (narrower than the 1 m table, wider than the clutter's 0.3 m).
     let k = PlannerKind::ALL.len() as f64;
     let panels = PlannerKind::ALL.len();
-    let vb: Vec<f64> = svg
-        .attribute("viewBox")
-        .unwrap()
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let vb = view_box(svg);
     assert!(vb[2] > k * 0.3 && vb[2] < k * scene.width(), "{vb:?}");
     let n = scene.len();
     // Per panel: a physical and a C-space disc per object, the home disc.
@@ -130,21 +139,10 @@ fn titles_fit_their_panels_and_text_reads_at_the_figures_own_size() {
         "paper-fig1-shelf.json",
         "gen-s11-n100.json",
     ] {
-        let scene = Scene::from_path(root().join("scenes").join(name)).unwrap();
-        let plans: Vec<_> = PlannerKind::ALL
-            .iter()
-            .map(|k| k.plan(&scene).unwrap())
-            .collect();
-        let baseline = PlannerKind::Baseline.plan(&scene).unwrap();
-        let text = to_text(&scene_figure(&scene, &Panel::each(&plans, &baseline)));
+        let (_, text) = figure_of(name);
         let doc = parse(&text);
         let svg = doc.root_element();
-        let vb: Vec<f64> = svg
-            .attribute("viewBox")
-            .unwrap()
-            .split_whitespace()
-            .map(|v| v.parse().unwrap())
-            .collect();
+        let vb = view_box(svg);
         let px_per_unit = svg.attribute("width").unwrap().parse::<f64>().unwrap() / vb[2];
         // The panels' clip rectangles: where each panel is.
         let clips: Vec<(f64, f64, f64)> = doc
@@ -156,7 +154,7 @@ fn titles_fit_their_panels_and_text_reads_at_the_figures_own_size() {
                 (num("x"), num("x") + num("width"), num("y"))
             })
             .collect();
-        assert_eq!(clips.len(), plans.len(), "{name}");
+        assert_eq!(clips.len(), PlannerKind::ALL.len(), "{name}");
         let boxes = text_boxes(&doc);
         for (text, _, x1, size, _) in &boxes {
             let px = size * px_per_unit;
@@ -179,7 +177,10 @@ fn titles_fit_their_panels_and_text_reads_at_the_figures_own_size() {
             );
             titles += 1;
         }
-        assert!(titles >= plans.len(), "{name}: {titles} title lines");
+        assert!(
+            titles >= PlannerKind::ALL.len(),
+            "{name}: {titles} title lines"
+        );
     }
 }
 
