@@ -632,75 +632,14 @@ impl<'a> Recorder<'a> {
     /// The first error met while recording, or while finishing and renaming; the partial
     /// file is removed.
     pub fn finish(mut self, episode: &Episode) -> Result<PathBuf> {
-        let t = episode.metrics.task_time.max(self.last_t);
-        self.progress.relocated = episode.metrics.relocated;
-        self.progress.collisions = episode.metrics.collisions;
-        self.progress.by_stage = episode.metrics.collisions_by_stage;
-        self.penetration = Some(episode.metrics.penetration.clone());
-        self.write_metrics(t);
-        self.write_progress(t, true);
-        // The final state held: the same frame, metrics and progress, FINAL_HOLD later.
-        let hold = t + FINAL_HOLD;
-        if let Some(mut d) = self.last_frame.take() {
-            d.t = hold;
-            self.out.queue_scene(d);
-        }
-        self.write_metrics(hold);
-        self.write_progress(hold, true);
+        self.write_final_state(episode);
         if let Some(e) = self.out.error.take() {
             self.abort();
             return Err(Error::Poisoned(e));
         }
-        let res = (|| -> Result<()> {
-            let mut md = BTreeMap::new();
-            md.insert("planner".to_string(), self.plan.planner.to_string());
-            md.insert("scene".to_string(), self.scene.name().to_string());
-            md.insert(
-                "seed".to_string(),
-                self.opts
-                    .seed
-                    .map_or_else(|| "none".to_string(), |s| s.to_string()),
-            );
-            md.insert(
-                "declutter_version".to_string(),
-                env!("CARGO_PKG_VERSION").to_string(),
-            );
-            md.insert(
-                "config".to_string(),
-                serde_json::to_string(self.cfg).map_err(|source| Error::Json {
-                    what: "config",
-                    source,
-                })?,
-            );
-            md.insert(
-                "metrics".to_string(),
-                serde_json::to_string(&episode.metrics).map_err(|source| Error::Json {
-                    what: "metrics",
-                    source,
-                })?,
-            );
-            let attachment = |name: &str, json: String| Attachment {
-                log_time: 0,
-                create_time: 0,
-                name: name.into(),
-                media_type: "application/json".into(),
-                data: json.into_bytes().into(),
-            };
-            let finish = Cmd::Finish {
-                metadata: Metadata {
-                    name: "declutter".into(),
-                    metadata: md,
-                },
-                attachments: vec![
-                    attachment("scene.json", self.scene.doc().to_json_pretty()),
-                    attachment(
-                        "plan.json",
-                        plan_json(self.scene, self.plan, self.cfg.motion),
-                    ),
-                ],
-            };
-            self.out.close(Some(finish))
-        })();
+        let res = self
+            .closing(episode)
+            .and_then(|finish| self.out.close(Some(finish)));
         let file = self
             .file
             .take()
@@ -713,6 +652,70 @@ impl<'a> Recorder<'a> {
             }
         }
     }
+
+    /// The episode's final counts and penetrations on `/metrics` and `/progress`, then the
+    /// final state held: the same frame, metrics and progress [`FINAL_HOLD`] later.
+    fn write_final_state(&mut self, episode: &Episode) {
+        let t = episode.metrics.task_time.max(self.last_t);
+        self.progress.relocated = episode.metrics.relocated;
+        self.progress.collisions = episode.metrics.collisions;
+        self.progress.by_stage = episode.metrics.collisions_by_stage;
+        self.penetration = Some(episode.metrics.penetration.clone());
+        self.write_metrics(t);
+        self.write_progress(t, true);
+        let hold = t + FINAL_HOLD;
+        if let Some(mut d) = self.last_frame.take() {
+            d.t = hold;
+            self.out.queue_scene(d);
+        }
+        self.write_metrics(hold);
+        self.write_progress(hold, true);
+    }
+
+    /// What the writer thread writes last: the `declutter` metadata record and the scene
+    /// and plan attachments.
+    fn closing(&self, episode: &Episode) -> Result<Cmd> {
+        let mut md = BTreeMap::new();
+        md.insert("planner".to_string(), self.plan.planner.to_string());
+        md.insert("scene".to_string(), self.scene.name().to_string());
+        md.insert(
+            "seed".to_string(),
+            self.opts
+                .seed
+                .map_or_else(|| "none".to_string(), |s| s.to_string()),
+        );
+        md.insert(
+            "declutter_version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        );
+        md.insert("config".to_string(), to_json("config", self.cfg)?);
+        md.insert("metrics".to_string(), to_json("metrics", &episode.metrics)?);
+        let attachment = |name: &str, json: String| Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: name.into(),
+            media_type: "application/json".into(),
+            data: json.into_bytes().into(),
+        };
+        Ok(Cmd::Finish {
+            metadata: Metadata {
+                name: "declutter".into(),
+                metadata: md,
+            },
+            attachments: vec![
+                attachment("scene.json", self.scene.doc().to_json_pretty()),
+                attachment(
+                    "plan.json",
+                    plan_json(self.scene, self.plan, self.cfg.motion),
+                ),
+            ],
+        })
+    }
+}
+
+/// `v` as JSON for the metadata record, or the error naming `what`.
+fn to_json(what: &'static str, v: &impl serde::Serialize) -> Result<String> {
+    serde_json::to_string(v).map_err(|source| Error::Json { what, source })
 }
 
 impl Drop for Recorder<'_> {
@@ -776,67 +779,8 @@ impl Observer for Recorder<'_> {
     fn on_event(&mut self, e: &Event, progress: &Progress) {
         // The values just before the event, then after it: the Plot shows clean steps.
         self.write_metrics(e.t);
-        let id = |o: &declutter_geom::ObjIdx| self.scene.id(*o);
-        let (level, text) = match &e.kind {
-            EventKind::Grasp { object } => {
-                self.held = Some(*object);
-                (log::Level::Info, format!("grasp {}", id(object)))
-            }
-            EventKind::Release { object } => {
-                self.held = None;
-                let done = PlanDone {
-                    relocated: progress.relocated,
-                    target: *object == self.scene.target(),
-                };
-                let up = plan_update(e.t, self.scene, self.plan, done);
-                self.write_msg(Topic::Plan, e.t, &up);
-                (
-                    log::Level::Info,
-                    format!("release {} into the bin", id(object)),
-                )
-            }
-            EventKind::Collision {
-                object,
-                displacement,
-                stage,
-            } => {
-                let (who, during) = (id(object), stage.name());
-                let text = match displacement {
-                    Some(d) => format!(
-                        "collision with {who} ({during}): displaced {:.1} mm",
-                        d * 1e3
-                    ),
-                    None => format!("collision with {who} ({during}): pushed off the table"),
-                };
-                if self.roles[object.index()] == Role::Kept {
-                    self.roles[object.index()] = Role::Disturbed;
-                }
-                (log::Level::Warning, text)
-            }
-            EventKind::WallContact { held, side } => (
-                log::Level::Info,
-                match held {
-                    Some(h) => format!("{} touches the {side} wall", id(h)),
-                    None => format!("gripper touches the {side} wall"),
-                },
-            ),
-            EventKind::PushedOff { object } => (
-                log::Level::Warning,
-                format!("{} pushed off the table", id(object)),
-            ),
-            EventKind::Replan { changed, remaining } => (
-                log::Level::Info,
-                format!(
-                    "replanned: {} ({remaining} relocations pending)",
-                    if *changed { "new plan" } else { "same plan" }
-                ),
-            ),
-            EventKind::Success => (
-                log::Level::Info,
-                "success: the target is in the bin".to_string(),
-            ),
-            EventKind::Failure { failure } => (log::Level::Error, format!("failure: {failure}")),
-        };
+        self.apply(e, progress);
+        let (level, text) = log_line(self.scene, &e.kind);
         let msg = Log {
             timestamp: Some(stamp(e.t)),
             level: level as i32,
@@ -857,5 +801,78 @@ impl Observer for Recorder<'_> {
         self.progress = *progress;
         self.write_metrics(e.t);
         self.write_progress(e.t, false);
+    }
+}
+
+impl Recorder<'_> {
+    /// What event `e` changes in what is drawn: the held object, the plan overlay after a
+    /// release (what is done faded), a kept object's role after a collision.
+    fn apply(&mut self, e: &Event, progress: &Progress) {
+        match &e.kind {
+            EventKind::Grasp { object } => self.held = Some(*object),
+            EventKind::Release { object } => {
+                self.held = None;
+                let done = PlanDone {
+                    relocated: progress.relocated,
+                    target: *object == self.scene.target(),
+                };
+                let up = plan_update(e.t, self.scene, self.plan, done);
+                self.write_msg(Topic::Plan, e.t, &up);
+            }
+            EventKind::Collision { object, .. } if self.roles[object.index()] == Role::Kept => {
+                self.roles[object.index()] = Role::Disturbed;
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The Log's level and text for an event of `scene`.
+fn log_line(scene: &Scene, kind: &EventKind) -> (log::Level, String) {
+    let id = |o: &declutter_geom::ObjIdx| scene.id(*o);
+    match kind {
+        EventKind::Grasp { object } => (log::Level::Info, format!("grasp {}", id(object))),
+        EventKind::Release { object } => (
+            log::Level::Info,
+            format!("release {} into the bin", id(object)),
+        ),
+        EventKind::Collision {
+            object,
+            displacement,
+            stage,
+        } => {
+            let (who, during) = (id(object), stage.name());
+            let text = match displacement {
+                Some(d) => format!(
+                    "collision with {who} ({during}): displaced {:.1} mm",
+                    d * 1e3
+                ),
+                None => format!("collision with {who} ({during}): pushed off the table"),
+            };
+            (log::Level::Warning, text)
+        }
+        EventKind::WallContact { held, side } => (
+            log::Level::Info,
+            match held {
+                Some(h) => format!("{} touches the {side} wall", id(h)),
+                None => format!("gripper touches the {side} wall"),
+            },
+        ),
+        EventKind::PushedOff { object } => (
+            log::Level::Warning,
+            format!("{} pushed off the table", id(object)),
+        ),
+        EventKind::Replan { changed, remaining } => (
+            log::Level::Info,
+            format!(
+                "replanned: {} ({remaining} relocations pending)",
+                if *changed { "new plan" } else { "same plan" }
+            ),
+        ),
+        EventKind::Success => (
+            log::Level::Info,
+            "success: the target is in the bin".to_string(),
+        ),
+        EventKind::Failure { failure } => (log::Level::Error, format!("failure: {failure}")),
     }
 }
