@@ -68,6 +68,14 @@ impl Aabb {
         }
     }
 
+    /// The smallest box holding this one and `other`.
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        Aabb {
+            lo: Point2::new(self.lo.x.min(other.lo.x), self.lo.y.min(other.lo.y)),
+            hi: Point2::new(self.hi.x.max(other.hi.x), self.hi.y.max(other.hi.y)),
+        }
+    }
+
     /// This box moved by `v`.
     pub fn shifted(&self, v: Vector2<f64>) -> Aabb {
         Aabb {
@@ -218,6 +226,11 @@ impl Walls {
     /// The open sides.
     pub fn open_sides(&self) -> OpenSides {
         self.open
+    }
+
+    /// The smallest box holding the table and every wall.
+    pub fn extent(&self) -> Aabb {
+        self.boxes().fold(self.table, |b, (_, w)| b.union(&w))
     }
 
     /// Whether `side` is open.
@@ -416,6 +429,32 @@ mod tests {
     fn shelf() -> Walls {
         // Bottom open, the other three closed.
         Walls::new(0.4, 0.3, OpenSides::only(Side::Bottom))
+    }
+
+    #[test]
+    fn the_extent_holds_the_table_and_every_wall_and_nothing_more() {
+        let w = Walls::new(0.4, 0.3, OpenSides::only(Side::Bottom));
+        let e = w.extent();
+        let boxes: Vec<Aabb> = w.boxes().map(|(_, b)| b).collect();
+        assert_eq!(boxes.len(), 3);
+        for b in boxes.iter().chain([&w.table()]) {
+            assert!(e.contains(&b.lo, 0.0) && e.contains(&b.hi, 0.0));
+        }
+        // Tight: each side of the extent is some box's side.
+        let t = WALL_THICKNESS;
+        assert_eq!(
+            (e.lo.x, e.lo.y, e.hi.x, e.hi.y),
+            (-t, 0.0, 0.4 + t, 0.3 + t)
+        );
+        let a = Aabb::table(1.0, 1.0);
+        let b = a.shifted(Vector2::new(2.0, -1.0));
+        assert_eq!(
+            a.union(&b),
+            Aabb {
+                lo: Point2::new(0.0, -1.0),
+                hi: Point2::new(3.0, 1.0)
+            }
+        );
     }
 
     #[test]

@@ -34,10 +34,7 @@ pub struct View {
 impl View {
     /// The view of `scene` run with `cfg` (whose `bin_offset` places the bin).
     pub fn new(scene: &Scene, cfg: &SimConfig) -> View {
-        let table = scene
-            .walls()
-            .boxes()
-            .fold(scene.table_box(), |b, (_, w)| union(b, w));
+        let table = scene.walls().extent();
         let (home, bin) = (scene.home(), cfg.bin_position(scene));
         let half = Vector2::new(BIN_SIZE, BIN_SIZE) / 2.0;
         let bin_box = Aabb {
@@ -46,7 +43,7 @@ impl View {
         };
         let g = scene.gripper_radius();
         let home_box = Aabb { lo: home, hi: home }.grown(g);
-        let framed = union(union(table, bin_box), home_box);
+        let framed = table.union(&bin_box).union(&home_box);
         let w = LEGEND_WIDTH * framed.depth().max(framed.width() / 2.0);
         let legend = Aabb {
             lo: Point2::new(framed.hi.x + 0.1 * w, framed.lo.y),
@@ -58,16 +55,8 @@ impl View {
             bin,
             bin_box,
             legend,
-            bounds: union(framed, legend),
+            bounds: framed.union(&legend),
         }
-    }
-}
-
-/// The smallest box holding both.
-fn union(a: Aabb, b: Aabb) -> Aabb {
-    Aabb {
-        lo: Point2::new(a.lo.x.min(b.lo.x), a.lo.y.min(b.lo.y)),
-        hi: Point2::new(a.hi.x.max(b.hi.x), a.hi.y.max(b.hi.y)),
     }
 }
 

@@ -13,7 +13,7 @@
 use crate::axes::label;
 use crate::style::{colour, r};
 use declutter_geom::{
-    reachability, voronoi_cells, Aabb, CSpace, DelaunayGraph, ObjIdx, Removed, Scene, Side,
+    reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Removed, Scene, Side,
 };
 use declutter_plan::{Motion, Plan};
 use nalgebra::Point2;
@@ -84,13 +84,7 @@ impl Extent {
             }
         }
         let margin = 0.05 * (hi.x - lo.x).max(hi.y - lo.y);
-        let whole = scene
-            .walls()
-            .boxes()
-            .fold(scene.table_box(), |b, (_, w)| Aabb {
-                lo: Point2::new(b.lo.x.min(w.lo.x), b.lo.y.min(w.lo.y)),
-                hi: Point2::new(b.hi.x.max(w.hi.x), b.hi.y.max(w.hi.y)),
-            });
+        let whole = scene.walls().extent();
         let (x0, y0) = (
             (lo.x - margin).max(whole.lo.x.min(h.x - g) - margin),
             (lo.y - margin).max(whole.lo.y.min(h.y - g) - margin),
