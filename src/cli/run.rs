@@ -217,7 +217,7 @@ fn print_table(scene: &Scene, out: &[(Episode, u64)]) -> std::io::Result<()> {
         let by = m.collisions_by_stage;
         outln!(
             "{:<14} {:<6} {:>3} {:>3} {:>14} {:>5} {:>10.1}  {:>6.2} m  {:>9}  {:>5} us  {}  digest {}",
-            m.planner,
+            m.planner.map_or("driven", |k| k.name()),
             m.motion.name(),
             m.relocated,
             m.collisions,

@@ -25,4 +25,4 @@ pub use summary::{
     Paired, PlannerSummary, Summary, SummaryBuilder, PAIRED_BIN_PERCENT, PAPER_TABLE_IIA,
     PAPER_TABLE_IIB,
 };
-pub use sweep::{read_rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec};
+pub use sweep::{read_rows, rows, run, FailureRecordings, Outcome, Progress, RunFiles, Spec};

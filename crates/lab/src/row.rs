@@ -269,12 +269,13 @@ impl Cell for PlanTime {
 }
 
 impl Row {
-    /// The row of an episode with `m` on scene `seed` (`scene_digest` of its JSON), run
-    /// with replanning or not.
+    /// The row of `planner`'s episode with `m` on scene `seed` (`scene_digest` of its
+    /// JSON), run with replanning or not.
     pub fn new(
         seed: u64,
         preset: Preset,
         obstacles: usize,
+        planner: PlannerKind,
         replan: bool,
         m: &Metrics,
         scene_digest: Digest,
@@ -284,7 +285,7 @@ impl Row {
             seed,
             preset,
             obstacles,
-            planner: m.planner,
+            planner,
             motion: m.motion,
             replan,
             a: m.relocated,

@@ -273,10 +273,7 @@ pub fn run(
     if let Some(f) = failures {
         std::fs::create_dir_all(&f.dir).map_err(io("create", &f.dir))?;
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| Error::Spec(format!("--jobs {jobs}: {e}")))?;
+    let pool = pool(jobs)?;
     let per_seed = spec.planners.len();
     let seeds = spec.seeds();
     let first = seeds.start + (kept / per_seed) as u64;
@@ -308,6 +305,32 @@ pub fn run(
         episodes: done,
         summary: summary.finish(),
     })
+}
+
+/// The rows of `spec` in memory, in the files' order (seed, then the planners as given),
+/// on `jobs` threads: what [`run`] streams to `episodes.jsonl`, for callers that want the
+/// rows and no files (the Python package). The same rows for any number of jobs.
+///
+/// # Errors
+/// Bad arguments, or a seed whose scene cannot be generated or planned.
+pub fn rows(spec: &Spec, jobs: usize) -> Result<Vec<Row>> {
+    spec.validate()?;
+    let seeds: Vec<u64> = spec.seeds().collect();
+    let rows: Vec<Vec<Row>> = pool(jobs)?.install(|| {
+        seeds
+            .par_iter()
+            .map(|&seed| seed_rows(spec, seed, None))
+            .collect::<Result<_>>()
+    })?;
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// A pool of `jobs` threads (at least one), for one run: gone when dropped.
+fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Error::Spec(format!("--jobs {jobs}: {e}")))
 }
 
 /// Make `dir` ready: a new run writes the manifest and the CSV header; a run with the same
@@ -417,6 +440,7 @@ fn seed_rows(spec: &Spec, seed: u64, failures: Option<&FailureRecordings>) -> Re
                 seed,
                 spec.preset,
                 spec.obstacles,
+                k,
                 cfg.replan,
                 &ep.metrics,
                 digest,

@@ -1,7 +1,7 @@
 //! Every simulation parameter, with documented defaults.
 
 use crate::error::{Error, Result};
-use declutter_geom::Scene;
+use declutter_geom::{ObjIdx, Scene};
 pub use declutter_plan::Motion;
 use declutter_plan::{Plan, DEFAULT_CLEARANCE};
 use serde::{Deserialize, Serialize};
@@ -134,13 +134,27 @@ impl SimConfig {
     /// to the bin and back at cruise speed. So a plan of many relocations, or a scene whose
     /// `home` is far away, gets time in proportion (with `replan`, the first plan's cycles).
     pub fn episode_time_limit(&self, scene: &Scene, plan: &Plan) -> f64 {
+        self.limit_for(scene, &plan.relocations)
+    }
+
+    /// The time limit of an episode driven object by object ([`crate::Retrieval`]): as
+    /// [`SimConfig::episode_time_limit`] for a plan that relocated every obstacle (the most
+    /// any driver can relocate), so no order of relocations is cut short by the limit
+    /// before it could finish.
+    pub fn task_time_limit(&self, scene: &Scene) -> f64 {
+        let target = scene.target();
+        let all: Vec<ObjIdx> = scene.indices().filter(|&i| i != target).collect();
+        self.limit_for(scene, &all)
+    }
+
+    /// The limit for fetch cycles of `relocations` and then the target.
+    fn limit_for(&self, scene: &Scene, relocations: &[ObjIdx]) -> f64 {
         let base = match self.time_limit {
             TimeLimit::Fixed(s) => return s,
             TimeLimit::Scaled(s) => s,
         };
         let home = scene.home();
-        let cycles: f64 = plan
-            .relocations
+        let cycles: f64 = relocations
             .iter()
             .chain([&scene.target()])
             .map(|&o| {

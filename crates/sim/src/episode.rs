@@ -133,8 +133,10 @@ pub struct Event {
 /// The measurements of one episode (Table II's columns and more).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
-    /// The planner whose plan was executed.
-    pub planner: PlannerKind,
+    /// The planner whose plan was executed; `None` for an episode driven object by object
+    /// ([`crate::Retrieval`]: the driver chose, not a planner). Left out of the JSON then.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planner: Option<PlannerKind>,
     /// A: obstacles relocated (the target not counted).
     pub relocated: usize,
     /// B: collisions that moved an object (see [`EventKind::Collision`]).

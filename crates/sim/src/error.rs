@@ -1,6 +1,6 @@
 //! The one error type of `declutter-sim`.
 
-/// Why a simulation could not be set up.
+/// Why a simulation could not be set up, or a driven episode cannot go on.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -16,6 +16,15 @@ pub enum Error {
         problem: &'static str,
         /// The value found.
         value: f64,
+    },
+    /// A driven episode ([`crate::Retrieval`]) was asked for a cycle after it ended.
+    #[error("the episode is over: the target was retrieved or a cycle failed")]
+    EpisodeOver,
+    /// A driven episode was asked to retrieve an object no longer on the table.
+    #[error("object {index} is not on the table (relocated, pushed off or no such object)")]
+    NotOnTable {
+        /// The object's index in the scene.
+        index: usize,
     },
 }
 

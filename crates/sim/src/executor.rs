@@ -33,8 +33,9 @@ use crate::penetration::{self, Maxima};
 use crate::push::{push_limit, JAM_TIME, NO_PROGRESS, SQUEEZED};
 use crate::world::TableWorld;
 use declutter_geom::{Digest, Fnv1a, ObjIdx, Scene, Side, Walls};
-use declutter_plan::{Plan, PlanOptions, Planner, Stage};
+use declutter_plan::{Plan, PlanOptions, Planner, PlannerKind, Stage};
 use nalgebra::{Point2, Vector2};
+use std::borrow::Cow;
 
 /// Watches an episode as it runs; the simulator never knows what it is for.
 pub trait Observer {
@@ -92,29 +93,32 @@ struct CoastStep {
 type HeldKey = Option<(ObjIdx, u64, u64)>;
 
 /// One episode in progress: the world, the clock and the accounting.
-struct Run<'a> {
-    scene: &'a Scene,
-    plan: &'a Plan,
-    cfg: &'a SimConfig,
-    obs: &'a mut dyn Observer,
-    world: TableWorld,
+pub(crate) struct Run<'a, O: Observer + ?Sized> {
+    scene: Cow<'a, Scene>,
+    /// The planner whose plan is executed (and runs again with `replan`); `None` for an
+    /// episode driven object by object ([`Retrieval`]).
+    planner: Option<PlannerKind>,
+    cfg: Cow<'a, SimConfig>,
+    obs: &'a mut O,
+    pub(crate) world: TableWorld,
     bin: Point2<f64>,
     /// The episode's time limit (s), scaled with the plan.
-    limit: f64,
-    t: f64,
+    pub(crate) limit: f64,
+    pub(crate) t: f64,
     steps: u64,
     travel: f64,
     events: Vec<Event>,
     /// Contact start positions and the stage they started in, per object.
     contact: Vec<Option<(Point2<f64>, Stage)>>,
     /// A, B and B by stage so far, the stage and the object being fetched or carried.
-    progress: Progress,
+    pub(crate) progress: Progress,
     /// Smallest clearance kept by a routed move, m.
     min_clearance: Option<f64>,
     /// Routed moves that found no path and fell back to the plan's path.
     unrouted: usize,
     reapproaches: usize,
-    /// The current plan's path (the plan's, or the last replan's).
+    /// The current plan's path (the plan's, or the last replan's; for a driven episode
+    /// just `home`, so a paper-motion approach is straight from it).
     path: Vec<Point2<f64>>,
     replans: usize,
     plan_changes: usize,
@@ -174,27 +178,27 @@ struct Run<'a> {
 /// assert_eq!(again.metrics.digest, m.digest);
 /// ```
 pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Observer) -> Episode {
-    let mut run = Run::new(scene, plan, cfg, obs);
-    let outcome = run.retrieve_all();
+    let limit = cfg.episode_time_limit(scene, plan);
+    let mut run = Run::new(Cow::Borrowed(scene), Cow::Borrowed(cfg), limit, obs);
+    run.planner = Some(plan.planner);
+    run.path.clone_from(&plan.path);
+    let outcome = run.retrieve_all(plan.relocations.clone());
     run.finish(outcome)
 }
 
-impl<'a> Run<'a> {
-    fn new(
-        scene: &'a Scene,
-        plan: &'a Plan,
-        cfg: &'a SimConfig,
-        obs: &'a mut dyn Observer,
-    ) -> Self {
+impl<'a, O: Observer + ?Sized> Run<'a, O> {
+    pub(crate) fn new(scene: Cow<'a, Scene>, cfg: Cow<'a, SimConfig>, limit: f64, obs: &'a mut O) -> Self {
         let n = scene.len();
         Run {
+            world: TableWorld::new(&scene, &cfg),
+            bin: bin_position(&scene, &cfg),
+            walls: scene.walls(),
+            path: vec![scene.home()],
+            planner: None,
             scene,
-            plan,
             cfg,
             obs,
-            world: TableWorld::new(scene, cfg),
-            bin: bin_position(scene, cfg),
-            limit: cfg.episode_time_limit(scene, plan),
+            limit,
             t: 0.0,
             steps: 0,
             travel: 0.0,
@@ -204,14 +208,12 @@ impl<'a> Run<'a> {
             min_clearance: None,
             unrouted: 0,
             reapproaches: 0,
-            path: plan.path.clone(),
             replans: 0,
             plan_changes: 0,
             held: None,
             in_bin: 0,
             disturbed: vec![false; n],
             pushed_off: 0,
-            walls: scene.walls(),
             depths: Maxima::default(),
             wall_touch: [None; 2],
             walled: None,
@@ -229,46 +231,50 @@ impl<'a> Run<'a> {
     /// Every relocation in order, then the target.
     /// With `replan`, the planner runs again on the perceived state after each relocation
     /// and the episode continues with the new plan's first relocation.
-    fn retrieve_all(&mut self) -> Result<(), Failure> {
+    fn retrieve_all(&mut self, mut pending: Vec<ObjIdx>) -> Result<(), Failure> {
         let target = self.scene.target();
-        let mut pending = self.plan.relocations.clone();
         loop {
             let o = pending.first().copied().unwrap_or(target);
-            let approach = self.approach(o)?;
-            let c = self.grasp(o)?;
-            self.carry_out(o, c, &approach)?;
-            self.release(o)?;
+            self.retrieve(o)?;
             if o == target {
-                self.event(EventKind::Success);
                 return Ok(());
             }
             pending.remove(0);
-            self.return_home()?;
             if self.cfg.replan {
                 self.replan(&mut pending);
             }
         }
     }
 
+    /// One relocation cycle of `o`: approach, grasp, carry out, release and (unless `o` is
+    /// the target, whose release is the success) return home.
+    pub(crate) fn retrieve(&mut self, o: ObjIdx) -> Result<(), Failure> {
+        let approach = self.approach(o)?;
+        let c = self.grasp(o)?;
+        self.carry_out(o, c, &approach)?;
+        self.release(o)?;
+        if o == self.scene.target() {
+            self.event(EventKind::Success);
+            return Ok(());
+        }
+        self.return_home()
+    }
+
     /// Run the planner on the perceived state (relocated and pushed-off objects gone,
     /// pushed objects where they are) and make its relocations the pending ones. A planner
     /// error keeps the current plan.
     fn replan(&mut self, pending: &mut Vec<ObjIdx>) {
-        let poses: Vec<Option<Point2<f64>>> = self
-            .scene
-            .indices()
-            .map(|i| self.world.position(i))
-            .collect();
-        let Some((perceived, original)) = self.scene.perceived(&poses) else {
+        let Some(planner) = self.planner else {
+            return;
+        };
+        let Some((perceived, original)) = self.perceived() else {
             return;
         };
         self.replans += 1;
         let opts = PlanOptions {
             clearance: self.cfg.clearance,
         };
-        let fresh = self
-            .plan
-            .planner
+        let fresh = planner
             .plan_with(&perceived, &opts)
             .ok()
             .map(|p| {
@@ -290,6 +296,23 @@ impl<'a> Run<'a> {
             changed,
             remaining: pending.len(),
         });
+    }
+
+    /// The scene the episode runs on.
+    pub(crate) fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene as perceived now (relocated and pushed-off objects gone, pushed ones where
+    /// they are) and, per perceived object, its index in the scene; `None` once the target
+    /// is off the table.
+    pub(crate) fn perceived(&self) -> Option<(Scene, Vec<ObjIdx>)> {
+        let poses: Vec<Option<Point2<f64>>> = self
+            .scene
+            .indices()
+            .map(|i| self.world.position(i))
+            .collect();
+        self.scene.perceived(&poses)
     }
 
     fn id(&self, o: ObjIdx) -> String {
@@ -340,7 +363,7 @@ impl<'a> Run<'a> {
         let planned = approach_path(&self.path, c, reach);
         let mut approach = if routed {
             let m = moves::approach(
-                self.scene,
+                &self.scene,
                 &self.world,
                 o,
                 self.world.gripper(),
@@ -420,7 +443,7 @@ impl<'a> Run<'a> {
             let v = gp - c;
             let contact = c + v * (reach / v.norm().max(MIN_DISTANCE));
             let path = if routed {
-                let m = moves::approach(self.scene, &self.world, o, gp, self.cfg.clearance);
+                let m = moves::approach(&self.scene, &self.world, o, gp, self.cfg.clearance);
                 self.routed_or(m, vec![gp, contact])
             } else {
                 vec![gp, contact]
@@ -508,10 +531,10 @@ impl<'a> Run<'a> {
     /// move completed, or `None` when the pair has no route.
     fn routed_carry(&mut self, o: ObjIdx, c: Point2<f64>) -> Option<bool> {
         let gp = self.world.gripper();
-        let step = moves::extraction(self.scene, &self.world, o, gp, c);
+        let step = moves::extraction(&self.scene, &self.world, o, gp, c);
         let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
         let m = moves::carry_out(
-            self.scene,
+            &self.scene,
             &self.world,
             o,
             from,
@@ -762,7 +785,7 @@ impl<'a> Run<'a> {
         let depths =
             penetration::measure(&self.world, held, SQUEEZED, &mut self.squeeze, &self.moving);
         #[cfg(debug_assertions)]
-        penetration::assert_within(self.scene, self.t, &depths);
+        penetration::assert_within(&self.scene, self.t, &depths);
         self.depths.add(self.t, depths);
         let touch = self.cfg.contact_tolerance;
         for (k, wall) in [depths.gripper_wall, depths.held_wall]
@@ -958,7 +981,7 @@ impl<'a> Run<'a> {
     }
 
     /// Close the contacts still open, log the failure if any, and measure the episode.
-    fn finish(mut self, outcome: Result<(), Failure>) -> Episode {
+    pub(crate) fn finish(mut self, outcome: Result<(), Failure>) -> Episode {
         for k in 0..self.scene.len() {
             let i = ObjIdx(k as u32);
             if let (Some((start, stage)), Some(p)) = (self.contact[k], self.world.position(i)) {
@@ -973,7 +996,7 @@ impl<'a> Run<'a> {
         self.obs.on_finish(self.t, &self.world);
         let success = failure.is_none();
         let metrics = Metrics {
-            planner: self.plan.planner,
+            planner: self.planner,
             relocated: self.progress.relocated,
             collisions: self.progress.collisions,
             a_plus_b: self.progress.a_plus_b(),
@@ -991,7 +1014,7 @@ impl<'a> Run<'a> {
             success,
             failure,
             steps: self.steps,
-            penetration: self.depths.named(self.scene),
+            penetration: self.depths.named(&self.scene),
             digest: self.digest(success),
         };
         Episode {

@@ -70,10 +70,16 @@ pub enum Failure {
         /// The wall.
         side: declutter_geom::Side,
     },
+    /// An episode driven object by object ([`crate::Retrieval`]) was ended by its driver
+    /// with the target still on the table, after `relocated` relocations.
+    Unfinished {
+        /// Obstacles relocated by then.
+        relocated: usize,
+    },
 }
 
 /// A [`Failure`]'s kind without its details: what rows and summaries count by. Serialized
-/// (and named) `time_limit`, `not_on_table`, `fell_off`, `short_of`, `jammed`, `into_wall`.
+/// (and named) `time_limit`, `not_on_table`, `fell_off`, `short_of`, `jammed`, `into_wall`, `unfinished`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FailureKind {
@@ -89,6 +95,8 @@ pub enum FailureKind {
     Jammed,
     /// [`Failure::IntoWall`].
     IntoWall,
+    /// [`Failure::Unfinished`].
+    Unfinished,
 }
 
 impl FailureKind {
@@ -101,6 +109,7 @@ impl FailureKind {
             FailureKind::ShortOf => "short_of",
             FailureKind::Jammed => "jammed",
             FailureKind::IntoWall => "into_wall",
+            FailureKind::Unfinished => "unfinished",
         }
     }
 }
@@ -121,6 +130,7 @@ impl Failure {
             Failure::ShortOf { .. } => FailureKind::ShortOf,
             Failure::Jammed { .. } => FailureKind::Jammed,
             Failure::IntoWall { .. } => FailureKind::IntoWall,
+            Failure::Unfinished { .. } => FailureKind::Unfinished,
         }
     }
 }
@@ -165,6 +175,10 @@ impl fmt::Display for Failure {
                     None => write!(f, "no wall-free way {what} (the {side} wall)"),
                 }
             }
+            Failure::Unfinished { relocated } => write!(
+                f,
+                "ended with the target still on the table after {relocated} relocations"
+            ),
         }
     }
 }

@@ -7,6 +7,8 @@
 //! - [`TableWorld`]: dynamic discs, walls, the gripper, Coulomb table friction.
 //! - [`run_episode`]: execute a [`declutter_plan::Plan`] and return an [`Episode`]
 //!   (metrics, events, a determinism digest).
+//! - [`Retrieval`]: the same episode driven one relocation at a time, each object chosen by
+//!   the caller (the Python Gymnasium environment's step).
 //!
 //! Rapier is built with `enhanced-determinism`, and the simulator is single-threaded, so
 //! the same scene, plan and config give bit-identical episodes on every run and platform.
@@ -27,6 +29,7 @@ mod motion;
 mod moves;
 mod penetration;
 mod push;
+mod retrieval;
 mod world;
 
 pub use config::{Motion, SimConfig, TimeLimit};
@@ -36,4 +39,5 @@ pub use error::{Error, Result};
 pub use executor::{run_episode, NoObserver, Observer};
 pub use failure::{Failure, FailureKind, Phase};
 pub use penetration::{Depth, Penetrations};
+pub use retrieval::{Cycle, Retrieval};
 pub use world::TableWorld;

@@ -1,0 +1,142 @@
+//! An episode driven one retrieval at a time: the caller, not a plan, picks each object.
+//!
+//! This is the task-level decision of the paper (which obstacle to relocate next) handed
+//! to a driver — a learning agent, a scripted policy, a planner called afresh each time.
+//! Each [`Retrieval::retrieve`] runs one relocation cycle in the same executor, with the
+//! same motion, physics and accounting as [`crate::run_episode`]: an episode driven through
+//! a plan's relocations in order equals [`crate::run_episode`] of that plan wherever
+//! neither reaches its time limit (tested). The limit is the one for relocating every
+//! obstacle ([`SimConfig::task_time_limit`]), since no plan says how many there will be.
+
+use crate::config::SimConfig;
+use crate::episode::{Episode, Progress};
+use crate::error::{Error, Result};
+use crate::executor::{NoObserver, Run};
+use crate::failure::Failure;
+use crate::world::TableWorld;
+use declutter_geom::{ObjIdx, Scene};
+use std::borrow::Cow;
+
+/// What one relocation cycle ended in.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cycle {
+    /// The obstacle is in the bin and the gripper back home; the episode goes on.
+    Relocated,
+    /// The target is in the bin: the episode succeeded and is over.
+    Retrieved,
+    /// The cycle failed (the episode is over): time limit, jam, no wall-free way, ….
+    Failed(Failure),
+}
+
+/// An episode in the tabletop world, driven object by object. Owns its scene and config,
+/// so it can live as long as its driver (a Python environment, say).
+///
+/// ```
+/// use declutter_geom::{generate, GenParams, Scene};
+/// use declutter_plan::{MinRearrange, Planner};
+/// use declutter_sim::{Cycle, Retrieval, SimConfig};
+///
+/// let scene = Scene::new(generate(&GenParams::paper(1, 9)).unwrap()).unwrap();
+/// let plan = MinRearrange::default().plan(&scene).unwrap();
+/// let mut task = Retrieval::new(scene.clone(), SimConfig::default());
+/// for &o in &plan.relocations {
+///     assert_eq!(task.retrieve(o).unwrap(), Cycle::Relocated);
+/// }
+/// assert_eq!(task.retrieve(scene.target()).unwrap(), Cycle::Retrieved);
+/// let episode = task.finish();
+/// assert!(episode.metrics.success);
+/// assert_eq!(episode.metrics.relocated, plan.relocations.len());
+/// ```
+pub struct Retrieval {
+    run: Run<'static, NoObserver>,
+    /// How the episode ended, once it has: `Ok` retrieved, `Err` the failure.
+    over: Option<std::result::Result<(), Failure>>,
+}
+
+impl Retrieval {
+    /// A fresh episode on `scene`: every object where the scene puts it, the gripper at
+    /// `home`, the clock at 0.
+    pub fn new(scene: Scene, cfg: SimConfig) -> Retrieval {
+        let limit = cfg.task_time_limit(&scene);
+        // `NoObserver` is zero-sized: leaking its box allocates nothing, and gives the run
+        // the `'static` observer an owning episode needs.
+        let obs: &'static mut NoObserver = Box::leak(Box::new(NoObserver));
+        Retrieval {
+            run: Run::new(Cow::Owned(scene), Cow::Owned(cfg), limit, obs),
+            over: None,
+        }
+    }
+
+    /// One relocation cycle of object `o` (an obstacle, or the target to fetch it):
+    /// approach it at its current pose, grasp, carry it out to the bin, release, and —
+    /// unless it was the target — return home.
+    ///
+    /// # Errors
+    /// [`Error::EpisodeOver`] once the episode has ended; [`Error::NotOnTable`] for an
+    /// object relocated or pushed off before (nothing moves then).
+    pub fn retrieve(&mut self, o: ObjIdx) -> Result<Cycle> {
+        if self.over.is_some() {
+            return Err(Error::EpisodeOver);
+        }
+        if o.index() >= self.run.scene().len() || !self.run.world.alive(o) {
+            return Err(Error::NotOnTable {
+                index: o.index(),
+            });
+        }
+        let done = self.run.retrieve(o);
+        let cycle = match &done {
+            Ok(()) if o == self.run.scene().target() => Cycle::Retrieved,
+            Ok(()) => return Ok(Cycle::Relocated),
+            Err(f) => Cycle::Failed(f.clone()),
+        };
+        self.over = Some(done);
+        Ok(cycle)
+    }
+
+    /// Whether the episode has ended (the target retrieved, or a cycle failed).
+    pub fn is_over(&self) -> bool {
+        self.over.is_some()
+    }
+
+    /// A, B, B by stage so far.
+    pub fn progress(&self) -> &Progress {
+        &self.run.progress
+    }
+
+    /// Simulated time so far, s.
+    pub fn time(&self) -> f64 {
+        self.run.t
+    }
+
+    /// The episode's time limit, s ([`SimConfig::task_time_limit`]).
+    pub fn time_limit(&self) -> f64 {
+        self.run.limit
+    }
+
+    /// The world as it is now.
+    pub fn world(&self) -> &TableWorld {
+        &self.run.world
+    }
+
+    /// The scene the episode started from.
+    pub fn scene(&self) -> &Scene {
+        self.run.scene()
+    }
+
+    /// The scene as perceived now (relocated and pushed-off objects gone, pushed ones where
+    /// they are) and, per perceived object, its index in [`Retrieval::scene`]; `None` once
+    /// the target is off the table.
+    pub fn perceived(&self) -> Option<(Scene, Vec<ObjIdx>)> {
+        self.run.perceived()
+    }
+
+    /// End the episode and measure it. Ended before the target was retrieved, it is a
+    /// failure, [`Failure::Unfinished`].
+    pub fn finish(self) -> Episode {
+        let relocated = self.run.progress.relocated;
+        let outcome = self
+            .over
+            .unwrap_or(Err(Failure::Unfinished { relocated }));
+        self.run.finish(outcome)
+    }
+}
