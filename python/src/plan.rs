@@ -94,7 +94,11 @@ impl PyPlan {
     /// target_reachable)` (an analysis, computed now).
     fn check(&self, py: Python<'_>) -> (bool, Vec<usize>, bool) {
         let c = py.detach(|| self.plan.check(&self.scene.scene));
-        (c.feasible(), c.unreachable_steps.clone(), c.target_reachable)
+        (
+            c.feasible(),
+            c.unreachable_steps.clone(),
+            c.target_reachable,
+        )
     }
 
     /// The plan as the CLI's `plan --json` prints it (without the times), with the
@@ -104,7 +108,8 @@ impl PyPlan {
         let m = self::motion(motion)?;
         let s = &self.scene.scene;
         let (predicted, feasible) = py.detach(|| (self.plan.predict(s, m), self.plan.check(s)));
-        let mut v = serde_json::to_value(self.plan.named_with(s, &predicted)).map_err(value_error)?;
+        let mut v =
+            serde_json::to_value(self.plan.named_with(s, &predicted)).map_err(value_error)?;
         v["feasible"] = feasible.feasible().into();
         Ok(v.to_string())
     }

@@ -6,6 +6,7 @@
 //! margin, at one scale on both axes (centred), `y` up as in the scene.
 
 use declutter_geom::{Aabb, ObjIdx, Scene, Side};
+use declutter_sim::BIN_SIZE;
 use nalgebra::Point2;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
@@ -28,8 +29,6 @@ const HOME: Rgb = [150, 150, 150];
 const BIN: Rgb = [120, 160, 110];
 /// Margin round the view, as a fraction of its larger side.
 const MARGIN: f64 = 0.04;
-/// Side of the bin's square, m (as in the recordings).
-const BIN_SIZE: f64 = 0.08;
 
 /// An RGB raster with a world-to-pixel map.
 struct Canvas {
@@ -142,7 +141,11 @@ pub(crate) fn draw(scene: &Scene, frame: &Frame, w: u32, h: u32) -> Vec<u8> {
     for (k, p) in frame.positions.iter().enumerate() {
         let i = ObjIdx(k as u32);
         if let Some(p) = p {
-            let colour = if i == scene.target() { TARGET } else { OBSTACLE };
+            let colour = if i == scene.target() {
+                TARGET
+            } else {
+                OBSTACLE
+            };
             c.disc(*p, scene.object(i).radius, colour, 0.0);
         }
     }

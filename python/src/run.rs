@@ -49,13 +49,20 @@ pub(crate) fn run(
                 let mut rec =
                     Recorder::create(path, s, &plan, &cfg, opts).map_err(runtime_error)?;
                 let ep = run_episode(s, &plan, &cfg, &mut rec);
-                rec.finish(&ep).map_err(|e| {
-                    runtime_error(format!("cannot write {}: {e}", path.display()))
-                })?;
+                rec.finish(&ep)
+                    .map_err(|e| runtime_error(format!("cannot write {}: {e}", path.display())))?;
                 ep
             }
         };
         let json = serde_json::to_string(&episode.named(s)).map_err(runtime_error)?;
         Ok((json, us))
     })
+}
+
+/// The simulation config with the overrides of `config` (JSON, any subset of its fields)
+/// applied, every field, as JSON; `ValueError` naming a bad field.
+#[pyfunction]
+#[pyo3(signature = (config = None))]
+pub(crate) fn sim_config(config: Option<&str>) -> PyResult<String> {
+    serde_json::to_string(&self::config(config)?).map_err(runtime_error)
 }

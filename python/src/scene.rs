@@ -7,7 +7,12 @@ use pyo3::prelude::*;
 use std::sync::Arc;
 
 /// A validated scene. Built by `Scene.from_json` or `generate`; immutable.
-#[pyclass(name = "Scene", module = "declutter._declutter", frozen, from_py_object)]
+#[pyclass(
+    name = "Scene",
+    module = "declutter._declutter",
+    frozen,
+    from_py_object
+)]
 #[derive(Clone)]
 pub struct PyScene {
     pub(crate) scene: Arc<Scene>,
@@ -27,7 +32,9 @@ impl PyScene {
     /// one-line message naming the field or object otherwise.
     #[staticmethod]
     fn from_json(text: &str) -> PyResult<PyScene> {
-        Scene::from_json(text).map(PyScene::new).map_err(value_error)
+        Scene::from_json(text)
+            .map(PyScene::new)
+            .map_err(value_error)
     }
 
     /// The scene document as pretty JSON (the committed scenes' form).

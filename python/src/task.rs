@@ -138,15 +138,17 @@ impl TaskCore {
     }
 
     /// The state drawn as an RGB image, `height` rows of `width` pixels, 3 bytes each.
-    fn render<'py>(&self, py: Python<'py>, width: u32, height: u32) -> PyResult<Bound<'py, PyBytes>> {
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyBytes>> {
         let scene = &self.scene.scene;
         let pixels = self.with(|t| {
             let world = t.world();
             let frame = Frame {
-                positions: scene
-                    .indices()
-                    .map(|i| world.position(i))
-                    .collect(),
+                positions: scene.indices().map(|i| world.position(i)).collect(),
                 gripper: world.gripper(),
                 bin: self.bin,
             };

@@ -810,6 +810,7 @@ impl Recorder<'_> {
     fn apply(&mut self, e: &Event, progress: &Progress) {
         match &e.kind {
             EventKind::Grasp { object } => self.held = Some(*object),
+            EventKind::PutDown { .. } => self.held = None,
             EventKind::Release { object } => {
                 self.held = None;
                 let done = PlanDone {
@@ -835,6 +836,10 @@ fn log_line(scene: &Scene, kind: &EventKind) -> (log::Level, String) {
         EventKind::Release { object } => (
             log::Level::Info,
             format!("release {} into the bin", id(object)),
+        ),
+        EventKind::PutDown { object } => (
+            log::Level::Info,
+            format!("put {} down on the table", id(object)),
         ),
         EventKind::Collision {
             object,

@@ -7,9 +7,9 @@ use declutter_geom::{Aabb, Scene};
 use declutter_sim::SimConfig;
 use nalgebra::{Point2, Vector2};
 
-/// The side of the square drawn for the drop bin, m (the simulator's bin is a point:
-/// released objects leave the world there).
-pub const BIN_SIZE: f64 = 0.08;
+/// The side of the square drawn for the drop bin, m: the simulator's
+/// [`declutter_sim::BIN_SIZE`].
+pub const BIN_SIZE: f64 = declutter_sim::BIN_SIZE;
 
 /// The legend column's width as a fraction of the framed height.
 const LEGEND_WIDTH: f64 = 0.32;

@@ -81,6 +81,12 @@ pub enum EventKind {
         /// The object.
         object: ObjIdx,
     },
+    /// A held object was put down on the table, not in the bin (only in an episode whose
+    /// gripper is driven by commands, [`crate::Retrieval::control`]).
+    PutDown {
+        /// The object.
+        object: ObjIdx,
+    },
     /// A contact episode between the gripper (or the object it carries) and another object
     /// displaced that object by more than the collision threshold.
     Collision {
@@ -227,6 +233,9 @@ enum NamedKind<'a> {
     Release {
         id: &'a str,
     },
+    PutDown {
+        id: &'a str,
+    },
     Collision {
         id: &'a str,
         displacement: Option<f64>,
@@ -256,6 +265,9 @@ impl<'a> NamedEvent<'a> {
                 id: scene.id(*object),
             },
             EventKind::Release { object } => NamedKind::Release {
+                id: scene.id(*object),
+            },
+            EventKind::PutDown { object } => NamedKind::PutDown {
                 id: scene.id(*object),
             },
             EventKind::Collision {

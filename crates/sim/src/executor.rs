@@ -22,6 +22,10 @@
 //! `collision_threshold` between the contact's start and its end. The object being
 //! approached or carried is not a collision partner.
 
+mod drive;
+
+pub use drive::{Control, Grip};
+
 use crate::coast::{Room, COAST_MARGIN};
 use crate::config::{Motion, SimConfig};
 use crate::episode::{Episode, Event, EventKind, Metrics, Progress};
@@ -187,7 +191,12 @@ pub fn run_episode(scene: &Scene, plan: &Plan, cfg: &SimConfig, obs: &mut dyn Ob
 }
 
 impl<'a, O: Observer + ?Sized> Run<'a, O> {
-    pub(crate) fn new(scene: Cow<'a, Scene>, cfg: Cow<'a, SimConfig>, limit: f64, obs: &'a mut O) -> Self {
+    pub(crate) fn new(
+        scene: Cow<'a, Scene>,
+        cfg: Cow<'a, SimConfig>,
+        limit: f64,
+        obs: &'a mut O,
+    ) -> Self {
         let n = scene.len();
         Run {
             world: TableWorld::new(&scene, &cfg),
@@ -274,14 +283,11 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
         let opts = PlanOptions {
             clearance: self.cfg.clearance,
         };
-        let fresh = planner
-            .plan_with(&perceived, &opts)
-            .ok()
-            .map(|p| {
-                let relocations: Vec<ObjIdx> =
-                    p.relocations.iter().map(|j| original[j.index()]).collect();
-                (relocations, p.path)
-            });
+        let fresh = planner.plan_with(&perceived, &opts).ok().map(|p| {
+            let relocations: Vec<ObjIdx> =
+                p.relocations.iter().map(|j| original[j.index()]).collect();
+            (relocations, p.path)
+        });
         let changed = match fresh {
             Some((relocations, path)) => {
                 let changed = relocations != *pending;
@@ -296,6 +302,11 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             changed,
             remaining: pending.len(),
         });
+    }
+
+    /// The object the gripper holds, if any.
+    pub(crate) fn held_object(&self) -> Option<ObjIdx> {
+        self.held.map(|(o, _)| o)
     }
 
     /// The scene the episode runs on.

@@ -5,6 +5,11 @@ use crate::config::SimConfig;
 use declutter_geom::{Scene, Side};
 use nalgebra::Point2;
 
+/// The side of the drop bin's square, m, centred on [`SimConfig::bin_position`]: a plan's
+/// release happens at the centre; a driven gripper ([`crate::Retrieval::control`]) releases
+/// into the bin anywhere over the square, elsewhere it puts the object down.
+pub const BIN_SIZE: f64 = 0.08;
+
 /// Where relocated objects go: `bin_offset` beyond `home`, away from the open side it faces.
 pub(crate) fn bin_position(scene: &Scene, cfg: &SimConfig) -> Point2<f64> {
     let h = scene.home();

@@ -7,14 +7,19 @@
 //! a plan's relocations in order equals [`crate::run_episode`] of that plan wherever
 //! neither reaches its time limit (tested). The limit is the one for relocating every
 //! obstacle ([`SimConfig::task_time_limit`]), since no plan says how many there will be.
+//!
+//! One level lower, [`Retrieval::control`] drives the gripper itself — a velocity for a
+//! control period, grasp, release (the motion-level environment; see the executor's
+//! `drive` module for what it does against walls and jams).
 
 use crate::config::SimConfig;
 use crate::episode::{Episode, Progress};
 use crate::error::{Error, Result};
-use crate::executor::{NoObserver, Run};
+use crate::executor::{Control, Grip, NoObserver, Run};
 use crate::failure::Failure;
 use crate::world::TableWorld;
 use declutter_geom::{ObjIdx, Scene};
+use nalgebra::Vector2;
 use std::borrow::Cow;
 
 /// What one relocation cycle ended in.
@@ -51,6 +56,8 @@ pub struct Retrieval {
     run: Run<'static, NoObserver>,
     /// How the episode ended, once it has: `Ok` retrieved, `Err` the failure.
     over: Option<std::result::Result<(), Failure>>,
+    /// Whether the gripper has been driven by [`Retrieval::control`].
+    driven: bool,
 }
 
 impl Retrieval {
@@ -64,6 +71,7 @@ impl Retrieval {
         Retrieval {
             run: Run::new(Cow::Owned(scene), Cow::Owned(cfg), limit, obs),
             over: None,
+            driven: false,
         }
     }
 
@@ -73,15 +81,17 @@ impl Retrieval {
     ///
     /// # Errors
     /// [`Error::EpisodeOver`] once the episode has ended; [`Error::NotOnTable`] for an
-    /// object relocated or pushed off before (nothing moves then).
+    /// object relocated or pushed off before (nothing moves then); [`Error::Driven`] after
+    /// [`Retrieval::control`].
     pub fn retrieve(&mut self, o: ObjIdx) -> Result<Cycle> {
         if self.over.is_some() {
             return Err(Error::EpisodeOver);
         }
+        if self.driven {
+            return Err(Error::Driven);
+        }
         if o.index() >= self.run.scene().len() || !self.run.world.alive(o) {
-            return Err(Error::NotOnTable {
-                index: o.index(),
-            });
+            return Err(Error::NotOnTable { index: o.index() });
         }
         let done = self.run.retrieve(o);
         let cycle = match &done {
@@ -91,6 +101,32 @@ impl Retrieval {
         };
         self.over = Some(done);
         Ok(cycle)
+    }
+
+    /// One command to the gripper: `grip` (grasp what it touches, release what it holds —
+    /// each the dwell of the grasp or release), else move at `velocity` (m/s, clamped to
+    /// the gripper's speed) for `period` s. An episode is driven one way or the other: after
+    /// a command, [`Retrieval::retrieve`] is refused (its cycles start from home).
+    ///
+    /// # Errors
+    /// [`Error::EpisodeOver`] once the episode has ended.
+    pub fn control(&mut self, velocity: Vector2<f64>, grip: Grip, period: f64) -> Result<Control> {
+        if self.over.is_some() {
+            return Err(Error::EpisodeOver);
+        }
+        self.driven = true;
+        let done = self.run.control(velocity, grip, period);
+        match &done {
+            Control::Retrieved => self.over = Some(Ok(())),
+            Control::Failed(f) => self.over = Some(Err(f.clone())),
+            _ => {}
+        }
+        Ok(done)
+    }
+
+    /// The object the gripper holds, if any.
+    pub fn held(&self) -> Option<ObjIdx> {
+        self.run.held_object()
     }
 
     /// Whether the episode has ended (the target retrieved, or a cycle failed).
@@ -134,9 +170,7 @@ impl Retrieval {
     /// failure, [`Failure::Unfinished`].
     pub fn finish(self) -> Episode {
         let relocated = self.run.progress.relocated;
-        let outcome = self
-            .over
-            .unwrap_or(Err(Failure::Unfinished { relocated }));
+        let outcome = self.over.unwrap_or(Err(Failure::Unfinished { relocated }));
         self.run.finish(outcome)
     }
 }

@@ -330,6 +330,23 @@ impl TableWorld {
         }
     }
 
+    /// Let go of the held object `i` where it is: it is dynamic again, at rest, awake.
+    pub fn let_go(&mut self, i: ObjIdx) {
+        self.revision += 1;
+        if self.held == Some(i) {
+            self.held = None;
+        }
+        if let Some(h) = self.objects[i.index()] {
+            let b = &mut self.pw.bodies[h];
+            b.set_body_type(RigidBodyType::Dynamic, true);
+            b.set_linvel(Vector::ZERO, true);
+            b.set_angvel(0.0, true);
+            if let Err(at) = self.awake.binary_search(&i) {
+                self.awake.insert(at, i);
+            }
+        }
+    }
+
     /// Command a held object's position at the end of the next step.
     pub fn move_held(&mut self, i: ObjIdx, p: Point2<f64>) {
         if let Some(h) = self.objects[i.index()] {

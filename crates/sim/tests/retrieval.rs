@@ -3,7 +3,10 @@
 
 use declutter_geom::{generate, GenParams, ObjIdx, Preset, Scene};
 use declutter_plan::{Planner, PlannerKind};
-use declutter_sim::{run_episode, Cycle, Error, FailureKind, NoObserver, Retrieval, SimConfig};
+use declutter_sim::{
+    run_episode, Control, Cycle, Error, FailureKind, Grip, NoObserver, Retrieval, SimConfig,
+};
+use nalgebra::{Point2, Vector2};
 
 #[test]
 fn a_plan_driven_by_hand_is_the_plans_episode() {
@@ -45,7 +48,10 @@ fn a_driven_episode_refuses_gone_objects_and_ends_unfinished() {
     let t = task.time();
     assert!(t > 0.0 && task.progress().relocated == 1);
     // The relocated object is gone, an index past the end is no object: nothing moves.
-    assert!(matches!(task.retrieve(first), Err(Error::NotOnTable { .. })));
+    assert!(matches!(
+        task.retrieve(first),
+        Err(Error::NotOnTable { .. })
+    ));
     assert!(matches!(
         task.retrieve(ObjIdx(99)),
         Err(Error::NotOnTable { index: 99 })
@@ -60,4 +66,91 @@ fn a_driven_episode_refuses_gone_objects_and_ends_unfinished() {
         episode.metrics.failure.map(|f| f.kind()),
         Some(FailureKind::Unfinished)
     );
+}
+
+/// A scripted driver: head for `goal` at full speed, one control period at a time, until
+/// within `reach` of it.
+fn drive_to(task: &mut Retrieval, goal: Point2<f64>, reach: f64) {
+    for _ in 0..2000 {
+        let g = task.world().gripper();
+        let d = goal - g;
+        if d.norm() <= reach {
+            return;
+        }
+        let v = d / 0.1; // clamped to the gripper's speed by the simulator
+        assert_eq!(task.control(v, Grip::Hold, 0.1).unwrap(), Control::Moved);
+    }
+    panic!("never reached {goal:?}");
+}
+
+#[test]
+fn a_gripper_driven_by_commands_fetches_a_free_target_into_the_bin() {
+    let scene = Scene::from_json(
+        r#"{ "name": "drive", "table": { "width": 0.4, "depth": 0.4, "open": ["bottom"] },
+             "gripper": { "radius": 0.02, "home": [0.2, -0.05] },
+             "objects": [ { "id": "o", "pos": [0.1, 0.3], "radius": 0.02 },
+                          { "id": "t", "pos": [0.25, 0.2], "radius": 0.02, "target": true } ] }"#,
+    )
+    .unwrap();
+    let cfg = SimConfig::default();
+    let bin = cfg.bin_position(&scene);
+    let mut task = Retrieval::new(scene.clone(), cfg);
+    // Grasping nothing only moves.
+    assert_eq!(
+        task.control(Vector2::zeros(), Grip::Grasp, 0.1).unwrap(),
+        Control::Moved
+    );
+    // Up to the target from below, grasp it, carry it to the bin, release it.
+    let t = scene.centre(scene.target());
+    drive_to(&mut task, t - Vector2::new(0.0, 0.04), 0.002);
+    let c = task.control(Vector2::zeros(), Grip::Grasp, 0.1).unwrap();
+    assert_eq!(c, Control::Grasped(scene.target()));
+    assert_eq!(task.held(), Some(scene.target()));
+    drive_to(&mut task, bin, 0.005);
+    let c = task.control(Vector2::zeros(), Grip::Release, 0.1).unwrap();
+    assert_eq!(c, Control::Retrieved);
+    assert!(matches!(
+        task.control(Vector2::zeros(), Grip::Hold, 0.1),
+        Err(Error::EpisodeOver)
+    ));
+    let m = task.finish().metrics;
+    assert!(m.success && m.relocated == 0 && m.collisions == 0, "{m:?}");
+}
+
+#[test]
+fn a_release_away_from_the_bin_puts_the_object_down_where_it_is() {
+    let scene = Scene::from_json(
+        r#"{ "name": "put-down", "table": { "width": 0.4, "depth": 0.4, "open": ["bottom"] },
+             "gripper": { "radius": 0.02, "home": [0.2, -0.05] },
+             "objects": [ { "id": "o", "pos": [0.2, 0.1], "radius": 0.02 },
+                          { "id": "t", "pos": [0.2, 0.3], "radius": 0.02, "target": true } ] }"#,
+    )
+    .unwrap();
+    let mut task = Retrieval::new(scene.clone(), SimConfig::default());
+    let o = ObjIdx(0);
+    drive_to(&mut task, scene.centre(o) - Vector2::new(0.0, 0.04), 0.002);
+    assert_eq!(
+        task.control(Vector2::zeros(), Grip::Grasp, 0.1).unwrap(),
+        Control::Grasped(o)
+    );
+    // Carry it sideways and put it down on the table.
+    drive_to(&mut task, Point2::new(0.08, 0.06), 0.002);
+    assert_eq!(
+        task.control(Vector2::zeros(), Grip::Release, 0.1).unwrap(),
+        Control::PutDown(o)
+    );
+    assert_eq!(task.held(), None);
+    let at = task.world().position(o).unwrap();
+    assert!(
+        (at - Point2::new(0.08, 0.1)).norm() < 0.01,
+        "put down at {at:?}"
+    );
+    // A retrieval cycle is refused once the gripper was driven.
+    assert!(matches!(task.retrieve(o), Err(Error::Driven)));
+    let ep = task.finish();
+    assert_eq!(ep.metrics.relocated, 0);
+    assert!(ep
+        .events
+        .iter()
+        .any(|e| matches!(e.kind, declutter_sim::EventKind::PutDown { object } if object == o)));
 }

@@ -1,0 +1,329 @@
+"""Gymnasium environments of the retrieval task, registered on ``import declutter``.
+
+``declutter/Retrieval-v0`` — the paper's decision, one relocation per step: the action is the
+object to relocate next (or the target, to fetch it); the step executes that relocation
+cycle in the Rapier tabletop with routed motion (approach, grasp, carry out to the bin,
+release, return home) in the same executor as :func:`declutter.run`.
+
+Reward: ``-(simulated seconds of the step) - collision_penalty * (collisions of the step)``,
+``collision_penalty`` 28 s by default (about one relocation cycle), so an episode's return
+ranks episodes as the paper's A+B and task time do. An action outside
+``info["action_mask"]`` (an object the gripper cannot reach now, one already gone, a padding
+slot) moves nothing, costs ``invalid_action_penalty`` and sets ``info["invalid_action"]``.
+
+Ends: terminated when the target is in the bin (``info["success"]``) or a cycle failed in a
+way time does not mend (jammed, no wall-free way, …: ``info["failure"]``); truncated after
+``max_steps`` steps (default 3 × the number of objects) or at the simulator's time limit.
+At the end ``info["metrics"]`` holds the episode's metrics as :func:`declutter.run` gives them.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from typing import Any, Dict, Optional, Tuple
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _declutter
+
+#: Per-object features of the observations, in order. ``shape_kind`` (0 disc; boxes and
+#: polygons are reserved for non-disc objects), ``extent_a``/``extent_b`` (a disc's radius
+#: twice; a box's half sizes) and ``cos``/``sin`` (orientation; 1, 0 for a disc) are reserved
+#: so non-disc scenes fit the same observation without a new environment id.
+OBJECT_FEATURES: Tuple[str, ...] = (
+    "x",
+    "y",
+    "radius",
+    "on_table",
+    "is_target",
+    "reachable",
+    "present",
+    "shape_kind",
+    "extent_a",
+    "extent_b",
+    "cos",
+    "sin",
+)
+_F = {name: k for k, name in enumerate(OBJECT_FEATURES)}
+
+#: The bound of the coordinate and size features, m: far beyond any generated table (an
+#: N = 10⁶ ring's is about 30 m a side); finite, as Gymnasium's checker asks.
+COORDINATE_BOUND = 1000.0
+
+#: ``render_mode="human"`` draws with matplotlib, so it is offered only where matplotlib
+#: is installed; ``"rgb_array"`` needs nothing.
+RENDER_MODES = ["rgb_array"] + (["human"] if importlib.util.find_spec("matplotlib") else [])
+
+#: The default collision penalty, s: about one relocation cycle of the paper's presets.
+COLLISION_PENALTY = 28.0
+
+
+def _scene_from_option(scene: Any):
+    from . import Scene, as_scene
+
+    s = as_scene(scene)
+    assert isinstance(s, Scene)
+    return s
+
+
+def _object_bounds(max_objects: int) -> Tuple[np.ndarray, np.ndarray]:
+    low = np.zeros((max_objects, len(OBJECT_FEATURES)), dtype=np.float32)
+    high = np.ones((max_objects, len(OBJECT_FEATURES)), dtype=np.float32)
+    for name in ("x", "y"):
+        low[:, _F[name]] = -COORDINATE_BOUND
+        high[:, _F[name]] = COORDINATE_BOUND
+    for name in ("radius", "extent_a", "extent_b"):
+        high[:, _F[name]] = COORDINATE_BOUND
+    low[:, _F["shape_kind"]] = 0.0
+    high[:, _F["shape_kind"]] = 2.0
+    low[:, _F["cos"]] = -1.0
+    low[:, _F["sin"]] = -1.0
+    return low, high
+
+
+class _TabletopEnv(gym.Env):
+    """What both environments share: scenes, rendering, the episode's end."""
+
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 4}
+
+    def __init__(
+        self,
+        max_objects: int = 16,
+        preset: str = "paper",
+        obstacles: int = 9,
+        collision_penalty: float = COLLISION_PENALTY,
+        invalid_action_penalty: float = 1.0,
+        max_steps: Optional[int] = None,
+        config: Optional[Dict[str, Any]] = None,
+        render_mode: Optional[str] = None,
+        render_size: Tuple[int, int] = (480, 480),
+    ) -> None:
+        from . import PRESETS
+
+        if max_objects < 1:
+            raise ValueError(f"max_objects must be >= 1, got {max_objects}")
+        if preset not in PRESETS:
+            raise ValueError(f"unknown preset '{preset}' (expected one of: {', '.join(PRESETS)})")
+        if obstacles + 1 > max_objects:
+            raise ValueError(
+                f"obstacles {obstacles} + the target do not fit max_objects {max_objects}"
+            )
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"unknown render_mode '{render_mode}' (expected one of: "
+                f"{', '.join(self.metadata['render_modes'])}; human needs matplotlib)"
+            )
+        self.max_objects = int(max_objects)
+        self.preset = preset
+        self.obstacles = int(obstacles)
+        self.collision_penalty = float(collision_penalty)
+        self.invalid_action_penalty = float(invalid_action_penalty)
+        self.max_steps_option = max_steps
+        self.config = dict(config or {})
+        self._config_json = json.dumps(self.config) if self.config else None
+        # Validate the config now (ValueError naming the field), not at the first reset.
+        _declutter.sim_config(self._config_json)
+        self.render_mode = render_mode
+        self.render_size = (int(render_size[0]), int(render_size[1]))
+        self.scene = None
+        self._core = None
+        self._steps = 0
+        self._metrics: Optional[Dict[str, Any]] = None
+        self._figure = None
+
+    # -- scenes ---------------------------------------------------------------------------
+
+    def _draw_scene(self, options: Optional[Dict[str, Any]]):
+        from . import Scene
+
+        options = dict(options or {})
+        if "scene" in options:
+            scene = _scene_from_option(options["scene"])
+        else:
+            preset = options.get("preset", self.preset)
+            obstacles = int(options.get("obstacles", self.obstacles))
+            seed = int(self.np_random.integers(0, 2**63 - 1))
+            scene = Scene(_declutter.generate(seed, obstacles, preset, None))
+        if len(scene) > self.max_objects:
+            raise ValueError(
+                f"scene '{scene.name}' has {len(scene)} objects, more than max_objects "
+                f"{self.max_objects}"
+            )
+        return scene
+
+    def _start(self, seed: Optional[int], options: Optional[Dict[str, Any]]) -> None:
+        super().reset(seed=seed)
+        if self._core is not None and self._metrics is None:
+            self._core.finish()
+        self.scene = self._draw_scene(options)
+        self._core = _declutter.TaskCore(self.scene._core, self._config_json)
+        self._steps = 0
+        self._metrics = None
+        n = len(self.scene)
+        self.max_steps = int(self.max_steps_option) if self.max_steps_option else 3 * n
+
+    def _end(self) -> Dict[str, Any]:
+        if self._metrics is None:
+            episode = json.loads(self._core.finish())
+            self._metrics = episode["metrics"]
+        return self._metrics
+
+    # -- observations ---------------------------------------------------------------------
+
+    def _object_features(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The per-object feature block and the reachable mask (padded)."""
+        feats = np.zeros((self.max_objects, len(OBJECT_FEATURES)), dtype=np.float32)
+        mask = np.zeros(self.max_objects, dtype=np.int8)
+        radii = self.scene._core.radii
+        target = self.scene.target_index
+        for k, (pos, reachable) in enumerate(self._core.objects()):
+            row = feats[k]
+            r = radii[k]
+            row[_F["radius"]] = r
+            row[_F["present"]] = 1.0
+            row[_F["is_target"]] = 1.0 if k == target else 0.0
+            row[_F["extent_a"]] = r
+            row[_F["extent_b"]] = r
+            row[_F["cos"]] = 1.0
+            if pos is not None:
+                row[_F["x"]], row[_F["y"]] = pos
+                row[_F["on_table"]] = 1.0
+                row[_F["reachable"]] = 1.0 if reachable else 0.0
+                mask[k] = 1 if reachable else 0
+        return feats, mask
+
+    def perceived_scene(self):
+        """The scene as perceived now (relocated and pushed-off objects gone, pushed ones
+        where they are) and, per perceived object, its index in ``self.scene``; ``None``
+        once the target is off the table. What a policy that plans afresh plans on."""
+        from . import Scene
+
+        text = self._core.perceived_json()
+        if text is None:
+            return None
+        return Scene.from_json(text), list(self._core.perceived_indices())
+
+    # -- rendering ------------------------------------------------------------------------
+
+    def render(self):
+        if self.render_mode is None or self._core is None:
+            return None
+        w, h = self.render_size
+        frame = np.frombuffer(self._core.render(w, h), dtype=np.uint8).reshape(h, w, 3)
+        if self.render_mode == "rgb_array":
+            return frame.copy()
+        self._show(frame)
+        return None
+
+    def _show(self, frame: np.ndarray) -> None:
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise gym.error.DependencyNotInstalled(
+                'render_mode="human" needs matplotlib: pip install matplotlib'
+            ) from e
+        if self._figure is None:
+            plt.ion()
+            self._figure = plt.figure("declutter")
+            self._image = self._figure.gca().imshow(frame)
+            self._figure.gca().set_axis_off()
+        else:
+            self._image.set_data(frame)
+        self._figure.canvas.draw_idle()
+        plt.pause(1.0 / self.metadata["render_fps"])
+
+    def close(self) -> None:
+        if self._figure is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._figure)
+            self._figure = None
+        if self._core is not None and self._metrics is None:
+            self._core.finish()
+            self._metrics = {}
+        super().close()
+
+
+class RetrievalEnv(_TabletopEnv):
+    """``declutter/Retrieval-v0``: choose the object to relocate next (see the module doc).
+
+    Observation: ``(max_objects, 12)`` float32, one row per object in scene order (features
+    :data:`OBJECT_FEATURES`: x, y, radius, on table, is target, reachable now, present, and
+    the reserved shape features), zero rows for padding. Action: ``Discrete(max_objects)``,
+    the object's index. ``info["action_mask"]``: int8 per slot, 1 where the gripper can reach
+    the object now (exact reachability in the perceived state).
+
+    ``reset(seed=..., options=...)``: a scene drawn from the generator (``preset`` and
+    ``obstacles`` in ``options`` override the constructor's), or ``options={"scene": s}``
+    for a given one (a :class:`declutter.Scene`, a dict, JSON or a path).
+    """
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        low, high = _object_bounds(self.max_objects)
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
+        self.action_space = spaces.Discrete(self.max_objects)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        self._start(seed, options)
+        obs, mask = self._object_features()
+        return obs, self._info(mask, invalid=False)
+
+    def _info(self, mask: np.ndarray, invalid: bool) -> Dict[str, Any]:
+        t, limit, a, b, _ = self._core.status()
+        return {
+            "action_mask": mask,
+            "invalid_action": invalid,
+            "time": t,
+            "time_limit": limit,
+            "relocated": a,
+            "collisions": b,
+        }
+
+    def step(self, action):
+        if self._core is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        if self._metrics is not None:
+            raise gym.error.ResetNeeded("the episode is over: call reset()")
+        a = int(action)
+        self._steps += 1
+        _, mask = self._object_features()
+        t0, _, _, b0, _ = self._core.status()
+        outcome = None
+        if 0 <= a < len(self.scene) and mask[a]:
+            outcome = self._core.retrieve(a)
+        if outcome is None:
+            reward = -self.invalid_action_penalty
+            invalid = True
+            kind = failure_kind = failure = None
+        else:
+            invalid = False
+            kind, failure_kind, failure = outcome
+            t1, _, _, b1, _ = self._core.status()
+            reward = -(t1 - t0) - self.collision_penalty * (b1 - b0)
+        obs, mask = self._object_features()
+        info = self._info(mask, invalid)
+        terminated = kind == "retrieved" or (kind == "failed" and failure_kind != "time_limit")
+        truncated = not terminated and (kind == "failed" or self._steps >= self.max_steps)
+        info["success"] = kind == "retrieved"
+        if failure is not None:
+            info["failure"] = failure
+            info["failure_kind"] = failure_kind
+        if terminated or truncated:
+            info["metrics"] = self._end()
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(reward), terminated, truncated, info
+
+
+def register() -> None:
+    """Register the environments with Gymnasium (done on ``import declutter``)."""
+    for env_id, entry in (
+        ("declutter/Retrieval-v0", "declutter.envs:RetrievalEnv"),
+        ("declutter/RetrievalMotion-v0", "declutter.envs:RetrievalMotionEnv"),
+    ):
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry)
