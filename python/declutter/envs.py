@@ -29,24 +29,13 @@ from gymnasium import spaces
 
 from . import _declutter
 
-#: Per-object features of the observations, in order. ``shape_kind`` (0 disc; boxes and
-#: polygons are reserved for non-disc objects), ``extent_a``/``extent_b`` (a disc's radius
-#: twice; a box's half sizes) and ``cos``/``sin`` (orientation; 1, 0 for a disc) are reserved
-#: so non-disc scenes fit the same observation without a new environment id.
-OBJECT_FEATURES: Tuple[str, ...] = (
-    "x",
-    "y",
-    "radius",
-    "on_table",
-    "is_target",
-    "reachable",
-    "present",
-    "shape_kind",
-    "extent_a",
-    "extent_b",
-    "cos",
-    "sin",
-)
+#: Per-object features of the observations, in order: x, y (m), radius (m), on_table (in
+#: the world: not yet in the bin, not pushed off), is_target, reachable (the gripper can reach
+#: it now from home: exact reachability in the perceived state), held, present (a real
+#: object, not padding), and the shape features reserved so that scenes with non-disc
+#: objects fit the same observation without a new environment id: shape_kind (0 disc),
+#: extent_a, extent_b (a disc's radius twice), cos, sin (orientation; 1, 0 for a disc).
+OBJECT_FEATURES: Tuple[str, ...] = tuple(_declutter.OBJECT_FEATURES)
 _F = {name: k for k, name in enumerate(OBJECT_FEATURES)}
 
 #: The bound of the coordinate and size features, m: far beyond any generated table (an
@@ -82,6 +71,26 @@ def _object_bounds(max_objects: int) -> Tuple[np.ndarray, np.ndarray]:
     low[:, _F["cos"]] = -1.0
     low[:, _F["sin"]] = -1.0
     return low, high
+
+
+def _command(action) -> Tuple[float, float, float]:
+    """A motion action's three channels as floats clipped to [-1, 1] (NaN as 0): plain
+    Python, since NumPy's per-call cost on three numbers is most of a step's."""
+    try:
+        x, y, g = action
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"a RetrievalMotion action has 3 channels (dx, dy, grasp), got {action!r}") from e
+
+    def clip(v) -> float:
+        v = float(v)
+        return 0.0 if v != v else (-1.0 if v < -1.0 else (1.0 if v > 1.0 else v))
+
+    return clip(x), clip(y), clip(g)
+
+
+def _status_info(core) -> Dict[str, Any]:
+    t, limit, a, b, _ = core.status()
+    return {"time": t, "time_limit": limit, "relocated": a, "collisions": b}
 
 
 class _TabletopEnv(gym.Env):
@@ -173,27 +182,19 @@ class _TabletopEnv(gym.Env):
 
     # -- observations ---------------------------------------------------------------------
 
+    def _observe(self, reachable: bool = True):
+        """The objects block ``(max_objects, F)`` float32, the gripper ``(x, y, holds)``
+        and the action mask (int8 per slot)."""
+        rows, gripper, mask = self._core.observe(self.max_objects, reachable)
+        objects = np.frombuffer(rows, dtype=np.float32).reshape(self.max_objects, len(OBJECT_FEATURES))
+        return objects.copy(), gripper, np.frombuffer(mask, dtype=np.int8).copy()
+
     def _object_features(self) -> Tuple[np.ndarray, np.ndarray]:
-        """The per-object feature block and the reachable mask (padded)."""
-        feats = np.zeros((self.max_objects, len(OBJECT_FEATURES)), dtype=np.float32)
-        mask = np.zeros(self.max_objects, dtype=np.int8)
-        radii = self.scene._core.radii
-        target = self.scene.target_index
-        for k, (pos, reachable) in enumerate(self._core.objects()):
-            row = feats[k]
-            r = radii[k]
-            row[_F["radius"]] = r
-            row[_F["present"]] = 1.0
-            row[_F["is_target"]] = 1.0 if k == target else 0.0
-            row[_F["extent_a"]] = r
-            row[_F["extent_b"]] = r
-            row[_F["cos"]] = 1.0
-            if pos is not None:
-                row[_F["x"]], row[_F["y"]] = pos
-                row[_F["on_table"]] = 1.0
-                row[_F["reachable"]] = 1.0 if reachable else 0.0
-                mask[k] = 1 if reachable else 0
-        return feats, mask
+        """The per-object feature block and the reachable mask (padded); the mask is kept
+        for the next step's check."""
+        objects, _, mask = self._observe()
+        self._mask = mask
+        return objects, mask
 
     def perceived_scene(self):
         """The scene as perceived now (relocated and pushed-off objects gone, pushed ones
@@ -250,9 +251,8 @@ class _TabletopEnv(gym.Env):
 class RetrievalEnv(_TabletopEnv):
     """``declutter/Retrieval-v0``: choose the object to relocate next (see the module doc).
 
-    Observation: ``(max_objects, 12)`` float32, one row per object in scene order (features
-    :data:`OBJECT_FEATURES`: x, y, radius, on table, is target, reachable now, present, and
-    the reserved shape features), zero rows for padding. Action: ``Discrete(max_objects)``,
+    Observation: ``(max_objects, 13)`` float32, one row per object in scene order (features
+    :data:`OBJECT_FEATURES`), zero rows for padding. Action: ``Discrete(max_objects)``,
     the object's index. ``info["action_mask"]``: int8 per slot, 1 where the gripper can reach
     the object now (exact reachability in the perceived state).
 
@@ -273,15 +273,7 @@ class RetrievalEnv(_TabletopEnv):
         return obs, self._info(mask, invalid=False)
 
     def _info(self, mask: np.ndarray, invalid: bool) -> Dict[str, Any]:
-        t, limit, a, b, _ = self._core.status()
-        return {
-            "action_mask": mask,
-            "invalid_action": invalid,
-            "time": t,
-            "time_limit": limit,
-            "relocated": a,
-            "collisions": b,
-        }
+        return {"action_mask": mask, "invalid_action": invalid, **_status_info(self._core)}
 
     def step(self, action):
         if self._core is None:
@@ -290,10 +282,9 @@ class RetrievalEnv(_TabletopEnv):
             raise gym.error.ResetNeeded("the episode is over: call reset()")
         a = int(action)
         self._steps += 1
-        _, mask = self._object_features()
         t0, _, _, b0, _ = self._core.status()
         outcome = None
-        if 0 <= a < len(self.scene) and mask[a]:
+        if 0 <= a < len(self.scene) and self._mask[a]:
             outcome = self._core.retrieve(a)
         if outcome is None:
             reward = -self.invalid_action_penalty
@@ -317,6 +308,89 @@ class RetrievalEnv(_TabletopEnv):
         if self.render_mode == "human":
             self.render()
         return obs, float(reward), terminated, truncated, info
+
+
+class RetrievalMotionEnv(_TabletopEnv):
+    """``declutter/RetrievalMotion-v0``: drive the gripper (like KinDER's
+    ClutteredRetrieval2D), the same task, rewards and metrics as ``Retrieval-v0``.
+
+    Action: ``Box(-1, 1, (3,))`` float32 — ``dx, dy`` the velocity as a fraction of the
+    gripper's speed (so a step moves at most speed / ``control_hz``), held for one control
+    period (``1 / control_hz`` s, whole physics steps of 1/60 s); and a grasp channel:
+    ``> 0.5`` grasps the object the gripper touches (within 1 cm; the grasp dwell, 2 s by
+    default, is that step's duration), ``< -0.5`` releases the held object — into the bin
+    when the gripper is over the bin's 8 cm square (one relocation; the target: success),
+    else down on the table where it is.
+
+    Observation: a dict — ``"gripper"``: ``(x, y, holds)`` float32; ``"objects"``:
+    ``(max_objects, 13)`` as in ``Retrieval-v0`` (``reachable`` too, so a policy can tell
+    what it can reach; ``reachability=False`` skips computing it: that column is then 0).
+
+    Reward: ``-(simulated seconds of the step) - collision_penalty * (collisions)``.
+    Terminated when the target is in the bin; truncated at the simulator's time limit for
+    the scene or after ``max_steps`` steps (default: none but the time limit). Walls and
+    jams do not end the episode: the gripper stays where they keep it.
+    """
+
+    def __init__(self, control_hz: float = 10.0, reachability: bool = True, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        if not (control_hz > 0.0 and np.isfinite(control_hz)):
+            raise ValueError(f"control_hz must be > 0, got {control_hz}")
+        self.control_hz = float(control_hz)
+        self.period = 1.0 / self.control_hz
+        self.reachability = bool(reachability)
+        self.speed = float(json.loads(_declutter.sim_config(self._config_json))["gripper_speed"])
+        low, high = _object_bounds(self.max_objects)
+        self.observation_space = spaces.Dict(
+            {
+                "gripper": spaces.Box(
+                    low=np.array([-COORDINATE_BOUND, -COORDINATE_BOUND, 0.0], dtype=np.float32),
+                    high=np.array([COORDINATE_BOUND, COORDINATE_BOUND, 1.0], dtype=np.float32),
+                    dtype=np.float32,
+                ),
+                "objects": spaces.Box(low=low, high=high, dtype=np.float32),
+            }
+        )
+        self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(3,), dtype=np.float32)
+
+    def _obs(self):
+        objects, (gx, gy, holds), _ = self._observe(self.reachability)
+        gripper = np.array([gx, gy, 1.0 if holds else 0.0], dtype=np.float32)
+        return {"gripper": gripper, "objects": objects}
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        self._start(seed, options)
+        if self.max_steps_option is None:
+            self.max_steps = None
+        return self._obs(), {"held": None, **_status_info(self._core)}
+
+    def step(self, action):
+        if self._core is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        if self._metrics is not None:
+            raise gym.error.ResetNeeded("the episode is over: call reset()")
+        dx, dy, g = _command(action)
+        grip = 1 if g > 0.5 else (-1 if g < -0.5 else 0)
+        self._steps += 1
+        t0, _, _, b0, _ = self._core.status()
+        kind, obj, failure_kind, failure = self._core.control(
+            dx * self.speed, dy * self.speed, grip, self.period
+        )
+        info = _status_info(self._core)
+        reward = -(info["time"] - t0) - self.collision_penalty * (info["collisions"] - b0)
+        info["event"] = kind
+        info["object"] = obj
+        info["success"] = kind == "retrieved"
+        terminated = kind == "retrieved"
+        truncated = kind == "failed" or (self.max_steps is not None and self._steps >= self.max_steps)
+        if failure is not None:
+            info["failure"] = failure
+            info["failure_kind"] = failure_kind
+        if terminated or truncated:
+            info["metrics"] = self._end()
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), float(reward), terminated, truncated, info
 
 
 def register() -> None:

@@ -50,7 +50,7 @@ class PlannerPolicy:
         if env._core is not self._core:
             self._core = env._core
             self._plan(env)
-        _, mask = env._object_features()
+        mask = env._mask
         if not self._queue or not mask[self._queue[0]]:
             self.replans += 1
             self._plan(env)
@@ -73,7 +73,7 @@ class RandomPolicy:
         if info is not None and "action_mask" in info:
             mask = np.asarray(info["action_mask"])
         else:
-            _, mask = env._object_features()
+            mask = env._mask
         allowed = np.flatnonzero(mask)
         if len(allowed) == 0:
             return int(env.action_space.sample())

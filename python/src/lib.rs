@@ -25,6 +25,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _declutter(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("OBJECT_FEATURES", task::OBJECT_FEATURES.to_vec())?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<plan::PyPlan>()?;
     m.add_class::<task::TaskCore>()?;

@@ -6,10 +6,32 @@ use crate::errors::{config, runtime_error};
 use crate::raster::{draw, Frame};
 use crate::scene::PyScene;
 use declutter_geom::{reachability, CSpace, ObjIdx, Removed};
-use declutter_sim::{Cycle, Retrieval};
+use declutter_sim::{Control, Cycle, Grip, Retrieval};
+use nalgebra::Vector2;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use std::sync::Mutex;
+
+/// The per-object features of the environments' observations, in order (one home: the
+/// Python side reads this list). `shape_kind` (0 a disc; 1 box and 2 polygon reserved for
+/// non-disc objects), `extent_a`, `extent_b` (a disc's radius twice; half sizes of a box)
+/// and `cos`, `sin` (orientation; 1, 0 for a disc) are there so that scenes with other
+/// shapes fit the same observation.
+pub(crate) const OBJECT_FEATURES: [&str; 13] = [
+    "x",
+    "y",
+    "radius",
+    "on_table",
+    "is_target",
+    "reachable",
+    "held",
+    "present",
+    "shape_kind",
+    "extent_a",
+    "extent_b",
+    "cos",
+    "sin",
+];
 
 /// One driven episode. Not thread-safe to step from two threads at once (a lock makes
 /// that an orderly wait, not a race).
@@ -18,17 +40,13 @@ pub struct TaskCore {
     scene: PyScene,
     /// Where relocated objects go.
     bin: nalgebra::Point2<f64>,
-    /// `None` once finished.
-    task: Mutex<Option<Retrieval>>,
+    task: Mutex<Retrieval>,
 }
 
 impl TaskCore {
     fn with<T>(&self, f: impl FnOnce(&mut Retrieval) -> T) -> PyResult<T> {
         let mut guard = self.task.lock().map_err(runtime_error)?;
-        let task = guard
-            .as_mut()
-            .ok_or_else(|| runtime_error("the episode was finished"))?;
-        Ok(f(task))
+        Ok(f(&mut guard))
     }
 }
 
@@ -44,7 +62,7 @@ impl TaskCore {
         Ok(TaskCore {
             scene,
             bin,
-            task: Mutex::new(Some(task)),
+            task: Mutex::new(task),
         })
     }
 
@@ -56,11 +74,7 @@ impl TaskCore {
         py: Python<'_>,
         index: usize,
     ) -> PyResult<Option<(&'static str, Option<String>, Option<String>)>> {
-        let mut guard = self.task.lock().map_err(runtime_error)?;
-        let task = guard
-            .as_mut()
-            .ok_or_else(|| runtime_error("the episode was finished"))?;
-        let cycle = py.detach(|| task.retrieve(ObjIdx(index as u32)));
+        let cycle = self.with(|task| py.detach(|| task.retrieve(ObjIdx(index as u32))))?;
         Ok(match cycle {
             Err(declutter_sim::Error::NotOnTable { .. }) => None,
             Err(e) => return Err(runtime_error(e)),
@@ -72,6 +86,104 @@ impl TaskCore {
                 Some(f.to_string()),
             )),
         })
+    }
+
+    /// One command to the gripper: velocity `(vx, vy)` m/s for `period` s, `grip` 1 to
+    /// grasp what it touches, -1 to release what it holds, 0 to only move. Returns
+    /// `("moved" | "grasped" | "put_down" | "binned" | "retrieved" | "failed", object
+    /// index, failure kind, failure message)`.
+    #[allow(clippy::type_complexity)]
+    fn control(
+        &self,
+        py: Python<'_>,
+        vx: f64,
+        vy: f64,
+        grip: i32,
+        period: f64,
+    ) -> PyResult<(&'static str, Option<usize>, Option<String>, Option<String>)> {
+        let grip = match grip {
+            1 => Grip::Grasp,
+            -1 => Grip::Release,
+            _ => Grip::Hold,
+        };
+        let v = Vector2::new(vx, vy);
+        if !(v.x.is_finite() && v.y.is_finite() && period.is_finite() && period > 0.0) {
+            return Err(crate::errors::value_error(format!(
+                "a command needs a finite velocity and a period > 0, got ({vx}, {vy}) for {period} s"
+            )));
+        }
+        let done = self.with(|t| py.detach(|| t.control(v, grip, period)))?;
+        Ok(match done.map_err(runtime_error)? {
+            Control::Moved => ("moved", None, None, None),
+            Control::Grasped(o) => ("grasped", Some(o.index()), None, None),
+            Control::PutDown(o) => ("put_down", Some(o.index()), None, None),
+            Control::Binned(o) => ("binned", Some(o.index()), None, None),
+            Control::Retrieved => ("retrieved", None, None, None),
+            Control::Failed(f) => (
+                "failed",
+                None,
+                Some(f.kind().name().to_string()),
+                Some(f.to_string()),
+            ),
+        })
+    }
+
+    /// The observation's blocks as float32 bytes: the objects, `max_objects` rows of
+    /// [`OBJECT_FEATURES`] (padding rows zero), the gripper `(x, y, holds)`, and the action
+    /// mask, one byte per slot (1 where the object is reachable now). `reachable` false
+    /// skips the reachability (its column and the mask stay 0).
+    fn observe<'py>(
+        &self,
+        py: Python<'py>,
+        max_objects: usize,
+        reachable: bool,
+    ) -> PyResult<(Bound<'py, PyBytes>, (f64, f64, bool), Bound<'py, PyBytes>)> {
+        let scene = &self.scene.scene;
+        let f = OBJECT_FEATURES.len();
+        let (rows, gripper, mask) = self.with(|t| {
+            let world = t.world();
+            let mut rows = vec![0f32; max_objects * f];
+            let mut mask = vec![0u8; max_objects];
+            let reach = reachable
+                .then(|| t.perceived())
+                .flatten()
+                .map(|(p, original)| {
+                    let r = reachability(&CSpace::new(&p), &Removed::NONE);
+                    let mut flags = vec![false; scene.len()];
+                    for (j, &o) in original.iter().enumerate() {
+                        flags[o.index()] = r.is_reachable(ObjIdx(j as u32));
+                    }
+                    flags
+                });
+            for i in scene.indices().take(max_objects) {
+                let row = &mut rows[i.index() * f..(i.index() + 1) * f];
+                let r = scene.object(i).radius;
+                let on = world.position(i);
+                let can = reach.as_ref().is_some_and(|fl| fl[i.index()]) && on.is_some();
+                let c = on.unwrap_or_default();
+                let flag = |b: bool| if b { 1.0 } else { 0.0 };
+                row.copy_from_slice(&[
+                    c.x as f32,
+                    c.y as f32,
+                    r as f32,
+                    flag(on.is_some()),
+                    flag(i == scene.target()),
+                    flag(can),
+                    flag(t.held() == Some(i)),
+                    1.0,
+                    0.0,
+                    r as f32,
+                    r as f32,
+                    1.0,
+                    0.0,
+                ]);
+                mask[i.index()] = u8::from(can);
+            }
+            let g = world.gripper();
+            (rows, (g.x, g.y, t.held().is_some()), mask)
+        })?;
+        let bytes: Vec<u8> = rows.iter().flat_map(|v| v.to_ne_bytes()).collect();
+        Ok((PyBytes::new(py, &bytes), gripper, PyBytes::new(py, &mask)))
     }
 
     /// `(time s, time limit s, relocated A, collisions B, over)`.
@@ -157,15 +269,10 @@ impl TaskCore {
         Ok(PyBytes::new(py, &pixels))
     }
 
-    /// End the episode: its `{metrics, events}` as JSON (the CLI's `run --json` form).
+    /// End the episode: its `{metrics, events}` as JSON (the CLI's `run --json` form). The
+    /// world stays, to be observed and drawn; a second call is a `RuntimeError`.
     fn finish(&self) -> PyResult<String> {
-        let task = self
-            .task
-            .lock()
-            .map_err(runtime_error)?
-            .take()
-            .ok_or_else(|| runtime_error("the episode was finished"))?;
-        let episode = task.finish();
+        let episode = self.with(|t| t.finish())?.map_err(runtime_error)?;
         serde_json::to_string(&episode.named(&self.scene.scene)).map_err(runtime_error)
     }
 }

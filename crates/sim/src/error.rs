@@ -20,6 +20,9 @@ pub enum Error {
     /// A driven episode ([`crate::Retrieval`]) was asked for a cycle after it ended.
     #[error("the episode is over: the target was retrieved or a cycle failed")]
     EpisodeOver,
+    /// A driven episode was measured ([`crate::Retrieval::finish`]) a second time.
+    #[error("the episode was finished (measured) already")]
+    Finished,
     /// A driven episode was asked for a relocation cycle after commands drove its gripper.
     #[error("the gripper was driven by commands: relocation cycles start from home")]
     Driven,

@@ -992,7 +992,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     }
 
     /// Close the contacts still open, log the failure if any, and measure the episode.
-    pub(crate) fn finish(mut self, outcome: Result<(), Failure>) -> Episode {
+    pub(crate) fn finish(&mut self, outcome: Result<(), Failure>) -> Episode {
         for k in 0..self.scene.len() {
             let i = ObjIdx(k as u32);
             if let (Some((start, stage)), Some(p)) = (self.contact[k], self.world.position(i)) {
@@ -1030,7 +1030,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
         };
         Episode {
             metrics,
-            events: self.events,
+            events: std::mem::take(&mut self.events),
         }
     }
 

@@ -48,7 +48,7 @@ pub enum Cycle {
 ///     assert_eq!(task.retrieve(o).unwrap(), Cycle::Relocated);
 /// }
 /// assert_eq!(task.retrieve(scene.target()).unwrap(), Cycle::Retrieved);
-/// let episode = task.finish();
+/// let episode = task.finish().unwrap();
 /// assert!(episode.metrics.success);
 /// assert_eq!(episode.metrics.relocated, plan.relocations.len());
 /// ```
@@ -56,6 +56,8 @@ pub struct Retrieval {
     run: Run<'static, NoObserver>,
     /// How the episode ended, once it has: `Ok` retrieved, `Err` the failure.
     over: Option<std::result::Result<(), Failure>>,
+    /// Whether [`Retrieval::finish`] measured it.
+    finished: bool,
     /// Whether the gripper has been driven by [`Retrieval::control`].
     driven: bool,
 }
@@ -71,6 +73,7 @@ impl Retrieval {
         Retrieval {
             run: Run::new(Cow::Owned(scene), Cow::Owned(cfg), limit, obs),
             over: None,
+            finished: false,
             driven: false,
         }
     }
@@ -167,10 +170,21 @@ impl Retrieval {
     }
 
     /// End the episode and measure it. Ended before the target was retrieved, it is a
-    /// failure, [`Failure::Unfinished`].
-    pub fn finish(self) -> Episode {
+    /// failure, [`Failure::Unfinished`]. The world stays as it is, to be looked at.
+    ///
+    /// # Errors
+    /// [`Error::Finished`] when it was measured before.
+    pub fn finish(&mut self) -> Result<Episode> {
+        if self.finished {
+            return Err(Error::Finished);
+        }
+        self.finished = true;
         let relocated = self.run.progress.relocated;
-        let outcome = self.over.unwrap_or(Err(Failure::Unfinished { relocated }));
-        self.run.finish(outcome)
+        let outcome = self
+            .over
+            .clone()
+            .unwrap_or(Err(Failure::Unfinished { relocated }));
+        self.over = Some(outcome.clone());
+        Ok(self.run.finish(outcome))
     }
 }

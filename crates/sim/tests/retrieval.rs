@@ -25,7 +25,7 @@ fn a_plan_driven_by_hand_is_the_plans_episode() {
                 }
                 task.retrieve(*o).unwrap();
             }
-            let mut got = task.finish();
+            let mut got = task.finish().unwrap();
             assert_eq!(got.metrics.planner, None);
             got.metrics.planner = Some(k);
             if want.metrics.failure.as_ref().map(|f| f.kind()) == Some(FailureKind::TimeLimit) {
@@ -60,7 +60,7 @@ fn a_driven_episode_refuses_gone_objects_and_ends_unfinished() {
     let (perceived, original) = task.perceived().unwrap();
     assert_eq!(perceived.len(), scene.len() - 1);
     assert!(!original.contains(&first));
-    let episode = task.finish();
+    let episode = task.finish().unwrap();
     assert!(!episode.metrics.success);
     assert_eq!(
         episode.metrics.failure.map(|f| f.kind()),
@@ -113,7 +113,8 @@ fn a_gripper_driven_by_commands_fetches_a_free_target_into_the_bin() {
         task.control(Vector2::zeros(), Grip::Hold, 0.1),
         Err(Error::EpisodeOver)
     ));
-    let m = task.finish().metrics;
+    let m = task.finish().unwrap().metrics;
+    assert!(matches!(task.finish(), Err(Error::Finished)));
     assert!(m.success && m.relocated == 0 && m.collisions == 0, "{m:?}");
 }
 
@@ -147,7 +148,7 @@ fn a_release_away_from_the_bin_puts_the_object_down_where_it_is() {
     );
     // A retrieval cycle is refused once the gripper was driven.
     assert!(matches!(task.retrieve(o), Err(Error::Driven)));
-    let ep = task.finish();
+    let ep = task.finish().unwrap();
     assert_eq!(ep.metrics.relocated, 0);
     assert!(ep
         .events
