@@ -236,6 +236,32 @@ impl TaskCore {
         })
     }
 
+    /// The route a planned approach would take now from the gripper to contact with the
+    /// object at `index` (routed motion in the perceived state); `None` when there is none.
+    fn approach_route(&self, py: Python<'_>, index: usize) -> PyResult<Option<Vec<(f64, f64)>>> {
+        if index >= self.scene.scene.len() {
+            return Ok(None);
+        }
+        self.with(|t| {
+            py.detach(|| t.approach_route(ObjIdx(index as u32)))
+                .map(|r| r.iter().map(|p| (p.x, p.y)).collect())
+        })
+    }
+
+    /// The route a planned carry-out would take now for the held object to the bin;
+    /// `None` when nothing is held or there is none.
+    fn carry_route(&self, py: Python<'_>) -> PyResult<Option<Vec<(f64, f64)>>> {
+        self.with(|t| {
+            py.detach(|| t.carry_route())
+                .map(|r| r.iter().map(|p| (p.x, p.y)).collect())
+        })
+    }
+
+    /// The index of the object the gripper holds, if any.
+    fn held(&self) -> PyResult<Option<usize>> {
+        self.with(|t| t.held().map(|o| o.index()))
+    }
+
     /// Where relocated objects go `(x, y)`.
     fn bin(&self) -> (f64, f64) {
         (self.bin.x, self.bin.y)

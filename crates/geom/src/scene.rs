@@ -249,7 +249,18 @@ impl Scene {
     /// [`Error::Json`] for malformed JSON, unknown fields or unknown sides, and every
     /// validation error of [`Scene::new`].
     pub fn from_json(text: &str) -> Result<Scene> {
-        let doc: SceneDoc = serde_json::from_str(text).map_err(|e| Error::Json(e.to_string()))?;
+        // serde_path_to_error names the field a type error is in (`table.width: invalid
+        // type: ...`), which serde_json's message alone does not.
+        let mut de = serde_json::Deserializer::from_str(text);
+        let doc: SceneDoc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            match path.as_str() {
+                "." | "" | "?" => Error::Json(inner.to_string()),
+                _ => Error::Json(format!("{path}: {inner}")),
+            }
+        })?;
+        de.end().map_err(|e| Error::Json(e.to_string()))?;
         Scene::new(doc)
     }
 
@@ -613,6 +624,23 @@ mod tests {
         // Below the wall's end by more than the radius, or clear of its face: valid.
         Scene::from_json(&doc("[0.01, -0.021]")).unwrap();
         Scene::from_json(&doc("[0.02, -0.001]")).unwrap();
+    }
+
+    #[test]
+    fn a_json_type_error_names_its_field() {
+        let text = r#"{ "name": "p", "table": { "width": 0.5, "depth": 0.5, "open": ["bottom"] },
+                 "gripper": { "radius": 0.02, "home": [0.25, -0.05] },
+                 "objects": [ { "id": "a", "pos": [0.1, "up"], "radius": 0.02 } ] }"#;
+        let e = Scene::from_json(text).unwrap_err().to_string();
+        assert!(
+            e.starts_with("invalid scene JSON: objects[0].pos[1]: invalid type"),
+            "{e}"
+        );
+        let e = Scene::from_json("{} {}").unwrap_err().to_string();
+        assert!(
+            !e.contains('?') && e.starts_with("invalid scene JSON: "),
+            "{e}"
+        );
     }
 
     #[test]

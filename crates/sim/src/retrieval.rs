@@ -19,7 +19,7 @@ use crate::executor::{Control, Grip, NoObserver, Run};
 use crate::failure::Failure;
 use crate::world::TableWorld;
 use declutter_geom::{ObjIdx, Scene};
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 use std::borrow::Cow;
 
 /// What one relocation cycle ended in.
@@ -125,6 +125,24 @@ impl Retrieval {
             _ => {}
         }
         Ok(done)
+    }
+
+    /// The route a planned approach would take now from where the gripper is to contact
+    /// with `o` (routed motion: the shortest path in the perceived state keeping the
+    /// config's clearance where it can), from the gripper's position; `None` when `o` is
+    /// off the table or cannot be touched. For a driver that follows routes
+    /// (`declutter.policies.planner` in the motion-level environment).
+    pub fn approach_route(&self, o: ObjIdx) -> Option<Vec<Point2<f64>>> {
+        self.run.approach_route(o)
+    }
+
+    /// The route a planned carry-out would take now for the held object from where the
+    /// gripper is to the bin (the shortest path of the translating pair, keeping the
+    /// clearance where it can; without the short extraction a planned carry-out starts
+    /// with), from the gripper's position; `None` when nothing is held or the pair has no
+    /// way out.
+    pub fn carry_route(&self) -> Option<Vec<Point2<f64>>> {
+        self.run.carry_route()
     }
 
     /// The object the gripper holds, if any.

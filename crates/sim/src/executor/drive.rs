@@ -15,9 +15,10 @@ use super::{Observer, Run, GRASP_REACH};
 use crate::episode::EventKind;
 use crate::failure::{Failure, Phase};
 use crate::legs::BIN_SIZE;
+use crate::moves;
 use declutter_geom::ObjIdx;
 use declutter_plan::Stage;
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 
 /// The grasp channel of a command.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -82,6 +83,29 @@ impl<O: Observer + ?Sized> Run<'_, O> {
             }
         }
         Ok(())
+    }
+
+    /// [`crate::Retrieval::approach_route`].
+    pub(crate) fn approach_route(&self, o: ObjIdx) -> Option<Vec<Point2<f64>>> {
+        self.world.position(o)?;
+        let from = self.world.gripper();
+        moves::approach(&self.scene, &self.world, o, from, self.cfg.clearance).map(|m| m.points)
+    }
+
+    /// [`crate::Retrieval::carry_route`].
+    pub(crate) fn carry_route(&self) -> Option<Vec<Point2<f64>>> {
+        let (o, offset) = self.held?;
+        let from = self.world.gripper();
+        let m = moves::carry_out(
+            &self.scene,
+            &self.world,
+            o,
+            from,
+            offset,
+            self.bin,
+            self.cfg.clearance,
+        )?;
+        Some(m.route.points)
     }
 
     /// The phase for a failure's text: carrying while something is held, else approaching.
