@@ -145,7 +145,7 @@ class _TabletopEnv(gym.Env):
 
     # -- scenes ---------------------------------------------------------------------------
 
-    def _draw_scene(self, options: Optional[Dict[str, Any]]):
+    def _draw_scene(self, seed: Optional[int], options: Optional[Dict[str, Any]]):
         from . import Scene
 
         options = dict(options or {})
@@ -154,7 +154,11 @@ class _TabletopEnv(gym.Env):
         else:
             preset = options.get("preset", self.preset)
             obstacles = int(options.get("obstacles", self.obstacles))
-            seed = int(self.np_random.integers(0, 2**63 - 1))
+            # reset(seed=s) is the generator's scene s (the CLI's `gen --seed s`, the row of
+            # seed s in an experiment); a reset without a seed draws the next scene's seed
+            # from the environment's generator.
+            if seed is None:
+                seed = int(self.np_random.integers(0, 2**63 - 1))
             scene = Scene(_declutter.generate(seed, obstacles, preset, None))
         if len(scene) > self.max_objects:
             raise ValueError(
@@ -167,7 +171,7 @@ class _TabletopEnv(gym.Env):
         super().reset(seed=seed)
         if self._core is not None and self._metrics is None:
             self._core.finish()
-        self.scene = self._draw_scene(options)
+        self.scene = self._draw_scene(seed, options)
         self._core = _declutter.TaskCore(self.scene._core, self._config_json)
         self._steps = 0
         self._metrics = None
@@ -256,8 +260,10 @@ class RetrievalEnv(_TabletopEnv):
     the object's index. ``info["action_mask"]``: int8 per slot, 1 where the gripper can reach
     the object now (exact reachability in the perceived state).
 
-    ``reset(seed=..., options=...)``: a scene drawn from the generator (``preset`` and
-    ``obstacles`` in ``options`` override the constructor's), or ``options={"scene": s}``
+    ``reset(seed=s, options=...)``: the generator's scene for seed ``s`` (the CLI's ``gen
+    --seed s``, so seed ``s`` here is seed ``s`` of an experiment; a reset without a seed
+    draws the next scene's seed from the environment's generator), with ``preset`` and
+    ``obstacles`` in ``options`` overriding the constructor's; or ``options={"scene": s}``
     for a given one (a :class:`declutter.Scene`, a dict, JSON or a path).
     """
 

@@ -33,6 +33,16 @@ pub(crate) const OBJECT_FEATURES: [&str; 13] = [
     "sin",
 ];
 
+/// What a relocation cycle did, for Python: `(what, failure kind, failure message)`.
+type CycleReport = (&'static str, Option<String>, Option<String>);
+
+/// What a command did, for Python: `(what, object index, failure kind, failure message)`.
+type CommandReport = (&'static str, Option<usize>, Option<String>, Option<String>);
+
+/// An observation's blocks, for Python: the objects' features (float32 bytes), the gripper
+/// `(x, y, holds)`, the action mask (one byte per slot).
+type Observation<'py> = (Bound<'py, PyBytes>, (f64, f64, bool), Bound<'py, PyBytes>);
+
 /// One driven episode. Not thread-safe to step from two threads at once (a lock makes
 /// that an orderly wait, not a race).
 #[pyclass(module = "declutter._declutter", frozen)]
@@ -69,11 +79,7 @@ impl TaskCore {
     /// One relocation cycle of the object at `index` (the target: fetch it). Returns
     /// `("relocated" | "retrieved" | "failed", failure kind, failure message)`; `None`
     /// when the object is not on the table (nothing moved).
-    fn retrieve(
-        &self,
-        py: Python<'_>,
-        index: usize,
-    ) -> PyResult<Option<(&'static str, Option<String>, Option<String>)>> {
+    fn retrieve(&self, py: Python<'_>, index: usize) -> PyResult<Option<CycleReport>> {
         let cycle = self.with(|task| py.detach(|| task.retrieve(ObjIdx(index as u32))))?;
         Ok(match cycle {
             Err(declutter_sim::Error::NotOnTable { .. }) => None,
@@ -92,7 +98,6 @@ impl TaskCore {
     /// grasp what it touches, -1 to release what it holds, 0 to only move. Returns
     /// `("moved" | "grasped" | "put_down" | "binned" | "retrieved" | "failed", object
     /// index, failure kind, failure message)`.
-    #[allow(clippy::type_complexity)]
     fn control(
         &self,
         py: Python<'_>,
@@ -100,7 +105,7 @@ impl TaskCore {
         vy: f64,
         grip: i32,
         period: f64,
-    ) -> PyResult<(&'static str, Option<usize>, Option<String>, Option<String>)> {
+    ) -> PyResult<CommandReport> {
         let grip = match grip {
             1 => Grip::Grasp,
             -1 => Grip::Release,
@@ -137,7 +142,7 @@ impl TaskCore {
         py: Python<'py>,
         max_objects: usize,
         reachable: bool,
-    ) -> PyResult<(Bound<'py, PyBytes>, (f64, f64, bool), Bound<'py, PyBytes>)> {
+    ) -> PyResult<Observation<'py>> {
         let scene = &self.scene.scene;
         let f = OBJECT_FEATURES.len();
         let (rows, gripper, mask) = self.with(|t| {
@@ -197,28 +202,6 @@ impl TaskCore {
                 p.collisions,
                 t.is_over(),
             )
-        })
-    }
-
-    /// Per object in scene order: its centre now (`None` once off the table) and whether
-    /// the gripper can reach it now from home (exact reachability in the perceived state:
-    /// relocated and pushed-off objects gone, pushed ones where they are).
-    fn objects(&self, py: Python<'_>) -> PyResult<Vec<(Option<(f64, f64)>, bool)>> {
-        let n = self.scene.scene.len();
-        self.with(|t| {
-            py.detach(|| {
-                let world = t.world();
-                let mut out: Vec<(Option<(f64, f64)>, bool)> = (0..n)
-                    .map(|k| (world.position(ObjIdx(k as u32)).map(|c| (c.x, c.y)), false))
-                    .collect();
-                if let Some((perceived, original)) = t.perceived() {
-                    let reach = reachability(&CSpace::new(&perceived), &Removed::NONE);
-                    for (j, &o) in original.iter().enumerate() {
-                        out[o.index()].1 = reach.is_reachable(ObjIdx(j as u32));
-                    }
-                }
-                out
-            })
         })
     }
 
