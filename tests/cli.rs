@@ -1214,3 +1214,71 @@ fn a_closed_stdout_ends_every_printing_command_quietly() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn verify_finds_fresh_recordings_identical_and_says_when_one_differs() {
+    use declutter::plan::Planner;
+    let d = tmpdir("verify");
+    let o = run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--planner",
+        "all",
+        "--mcap",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let files: Vec<String> = ["min-rearrange", "baseline", "exact", "resilient"]
+        .iter()
+        .map(|k| d.join(format!("gen-s2-n9-{k}.mcap")).display().to_string())
+        .collect();
+    let mut args = vec!["verify"];
+    args.extend(files.iter().map(String::as_str));
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(out.matches(": identical (").count(), PLANNERS, "{out}");
+
+    // Recorded without digests: cannot be verified (exit 2, one line).
+    let none = d.join("none");
+    std::fs::create_dir_all(&none).unwrap();
+    let o = run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--digest-every",
+        "0",
+        "--mcap",
+        none.join("x.mcap").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["verify", none.join("x.mcap").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("has no state digests"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+
+    // A recording whose stored config is not the one that ran: exit 1, where and what.
+    let s = declutter::geom::Scene::from_path(scene("gen-s2-n9.json")).unwrap();
+    let plan = declutter::plan::PlannerKind::Baseline.plan(&s).unwrap();
+    let ran = declutter::sim::SimConfig::default();
+    let stored = declutter::sim::SimConfig {
+        grasp_time: ran.grasp_time + 0.5,
+        ..ran.clone()
+    };
+    let path = d.join("edited.mcap");
+    let opts = declutter::record::RecordOptions::default();
+    let mut rec = declutter::record::Recorder::create(&path, &s, &plan, &stored, opts).unwrap();
+    let ep = declutter::sim::run_episode(&s, &plan, &ran, &mut rec);
+    rec.finish(&ep).unwrap();
+    let o = run(&["verify", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    assert!(stdout(&o).contains("differs at step"), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("1 of 1 recordings differ"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -34,6 +34,7 @@ mod replay;
 mod run;
 mod schema;
 mod validate;
+mod verify;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -54,6 +55,9 @@ enum Command {
     Run(run::Args),
     /// Summarise an MCAP recording from the file alone.
     Replay(replay::Args),
+    /// Re-simulate recordings from their stored scene, plan and config and compare their
+    /// state digests: exit 0 identical, 1 a recording differs, 2 one cannot be verified.
+    Verify(verify::Args),
     /// Generate a dense random scene (paper Section V.B).
     Gen(gen::Args),
     /// Validate a scene file and print a one-line summary.
@@ -169,6 +173,7 @@ pub fn main() -> ExitCode {
         Command::Plan(a) => plan::run(a),
         Command::Run(a) => run::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Verify(a) => verify::run(a),
         Command::Gen(a) => gen::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Schema => schema::run(),

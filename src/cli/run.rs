@@ -39,6 +39,10 @@ pub struct Args {
     /// Draw C-space rings in the recording.
     #[arg(long)]
     cspace_rings: bool,
+    /// Write the world's state digest to the recording every K simulated steps (`/digest`,
+    /// for `declutter verify`); 0 writes none.
+    #[arg(long, value_name = "K", default_value_t = declutter_record::DIGEST_EVERY)]
+    digest_every: u64,
     /// Exit with code 3 if any episode fails to retrieve the target (after printing and
     /// recording everything), for CI.
     #[arg(long)]
@@ -175,6 +179,7 @@ fn recorded_episode(
     let opts = RecordOptions {
         scene_rate_hz: a.scene_rate,
         cspace_rings: a.cspace_rings,
+        digest_every: a.digest_every,
         seed: scene.generated().map(|g| g.seed),
         ..RecordOptions::default()
     };

@@ -33,9 +33,11 @@ EXPECTED = {
     "/events": ("protobuf", "foxglove.Log", "protobuf"),
     "/metrics": ("json", "declutter.Metrics", "jsonschema"),
     "/progress": ("json", "declutter.Progress", "jsonschema"),
+    "/digest": ("json", "declutter.StateDigest", "jsonschema"),
 }
 RECENT_EVENTS = 20
-METADATA_KEYS = {"planner", "scene", "seed", "declutter_version", "config", "metrics"}
+METADATA_KEYS = {"planner", "scene", "seed", "declutter_version", "config", "metrics",
+                 "digest_format", "digest_every"}
 
 
 ENTITY_TOPICS = ("/table", "/scene", "/gripper", "/plan")

@@ -22,6 +22,10 @@ pub enum Error {
     /// cause, an I/O error's own text: "File too large", "No space left on device").
     #[error("MCAP error: {}", with_cause(.0))]
     Mcap(#[source] mcap::McapError),
+    /// The recording was made by another declutter version or digest format, or without
+    /// state digests: it cannot be verified by this one.
+    #[error("the recording cannot be verified here: it {0}")]
+    Incompatible(String),
     /// The bytes are not a recording this reader accepts.
     #[error("MCAP error: {0}")]
     Malformed(String),

@@ -32,6 +32,7 @@
 //!
 //! Cargo features: none.
 
+mod digest;
 mod error;
 pub mod layout;
 mod messages;
@@ -43,6 +44,9 @@ mod schema_shape;
 mod summary;
 pub mod view;
 
+pub use digest::{
+    verify, BodyDifference, Departure, StateDigest, Verdict, DIGEST_EVERY, DIGEST_FORMAT,
+};
 pub use error::{Error, Result};
 pub use metrics::MetricsMessage;
 pub use progress::{ByStage, EventLine, ProgressMessage, RECENT_EVENTS};

@@ -42,11 +42,13 @@ pub enum Topic {
     Metrics,
     /// The episode so far: counts, stage, object and the latest events (JSON).
     Progress,
+    /// The world's state digest every K steps, with the poses (JSON; `digest.rs`).
+    Digest,
 }
 
 impl Topic {
     /// Every topic, in channel order.
-    pub const ALL: [Topic; 8] = [
+    pub const ALL: [Topic; 9] = [
         Topic::Table,
         Topic::Tf,
         Topic::Scene,
@@ -55,6 +57,7 @@ impl Topic {
         Topic::Events,
         Topic::Metrics,
         Topic::Progress,
+        Topic::Digest,
     ];
 
     /// The topic name.
@@ -68,6 +71,7 @@ impl Topic {
             Topic::Events => "/events",
             Topic::Metrics => "/metrics",
             Topic::Progress => "/progress",
+            Topic::Digest => "/digest",
         }
     }
 
@@ -90,6 +94,9 @@ pub struct RecordOptions {
     /// true). `false` does it all on the calling thread: for sweeps that already keep every
     /// core busy. The bytes are the same either way.
     pub writer_thread: bool,
+    /// Write the world's state digest every this many simulated steps on `/digest`, for
+    /// `declutter verify` (default [`crate::DIGEST_EVERY`], one simulated second; 0: none).
+    pub digest_every: u64,
 }
 
 impl Default for RecordOptions {
@@ -99,6 +106,7 @@ impl Default for RecordOptions {
             cspace_rings: false,
             seed: None,
             writer_thread: true,
+            digest_every: crate::DIGEST_EVERY,
         }
     }
 }
@@ -152,6 +160,8 @@ pub struct Recorder<'a> {
     /// The episode's deepest penetrations, once it has finished (for the final `/metrics`).
     penetration: Option<declutter_sim::Penetrations>,
     last_t: f64,
+    /// Simulated steps so far (for the state digests).
+    steps: u64,
     /// The file being written; `None` once committed or discarded.
     file: Option<AtomicFile>,
 }
@@ -480,6 +490,12 @@ fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic
         PROGRESS_SCHEMA.as_bytes(),
     )?;
     let progress_ch = w.add_channel(psid, Topic::Progress.name(), "json", &BTreeMap::new())?;
+    let dsid = w.add_schema(
+        "declutter.StateDigest",
+        "jsonschema",
+        crate::digest::DIGEST_SCHEMA.as_bytes(),
+    )?;
+    let digest_ch = w.add_channel(dsid, Topic::Digest.name(), "json", &BTreeMap::new())?;
     Ok([
         table_ch,
         tf_ch,
@@ -489,6 +505,7 @@ fn declare_channels(w: &mut mcap::Writer<BufWriter<File>>) -> Result<[u16; Topic
         events_ch,
         metrics_ch,
         progress_ch,
+        digest_ch,
     ])
 }
 
@@ -545,6 +562,7 @@ impl<'a> Recorder<'a> {
             last_frame: None,
             penetration: None,
             last_t: 0.0,
+            steps: 0,
             file: Some(atomic),
         };
         let view = View::new(scene, cfg);
@@ -689,6 +707,14 @@ impl<'a> Recorder<'a> {
             env!("CARGO_PKG_VERSION").to_string(),
         );
         md.insert("config".to_string(), to_json("config", self.cfg)?);
+        md.insert(
+            "digest_format".to_string(),
+            crate::DIGEST_FORMAT.to_string(),
+        );
+        md.insert(
+            "digest_every".to_string(),
+            self.opts.digest_every.to_string(),
+        );
         md.insert("metrics".to_string(), to_json("metrics", &episode.metrics)?);
         let attachment = |name: &str, json: String| Attachment {
             log_time: 0,
@@ -739,6 +765,16 @@ pub(crate) fn plan_json(scene: &Scene, plan: &Plan, motion: declutter_plan::Moti
 impl Observer for Recorder<'_> {
     fn on_step(&mut self, t: f64, world: &TableWorld) {
         self.last_t = t;
+        self.steps += 1;
+        let every = self.opts.digest_every;
+        if every > 0 && self.steps % every == 0 && self.out.error.is_none() {
+            let d = crate::digest::StateDigest::of(self.scene, world, self.steps, t);
+            let data = serde_json::to_string(&d).map_err(|e| e.to_string());
+            self.out.queue(Topic::Digest, t, |buf| {
+                buf.extend_from_slice(data?.as_bytes());
+                Ok(())
+            });
+        }
         if t + FRAME_TIME_SLACK < self.next_frame || self.out.error.is_some() {
             return;
         }

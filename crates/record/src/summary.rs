@@ -239,3 +239,45 @@ pub fn summarize_bytes(buf: &[u8]) -> Result<RecordingSummary> {
         scene_json,
     })
 }
+
+/// The payloads of every message on `topic`, in file order (log time order for our
+/// recordings).
+///
+/// # Errors
+/// [`Error::Mcap`] or [`Error::Malformed`] for bytes that are not a valid recording.
+pub(crate) fn message_payloads(buf: &[u8], topic: &str) -> Result<Vec<Vec<u8>>> {
+    use mcap::records::Record;
+    check_chunk_sizes(buf)?;
+    let mut ids = std::collections::BTreeSet::new();
+    let mut out = Vec::new();
+    for rec in Records::new(buf) {
+        match rec? {
+            Record::Channel(c) if c.topic == topic => {
+                ids.insert(c.id);
+            }
+            Record::Message { header, data } if ids.contains(&header.channel_id) => {
+                out.push(data.into_owned());
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// The attachment `name` as text, if the recording has it.
+///
+/// # Errors
+/// As [`message_payloads`]; [`Error::Malformed`] for an attachment that is not UTF-8.
+pub(crate) fn attachment_text(buf: &[u8], name: &str) -> Result<Option<String>> {
+    use mcap::records::Record;
+    for rec in Records::new(buf) {
+        if let Record::Attachment { header, data, .. } = rec? {
+            if header.name == name {
+                return String::from_utf8(data.into_owned())
+                    .map(Some)
+                    .map_err(|_| Error::Malformed(format!("attachment {name} is not UTF-8")));
+            }
+        }
+    }
+    Ok(None)
+}
