@@ -1282,3 +1282,50 @@ fn verify_finds_fresh_recordings_identical_and_says_when_one_differs() {
         stderr(&o)
     );
 }
+
+#[test]
+fn experiment_writes_an_ompl_log_and_export_a_planner_arena_database() {
+    let d = tmpdir("arena");
+    let exp = d.join("exp");
+    let log = d.join("exp.log");
+    let o = run(&[
+        "experiment",
+        "--seeds",
+        "0..3",
+        "--planners",
+        "min-rearrange,exact",
+        "--out",
+        exp.to_str().unwrap(),
+        "--ompl-log",
+        log.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.starts_with("declutter version ") && text.contains("\n2 planners\n"));
+    assert!(exp.join("machine.json").exists());
+    let db = d.join("arena.db");
+    let o = run(&[
+        "export",
+        exp.to_str().unwrap(),
+        "--sqlite",
+        db.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("1 experiments, 6 runs"),
+        "{}",
+        stdout(&o)
+    );
+    // A directory that holds no experiment: one line, exit 2, no database.
+    let bad = d.join("bad.db");
+    let o = run(&[
+        "export",
+        d.join("none").to_str().unwrap(),
+        "--sqlite",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("manifest.json"), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+    assert!(!bad.exists());
+}

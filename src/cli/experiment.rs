@@ -7,6 +7,7 @@ use super::run::load_config;
 use super::InputError;
 use anyhow::Result;
 use declutter_geom::Preset;
+use declutter_lab::arena::ArenaExperiment;
 use declutter_lab::{FailureRecordings, Spec, Summary};
 use declutter_plan::PlannerKind;
 use declutter_sim::Motion;
@@ -62,6 +63,10 @@ pub struct Args {
     /// With `--mcap-failures`: also record episodes with more collisions than this.
     #[arg(long, default_value_t = 0)]
     mcap_collisions_over: usize,
+    /// Also write the experiment as an OMPL benchmark log (for `ompl_benchmark_statistics.py`
+    /// and Planner Arena; `declutter export --sqlite` writes the database directly).
+    #[arg(long, value_name = "FILE")]
+    ompl_log: Option<PathBuf>,
 }
 
 /// The planners of `--planners`.
@@ -154,6 +159,10 @@ pub fn run(a: Args) -> Result<()> {
         b.finish_and_clear();
     }
     report(&out.summary, out.episodes, &a.out)?;
+    if let Some(path) = &a.ompl_log {
+        let e = ArenaExperiment::load(&a.out).map_err(lab_error)?;
+        write_atomic(path, e.ompl_log().as_bytes())?;
+    }
     let failed: usize = out
         .summary
         .planners
@@ -204,6 +213,30 @@ pub struct MergeArgs {
     /// Output directory for the merged run.
     #[arg(long)]
     out: PathBuf,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// Experiment or shard directories (each made by `experiment`); shards of one sweep
+    /// become one experiment.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Write them as one Planner Arena database (the schema `ompl_benchmark_statistics.py`
+    /// makes from OMPL benchmark logs), whole or not at all.
+    #[arg(long, value_name = "FILE")]
+    sqlite: PathBuf,
+}
+
+pub fn export(a: ExportArgs) -> Result<()> {
+    let experiments = ArenaExperiment::load_all(&a.dirs).map_err(lab_error)?;
+    declutter_lab::arena::write_sqlite(&experiments, &a.sqlite).map_err(lab_error)?;
+    let runs: usize = experiments.iter().map(|e| e.rows.len()).sum();
+    outln!(
+        "{} experiments, {runs} runs -> {}",
+        experiments.len(),
+        a.sqlite.display()
+    )?;
+    Ok(())
 }
 
 pub fn merge(a: MergeArgs) -> Result<()> {

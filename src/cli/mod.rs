@@ -71,6 +71,8 @@ enum Command {
     Experiment(experiment::Args),
     /// Merge the shard directories of one experiment into the files a single run writes.
     Merge(experiment::MergeArgs),
+    /// Export experiment directories as one Planner Arena (OMPL benchmark) SQLite database.
+    Export(experiment::ExportArgs),
     /// Draw a scene and its plans like the paper's Fig. 2 (SVG, to scale).
     Render(render::Args),
     /// Time every planner on generated scenes of growing size; CSV and a log-log plot
@@ -180,6 +182,7 @@ pub fn main() -> ExitCode {
         Command::Layout(a) => layout::run(a),
         Command::Experiment(a) => experiment::run(a),
         Command::Merge(a) => experiment::merge(a),
+        Command::Export(a) => experiment::export(a),
         Command::Render(a) => render::run(a),
         Command::SweepPlanner(a) => render::sweep(a),
     };

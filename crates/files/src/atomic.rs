@@ -58,6 +58,12 @@ impl AtomicFile {
         &self.path
     }
 
+    /// The temporary sibling being written, for writers that need a path rather than a
+    /// `File` (SQLite): whatever is there when [`AtomicFile::commit`] runs becomes the file.
+    pub fn temp_path(&self) -> &Path {
+        &self.tmp
+    }
+
     /// Flush to disk and move the file into place.
     ///
     /// # Errors

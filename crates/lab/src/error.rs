@@ -40,6 +40,14 @@ pub enum Error {
         /// What is wrong.
         why: String,
     },
+    /// Writing the SQLite database failed.
+    #[error("cannot write the database {path}: {why}")]
+    Sqlite {
+        /// The database file.
+        path: String,
+        /// SQLite's message.
+        why: String,
+    },
     /// Generating a scene or planning failed.
     #[error("seed {seed}: {why}")]
     Episode {

@@ -5,10 +5,12 @@
 //! in the simulator in parallel (rayon), and streams one [`Row`] per episode to
 //! `episodes.csv` and `episodes.jsonl` in a fixed order, so the files are the same bytes for
 //! any number of jobs; a killed run restarted with the same arguments resumes. [`merge`]
-//! combines shards; [`Summary`] is the Table II-style summary with 95 % intervals.
+//! combines shards; [`Summary`] is the Table II-style summary with 95 % intervals;
+//! [`arena`] writes experiments as OMPL benchmark logs and Planner Arena databases.
 //!
 //! Cargo features: none.
 
+pub mod arena;
 mod error;
 mod merge;
 mod row;

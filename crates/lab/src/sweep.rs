@@ -230,7 +230,8 @@ pub struct Outcome {
 }
 
 /// Run `spec` into `dir` with `jobs` threads, resuming what is there, recording failures
-/// if asked. Rows are streamed to the files and into the summary, not kept.
+/// if asked. Rows are streamed to the files and into the summary, not kept. The machine's
+/// facts go to `machine.json` ([`crate::arena::Machine`]).
 ///
 /// # Errors
 /// Bad arguments, an unusable directory, another run's directory, I/O, or a seed whose
@@ -265,8 +266,13 @@ pub fn run(
     progress: Progress<'_>,
 ) -> Result<Outcome> {
     spec.validate()?;
+    let started = std::time::Instant::now();
     let files = RunFiles::in_dir(dir);
     let kept = prepare(spec, dir, &files)?;
+    // The machine's facts, apart from the manifest (which must stay byte-identical for a
+    // resume): kept from the first start, the wall-clock time added up over resumptions.
+    let mut machine = crate::arena::Machine::read(dir)?.unwrap_or_else(crate::arena::Machine::here);
+    machine.write(dir)?;
     let mut summary = SummaryBuilder::default();
     for_each_row(&files.jsonl, kept, |row| summary.push(row))?;
     let (mut csv, mut jsonl) = open_for_append(&files, kept)?;
@@ -301,6 +307,8 @@ pub fn run(
         jsonl.flush().map_err(io("write", &files.jsonl))?;
         progress(done, total);
     }
+    machine.elapsed_s += started.elapsed().as_secs_f64();
+    machine.write(dir)?;
     Ok(Outcome {
         episodes: done,
         summary: summary.finish(),
