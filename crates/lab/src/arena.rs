@@ -440,14 +440,38 @@ fn text(v: &str) -> Option<&str> {
 }
 
 fn insert(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Result<()> {
-    use rusqlite::params_from_iter;
+    let experiment = insert_experiment(tx, e)?;
+    let columns = e.run_columns();
+    add_columns(tx, "runs", &columns)?;
+    let names: Vec<&str> = ["experimentid", "plannerid"]
+        .into_iter()
+        .chain(columns.iter().map(|(n, _)| *n))
+        .collect();
+    let marks = vec!["?"; names.len()].join(",");
+    let sql = format!("INSERT INTO runs ({}) VALUES ({marks})", names.join(","));
+    for (k, rows) in e.runs() {
+        let planner = planner_id(tx, k.name())?;
+        let mut stmt = tx.prepare(&sql)?;
+        let (exp, plan) = (experiment.to_string(), planner.to_string());
+        for v in rows {
+            let row: Vec<Option<&str>> = [Some(exp.as_str()), Some(plan.as_str())]
+                .into_iter()
+                .chain(v.iter().map(|x| text(x)))
+                .collect();
+            stmt.execute(rusqlite::params_from_iter(row.iter()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The experiment's row (its property columns added first, in name order as the parser
+/// adds them); its id.
+fn insert_experiment(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Result<i64> {
     let props = e.properties();
-    // The parser adds the experiment's property columns in name order.
     let mut cols: Vec<(&str, &str)> = props.iter().map(|(n, t, _)| (*n, *t)).collect();
     cols.sort();
     add_columns(tx, "experiments", &cols)?;
-    let runs = e.runs();
-    let per_planner = runs.first().map_or(0, |(_, r)| r.len());
+    let per_planner = e.runs().first().map_or(0, |(_, r)| r.len());
     let mut names = vec![
         "name",
         "totaltime",
@@ -482,44 +506,27 @@ fn insert(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Resu
             "INSERT INTO experiments ({}) VALUES ({marks})",
             names.join(",")
         ),
-        params_from_iter(values.iter()),
+        rusqlite::params_from_iter(values.iter()),
     )?;
-    let experiment = tx.last_insert_rowid();
-    let columns = e.run_columns();
-    add_columns(tx, "runs", &columns)?;
-    for (k, rows) in runs {
-        let planner: i64 = match tx.query_row(
-            "SELECT id FROM plannerConfigs WHERE (name=? AND settings=?)",
-            (k.name(), ""),
-            |r| r.get(0),
-        ) {
-            Ok(id) => id,
-            Err(rusqlite::Error::QueryReturnedNoRows) => {
-                tx.execute(
-                    "INSERT INTO plannerConfigs VALUES (?,?,?)",
-                    (None::<i64>, k.name(), ""),
-                )?;
-                tx.last_insert_rowid()
-            }
-            Err(err) => return Err(err),
-        };
-        let names: Vec<&str> = ["experimentid", "plannerid"]
-            .into_iter()
-            .chain(columns.iter().map(|(n, _)| *n))
-            .collect();
-        let marks = vec!["?"; names.len()].join(",");
-        let mut stmt = tx.prepare(&format!(
-            "INSERT INTO runs ({}) VALUES ({marks})",
-            names.join(",")
-        ))?;
-        for v in rows {
-            let (exp, plan) = (experiment.to_string(), planner.to_string());
-            let row: Vec<Option<&str>> = [Some(exp.as_str()), Some(plan.as_str())]
-                .into_iter()
-                .chain(v.iter().map(|x| text(x)))
-                .collect();
-            stmt.execute(params_from_iter(row.iter()))?;
+    Ok(tx.last_insert_rowid())
+}
+
+/// The id of planner config `name` (no settings), added if it is new (as the parser does:
+/// configs are shared across experiments).
+fn planner_id(tx: &rusqlite::Transaction<'_>, name: &str) -> rusqlite::Result<i64> {
+    match tx.query_row(
+        "SELECT id FROM plannerConfigs WHERE (name=? AND settings=?)",
+        (name, ""),
+        |r| r.get(0),
+    ) {
+        Ok(id) => Ok(id),
+        Err(rusqlite::Error::QueryReturnedNoRows) => {
+            tx.execute(
+                "INSERT INTO plannerConfigs VALUES (?,?,?)",
+                (None::<i64>, name, ""),
+            )?;
+            Ok(tx.last_insert_rowid())
         }
+        Err(err) => Err(err),
     }
-    Ok(())
 }

@@ -202,8 +202,112 @@ impl Observer for Check<'_> {
 /// format, or without digests; [`Error::Malformed`] when its scene, plan or config cannot
 /// be read back; [`Error::Mcap`] for a file that is not MCAP.
 pub fn verify(buf: &[u8]) -> Result<Verdict> {
-    let summary = summarize_bytes(buf)?;
-    let md = &summary.metadata;
+    Stored::read(buf)?.compare()
+}
+
+/// What a recording stores for its re-simulation.
+struct Stored {
+    scene: Scene,
+    cfg: SimConfig,
+    plan: Plan,
+    /// The digest interval, steps.
+    every: u64,
+    /// The `/digest` messages, in order.
+    want: Vec<StateDigest>,
+    /// The final metrics' digest, as the metadata has it.
+    final_digest: Option<String>,
+}
+
+impl Stored {
+    /// Read scene, config, plan and digests, refusing a recording this version cannot
+    /// verify.
+    fn read(buf: &[u8]) -> Result<Stored> {
+        let summary = summarize_bytes(buf)?;
+        let md = &summary.metadata;
+        check_compatible(md)?;
+        let every: u64 = parse(md.get("digest_every"), "digest_every")?;
+        if every == 0 {
+            return Err(Error::Incompatible(
+                "has no state digests (digest_every 0)".into(),
+            ));
+        }
+        let scene_json = summary
+            .scene_json
+            .as_deref()
+            .ok_or_else(|| Error::Malformed("no scene.json attachment".into()))?;
+        let scene = Scene::from_json(scene_json)
+            .map_err(|e| Error::Malformed(format!("the scene.json attachment: {e}")))?;
+        let cfg_text = md
+            .get("config")
+            .ok_or_else(|| Error::Malformed("no config in the metadata".into()))?;
+        let cfg = SimConfig::from_json(cfg_text)
+            .map_err(|e| Error::Malformed(format!("the metadata's config: {e}")))?;
+        let plan = stored_plan(&scene, attachment(buf, "plan.json")?.as_deref())?;
+        let want: Vec<StateDigest> = message_payloads(buf, "/digest")?
+            .iter()
+            .map(|p| serde_json::from_slice(p))
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|e| Error::Malformed(format!("a /digest message: {e}")))?;
+        let final_digest = md
+            .get("metrics")
+            .and_then(|m| serde_json::from_str::<serde_json::Value>(m).ok())
+            .and_then(|m| m["digest"].as_str().map(str::to_string));
+        Ok(Stored {
+            scene,
+            cfg,
+            plan,
+            every,
+            want,
+            final_digest,
+        })
+    }
+
+    /// Re-simulate and compare: the first departing digest, a digest one side lacks, or
+    /// the final metrics' digest.
+    fn compare(self) -> Result<Verdict> {
+        let mut check = Check {
+            scene: &self.scene,
+            every: self.every,
+            want: &self.want,
+            step: 0,
+            next: 0,
+            departure: None,
+        };
+        let episode = run_episode(&self.scene, &self.plan, &self.cfg, &mut check);
+        let (departure, next) = (check.departure, check.next);
+        if let Some(d) = departure {
+            return Ok(Verdict::Differs(d));
+        }
+        let steps = episode.metrics.steps;
+        if let Some(w) = self.want.get(next) {
+            return Ok(Verdict::Differs(Departure {
+                step: w.step,
+                t: w.t,
+                bodies: Vec::new(),
+                why: format!("the episode ends at step {steps}, before the recording's"),
+            }));
+        }
+        let digest = episode.metrics.digest.to_string();
+        if self.final_digest.as_deref() != Some(digest.as_str()) {
+            return Ok(Verdict::Differs(Departure {
+                step: steps,
+                t: episode.metrics.task_time,
+                bodies: Vec::new(),
+                why: format!(
+                    "the final metrics' digest is {digest}, the recording's {}",
+                    self.final_digest.as_deref().unwrap_or("missing")
+                ),
+            }));
+        }
+        Ok(Verdict::Identical {
+            steps,
+            digests: self.want.len(),
+        })
+    }
+}
+
+/// Refuse a recording of another declutter version or digest format.
+fn check_compatible(md: &std::collections::BTreeMap<String, String>) -> Result<()> {
     let version = md.get("declutter_version").map(String::as_str);
     if version != Some(env!("CARGO_PKG_VERSION")) {
         return Err(Error::Incompatible(format!(
@@ -213,77 +317,13 @@ pub fn verify(buf: &[u8]) -> Result<Verdict> {
         )));
     }
     let format = md.get("digest_format").map(String::as_str);
-    if format != Some(&DIGEST_FORMAT.to_string()) {
+    if format != Some(DIGEST_FORMAT.to_string().as_str()) {
         return Err(Error::Incompatible(match format {
             None => "has no state digests (recorded without them)".into(),
             Some(f) => format!("has digests of format {f} (this reads format {DIGEST_FORMAT})"),
         }));
     }
-    let every: u64 = parse(md.get("digest_every"), "digest_every")?;
-    if every == 0 {
-        return Err(Error::Incompatible(
-            "has no state digests (digest_every 0)".into(),
-        ));
-    }
-    let scene_json = summary
-        .scene_json
-        .as_deref()
-        .ok_or_else(|| Error::Malformed("no scene.json attachment".into()))?;
-    let scene = Scene::from_json(scene_json)
-        .map_err(|e| Error::Malformed(format!("the scene.json attachment: {e}")))?;
-    let cfg_text = md
-        .get("config")
-        .ok_or_else(|| Error::Malformed("no config in the metadata".into()))?;
-    let cfg = SimConfig::from_json(cfg_text)
-        .map_err(|e| Error::Malformed(format!("the metadata's config: {e}")))?;
-    let plan = stored_plan(&scene, attachment(buf, "plan.json")?.as_deref())?;
-    let want: Vec<StateDigest> = message_payloads(buf, "/digest")?
-        .iter()
-        .map(|p| serde_json::from_slice(p))
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|e| Error::Malformed(format!("a /digest message: {e}")))?;
-    let mut check = Check {
-        scene: &scene,
-        every,
-        want: &want,
-        step: 0,
-        next: 0,
-        departure: None,
-    };
-    let episode = run_episode(&scene, &plan, &cfg, &mut check);
-    if let Some(d) = check.departure {
-        return Ok(Verdict::Differs(d));
-    }
-    let steps = episode.metrics.steps;
-    if check.next < want.len() {
-        let w = &want[check.next];
-        return Ok(Verdict::Differs(Departure {
-            step: w.step,
-            t: w.t,
-            bodies: Vec::new(),
-            why: format!("the episode ends at step {steps}, before the recording's"),
-        }));
-    }
-    let recorded: serde_json::Value = md
-        .get("metrics")
-        .and_then(|m| serde_json::from_str(m).ok())
-        .ok_or_else(|| Error::Malformed("no metrics in the metadata".into()))?;
-    let digest = episode.metrics.digest.to_string();
-    if recorded["digest"].as_str() != Some(digest.as_str()) {
-        return Ok(Verdict::Differs(Departure {
-            step: steps,
-            t: episode.metrics.task_time,
-            bodies: Vec::new(),
-            why: format!(
-                "the final metrics' digest is {digest}, the recording's {}",
-                recorded["digest"]
-            ),
-        }));
-    }
-    Ok(Verdict::Identical {
-        steps,
-        digests: want.len(),
-    })
+    Ok(())
 }
 
 fn parse<T: std::str::FromStr>(v: Option<&String>, field: &str) -> Result<T> {
