@@ -63,6 +63,20 @@ pub struct Args {
     /// With `--mcap-failures`: also record episodes with more collisions than this.
     #[arg(long, default_value_t = 0)]
     mcap_collisions_over: usize,
+    /// After the sweep, serve its episodes one at a time on a Foxglove WebSocket at ADDR
+    /// (default 127.0.0.1:8765; re-simulated, so the same episodes), each announced on
+    /// `/episode`; starts when a viewer subscribes.
+    #[cfg(feature = "live")]
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    live: Option<String>,
+    /// With `--live`: simulated seconds per second (`1`: real time), or `max`.
+    #[cfg(feature = "live")]
+    #[arg(long, value_parser = super::live::parse_rate, default_value = "1")]
+    rate: super::live::Rate,
+    /// With `--live`: seconds to keep serving the final state after the last episode.
+    #[cfg(feature = "live")]
+    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
+    linger: f64,
     /// Also write the experiment as an OMPL benchmark log (for `ompl_benchmark_statistics.py`
     /// and Planner Arena; `declutter export --sqlite` writes the database directly).
     #[arg(long, value_name = "FILE")]
@@ -159,6 +173,10 @@ pub fn run(a: Args) -> Result<()> {
         b.finish_and_clear();
     }
     report(&out.summary, out.episodes, &a.out)?;
+    #[cfg(feature = "live")]
+    if let Some(addr) = &a.live {
+        stream_live(&spec, addr, a.rate, a.linger)?;
+    }
     if let Some(path) = &a.ompl_log {
         let e = ArenaExperiment::load(&a.out).map_err(lab_error)?;
         write_atomic(path, e.ompl_log().as_bytes())?;
@@ -170,6 +188,35 @@ pub fn run(a: Args) -> Result<()> {
         .map(|p| p.failures.values().sum::<usize>())
         .sum();
     super::strict_check(a.strict, failed, out.episodes)
+}
+
+/// Serve the sweep's episodes live, one at a time in the rows' order (seed, then planner).
+#[cfg(feature = "live")]
+fn stream_live(spec: &Spec, addr: &str, rate: super::live::Rate, linger: f64) -> Result<()> {
+    use declutter_plan::Planner;
+    let mut live = super::live::Live::start(addr, rate)?;
+    let total = spec.episodes();
+    let mut index = 0;
+    for seed in spec.seeds() {
+        let scene = spec.scene(seed).map_err(lab_error)?;
+        for &k in &spec.planners {
+            index += 1;
+            let Ok(plan) = k.plan(&scene) else { continue };
+            let opts = declutter_record::RecordOptions {
+                seed: Some(seed),
+                ..declutter_record::RecordOptions::default()
+            };
+            let bytes = super::live::recorded(&scene, &plan, &spec.config, opts)?;
+            let label = super::live::Label {
+                scene: scene.name().to_string(),
+                seed: Some(seed),
+                planner: k.name().to_string(),
+            };
+            live.stream(&label, index, total, &bytes)?;
+        }
+    }
+    live.finish(linger);
+    Ok(())
 }
 
 /// A progress bar on a terminal (episodes per second and time left); none otherwise.

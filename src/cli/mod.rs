@@ -25,6 +25,8 @@ mod charts;
 mod experiment;
 mod gen;
 mod layout;
+#[cfg(feature = "live")]
+mod live;
 mod output;
 mod plan;
 #[cfg(test)]

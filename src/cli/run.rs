@@ -47,6 +47,20 @@ pub struct Args {
     /// recording everything), for CI.
     #[arg(long)]
     strict: bool,
+    /// Serve each episode live on a Foxglove WebSocket at ADDR (default 127.0.0.1:8765):
+    /// in Lichtblick or Foxglove, Open connection → Foxglove WebSocket. Starts when a viewer
+    /// subscribes.
+    #[cfg(feature = "live")]
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    live: Option<String>,
+    /// With `--live`: simulated seconds per second (`1`: real time), or `max`.
+    #[cfg(feature = "live")]
+    #[arg(long, value_parser = super::live::parse_rate, default_value = "1")]
+    rate: super::live::Rate,
+    /// With `--live`: seconds to keep serving the final state after the last episode.
+    #[cfg(feature = "live")]
+    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
+    linger: f64,
 }
 
 /// Where the recording of `planner` goes.
@@ -102,9 +116,33 @@ pub fn run(a: Args) -> Result<()> {
     let opts = a.target.options(cfg.clearance);
     let (plans, plan_failure) =
         super::plan::split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
+    #[cfg(feature = "live")]
+    let mut live = match &a.live {
+        Some(addr) => Some(super::live::Live::start(addr, a.rate)?),
+        None => None,
+    };
     let mut out = Vec::new();
     let mut written = Vec::new();
+    #[cfg(feature = "live")]
+    let total = plans.len();
     for (plan, us) in plans {
+        #[cfg(feature = "live")]
+        if let Some(live) = live.as_mut() {
+            let label = super::live::Label {
+                scene: scene.name().to_string(),
+                seed: scene.generated().map(|g| g.seed),
+                planner: plan.planner.name().to_string(),
+            };
+            let opts = RecordOptions {
+                scene_rate_hz: a.scene_rate,
+                cspace_rings: a.cspace_rings,
+                seed: scene.generated().map(|g| g.seed),
+                digest_every: a.digest_every,
+                ..RecordOptions::default()
+            };
+            let bytes = super::live::recorded(&scene, &plan, &cfg, opts)?;
+            live.stream(&label, out.len() + 1, total, &bytes)?;
+        }
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {
@@ -115,6 +153,10 @@ pub fn run(a: Args) -> Result<()> {
             }
         };
         out.push((ep, us));
+    }
+    #[cfg(feature = "live")]
+    if let Some(live) = live {
+        live.finish(a.linger);
     }
     let failed = out.iter().filter(|(e, _)| !e.metrics.success).count();
     // A planner that could not plan is a failure (exit 1) after the others are shown.

@@ -51,4 +51,7 @@ pub use error::{Error, Result};
 pub use metrics::MetricsMessage;
 pub use progress::{ByStage, EventLine, ProgressMessage, RECENT_EVENTS};
 pub use recorder::{RecordOptions, Recorder, Topic, FINAL_HOLD};
-pub use summary::{summarize, summarize_bytes, RecordingSummary, TopicSummary, MAX_CHUNK_BYTES};
+pub use summary::{
+    read_messages, summarize, summarize_bytes, RecordedMessage, RecordingSummary, TopicSummary,
+    MAX_CHUNK_BYTES,
+};

@@ -281,3 +281,58 @@ pub(crate) fn attachment_text(buf: &[u8], name: &str) -> Result<Option<String>> 
     }
     Ok(None)
 }
+
+/// One message of a recording, with its channel's topic, encoding and schema.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedMessage {
+    /// The topic.
+    pub topic: String,
+    /// The message encoding (`protobuf`, `json`).
+    pub encoding: String,
+    /// The schema's name, encoding and data (empty for none).
+    pub schema: (String, String, Vec<u8>),
+    /// Log time, ns.
+    pub log_time: u64,
+    /// The payload.
+    pub data: Vec<u8>,
+}
+
+/// Every message of the recording in `buf`, in file order (log time order for ours), each
+/// with its channel's topic and schema: what a live view streams.
+///
+/// # Errors
+/// [`Error::Mcap`] or [`Error::Malformed`] for bytes that are not a valid recording.
+pub fn read_messages(buf: &[u8]) -> Result<Vec<RecordedMessage>> {
+    use mcap::records::Record;
+    check_chunk_sizes(buf)?;
+    let mut schemas: BTreeMap<u16, (String, String, Vec<u8>)> = BTreeMap::new();
+    let mut channels: BTreeMap<u16, (String, String, u16)> = BTreeMap::new();
+    let mut out = Vec::new();
+    for rec in Records::new(buf) {
+        match rec? {
+            Record::Schema { header, data } => {
+                schemas.insert(header.id, (header.name, header.encoding, data.into_owned()));
+            }
+            Record::Channel(c) => {
+                channels.insert(c.id, (c.topic, c.message_encoding, c.schema_id));
+            }
+            Record::Message { header, data } => {
+                let Some((topic, encoding, sid)) = channels.get(&header.channel_id) else {
+                    return Err(Error::Malformed(format!(
+                        "message on channel {} before its channel record",
+                        header.channel_id
+                    )));
+                };
+                out.push(RecordedMessage {
+                    topic: topic.clone(),
+                    encoding: encoding.clone(),
+                    schema: schemas.get(sid).cloned().unwrap_or_default(),
+                    log_time: header.log_time,
+                    data: data.into_owned(),
+                });
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}
