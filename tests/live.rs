@@ -60,6 +60,7 @@ fn handshake(ws: &mut Socket) -> BTreeMap<String, (u64, String, String)> {
         match v["op"].as_str().unwrap() {
             "serverInfo" => {
                 assert_eq!(v["name"], "declutter");
+                assert_eq!(v["capabilities"], serde_json::json!(["time"]));
                 info = true;
             }
             "advertise" => {
@@ -100,10 +101,15 @@ fn subscribe_all(
         .collect()
 }
 
-/// The next binary message data frame: (topic, log time, payload).
+/// The next binary message data frame: (topic, log time, payload). Time frames (opcode 2,
+/// the server's clock) are checked to go forward and skipped.
 fn next_message(ws: &mut Socket, subs: &BTreeMap<u32, String>) -> (String, u64, Vec<u8>) {
     loop {
         if let Message::Binary(b) = ws.read().unwrap() {
+            if b[0] == 0x02 {
+                assert_eq!(b.len(), 9, "a time frame");
+                continue;
+            }
             assert_eq!(b[0], 0x01, "a message data frame");
             let sub = u32::from_le_bytes(b[1..5].try_into().unwrap());
             let t = u64::from_le_bytes(b[5..13].try_into().unwrap());

@@ -13,9 +13,11 @@
 //! The protocol is spoken here, over tungstenite, rather than by the `foxglove` crate's
 //! server: foxglove 0.30's server negotiates only `foxglove.sdk.v1`, which Lichtblick 1.10
 //! (`@foxglove/ws-protocol` 0.7) does not offer. What is used of `foxglove.websocket.v1`:
-//! `serverInfo`, `advertise` (JSON schemas as text, protobuf `FileDescriptorSet`s in
-//! base64), the client's `subscribe` / `unsubscribe`, and binary message data frames
-//! (opcode 1, subscription id, log time, payload). One thread per client; nothing async.
+//! `serverInfo` with the `time` capability, `advertise` (JSON schemas as text, protobuf
+//! `FileDescriptorSet`s in base64), the client's `subscribe` / `unsubscribe`, binary message
+//! data frames (opcode 1: subscription id, log time, payload) and time frames (opcode 2: the
+//! simulated time, so the viewer's clock is the episode's). One thread per client; nothing
+//! async.
 
 use anyhow::Result;
 use base64::Engine as _;
@@ -92,6 +94,8 @@ struct Hub {
     by_topic: BTreeMap<String, u64>,
     clients: BTreeMap<u64, Client>,
     next_client: u64,
+    /// The simulated time last announced (the `time` capability), ns.
+    clock: Option<u64>,
 }
 
 /// A binary message data frame.
@@ -141,8 +145,17 @@ impl Hub {
         id
     }
 
-    /// Send `data` on channel `id` at time `t` to its subscribers, keeping it as the latest.
+    /// Send `data` on channel `id` at time `t` to its subscribers, keeping it as the latest;
+    /// the clock moves to `t` first, so a viewer's time is the simulated time.
     fn publish(&mut self, id: u64, t: u64, data: &[u8]) {
+        if self.clock.is_none_or(|c| c < t) {
+            self.clock = Some(t);
+            let mut frame = vec![0x02];
+            frame.extend_from_slice(&t.to_le_bytes());
+            for c in self.clients.values() {
+                let _ = c.tx.send(Message::Binary(frame.clone().into()));
+            }
+        }
         for c in self.clients.values() {
             if let Some(&sub) = c.subs.get(&id) {
                 let _ = c.tx.send(data_frame(sub, t, data));
@@ -242,8 +255,10 @@ fn serve(
     let (tx, rx) = channel();
     {
         let mut h = lock(&hub);
+        // `time`: the server's clock is the simulated time (binary time frames), which the
+        // viewer then uses as the messages' receive time; without it, its wall clock.
         let info = json!({
-            "op": "serverInfo", "name": "declutter", "capabilities": [],
+            "op": "serverInfo", "name": "declutter", "capabilities": ["time"],
             "supportedEncodings": [], "metadata": {}, "sessionId": std::process::id().to_string(),
         });
         let _ = tx.send(Message::Text(info.to_string().into()));

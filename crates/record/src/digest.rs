@@ -35,12 +35,27 @@ pub struct StateDigest {
     pub digest: String,
     /// The gripper's centre `[x, y]`, m.
     pub gripper: [f64; 2],
-    /// Per object in scene order, `[x, y, angle]` (m, rad); `[]` once it left the world.
-    pub poses: Vec<Vec<f64>>,
+    /// Per object in scene order, its pose.
+    pub poses: Vec<BodyPose>,
+}
+
+/// One object's pose in a [`StateDigest`] (an object, not an array: Lichtblick 1.10's JSON
+/// Schema reader refuses arrays of arrays).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyPose {
+    /// Whether the object is in the world (false once in the bin or off the table; the
+    /// other fields are 0 then).
+    pub present: bool,
+    /// Centre x, m.
+    pub x: f64,
+    /// Centre y, m.
+    pub y: f64,
+    /// Angle, rad.
+    pub angle: f64,
 }
 
 /// The `/digest` message's JSON Schema (no type unions: Lichtblick 1.10 refuses them).
-pub(crate) const DIGEST_SCHEMA: &str = r#"{"title":"declutter.StateDigest","type":"object","properties":{"step":{"type":"integer","description":"simulated steps so far"},"t":{"type":"number","description":"simulated time, s"},"digest":{"type":"string","description":"FNV-1a of the step, the gripper and every pose, hex"},"gripper":{"type":"array","items":{"type":"number"},"minItems":2,"maxItems":2},"poses":{"type":"array","items":{"type":"array","items":{"type":"number"},"description":"[x, y, angle]; empty once the object left the world"}}},"required":["step","t","digest","gripper","poses"]}"#;
+pub(crate) const DIGEST_SCHEMA: &str = r#"{"title":"declutter.StateDigest","type":"object","properties":{"step":{"type":"integer","description":"simulated steps so far"},"t":{"type":"number","description":"simulated time, s"},"digest":{"type":"string","description":"FNV-1a of the step, the gripper and every pose, hex"},"gripper":{"type":"array","items":{"type":"number"},"minItems":2,"maxItems":2},"poses":{"type":"array","items":{"type":"object","properties":{"present":{"type":"boolean","description":"in the world (false: in the bin or off the table)"},"x":{"type":"number"},"y":{"type":"number"},"angle":{"type":"number"}},"required":["present","x","y","angle"]}}},"required":["step","t","digest","gripper","poses"]}"#;
 
 impl StateDigest {
     /// The state of `world` (of `scene`) after step `step` at time `t`.
@@ -58,11 +73,21 @@ impl StateDigest {
                     h.f64(p.x);
                     h.f64(p.y);
                     h.f64(a);
-                    vec![p.x, p.y, a]
+                    BodyPose {
+                        present: true,
+                        x: p.x,
+                        y: p.y,
+                        angle: a,
+                    }
                 }
                 None => {
                     h.u64(0);
-                    Vec::new()
+                    BodyPose {
+                        present: false,
+                        x: 0.0,
+                        y: 0.0,
+                        angle: 0.0,
+                    }
                 }
             })
             .collect();
@@ -78,22 +103,29 @@ impl StateDigest {
     /// The bodies whose poses differ between `self` and `other` (the gripper as
     /// `gripper`), most moved first.
     fn differences(&self, other: &StateDigest, scene: &Scene) -> Vec<BodyDifference> {
-        let diff = |id: String, a: &[f64], b: &[f64]| {
-            let (moved, turned) = match (a, b) {
-                ([], []) => (0.0, 0.0),
-                ([ax, ay, aa], [bx, by, ba]) => (
-                    (Point2::new(*ax, *ay) - Point2::new(*bx, *by)).norm(),
-                    (aa - ba).abs(),
+        let diff = |id: String, a: &BodyPose, b: &BodyPose| {
+            let (moved, turned) = match (a.present, b.present) {
+                (false, false) => (0.0, 0.0),
+                (true, true) => (
+                    (Point2::new(a.x, a.y) - Point2::new(b.x, b.y)).norm(),
+                    (a.angle - b.angle).abs(),
                 ),
-                ([ax, ay], [bx, by]) => {
-                    ((Point2::new(*ax, *ay) - Point2::new(*bx, *by)).norm(), 0.0)
-                }
                 _ => (f64::INFINITY, 0.0),
             };
             (moved != 0.0 || turned != 0.0).then_some(BodyDifference { id, moved, turned })
         };
+        let gripper = |g: [f64; 2]| BodyPose {
+            present: true,
+            x: g[0],
+            y: g[1],
+            angle: 0.0,
+        };
         let mut out: Vec<BodyDifference> = Vec::new();
-        out.extend(diff("gripper".into(), &self.gripper, &other.gripper));
+        out.extend(diff(
+            "gripper".into(),
+            &gripper(self.gripper),
+            &gripper(other.gripper),
+        ));
         for (k, (a, b)) in self.poses.iter().zip(&other.poses).enumerate() {
             out.extend(diff(scene.id(ObjIdx(k as u32)).to_string(), a, b));
         }

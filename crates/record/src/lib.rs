@@ -45,7 +45,7 @@ mod summary;
 pub mod view;
 
 pub use digest::{
-    verify, BodyDifference, Departure, StateDigest, Verdict, DIGEST_EVERY, DIGEST_FORMAT,
+    verify, BodyDifference, BodyPose, Departure, StateDigest, Verdict, DIGEST_EVERY, DIGEST_FORMAT,
 };
 pub use error::{Error, Result};
 pub use metrics::MetricsMessage;
