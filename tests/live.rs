@@ -118,49 +118,37 @@ fn next_message(ws: &mut Socket, subs: &BTreeMap<u32, String>) -> (String, u64, 
     }
 }
 
-#[test]
-fn a_websocket_client_sees_the_episode_and_a_late_one_catches_up() {
-    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/gen-s1-n9.json");
+/// Start `declutter ARGS` (with `--live`) and read the server's URL from its stderr.
+fn spawn_live(args: &[&str]) -> (std::process::Child, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_declutter"))
-        .args([
-            "run",
-            scene,
-            "--planner",
-            "min-rearrange",
-            "--live",
-            "127.0.0.1:0",
-        ])
-        .args(["--rate", "max", "--linger", "3"])
+        .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     let mut err = BufReader::new(child.stderr.take().unwrap());
-    let mut line = String::new();
-    err.read_line(&mut line).unwrap();
-    let url = line
-        .split_whitespace()
-        .find(|w| w.starts_with("ws://"))
-        .unwrap_or_else(|| panic!("no URL in {line:?}"))
-        .to_string();
-
-    let mut ws = connect(&url);
-    let channels = handshake(&mut ws);
-    for (topic, schema) in [
-        ("/table", "foxglove.SceneUpdate"),
-        ("/scene", "foxglove.SceneUpdate"),
-        ("/metrics", "declutter.Metrics"),
-        ("/progress", "declutter.Progress"),
-        ("/digest", "declutter.StateDigest"),
-        ("/episode", "declutter.Episode"),
-    ] {
-        assert_eq!(channels[topic].1, schema, "{topic}");
+    for _ in 0..50 {
+        let mut line = String::new();
+        err.read_line(&mut line).unwrap();
+        if let Some(w) = line.split_whitespace().find(|w| w.starts_with("ws://")) {
+            let url = w.to_string();
+            // Keep draining stderr so the server never blocks on a full pipe.
+            std::thread::spawn(move || std::io::copy(&mut err, &mut std::io::sink()));
+            return (child, url);
+        }
     }
-    let subs = subscribe_all(&mut ws, &channels);
+    let _ = child.kill();
+    let _ = child.wait();
+    panic!("no live URL on stderr");
+}
+
+/// Follow the stream to the episode's end (`/progress` done), decoding what arrives:
+/// message counts per topic.
+fn follow_episode(ws: &mut Socket, subs: &BTreeMap<u32, String>) -> BTreeMap<String, usize> {
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     let mut last_t = 0;
     loop {
-        let (topic, t, data) = next_message(&mut ws, &subs);
+        let (topic, t, data) = next_message(ws, subs);
         *seen.entry(topic.clone()).or_default() += 1;
         match topic.as_str() {
             "/scene" | "/table" | "/gripper" | "/plan" => {
@@ -176,7 +164,7 @@ fn a_websocket_client_sees_the_episode_and_a_late_one_catches_up() {
             "/progress" => {
                 let v: Value = serde_json::from_slice(&data).unwrap();
                 if v["done"] == true {
-                    break;
+                    return seen;
                 }
             }
             _ => {}
@@ -186,6 +174,38 @@ fn a_websocket_client_sees_the_episode_and_a_late_one_catches_up() {
             last_t = last_t.max(t);
         }
     }
+}
+
+#[test]
+fn a_websocket_client_sees_the_episode_and_a_late_one_catches_up() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/gen-s1-n9.json");
+    let (mut child, url) = spawn_live(&[
+        "run",
+        scene,
+        "--planner",
+        "min-rearrange",
+        "--live",
+        "127.0.0.1:0",
+        "--rate",
+        "max",
+        "--linger",
+        "3",
+    ]);
+
+    let mut ws = connect(&url);
+    let channels = handshake(&mut ws);
+    for (topic, schema) in [
+        ("/table", "foxglove.SceneUpdate"),
+        ("/scene", "foxglove.SceneUpdate"),
+        ("/metrics", "declutter.Metrics"),
+        ("/progress", "declutter.Progress"),
+        ("/digest", "declutter.StateDigest"),
+        ("/episode", "declutter.Episode"),
+    ] {
+        assert_eq!(channels[topic].1, schema, "{topic}");
+    }
+    let subs = subscribe_all(&mut ws, &channels);
+    let seen = follow_episode(&mut ws, &subs);
     for topic in [
         "/table", "/tf", "/plan", "/scene", "/gripper", "/metrics", "/events", "/episode",
     ] {
@@ -215,32 +235,21 @@ fn a_websocket_client_sees_the_episode_and_a_late_one_catches_up() {
 fn an_experiment_streams_its_episodes_one_after_another() {
     let out = std::env::temp_dir().join(format!("declutter-live-exp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_declutter"))
-        .args(["experiment", "--seeds", "0..2", "--planners", "baseline"])
-        .args([
-            "--out",
-            out.to_str().unwrap(),
-            "--live",
-            "127.0.0.1:0",
-            "--rate",
-            "max",
-        ])
-        .args(["--linger", "0"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = BufReader::new(child.stderr.take().unwrap());
-    let mut url = None;
-    for _ in 0..50 {
-        let mut line = String::new();
-        err.read_line(&mut line).unwrap();
-        if let Some(w) = line.split_whitespace().find(|w| w.starts_with("ws://")) {
-            url = Some(w.to_string());
-            break;
-        }
-    }
-    let url = url.expect("the live URL on stderr");
+    let (mut child, url) = spawn_live(&[
+        "experiment",
+        "--seeds",
+        "0..2",
+        "--planners",
+        "baseline",
+        "--out",
+        out.to_str().unwrap(),
+        "--live",
+        "127.0.0.1:0",
+        "--rate",
+        "max",
+        "--linger",
+        "0",
+    ]);
     let mut ws = connect(&url);
     let channels = handshake(&mut ws);
     let subs = subscribe_all(&mut ws, &channels);

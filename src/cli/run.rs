@@ -117,32 +117,12 @@ pub fn run(a: Args) -> Result<()> {
     let (plans, plan_failure) =
         super::plan::split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
     #[cfg(feature = "live")]
-    let mut live = match &a.live {
-        Some(addr) => Some(super::live::Live::start(addr, a.rate)?),
-        None => None,
-    };
+    if let Some(addr) = &a.live {
+        serve_live(&a, addr, &scene, &plans, &cfg)?;
+    }
     let mut out = Vec::new();
     let mut written = Vec::new();
-    #[cfg(feature = "live")]
-    let total = plans.len();
     for (plan, us) in plans {
-        #[cfg(feature = "live")]
-        if let Some(live) = live.as_mut() {
-            let label = super::live::Label {
-                scene: scene.name().to_string(),
-                seed: scene.generated().map(|g| g.seed),
-                planner: plan.planner.name().to_string(),
-            };
-            let opts = RecordOptions {
-                scene_rate_hz: a.scene_rate,
-                cspace_rings: a.cspace_rings,
-                seed: scene.generated().map(|g| g.seed),
-                digest_every: a.digest_every,
-                ..RecordOptions::default()
-            };
-            let bytes = super::live::recorded(&scene, &plan, &cfg, opts)?;
-            live.stream(&label, out.len() + 1, total, &bytes)?;
-        }
         let ep = match &a.mcap {
             None => run_episode(&scene, &plan, &cfg, &mut NoObserver),
             Some(m) => {
@@ -153,10 +133,6 @@ pub fn run(a: Args) -> Result<()> {
             }
         };
         out.push((ep, us));
-    }
-    #[cfg(feature = "live")]
-    if let Some(live) = live {
-        live.finish(a.linger);
     }
     let failed = out.iter().filter(|(e, _)| !e.metrics.success).count();
     // A planner that could not plan is a failure (exit 1) after the others are shown.
@@ -232,6 +208,37 @@ fn recorded_episode(
         .finish(&ep)
         .map_err(|e| InputError(format!("cannot write {}: {e}", path.display())))?;
     Ok((ep, done))
+}
+
+/// `--live`: stream each plan's episode, recorded into memory as `--mcap` would record it,
+/// then keep the final state up for `--linger`.
+#[cfg(feature = "live")]
+fn serve_live(
+    a: &Args,
+    addr: &str,
+    scene: &Scene,
+    plans: &[(Plan, u64)],
+    cfg: &SimConfig,
+) -> Result<()> {
+    let mut live = super::live::Live::start(addr, a.rate)?;
+    for (k, (plan, _)) in plans.iter().enumerate() {
+        let label = super::live::Label {
+            scene: scene.name().to_string(),
+            seed: scene.generated().map(|g| g.seed),
+            planner: plan.planner.name().to_string(),
+        };
+        let opts = RecordOptions {
+            scene_rate_hz: a.scene_rate,
+            cspace_rings: a.cspace_rings,
+            seed: scene.generated().map(|g| g.seed),
+            digest_every: a.digest_every,
+            ..RecordOptions::default()
+        };
+        let bytes = super::live::recorded(scene, plan, cfg, opts)?;
+        live.stream(&label, k + 1, plans.len(), &bytes)?;
+    }
+    live.finish(a.linger);
+    Ok(())
 }
 
 /// The Table II rows, one per planner.
