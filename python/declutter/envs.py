@@ -137,11 +137,15 @@ class _TabletopEnv(gym.Env):
         _declutter.sim_config(self._config_json)
         self.render_mode = render_mode
         self.render_size = (int(render_size[0]), int(render_size[1]))
-        self.scene = None
-        self._core = None
+        # Set by reset(): the episode's Scene and its Rust core (TaskCore).
+        self.scene: Any = None
+        self._core: Any = None
         self._steps = 0
+        self.max_steps: Optional[int] = None
+        self._mask = np.zeros(self.max_objects, dtype=np.int8)
         self._metrics: Optional[Dict[str, Any]] = None
-        self._figure = None
+        self._figure: Any = None
+        self._image: Any = None
 
     # -- scenes ---------------------------------------------------------------------------
 
