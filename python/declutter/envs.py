@@ -182,6 +182,24 @@ class _TabletopEnv(gym.Env):
         n = len(self.scene)
         self.max_steps = int(self.max_steps_option) if self.max_steps_option else 3 * n
 
+    def _check_running(self) -> None:
+        if self._core is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        if self._metrics is not None:
+            raise gym.error.ResetNeeded("the episode is over: call reset()")
+
+    def _close_step(self, info, kind, failure_kind, failure, ended: bool) -> None:
+        """What both steps add to ``info`` (success, the failure, the metrics at the end)
+        and the human rendering."""
+        info["success"] = kind == "retrieved"
+        if failure is not None:
+            info["failure"] = failure
+            info["failure_kind"] = failure_kind
+        if ended:
+            info["metrics"] = self._end()
+        if self.render_mode == "human":
+            self.render()
+
     def _end(self) -> Dict[str, Any]:
         if self._metrics is None:
             episode = json.loads(self._core.finish())
@@ -286,10 +304,7 @@ class RetrievalEnv(_TabletopEnv):
         return {"action_mask": mask, "invalid_action": invalid, **_status_info(self._core)}
 
     def step(self, action):
-        if self._core is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
-        if self._metrics is not None:
-            raise gym.error.ResetNeeded("the episode is over: call reset()")
+        self._check_running()
         a = int(action)
         self._steps += 1
         t0, _, _, b0, _ = self._core.status()
@@ -309,14 +324,7 @@ class RetrievalEnv(_TabletopEnv):
         info = self._info(mask, invalid)
         terminated = kind == "retrieved" or (kind == "failed" and failure_kind != "time_limit")
         truncated = not terminated and (kind == "failed" or self._steps >= self.max_steps)
-        info["success"] = kind == "retrieved"
-        if failure is not None:
-            info["failure"] = failure
-            info["failure_kind"] = failure_kind
-        if terminated or truncated:
-            info["metrics"] = self._end()
-        if self.render_mode == "human":
-            self.render()
+        self._close_step(info, kind, failure_kind, failure, terminated or truncated)
         return obs, float(reward), terminated, truncated, info
 
 
@@ -375,10 +383,7 @@ class RetrievalMotionEnv(_TabletopEnv):
         return self._obs(), {"held": None, **_status_info(self._core)}
 
     def step(self, action):
-        if self._core is None:
-            raise gym.error.ResetNeeded("call reset() before step()")
-        if self._metrics is not None:
-            raise gym.error.ResetNeeded("the episode is over: call reset()")
+        self._check_running()
         dx, dy, g = _command(action)
         grip = 1 if g > 0.5 else (-1 if g < -0.5 else 0)
         self._steps += 1
@@ -390,16 +395,9 @@ class RetrievalMotionEnv(_TabletopEnv):
         reward = -(info["time"] - t0) - self.collision_penalty * (info["collisions"] - b0)
         info["event"] = kind
         info["object"] = obj
-        info["success"] = kind == "retrieved"
         terminated = kind == "retrieved"
         truncated = kind == "failed" or (self.max_steps is not None and self._steps >= self.max_steps)
-        if failure is not None:
-            info["failure"] = failure
-            info["failure_kind"] = failure_kind
-        if terminated or truncated:
-            info["metrics"] = self._end()
-        if self.render_mode == "human":
-            self.render()
+        self._close_step(info, kind, failure_kind, failure, terminated or truncated)
         return self._obs(), float(reward), terminated, truncated, info
 
 

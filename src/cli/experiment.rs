@@ -63,20 +63,11 @@ pub struct Args {
     /// With `--mcap-failures`: also record episodes with more collisions than this.
     #[arg(long, default_value_t = 0)]
     mcap_collisions_over: usize,
-    /// After the sweep, serve its episodes one at a time on a Foxglove WebSocket at ADDR
-    /// (default 127.0.0.1:8765; re-simulated, so the same episodes), each announced on
-    /// `/episode`; starts when a viewer subscribes.
+    /// `--live`, `--rate`, `--linger`: after the sweep, serve its episodes one at a time
+    /// (re-simulated, so the same episodes), each announced on `/episode`.
     #[cfg(feature = "live")]
-    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
-    live: Option<String>,
-    /// With `--live`: simulated seconds per second (`1`: real time), or `max`.
-    #[cfg(feature = "live")]
-    #[arg(long, value_parser = super::live::parse_rate, default_value = "1")]
-    rate: super::live::Rate,
-    /// With `--live`: seconds to keep serving the final state after the last episode.
-    #[cfg(feature = "live")]
-    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
-    linger: f64,
+    #[command(flatten)]
+    live: super::live::LiveArgs,
     /// Also write the experiment as an OMPL benchmark log (for `ompl_benchmark_statistics.py`
     /// and Planner Arena; `declutter export --sqlite` writes the database directly).
     #[arg(long, value_name = "FILE")]
@@ -174,8 +165,8 @@ pub fn run(a: Args) -> Result<()> {
     }
     report(&out.summary, out.episodes, &a.out)?;
     #[cfg(feature = "live")]
-    if let Some(addr) = &a.live {
-        stream_live(&spec, addr, a.rate, a.linger)?;
+    if let Some(addr) = &a.live.live {
+        stream_live(&spec, addr, a.live.rate, a.live.linger)?;
     }
     if let Some(path) = &a.ompl_log {
         let e = ArenaExperiment::load(&a.out).map_err(lab_error)?;

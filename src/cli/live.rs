@@ -67,6 +67,23 @@ pub fn parse_rate(s: &str) -> std::result::Result<Rate, String> {
     }
 }
 
+/// The live options `run` and `experiment` share.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LiveArgs {
+    /// Serve the episodes live on a Foxglove WebSocket at ADDR (default 127.0.0.1:8765): in
+    /// Lichtblick or Foxglove, Open connection → Foxglove WebSocket. Starts when a viewer
+    /// subscribes; each episode is announced on `/episode` (an experiment's come after the
+    /// sweep, one at a time, re-simulated: the same episodes).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    pub live: Option<String>,
+    /// With `--live`: simulated seconds per second (`1`: real time), or `max`.
+    #[arg(long, value_parser = parse_rate, default_value = "1")]
+    pub rate: Rate,
+    /// With `--live`: seconds to keep serving the final state after the last episode.
+    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
+    pub linger: f64,
+}
+
 /// What an episode is, for `/episode`.
 pub struct Label {
     pub scene: String,

@@ -47,20 +47,10 @@ pub struct Args {
     /// recording everything), for CI.
     #[arg(long)]
     strict: bool,
-    /// Serve each episode live on a Foxglove WebSocket at ADDR (default 127.0.0.1:8765):
-    /// in Lichtblick or Foxglove, Open connection → Foxglove WebSocket. Starts when a viewer
-    /// subscribes.
+    /// `--live`, `--rate`, `--linger`.
     #[cfg(feature = "live")]
-    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
-    live: Option<String>,
-    /// With `--live`: simulated seconds per second (`1`: real time), or `max`.
-    #[cfg(feature = "live")]
-    #[arg(long, value_parser = super::live::parse_rate, default_value = "1")]
-    rate: super::live::Rate,
-    /// With `--live`: seconds to keep serving the final state after the last episode.
-    #[cfg(feature = "live")]
-    #[arg(long, value_name = "SECS", default_value_t = 30.0)]
-    linger: f64,
+    #[command(flatten)]
+    live: super::live::LiveArgs,
 }
 
 /// Where the recording of `planner` goes.
@@ -117,7 +107,7 @@ pub fn run(a: Args) -> Result<()> {
     let (plans, plan_failure) =
         super::plan::split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
     #[cfg(feature = "live")]
-    if let Some(addr) = &a.live {
+    if let Some(addr) = &a.live.live {
         serve_live(&a, addr, &scene, &plans, &cfg)?;
     }
     let mut out = Vec::new();
@@ -186,6 +176,18 @@ fn prepare_recordings(a: &Args, all: bool) -> Result<()> {
     }
 }
 
+/// The recording options `--scene-rate`, `--cspace-rings` and `--digest-every` ask for,
+/// with the scene's generator seed.
+fn record_options(a: &Args, scene: &Scene) -> RecordOptions {
+    RecordOptions {
+        scene_rate_hz: a.scene_rate,
+        cspace_rings: a.cspace_rings,
+        digest_every: a.digest_every,
+        seed: scene.generated().map(|g| g.seed),
+        ..RecordOptions::default()
+    }
+}
+
 /// Run `plan` recording it to `path`; the episode and the file written.
 fn recorded_episode(
     a: &Args,
@@ -194,15 +196,8 @@ fn recorded_episode(
     cfg: &SimConfig,
     path: &Path,
 ) -> Result<(Episode, PathBuf)> {
-    let opts = RecordOptions {
-        scene_rate_hz: a.scene_rate,
-        cspace_rings: a.cspace_rings,
-        digest_every: a.digest_every,
-        seed: scene.generated().map(|g| g.seed),
-        ..RecordOptions::default()
-    };
-    let mut rec =
-        Recorder::create(path, scene, plan, cfg, opts).map_err(|e| InputError(e.to_string()))?;
+    let mut rec = Recorder::create(path, scene, plan, cfg, record_options(a, scene))
+        .map_err(|e| InputError(e.to_string()))?;
     let ep = run_episode(scene, plan, cfg, &mut rec);
     let done = rec
         .finish(&ep)
@@ -220,24 +215,17 @@ fn serve_live(
     plans: &[(Plan, u64)],
     cfg: &SimConfig,
 ) -> Result<()> {
-    let mut live = super::live::Live::start(addr, a.rate)?;
+    let mut live = super::live::Live::start(addr, a.live.rate)?;
     for (k, (plan, _)) in plans.iter().enumerate() {
         let label = super::live::Label {
             scene: scene.name().to_string(),
             seed: scene.generated().map(|g| g.seed),
             planner: plan.planner.name().to_string(),
         };
-        let opts = RecordOptions {
-            scene_rate_hz: a.scene_rate,
-            cspace_rings: a.cspace_rings,
-            seed: scene.generated().map(|g| g.seed),
-            digest_every: a.digest_every,
-            ..RecordOptions::default()
-        };
-        let bytes = super::live::recorded(scene, plan, cfg, opts)?;
+        let bytes = super::live::recorded(scene, plan, cfg, record_options(a, scene))?;
         live.stream(&label, k + 1, plans.len(), &bytes)?;
     }
-    live.finish(a.linger);
+    live.finish(a.live.linger);
     Ok(())
 }
 
