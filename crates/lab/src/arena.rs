@@ -440,7 +440,9 @@ fn text(v: &str) -> Option<&str> {
 }
 
 fn insert(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Result<()> {
-    let experiment = insert_experiment(tx, e)?;
+    let runs = e.runs();
+    let per_planner = runs.first().map_or(0, |(_, r)| r.len());
+    let experiment = insert_experiment(tx, e, per_planner)?;
     let columns = e.run_columns();
     add_columns(tx, "runs", &columns)?;
     let names: Vec<&str> = ["experimentid", "plannerid"]
@@ -449,7 +451,7 @@ fn insert(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Resu
         .collect();
     let marks = vec!["?"; names.len()].join(",");
     let sql = format!("INSERT INTO runs ({}) VALUES ({marks})", names.join(","));
-    for (k, rows) in e.runs() {
+    for (k, rows) in runs {
         let planner = planner_id(tx, k.name())?;
         let mut stmt = tx.prepare(&sql)?;
         let (exp, plan) = (experiment.to_string(), planner.to_string());
@@ -464,14 +466,17 @@ fn insert(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Resu
     Ok(())
 }
 
-/// The experiment's row (its property columns added first, in name order as the parser
-/// adds them); its id.
-fn insert_experiment(tx: &rusqlite::Transaction<'_>, e: &ArenaExperiment) -> rusqlite::Result<i64> {
+/// The experiment's row, `per_planner` runs per planner (its property columns added first,
+/// in name order as the parser adds them); its id.
+fn insert_experiment(
+    tx: &rusqlite::Transaction<'_>,
+    e: &ArenaExperiment,
+    per_planner: usize,
+) -> rusqlite::Result<i64> {
     let props = e.properties();
     let mut cols: Vec<(&str, &str)> = props.iter().map(|(n, t, _)| (*n, *t)).collect();
     cols.sort();
     add_columns(tx, "experiments", &cols)?;
-    let per_planner = e.runs().first().map_or(0, |(_, r)| r.len());
     let mut names = vec![
         "name",
         "totaltime",
