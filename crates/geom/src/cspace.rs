@@ -124,6 +124,36 @@ impl CSpace {
         cs
     }
 
+    /// The discs for which `keep` holds (in index order, `goal` among them) as a C-space of
+    /// their own, each but `goal` grown by `extra`, the walls unchanged; and `goal`'s index
+    /// in it (also its target). The router's clearance rungs use it: only the exposed discs
+    /// matter there, so a rung costs what they cost, not what the whole table does.
+    pub fn grown_subset(
+        &self,
+        extra: f64,
+        goal: ObjIdx,
+        keep: impl Fn(usize, &Disc) -> bool,
+    ) -> (CSpace, ObjIdx) {
+        let mut local_goal = 0;
+        let mut discs = Vec::new();
+        for (k, d) in self.discs.iter().enumerate() {
+            if k == goal.index() {
+                local_goal = discs.len();
+                discs.push(*d);
+            } else {
+                let grown = Disc {
+                    c: d.c,
+                    r: d.r + extra,
+                };
+                if keep(k, &grown) {
+                    discs.push(grown);
+                }
+            }
+        }
+        let goal = ObjIdx(local_goal as u32);
+        (CSpace::from_parts(discs, self.walls.clone(), goal), goal)
+    }
+
     /// This C-space with `disc` appended (a goal that is not an object); returns its index.
     pub fn with_goal(mut self, disc: Disc) -> (CSpace, ObjIdx) {
         self.discs.push(disc);

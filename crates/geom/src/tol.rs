@@ -14,6 +14,12 @@ pub const TOUCH: f64 = 1e-9;
 /// `radius - INTERIOR_TOL` to its centre.
 pub const INTERIOR_TOL: f64 = 1e-9;
 
+/// How much deeper than [`INTERIOR_TOL`] (m) a point of one C-space circle must lie inside
+/// another disc for the router to drop, before checking its segment, a tangent that
+/// arrives there: any segment ending that deep has entered the disc, so the exact check
+/// would reject it too (the margin covers the rounding of the arrival angle).
+pub const COVERED_MARGIN: f64 = 1e-9;
+
 /// Where circles meet within rounding of tangency, the boundary loops can come out
 /// inconsistent (a free component with no outer loop); [`crate::reachability`] then decides
 /// on the discs shrunk by this times the table's larger side (at least 1 mm), which

@@ -26,35 +26,38 @@ pub(super) fn norm_angle(a: f64) -> f64 {
     }
 }
 
-/// Sort `iv` and merge overlapping intervals (an interval that extends the last one
-/// takes over its upper key).
-pub(super) fn merge_sorted(iv: &mut [Blocked]) -> Vec<Blocked> {
+/// Sort `iv` and merge overlapping intervals in place (an interval that extends the last
+/// one takes over its upper key); `iv` keeps the merged ones, in order.
+pub(super) fn merge_sorted(iv: &mut Vec<Blocked>) {
     iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
-    let mut out: Vec<Blocked> = Vec::with_capacity(iv.len());
-    for &mut b in iv {
-        match out.last_mut() {
-            Some(last) if b.lo <= last.hi => {
-                if b.hi > last.hi {
-                    last.hi = b.hi;
-                    last.hi_key = b.hi_key;
-                }
+    let mut kept = 0;
+    for k in 0..iv.len() {
+        let b = iv[k];
+        if kept > 0 && b.lo <= iv[kept - 1].hi {
+            let last = &mut iv[kept - 1];
+            if b.hi > last.hi {
+                last.hi = b.hi;
+                last.hi_key = b.hi_key;
             }
-            _ => out.push(b),
+        } else {
+            iv[kept] = b;
+            kept += 1;
         }
     }
-    out
+    iv.truncate(kept);
 }
 
 /// The free CCW arcs of a circle with the given blocked intervals; `None` when it is fully
 /// covered. With nothing blocked, one full-circle arc without end keys.
-pub(super) fn circle_gaps(iv: &mut [Blocked]) -> Option<Vec<Gap>> {
+pub(super) fn circle_gaps(iv: &mut Vec<Blocked>) -> Option<Vec<Gap>> {
     if iv.iter().any(|b| b.hi - b.lo >= TAU) {
         return None;
     }
     if iv.is_empty() {
         return Some(vec![(0.0, TAU, None, None)]);
     }
-    let mut m = merge_sorted(iv);
+    merge_sorted(iv);
+    let m = iv;
     // Wrap: intervals running past 2π swallow those at the start.
     let mut first = 0;
     while m.len() - first > 1 {

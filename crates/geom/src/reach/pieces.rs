@@ -21,6 +21,13 @@ pub(super) struct Cutter<'a> {
     radii: Vec<f64>,
 }
 
+/// Buffers [`Cutter::circle_pieces`] reuses from circle to circle.
+#[derive(Default)]
+struct Scratch {
+    iv: Vec<Blocked>,
+    outside: Vec<Blocked>,
+}
+
 /// The pieces found, and which discs are touchable from beyond an open side.
 pub(super) struct Cut {
     pub(super) pieces: Vec<Piece>,
@@ -48,7 +55,7 @@ impl<'a> Cutter<'a> {
             pieces: Vec::new(),
             exterior: vec![false; self.discs.len()],
         };
-        let mut scratch = Vec::new();
+        let mut scratch = Scratch::default();
         for (i, &inside_another) in covered.iter().enumerate() {
             if self.kept[i] && !inside_another {
                 self.circle_pieces(i, blocked.bucket(i), &mut scratch, &mut cut);
@@ -144,26 +151,30 @@ impl<'a> Cutter<'a> {
     }
 
     /// The free arcs of disc `i` given its pairwise blocked intervals, and whether part of
-    /// it beyond an open side is free (so it is touchable from outside the table).
-    fn circle_pieces(&self, i: usize, pairwise: &[Blocked], iv: &mut Vec<Blocked>, cut: &mut Cut) {
+    /// it beyond an open side is free (so it is touchable from outside the table). `iv`
+    /// and `outside` are scratch buffers.
+    fn circle_pieces(&self, i: usize, pairwise: &[Blocked], scratch: &mut Scratch, cut: &mut Cut) {
+        let Scratch { iv, outside } = scratch;
         iv.clear();
         iv.extend_from_slice(pairwise);
         let n_cc = iv.len();
         if self.side_blocked(i, iv).is_none() {
             return;
         }
+        let side_is = |b: &Blocked, open: bool| matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s) == open);
         // The parts of the circle beyond an open side face the outside of the table,
         // where nothing but other discs and the walls' ends (beyond the closed sides'
         // lines, as in the free box) blocks the gripper: touchable if any is free.
-        let closed =
-            |b: &Blocked| matches!(b.lo_key, VKey::CircleSide(_, s, _) if !self.cs.is_open(s));
-        let mut outside: Vec<Blocked> = iv[..n_cc].to_vec();
-        outside.extend(iv[n_cc..].iter().filter(|b| closed(b)).copied());
-        let gaps_cc = circle_gaps(&mut outside);
-        for b in &iv[n_cc..] {
-            let open = matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s));
-            if let (Some(gaps), true) = (&gaps_cc, open) {
-                if gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)) {
+        if iv[n_cc..].iter().any(|b| side_is(b, true)) {
+            outside.clear();
+            outside.extend_from_slice(&iv[..n_cc]);
+            outside.extend(iv[n_cc..].iter().filter(|b| side_is(b, false)).copied());
+            if let Some(gaps) = circle_gaps(outside) {
+                let beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
+                if beyond_open
+                    .into_iter()
+                    .any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)))
+                {
                     cut.exterior[i] = true;
                 }
             }
@@ -223,7 +234,8 @@ impl<'a> Cutter<'a> {
             });
         };
         let (mut cur_t, mut cur_key) = (0.0, corner_a);
-        for bl in &merge_sorted(&mut iv) {
+        merge_sorted(&mut iv);
+        for bl in &iv {
             if bl.lo > cur_t && bl.lo > 0.0 {
                 let end_t = bl.lo.min(len);
                 let end_key = if bl.lo >= len { corner_b } else { bl.lo_key };

@@ -91,3 +91,94 @@ pub(super) fn wall_crossings(
         (t >= -slack && t <= len + slack).then_some(x)
     })
 }
+
+/// The arc a path may still sweep round a circle before it must leave it (from angle
+/// `from`, `room` radians in `sense`), as the range of `v · n(a)` over its outward normals
+/// `n(a)`: the cheap, trigonometry-free test of whether a line tangent to the circle at a
+/// point of the arc can be at signed distance `h` from the circle's centre offset by `v`
+/// (a bitangent to a disc at `v` needs `h = r ∓ r'`). Conservative by a relative
+/// [`Room::SLACK`], so it only rules out what the exact angle test would reject.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Room {
+    n0: Vector2<f64>,
+    n1: Vector2<f64>,
+    sense: Sense,
+}
+
+impl Room {
+    /// Relative slack of [`Room::admits`], against rounding in the exact test's angles.
+    const SLACK: f64 = 1e-8;
+
+    /// The room from `from` sweeping `room` in `sense`; `None` when it is half a turn or
+    /// more (then every direction is in it and nothing is ruled out).
+    pub(super) fn new(from: f64, room: f64, sense: Sense) -> Option<Room> {
+        (room < 3.0).then(|| Room {
+            n0: unit(from),
+            n1: unit(from + sense.sign() * room),
+            sense,
+        })
+    }
+
+    /// Whether direction `u` lies within the arc (which is less than half a turn).
+    fn contains(&self, u: Vector2<f64>) -> bool {
+        let s = self.sense.sign();
+        s * cross(self.n0, u) >= 0.0 && s * cross(u, self.n1) >= 0.0
+    }
+
+    /// Whether some normal `n(a)` of the arc has `v · n(a)` within slack of one of `hs`.
+    pub(super) fn admits(&self, v: Vector2<f64>, d: f64, hs: [f64; 2]) -> bool {
+        let (f0, f1) = (v.dot(&self.n0), v.dot(&self.n1));
+        let hi = if self.contains(v) { d } else { f0.max(f1) };
+        let lo = if self.contains(-v) { -d } else { f0.min(f1) };
+        let slack = Self::SLACK * (d + hs[1].abs());
+        hs.iter().any(|&h| h >= lo - slack && h <= hi + slack)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+    use std::f64::consts::TAU;
+
+    /// [`Room::admits`] never rules out a bitangent the exact angle test (the search's:
+    /// departure angle within `room` of `from` in `sense`) would take: 200,000 random arcs
+    /// and disc pairs, the four bitangents of each computed with trigonometry.
+    #[test]
+    fn room_never_rules_out_a_bitangent_the_angle_test_takes() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let (mut ruled_out, mut taken) = (0, 0);
+        for _ in 0..200_000 {
+            let (rj, rk) = (0.01 + 0.1 * u(), 0.01 + 0.1 * u());
+            let d = 0.005 + 0.5 * u();
+            let th = TAU * u();
+            let v = unit(th) * d;
+            let (from, room) = (TAU * u(), 3.0 * u());
+            let sense = if u() < 0.5 { Sense::Ccw } else { Sense::Cw };
+            let mut departures = Vec::new();
+            if d > (rj - rk).abs() {
+                let al = ((rj - rk) / d).acos();
+                departures.extend([th + al, th - al]);
+            }
+            if d > rj + rk {
+                let al = ((rj + rk) / d).acos();
+                departures.extend([th + al, th - al]);
+            }
+            let exact = departures.iter().any(|&a| sense.ahead(from, a) <= room);
+            let r = Room::new(from, room, sense).expect("less than half a turn");
+            let admitted = r.admits(v, d, [rj - rk, rj + rk]);
+            assert!(
+                admitted || !exact,
+                "ruled out a bitangent: rj {rj} rk {rk} d {d} th {th} from {from} room {room}"
+            );
+            taken += usize::from(exact);
+            ruled_out += usize::from(!admitted);
+        }
+        assert!(
+            taken > 10_000 && ruled_out > 10_000,
+            "{taken} taken, {ruled_out} ruled out"
+        );
+    }
+}

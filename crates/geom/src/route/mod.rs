@@ -125,18 +125,14 @@ pub fn route_with_clearance(
         if c <= 0.0 {
             return route_to_disc_in(cs, removed, reach, start, goal).map(|r| (r, c));
         }
-        let grown = cs.dilated(c, Some(goal));
-        let out_of_play: Removed = (0..cs.len() as u32)
-            .map(ObjIdx)
-            .filter(|&o| {
-                let exposed = reach.is_reachable(o) || pokes_past_a_side(&b, &grown.disc(o));
-                removed.contains(o) || !exposed
-            })
-            .collect();
-        let grown_reach = reachability(&grown, &out_of_play);
+        let (grown, local_goal) = cs.grown_subset(c, goal, |k, grown| {
+            let exposed = reach.is_reachable(ObjIdx(k as u32)) || pokes_past_a_side(&b, grown);
+            !removed.contains_index(k) && exposed
+        });
+        let grown_reach = reachability(&grown, &Removed::NONE);
         grown_reach
-            .is_reachable(goal)
-            .then(|| route_to_disc_in(&grown, &out_of_play, &grown_reach, start, goal))
+            .is_reachable(local_goal)
+            .then(|| route_to_disc_in(&grown, &Removed::NONE, &grown_reach, start, local_goal))
             .flatten()
             .map(|r| (r, c))
     })

@@ -6,8 +6,15 @@
 //! ([`Search::expand_from_point`]) or from a disc ([`Search::expand_from_disc`]: bitangents,
 //! tangents to point nodes, radial segments onto the goal, slides into goal vertices);
 //! [`Search::rebuild`] turns the settled chain into a [`Route`] with arcs as polygons.
+//!
+//! Expanding from a disc tries a bitangent to every other disc of the world, so the cheap
+//! rejections come first, each only of edges the exact checks would reject too (the search
+//! and its answer are the same bit for bit): a disc no line tangent at a point of the free
+//! arc can touch is skipped before any angle is computed ([`Room`], a range of dot
+//! products), and a bitangent that arrives where its circle lies inside another disc is
+//! dropped before its segment is looked at ([`World::covered_at`]).
 
-use super::geometry::{tangents_from, unit, wall_crossings, Sense};
+use super::geometry::{tangents_from, unit, wall_crossings, Room, Sense};
 use super::world::World;
 use super::Route;
 use crate::cspace::lens_half_angle;
@@ -369,6 +376,7 @@ impl<'w> Search<'w> {
     fn bitangents(&mut self, from: &Leave) {
         let world = self.world;
         let dj = world.discs[from.disc as usize].1;
+        let room = Room::new(from.angle, from.room, from.sense);
         for (k, dk) in world.discs.iter().enumerate().take(world.goal_local()) {
             if k == from.disc as usize {
                 continue;
@@ -376,6 +384,10 @@ impl<'w> Search<'w> {
             let dk = dk.1;
             let v = dk.c - dj.c;
             let d = v.norm();
+            // No departure within the room is tangent to `dk`: skip the angles.
+            if room.is_some_and(|room| !room.admits(v, d, [dj.r - dk.r, dj.r + dk.r])) {
+                continue;
+            }
             let th = v.y.atan2(v.x);
             let mut lines: [Option<(f64, f64)>; 4] = [None; 4];
             if d > (dj.r - dk.r).abs() {
@@ -389,10 +401,14 @@ impl<'w> Search<'w> {
                 lines[3] = Some((th - al, th - al + PI));
             }
             for (a1, a2) in lines.into_iter().flatten() {
-                // The cheap test first: the departure must lie on the free arc.
+                // The cheap tests first: the departure must lie on the free arc, the
+                // arrival outside every other disc.
                 let Some(arc) = from.arc_to(a1, dj.r) else {
                     continue;
                 };
+                if world.covered_at(k, a2) {
+                    continue;
+                }
                 let p1 = dj.c + unit(a1) * dj.r;
                 let p2 = dk.c + unit(a2) * dk.r;
                 let dir = p2 - p1;

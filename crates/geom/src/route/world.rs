@@ -6,8 +6,9 @@ use super::geometry::{unit, wall_crossings, Sense};
 use crate::cspace::{lens_half_angle, CSpace, Disc};
 use crate::grid::SpatialGrid;
 use crate::scene::Side;
-use crate::tol::{ANGLE_EPS, INTERIOR_TOL, ON_BOUNDARY, ZERO_DIR};
+use crate::tol::{ANGLE_EPS, COVERED_MARGIN, INTERIOR_TOL, ON_BOUNDARY, ZERO_DIR};
 use nalgebra::{Point2, Vector2};
+use std::cell::OnceCell;
 use std::f64::consts::TAU;
 
 /// How far from each end (in largest disc radii) [`World::blocked_near_ends`] looks.
@@ -24,6 +25,9 @@ pub(super) struct World<'a> {
     /// The corners of the grown wall boxes outside every other one: point nodes of the
     /// search (a path round a wall's end wraps them).
     pub(super) wall_ends: Vec<Point2<f64>>,
+    /// Per local disc, once asked: the arcs of its circle deep inside another disc
+    /// ([`World::covered_at`]), as (start angle, CCW sweep).
+    covered: Vec<OnceCell<Vec<(f64, f64)>>>,
 }
 
 impl<'a> World<'a> {
@@ -44,6 +48,7 @@ impl<'a> World<'a> {
         wall_ends.dedup();
         World {
             cs,
+            covered: vec![OnceCell::new(); discs.len()],
             discs,
             grid,
             walls,
@@ -136,6 +141,48 @@ impl<'a> World<'a> {
             reach = f64::max(reach, t1);
         }
         reach >= 1.0 - ON_BOUNDARY
+    }
+
+    /// Whether the point of local disc `k`'s circle at angle `a` lies more than
+    /// [`INTERIOR_TOL`] + [`COVERED_MARGIN`] inside another disc: a segment that ends there
+    /// enters that disc, so a tangent arriving there is blocked. The covered arcs of each
+    /// circle are found once, when first asked.
+    pub(super) fn covered_at(&self, k: usize, a: f64) -> bool {
+        self.covered[k]
+            .get_or_init(|| self.covered_arcs(k))
+            .iter()
+            .any(|&(lo, sweep)| (a - lo).rem_euclid(TAU) < sweep)
+    }
+
+    /// The arcs of local disc `k`'s circle (start, CCW sweep) that lie deeper than
+    /// [`INTERIOR_TOL`] + [`COVERED_MARGIN`] inside another disc.
+    fn covered_arcs(&self, k: usize) -> Vec<(f64, f64)> {
+        let dk = self.discs[k].1;
+        let reach = dk.r + self.grid.rmax();
+        let mut arcs = Vec::new();
+        self.grid.for_each_in_box(
+            dk.c - Vector2::new(reach, reach),
+            dk.c + Vector2::new(reach, reach),
+            |m| {
+                if m == k {
+                    return;
+                }
+                let dm = self.discs[m].1;
+                let deep = dm.r - INTERIOR_TOL - COVERED_MARGIN;
+                let v = dm.c - dk.c;
+                let d = v.norm();
+                if deep <= 0.0 || d >= dk.r + deep || d + deep <= dk.r {
+                    return;
+                }
+                if d + dk.r <= deep {
+                    arcs.push((0.0, TAU));
+                    return;
+                }
+                let half = lens_half_angle(d, dk.r, deep);
+                arcs.push((v.y.atan2(v.x) - half, 2.0 * half));
+            },
+        );
+        arcs
     }
 
     /// Whether segment `a → b` enters no disc and no grown wall box.
