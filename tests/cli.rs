@@ -582,9 +582,10 @@ fn run_motion_modes_and_replanning() {
     );
 }
 
-#[test]
-fn run_records_mcap_and_replay_summarises_it() {
-    let d = tmpdir("mcap");
+/// A fresh directory (`tmpdir(tag)`) with a recording of every planner on `gen-s2-n9`
+/// (`run --planner all --mcap DIR`), which must succeed.
+fn record_every_planner(tag: &str) -> std::path::PathBuf {
+    let d = tmpdir(tag);
     let o = run(&[
         "run",
         &scene("gen-s2-n9.json"),
@@ -594,6 +595,12 @@ fn run_records_mcap_and_replay_summarises_it() {
         d.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    d
+}
+
+#[test]
+fn run_records_mcap_and_replay_summarises_it() {
+    let d = record_every_planner("mcap");
     let mut names: Vec<String> = std::fs::read_dir(&d)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -1218,16 +1225,7 @@ fn a_closed_stdout_ends_every_printing_command_quietly() {
 #[test]
 fn verify_finds_fresh_recordings_identical_and_says_when_one_differs() {
     use declutter::plan::Planner;
-    let d = tmpdir("verify");
-    let o = run(&[
-        "run",
-        &scene("gen-s2-n9.json"),
-        "--planner",
-        "all",
-        "--mcap",
-        d.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let d = record_every_planner("verify");
     let files: Vec<String> = ["min-rearrange", "baseline", "exact", "resilient"]
         .iter()
         .map(|k| d.join(format!("gen-s2-n9-{k}.mcap")).display().to_string())

@@ -113,13 +113,12 @@ impl CSpace {
         cs
     }
 
-    /// This C-space with every disc but `except` grown by `extra` (a clearance margin).
-    pub fn dilated(&self, extra: f64, except: Option<ObjIdx>) -> CSpace {
+    /// This C-space with every disc grown by `extra` (shrunk where it is negative). The
+    /// router's clearance rungs grow only the exposed discs instead.
+    pub fn dilated(&self, extra: f64) -> CSpace {
         let mut cs = self.clone();
-        for (k, d) in cs.discs.iter_mut().enumerate() {
-            if except.map(ObjIdx::index) != Some(k) {
-                d.r += extra;
-            }
+        for d in &mut cs.discs {
+            d.r += extra;
         }
         cs
     }
@@ -128,7 +127,7 @@ impl CSpace {
     /// their own, each but `goal` grown by `extra`, the walls unchanged; and `goal`'s index
     /// in it (also its target). The router's clearance rungs use it: only the exposed discs
     /// matter there, so a rung costs what they cost, not what the whole table does.
-    pub fn grown_subset(
+    pub(crate) fn grown_subset(
         &self,
         extra: f64,
         goal: ObjIdx,

@@ -285,5 +285,5 @@ pub fn reachability(cs: &CSpace, removed: &Removed) -> Reachability {
 /// rounding of tangency, and the crossing graph is built on.
 pub(crate) fn shrunk_for_tangency(cs: &CSpace) -> CSpace {
     let shrink = crate::tol::TANGENCY_SHRINK_REL * cs.bounds().size().max(1e-3);
-    cs.dilated(-shrink, None)
+    cs.dilated(-shrink)
 }

@@ -170,11 +170,8 @@ impl<'a> Cutter<'a> {
             outside.extend_from_slice(&iv[..n_cc]);
             outside.extend(iv[n_cc..].iter().filter(|b| side_is(b, false)).copied());
             if let Some(gaps) = circle_gaps(outside) {
-                let beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
-                if beyond_open
-                    .into_iter()
-                    .any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)))
-                {
+                let mut beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
+                if beyond_open.any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi))) {
                     cut.exterior[i] = true;
                 }
             }
