@@ -668,7 +668,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// (`coast.rs`), and if so where it leaves the gripper and the held object: the poses the
     /// push limit would allow, the whole move (`before + (p − before) · 1`).
     fn coastable(&mut self, before: Point2<f64>, p: Point2<f64>) -> Option<CoastStep> {
-        if !self.cfg.fast_forward {
+        if !self.cfg.fast_forward || self.world.unstepped() {
             return None;
         }
         let held = match self.held {
@@ -690,7 +690,9 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             }
         }
         if step.gripper == before && held.is_none_or(|(_, now, at)| now == at) {
-            return Some(CoastStep {
+            // Standing still, the kinematic bodies sleep after one step (Rapier's broad
+            // phase has then seen where they stand): stepped or coasted, nothing changes.
+            return self.world.kinematics_asleep().then_some(CoastStep {
                 still: true,
                 ..step
             });
@@ -698,6 +700,9 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
         let to = held.map(|(_, _, at)| at);
         if self.room.is_some_and(|r| r.covers(step.gripper, to)) {
             return Some(step);
+        }
+        if self.world.coasting_paired() {
+            return None;
         }
         let margin = COAST_MARGIN.max(self.cfg.contact_release);
         let room = Room::measure(
@@ -715,6 +720,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// stepped.
     fn coast(&mut self, before: Point2<f64>, step: CoastStep) {
         self.resting = step.still;
+        self.world.coast_broad_phase();
         self.world.coast_gripper(step.gripper);
         if let Some((h, at)) = step.held {
             self.world.coast_held(h, at);

@@ -63,6 +63,15 @@ pub const PREDICTION: f64 = 0.005;
 /// Rapier's solver iterations per step.
 pub const SOLVER_ITERATIONS: usize = 8;
 
+/// The sleep timer (s) of the kinematic bodies, the gripper and the held object: they sleep
+/// in the first step they stand still in (Rapier's own timer is half a second for every
+/// body). Only steps count Rapier's timer, not coasts, so with it a gripper that slept in a
+/// stepped dwell would be awake in a coasted one, and join Rapier's active set at another
+/// time when it moves again: another order of the solver's bodies (`coast.rs`). A
+/// kinematic body standing still moves nothing, asleep or not, and a dynamic one touching
+/// it can then fall asleep too.
+const KINEMATIC_SLEEP: f32 = 1e-6;
+
 /// The simulated tabletop.
 pub struct TableWorld {
     pw: PhysicsWorld,
@@ -86,6 +95,10 @@ pub struct TableWorld {
     /// Each object's centre as Rapier has it (`None` once it left the world), refreshed for
     /// the bodies a step or a coast moves: read without a body lookup.
     positions: Vec<Option<Point2<f64>>>,
+    /// Whether something other than a kinematic pose changed since the last step (a grasp,
+    /// a release, a removal, a velocity set): Rapier applies those in its next step, so no
+    /// step may coast before it (`coast.rs`).
+    unstepped: bool,
 }
 
 impl TableWorld {
@@ -112,6 +125,7 @@ impl TableWorld {
             awake: scene.indices().collect(),
             held: None,
             positions: vec![None; n],
+            unstepped: true,
         };
         for i in scene.indices() {
             world.refresh(i);
@@ -298,18 +312,87 @@ impl TableWorld {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// Whether Rapier has a change pending that only its next step applies (see
+    /// [`TableWorld::unstepped`]).
+    pub(crate) fn unstepped(&self) -> bool {
+        self.unstepped
+    }
+
+    /// Whether the gripper and the held object sleep (see [`KINEMATIC_SLEEP`]).
+    pub(crate) fn kinematics_asleep(&self) -> bool {
+        let asleep = |h: RigidBodyHandle| self.pw.bodies[h].is_sleeping();
+        asleep(self.gripper)
+            && self
+                .held
+                .and_then(|i| self.objects[i.index()])
+                .is_none_or(asleep)
+    }
+
+    /// The colliders a coast moves: the gripper's and the held object's.
+    fn coasting(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
+        std::iter::once(self.gripper_collider)
+            .chain(self.held.map(|i| self.object_colliders[i.index()]))
+    }
+
+    /// Whether Rapier keeps a pair (touching or not) of the gripper or the held object with
+    /// anything: a coast that moves them needs none (`coast.rs`).
+    pub(crate) fn coasting_paired(&self) -> bool {
+        self.coasting()
+            .any(|c| self.pw.narrow_phase.contact_pairs_with(c).next().is_some())
+    }
+
+    /// What a step's broad phase does for the gripper and the held object, without the
+    /// step: their leaves in Rapier's tree follow the poses they have now, as they would
+    /// in a step from here (`coast.rs`). A coast finds no pair to add or remove: nothing is
+    /// within reach (the coast's room) and they had no pair when the coast began.
+    pub(crate) fn coast_broad_phase(&mut self) {
+        let mut moved = [self.gripper_collider; 2];
+        let n = moved
+            .iter_mut()
+            .zip(self.coasting())
+            .map(|(m, c)| *m = c)
+            .count();
+        let mut events = Vec::new();
+        let pw = &mut self.pw;
+        pw.broad_phase.update(
+            &pw.integration_parameters,
+            &pw.colliders,
+            &pw.bodies,
+            &moved[..n],
+            &[],
+            &mut events,
+        );
+        debug_assert!(
+            events.is_empty(),
+            "a coast changed {} of Rapier's pairs",
+            events.len()
+        );
+    }
+
     /// Put the gripper at `p` without a step: where a step commanded to `p` would leave it
     /// when nothing is within its reach (fast-forward, see `coast.rs`).
     pub(crate) fn coast_gripper(&mut self, p: Point2<f64>) {
-        self.pw.bodies[self.gripper].set_translation(to_rapier(p), true);
+        let (body, collider) = (self.gripper, self.gripper_collider);
+        self.place(body, collider, p);
     }
 
     /// Put the held object `i` at `p` without a step (see [`TableWorld::coast_gripper`]).
     pub(crate) fn coast_held(&mut self, i: ObjIdx, p: Point2<f64>) {
         if let Some(h) = self.objects[i.index()] {
-            self.pw.bodies[h].set_translation(to_rapier(p), true);
+            self.place(h, self.object_colliders[i.index()], p);
         }
         self.refresh(i);
+    }
+
+    /// The kinematic `body` and its `collider` at `p`, as a step's integration leaves them.
+    fn place(&mut self, body: RigidBodyHandle, collider: ColliderHandle, p: Point2<f64>) {
+        let b = &mut self.pw.bodies[body];
+        b.set_translation(to_rapier(p), true);
+        let pose = *b.position();
+        if let Some(c) = self.pw.colliders.get_mut(collider) {
+            let local = c.position_wrt_parent().copied().unwrap_or_default();
+            c.set_position(pose * local);
+        }
     }
 
     /// Command the gripper's position at the end of the next step.
@@ -320,6 +403,7 @@ impl TableWorld {
     /// Grasp object `i`: it becomes kinematic and follows [`TableWorld::move_held`].
     pub fn grasp(&mut self, i: ObjIdx) {
         self.revision += 1;
+        self.unstepped = true;
         self.awake.retain(|&j| j != i);
         self.held = Some(i);
         if let Some(h) = self.objects[i.index()] {
@@ -327,12 +411,14 @@ impl TableWorld {
             b.set_body_type(RigidBodyType::KinematicPositionBased, true);
             b.set_linvel(Vector::ZERO, true);
             b.set_angvel(0.0, true);
+            b.activation_mut().time_until_sleep = KINEMATIC_SLEEP;
         }
     }
 
     /// Let go of the held object `i` where it is: it is dynamic again, at rest, awake.
     pub fn let_go(&mut self, i: ObjIdx) {
         self.revision += 1;
+        self.unstepped = true;
         if self.held == Some(i) {
             self.held = None;
         }
@@ -341,6 +427,7 @@ impl TableWorld {
             b.set_body_type(RigidBodyType::Dynamic, true);
             b.set_linvel(Vector::ZERO, true);
             b.set_angvel(0.0, true);
+            b.activation_mut().time_until_sleep = RigidBodyActivation::default_time_until_sleep();
             if let Err(at) = self.awake.binary_search(&i) {
                 self.awake.insert(at, i);
             }
@@ -357,6 +444,7 @@ impl TableWorld {
     /// Set the linear velocity of object `i` (m/s), waking it; for experiments and tests.
     pub fn set_velocity(&mut self, i: ObjIdx, v: nalgebra::Vector2<f64>) {
         self.revision += 1;
+        self.unstepped = true;
         if let Some(h) = self.objects[i.index()] {
             let b = &mut self.pw.bodies[h];
             b.set_linvel(Vector::new(real(v.x), real(v.y)), true);
@@ -371,6 +459,7 @@ impl TableWorld {
     /// Take object `i` out of the physics (dropped into the bin).
     pub fn remove(&mut self, i: ObjIdx) {
         self.revision += 1;
+        self.unstepped = true;
         self.awake.retain(|&j| j != i);
         if self.held == Some(i) {
             self.held = None;
@@ -385,6 +474,7 @@ impl TableWorld {
     /// table. Returns the objects that fell off during this step.
     pub fn step(&mut self) -> Vec<ObjIdx> {
         self.revision += 1;
+        self.unstepped = false;
         let dt = f64::from(self.pw.integration_parameters.dt);
         let dv = self.mu_g * dt;
         // Only awake bodies slide (a sleeping one is at rest), and only those awake before
@@ -533,9 +623,10 @@ fn insert_gripper(
     scene: &Scene,
     cfg: &SimConfig,
 ) -> (RigidBodyHandle, ColliderHandle) {
-    let body = RigidBodyBuilder::kinematic_position_based()
+    let mut body = RigidBodyBuilder::kinematic_position_based()
         .translation(to_rapier(scene.home()))
         .build();
+    body.activation_mut().time_until_sleep = KINEMATIC_SLEEP;
     let col = ColliderBuilder::ball(real(scene.gripper_radius()))
         .friction(real(cfg.contact_friction))
         .restitution(0.0)
