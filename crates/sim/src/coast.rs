@@ -8,8 +8,9 @@
 //!
 //! 1. every dynamic body is asleep ([`TableWorld::all_asleep`]; nothing has woken since,
 //!    because nothing but the kinematic poses changed: [`TableWorld::revision`]), and
-//! 2. either the gripper and the held object stand still this step (a kinematic body
-//!    commanded to where it is wakes nothing), or both stay inside their *room*: a box
+//! 2. either the gripper and the held object stand still this step and sleep (a kinematic
+//!    body commanded to where it is wakes nothing; see the rules below), or both stay
+//!    inside their *room*: a box
 //!    round where they were when the room was measured, whose half-width is the smallest
 //!    L∞ gap between their discs' bounding boxes and those of every other object and wall
 //!    minus [`COAST_MARGIN`]. Outside Rapier's broad phase reach (its fat boxes: prediction
@@ -25,20 +26,43 @@
 //! gap exceeds `contact_release`, so every contact episode is already closed and none can
 //! open; standing still, every gap is what the last stepped step accounted). Once a dwell's
 //! step has coasted standing still, its remaining steps would all coast the same way (the
-//! world is as it was, the command the same), so they are only counted: the clock, the step
-//! count and the observer's call (`Run::rest`).
+//! world is as it was, the command the same, and Rapier's broad phase saw nothing move in
+//! that step's update), so they are only counted: the clock, the step count and the
+//! observer's call (`Run::rest`).
 //!
-//! Rapier keeps state a skipped step would have touched: its broad-phase tree follows
-//! each moved leaf step by step (and, per step, its incremental optimiser — off in this
-//! world), and a kinematic body's stored velocity advances only in steps. None of it moves
-//! a body, but it can change the order in which later contact pairs are visited, and with
-//! it the f32 rounding of a contact solve. Measured: every golden episode (both motions) is
-//! bit-identical — metrics, events, final-pose digest — and so are 1,997 of 2,000
-//! default-preset episodes (seeds 0..1000, min-rearrange and baseline); in the other three
-//! every count and time is the same, a penetration maximum differs by at most 0.07 mm and
-//! the travel by 0.01 mm, and the poses differ from the first contact after a skip at the
-//! f32 rounding level (3e-7 m), which later pushes can grow (to 0.9 mm in one). Tests:
-//! `crates/sim/tests/golden.rs` (every golden both ways), `tests/fast_forward.rs` (the 1000 seeds).
+//! Rapier keeps state besides the poses, and a skipped step must leave it as a step would,
+//! or the next contact solve visits its pairs in another order and rounds (f32) otherwise.
+//! Four rules keep it so, and with them fast-forward is exact:
+//!
+//! - **The broad phase follows.** Each coasting step runs Rapier's broad-phase update for the
+//!   gripper's and the held object's colliders at the poses they have, as the step's own
+//!   broad phase would (it runs before the step moves them; [`TableWorld::coast_broad_phase`]).
+//!   Their leaves' fat boxes, grown by a change-detection skin of 0.4 mm, are then those
+//!   stepping leaves, step by step, and so are the pairs the next stepped step finds.
+//! - **No pair to lose.** The update must find no pair to add or drop, because a dropped
+//!   pair would have to leave Rapier's narrow phase too, which only a step can do. So a
+//!   moving coast starts only when Rapier keeps no pair of the gripper or the held object
+//!   with anything but each other ([`TableWorld::coasting_paired`]; that pair moves
+//!   rigidly and stays), and the room keeps new ones from forming.
+//! - **Kinematic bodies sleep at once.** Rapier counts a body's sleep timer in steps only. The
+//!   gripper and the held object sleep in the first step they stand still in (`world.rs`,
+//!   `KINEMATIC_SLEEP`), and a standing-still step coasts only when both sleep: stepped or
+//!   coasted, they are asleep then and wake when they move, in the same step.
+//! - **Changes apply first.** A grasp, a release, a removal or a velocity set takes effect in
+//!   Rapier's next step (a body's type, a leaf re-inserted), so that step is stepped
+//!   ([`TableWorld::unstepped`]).
+//!
+//! Not kept, because nothing reads it: the broad phase's frame counter (used by its
+//! optimiser, off in this world, and as a pair's time stamp nobody reads), a kinematic body's
+//! stored velocity (every step sets it from the commanded pose before using it), and the
+//! contact points of the gripper's pair with the object it holds (two kinematic bodies: the
+//! solver has no constraint for them, and the next step computes them again).
+//!
+//! Measured: every golden episode (both motions) and 2,000 of 2,000 default-preset episodes
+//! (seeds 0..1000, min-rearrange and baseline) are identical bit for bit, metrics, events
+//! and final-pose digest, and so are 600 of 600 with paper motion (every planner) and with
+//! `--replan`, seeds 0..100. Tests: `crates/sim/tests/golden.rs` (every golden both ways),
+//! `tests/fast_forward.rs` (the 1000 seeds).
 
 use crate::world::{TableWorld, PREDICTION};
 use declutter_geom::ObjIdx;

@@ -689,10 +689,16 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
                 return None;
             }
         }
+        // Standing still (in Rapier's f32 poses), a kinematic body sleeps after one step, and
+        // Rapier's broad phase has then seen where it stands: that step is stepped.
+        if self
+            .world
+            .idles_awake(step.gripper, held.map(|(_, _, at)| at))
+        {
+            return None;
+        }
         if step.gripper == before && held.is_none_or(|(_, now, at)| now == at) {
-            // Standing still, the kinematic bodies sleep after one step (Rapier's broad
-            // phase has then seen where they stand): stepped or coasted, nothing changes.
-            return self.world.kinematics_asleep().then_some(CoastStep {
+            return Some(CoastStep {
                 still: true,
                 ..step
             });

@@ -318,14 +318,20 @@ impl TableWorld {
         self.unstepped
     }
 
-    /// Whether the gripper and the held object sleep (see [`KINEMATIC_SLEEP`]).
-    pub(crate) fn kinematics_asleep(&self) -> bool {
-        let asleep = |h: RigidBodyHandle| self.pw.bodies[h].is_sleeping();
-        asleep(self.gripper)
-            && self
+    /// Whether the gripper put at `g` or the held object put at `held` would stand still in
+    /// Rapier's (f32) pose while awake. A step would put it to sleep ([`KINEMATIC_SLEEP`]),
+    /// a coast cannot: such a step does not coast (`coast.rs`).
+    pub(crate) fn idles_awake(&self, g: Point2<f64>, held: Option<Point2<f64>>) -> bool {
+        let idle = |h: RigidBodyHandle, p: Point2<f64>| {
+            let b = &self.pw.bodies[h];
+            !b.is_sleeping() && b.translation() == to_rapier(p)
+        };
+        idle(self.gripper, g)
+            || self
                 .held
                 .and_then(|i| self.objects[i.index()])
-                .is_none_or(asleep)
+                .zip(held)
+                .is_some_and(|(h, p)| idle(h, p))
     }
 
     /// The colliders a coast moves: the gripper's and the held object's.
@@ -335,10 +341,18 @@ impl TableWorld {
     }
 
     /// Whether Rapier keeps a pair (touching or not) of the gripper or the held object with
-    /// anything: a coast that moves them needs none (`coast.rs`).
+    /// anything but each other: a coast that moves them needs none (`coast.rs`). The pair
+    /// of the gripper and what it holds moves rigidly and stays, stepped or coasted.
     pub(crate) fn coasting_paired(&self) -> bool {
-        self.coasting()
-            .any(|c| self.pw.narrow_phase.contact_pairs_with(c).next().is_some())
+        let coasting: [Option<ColliderHandle>; 2] = [
+            Some(self.gripper_collider),
+            self.held.map(|i| self.object_colliders[i.index()]),
+        ];
+        self.coasting().any(|c| {
+            self.pw.narrow_phase.contact_pairs_with(c).any(|p| {
+                !(coasting.contains(&Some(p.collider1)) && coasting.contains(&Some(p.collider2)))
+            })
+        })
     }
 
     /// What a step's broad phase does for the gripper and the held object, without the
