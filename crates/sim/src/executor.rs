@@ -726,11 +726,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// stepped.
     fn coast(&mut self, before: Point2<f64>, step: CoastStep) {
         self.resting = step.still;
-        self.world.coast_broad_phase();
-        self.world.coast_gripper(step.gripper);
-        if let Some((h, at)) = step.held {
-            self.world.coast_held(h, at);
-        }
+        self.world.coast(step.gripper, step.held);
         self.stalled = (0.0, None);
         self.t += self.cfg.dt;
         self.steps += 1;

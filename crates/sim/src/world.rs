@@ -72,6 +72,16 @@ pub const SOLVER_ITERATIONS: usize = 8;
 /// it can then fall asleep too.
 const KINEMATIC_SLEEP: f32 = 1e-6;
 
+/// Rapier's change-detection skin (m): a moved collider's leaf in its broad-phase tree is its
+/// box grown by this, refreshed only when the box leaves it (rapier 0.36:
+/// `BroadPhaseBvh::CHANGE_DETECTION_FACTOR`, 0.04, times the length unit).
+const BROAD_PHASE_SKIN: f64 = 0.04 * LENGTH_UNIT;
+
+/// The most colliders for which Rapier's broad phase updates every moved leaf in place (it
+/// re-inserts them when 16 × the leaves updated is under the leaf count): a coast may then
+/// leave out updates ([`TableWorld::coast`]).
+const IN_PLACE_LEAVES: usize = 16;
+
 /// The simulated tabletop.
 pub struct TableWorld {
     pw: PhysicsWorld,
@@ -99,7 +109,13 @@ pub struct TableWorld {
     /// a release, a removal, a velocity set): Rapier applies those in its next step, so no
     /// step may coast before it (`coast.rs`).
     unstepped: bool,
+    /// The gripper's and the held object's poses at the last broad-phase update that ran
+    /// (a step's or a coast's; `None` before the first step).
+    broad_phase_saw: Option<KinematicPoses>,
 }
+
+/// The gripper's pose and the held object's, if any, as Rapier has them (f32).
+type KinematicPoses = (Vector, Option<Vector>);
 
 impl TableWorld {
     /// Build the world of `scene` with the gripper at `home`.
@@ -126,6 +142,7 @@ impl TableWorld {
             held: None,
             positions: vec![None; n],
             unstepped: true,
+            broad_phase_saw: None,
         };
         for i in scene.indices() {
             world.refresh(i);
@@ -355,11 +372,68 @@ impl TableWorld {
         })
     }
 
+    /// One coasting step (`coast.rs`): the gripper to `g` and the held object `held` to its
+    /// position, as a step would leave them when nothing is within their reach, and
+    /// Rapier's broad phase brought along as that step's would be.
+    pub(crate) fn coast(&mut self, g: Point2<f64>, held: Option<(ObjIdx, Point2<f64>)>) {
+        let next = (to_rapier(g), held.map(|(_, p)| to_rapier(p)));
+        if !self.broad_phase_can_wait(next) {
+            self.coast_broad_phase();
+        }
+        let (body, collider) = (self.gripper, self.gripper_collider);
+        self.place(body, collider, g);
+        if let Some((i, p)) = held {
+            if let Some(h) = self.objects[i.index()] {
+                self.place(h, self.object_colliders[i.index()], p);
+            }
+            self.refresh(i);
+        }
+    }
+
+    /// The poses (f32) of the gripper and the held object now.
+    fn kinematic_poses(&self) -> KinematicPoses {
+        let at = |h: RigidBodyHandle| self.pw.bodies[h].translation();
+        (
+            at(self.gripper),
+            self.held.and_then(|i| self.objects[i.index()]).map(at),
+        )
+    }
+
+    /// Whether this coasting step's broad-phase update may be left out, the next one
+    /// being at `next`. It may when its only lasting effect is on the gripper's and the
+    /// held object's leaves and the next update overwrites those whatever this one did:
+    /// after an update at pose q a leaf lies within q's box grown by twice the
+    /// change-detection skin ([`BROAD_PHASE_SKIN`]), so a next pose farther than that from
+    /// both this step's pose and the pose of the last update that ran refreshes the leaf
+    /// either way. And only in a small tree ([`IN_PLACE_LEAVES`]), where Rapier updates
+    /// leaves in place: in a larger one it re-inserts a moved leaf, and where that puts it
+    /// depends on every step's update. The next update is the next coast's or the next
+    /// step's (a coast ends in a step: a standing-still coast needs the kinematic bodies
+    /// asleep, and after a move they are not).
+    fn broad_phase_can_wait(&self, next: KinematicPoses) -> bool {
+        let far = |a: Vector, b: Vector| {
+            let d = a - b;
+            f64::from(d.x.abs().max(d.y.abs())) > 2.5 * BROAD_PHASE_SKIN
+        };
+        let beyond = |p: KinematicPoses, q: KinematicPoses| {
+            far(p.0, q.0)
+                && match (p.1, q.1) {
+                    (Some(a), Some(b)) => far(a, b),
+                    (None, None) => true,
+                    _ => false,
+                }
+        };
+        self.pw.colliders.len() <= IN_PLACE_LEAVES
+            && beyond(next, self.kinematic_poses())
+            && self.broad_phase_saw.is_some_and(|saw| beyond(next, saw))
+    }
+
     /// What a step's broad phase does for the gripper and the held object, without the
     /// step: their leaves in Rapier's tree follow the poses they have now, as they would
-    /// in a step from here (`coast.rs`). A coast finds no pair to add or remove: nothing is
-    /// within reach (the coast's room) and they had no pair when the coast began.
-    pub(crate) fn coast_broad_phase(&mut self) {
+    /// in a step from here. A coast finds no pair to add or remove: nothing is within
+    /// reach (the coast's room) and they had no pair when the coast began.
+    fn coast_broad_phase(&mut self) {
+        self.broad_phase_saw = Some(self.kinematic_poses());
         let mut moved = [self.gripper_collider; 2];
         let n = moved
             .iter_mut()
@@ -381,21 +455,6 @@ impl TableWorld {
             "a coast changed {} of Rapier's pairs",
             events.len()
         );
-    }
-
-    /// Put the gripper at `p` without a step: where a step commanded to `p` would leave it
-    /// when nothing is within its reach (fast-forward, see `coast.rs`).
-    pub(crate) fn coast_gripper(&mut self, p: Point2<f64>) {
-        let (body, collider) = (self.gripper, self.gripper_collider);
-        self.place(body, collider, p);
-    }
-
-    /// Put the held object `i` at `p` without a step (see [`TableWorld::coast_gripper`]).
-    pub(crate) fn coast_held(&mut self, i: ObjIdx, p: Point2<f64>) {
-        if let Some(h) = self.objects[i.index()] {
-            self.place(h, self.object_colliders[i.index()], p);
-        }
-        self.refresh(i);
     }
 
     /// The kinematic `body` and its `collider` at `p`, as a step's integration leaves them.
@@ -489,6 +548,8 @@ impl TableWorld {
     pub fn step(&mut self) -> Vec<ObjIdx> {
         self.revision += 1;
         self.unstepped = false;
+        // Rapier's broad phase runs before the step moves anything.
+        self.broad_phase_saw = Some(self.kinematic_poses());
         let dt = f64::from(self.pw.integration_parameters.dt);
         let dv = self.mu_g * dt;
         // Only awake bodies slide (a sleeping one is at rest), and only those awake before
