@@ -36,9 +36,12 @@
 //!
 //! - **The broad phase follows.** Each coasting step runs Rapier's broad-phase update for the
 //!   gripper's and the held object's colliders at the poses they have, as the step's own
-//!   broad phase would (it runs before the step moves them; [`TableWorld::coast_broad_phase`]).
-//!   Their leaves' fat boxes, grown by a change-detection skin of 0.4 mm, are then those
-//!   stepping leaves, step by step, and so are the pairs the next stepped step finds.
+//!   broad phase would (it runs before the step moves them; [`TableWorld::coast`]). Their
+//!   leaves' fat boxes, grown by a change-detection skin of 0.4 mm, are then those stepping
+//!   leaves, and so are the pairs the next stepped step finds. An update is left out where
+//!   the next one overwrites whatever it did (the next pose farther than 2.5 skins from this
+//!   one and from the last update that ran), in trees of at most 16 colliders, where Rapier
+//!   updates leaves in place; in larger ones it re-inserts them, and every update counts.
 //! - **No pair to lose.** The update must find no pair to add or drop, because a dropped
 //!   pair would have to leave Rapier's narrow phase too, which only a step can do. So a
 //!   moving coast starts only when Rapier keeps no pair of the gripper or the held object

@@ -100,7 +100,7 @@ type HeldKey = Option<(ObjIdx, u64, u64)>;
 pub(crate) struct Run<'a, O: Observer + ?Sized> {
     scene: Cow<'a, Scene>,
     /// The planner whose plan is executed (and runs again with `replan`); `None` for an
-    /// episode driven object by object ([`Retrieval`]).
+    /// episode driven object by object ([`crate::retrieval::Retrieval`]).
     planner: Option<PlannerKind>,
     cfg: Cow<'a, SimConfig>,
     obs: &'a mut O,
