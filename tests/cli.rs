@@ -334,6 +334,52 @@ fn plan_json_has_the_documented_keys() {
 }
 
 #[test]
+fn plan_without_analyses_prints_the_same_plans_and_no_analysis_keys() {
+    let fig2 = scene("paper-fig2.json");
+    let json = |extra: &[&str]| -> Vec<Value> {
+        let mut args = vec!["plan", fig2.as_str(), "--planner", "all", "--json"];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        v.as_array().expect("an array for all").clone()
+    };
+    let (with, without) = (json(&[]), json(&["--no-analyses"]));
+    assert_eq!(without.len(), PLANNERS);
+    for (a, b) in with.iter().zip(&without) {
+        for k in ["feasible", "analysis_time_us", "predicted_collisions"] {
+            assert!(b.get(k).is_none(), "{k} in {b}");
+        }
+        for k in [
+            "planner",
+            "relocations",
+            "path",
+            "hops",
+            "path_length",
+            "clearance",
+        ] {
+            assert_eq!(a[k], b[k], "{k}");
+        }
+        assert!(b["plan_time_us"].is_u64());
+    }
+    let o = run(&["plan", &fig2, "--no-analyses"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = stdout(&o).lines().nth(1).unwrap().to_string();
+    assert!(
+        line.starts_with("min-rearrange  relocate 2 [o13, o3]"),
+        "{line}"
+    );
+    assert!(
+        !line.contains("predicted") && !line.contains("feasible"),
+        "{line}"
+    );
+    // The analyses' motion means nothing without them: a usage error.
+    let o = run(&["plan", &fig2, "--no-analyses", "--motion", "paper"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+}
+
+#[test]
 fn plan_summary_is_readable() {
     let o = run(&["plan", &scene("paper-fig1-shelf.json"), "--planner", "all"]);
     assert!(o.status.success());

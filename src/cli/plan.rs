@@ -119,6 +119,11 @@ pub struct Args {
     /// by default) or `paper`.
     #[arg(long, value_parser = super::run::parse_motion, default_value = "routed")]
     motion: Motion,
+    /// Print the plan alone, without its analyses (the predicted collisions and the
+    /// feasibility replay), which on huge scenes take far longer than planning (a ring of
+    /// 10⁵: 0.43 s to plan, 78 s to analyse).
+    #[arg(long, conflicts_with = "motion")]
+    no_analyses: bool,
     /// Print JSON (an array for `all`) instead of a readable summary.
     #[arg(long)]
     json: bool,
@@ -145,22 +150,25 @@ impl Analysis {
     }
 }
 
-/// `plan --json`'s object: the plan, its predictions, and the two times.
+/// `plan --json`'s object: the plan, its predictions, and the two times (without the
+/// analyses' keys under `--no-analyses`).
 #[derive(serde::Serialize)]
 struct PlanJson<'s> {
     #[serde(flatten)]
     plan: Timed<NamedPlan<'s>>,
-    feasible: bool,
-    analysis_time_us: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    feasible: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    analysis_time_us: Option<u64>,
 }
 
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let (results, failed) = split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
-    let analyses: Vec<Analysis> = results
+    let analyses: Vec<Option<Analysis>> = results
         .iter()
-        .map(|(p, _)| Analysis::of(p, &scene, a.motion))
+        .map(|(p, _)| (!a.no_analyses).then(|| Analysis::of(p, &scene, a.motion)))
         .collect();
     if a.json {
         let js: Vec<PlanJson> = results
@@ -168,11 +176,13 @@ pub fn run(a: Args) -> Result<()> {
             .zip(&analyses)
             .map(|((p, us), an)| PlanJson {
                 plan: Timed {
-                    value: p.named_with(&scene, &an.predicted),
+                    value: an
+                        .as_ref()
+                        .map_or_else(|| p.named(&scene), |an| p.named_with(&scene, &an.predicted)),
                     plan_time_us: *us,
                 },
-                feasible: an.check.feasible(),
-                analysis_time_us: an.us,
+                feasible: an.as_ref().map(|an| an.check.feasible()),
+                analysis_time_us: an.as_ref().map(|an| an.us),
             })
             .collect();
         print_json(&js, a.target.all())?;
@@ -187,45 +197,63 @@ pub fn run(a: Args) -> Result<()> {
         scene.depth()
     )?;
     for ((p, us), an) in results.iter().zip(&analyses) {
-        let check = &an.check;
-        let feas = if check.feasible() {
-            "feasible".to_string()
-        } else if let Some(&k) = check.unreachable_steps.first() {
-            format!(
-                "NOT feasible: '{}' is not reachable at step {}",
-                scene.id(p.relocations[k]),
-                k + 1
-            )
-        } else {
-            "NOT feasible: the target stays unreachable".to_string()
-        };
-        let feas = match p.repair {
-            Repair::None => feas,
-            r => format!("{feas} (chain repaired: {r})"),
-        };
         let ids = p.relocation_ids(&scene);
-        let coll: Vec<String> = an
-            .predicted
-            .iter()
-            .map(|c| format!("{} ({})", scene.id(c.object), c.stage.name()))
-            .collect();
-        outln!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m  predicted collisions ({}) {} [{}]  {}  (plan {} us, analysis {} us)",
+        let planned = format!(
+            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m",
             p.planner,
             ids.len(),
             ids.join(", "),
             p.hops,
             p.path_length,
             p.clearance,
-            a.motion.name(),
-            coll.len(),
-            coll.join(", "),
-            feas,
-            us,
-            an.us
-        )?;
+        );
+        match an {
+            Some(an) => outln!(
+                "{planned}  {}  (plan {us} us, analysis {} us)",
+                analysis_summary(p, &scene, a.motion, an),
+                an.us
+            )?,
+            None => outln!("{planned}{}  (plan {us} us)", repair_note(p.repair))?,
+        }
     }
     failed.map_or(Ok(()), Err)
+}
+
+/// The summary line's analyses: the predicted collisions of `motion`, and whether the plan
+/// is feasible (with the repair, if any).
+fn analysis_summary(p: &Plan, scene: &Scene, motion: Motion, an: &Analysis) -> String {
+    let check = &an.check;
+    let feas = if check.feasible() {
+        "feasible".to_string()
+    } else if let Some(&k) = check.unreachable_steps.first() {
+        format!(
+            "NOT feasible: '{}' is not reachable at step {}",
+            scene.id(p.relocations[k]),
+            k + 1
+        )
+    } else {
+        "NOT feasible: the target stays unreachable".to_string()
+    };
+    let coll: Vec<String> = an
+        .predicted
+        .iter()
+        .map(|c| format!("{} ({})", scene.id(c.object), c.stage.name()))
+        .collect();
+    format!(
+        "predicted collisions ({}) {} [{}]  {feas}{}",
+        motion.name(),
+        coll.len(),
+        coll.join(", "),
+        repair_note(p.repair)
+    )
+}
+
+/// ` (chain repaired: …)` for a repaired plan, else nothing.
+fn repair_note(r: Repair) -> String {
+    match r {
+        Repair::None => String::new(),
+        r => format!(" (chain repaired: {r})"),
+    }
 }
 
 /// The plans that were made (with their planning time, µs) and the first planner's failure.
