@@ -247,6 +247,19 @@ fn usage_errors_exit_2() {
     assert!(stderr(&o).contains("expected W,D"));
 }
 
+/// `plan --json`'s keys for the plan itself (then `plan_time_us`).
+const PLAN_KEYS: [&str; 6] = [
+    "planner",
+    "relocations",
+    "path",
+    "hops",
+    "path_length",
+    "clearance",
+];
+
+/// `plan --json`'s keys for the analyses, absent under `--no-analyses`.
+const ANALYSIS_KEYS: [&str; 3] = ["predicted_collisions", "feasible", "analysis_time_us"];
+
 #[test]
 fn plan_json_has_the_documented_keys() {
     let o = run(&[
@@ -260,23 +273,17 @@ fn plan_json_has_the_documented_keys() {
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let arr = v.as_array().expect("an array for all");
     assert_eq!(arr.len(), PLANNERS);
-    let keys = [
-        "planner",
-        "relocations",
-        "path",
-        "hops",
-        "path_length",
-        "clearance",
-        "predicted_collisions",
-        "plan_time_us",
-        "feasible",
-        "analysis_time_us",
-    ];
+    let keys: Vec<&str> = PLAN_KEYS
+        .iter()
+        .chain(&["plan_time_us"])
+        .chain(&ANALYSIS_KEYS)
+        .copied()
+        .collect();
     for p in arr {
         let obj = p.as_object().unwrap();
         let mut got: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
         got.sort();
-        let mut want = keys.to_vec();
+        let mut want = keys.clone();
         want.sort();
         assert_eq!(got, want);
         let path = p["path"].as_array().unwrap();
@@ -347,17 +354,10 @@ fn plan_without_analyses_prints_the_same_plans_and_no_analysis_keys() {
     let (with, without) = (json(&[]), json(&["--no-analyses"]));
     assert_eq!(without.len(), PLANNERS);
     for (a, b) in with.iter().zip(&without) {
-        for k in ["feasible", "analysis_time_us", "predicted_collisions"] {
+        for k in ANALYSIS_KEYS {
             assert!(b.get(k).is_none(), "{k} in {b}");
         }
-        for k in [
-            "planner",
-            "relocations",
-            "path",
-            "hops",
-            "path_length",
-            "clearance",
-        ] {
+        for k in PLAN_KEYS {
             assert_eq!(a[k], b[k], "{k}");
         }
         assert!(b["plan_time_us"].is_u64());

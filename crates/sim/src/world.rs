@@ -343,29 +343,28 @@ impl TableWorld {
             let b = &self.pw.bodies[h];
             !b.is_sleeping() && b.translation() == to_rapier(p)
         };
-        idle(self.gripper, g)
-            || self
-                .held
-                .and_then(|i| self.objects[i.index()])
-                .zip(held)
-                .is_some_and(|(h, p)| idle(h, p))
+        idle(self.gripper, g) || self.held_body().zip(held).is_some_and(|(h, p)| idle(h, p))
     }
 
-    /// The colliders a coast moves: the gripper's and the held object's.
-    fn coasting(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
-        std::iter::once(self.gripper_collider)
-            .chain(self.held.map(|i| self.object_colliders[i.index()]))
+    /// The colliders a coast moves: the gripper's, and the held object's if any.
+    fn coasting(&self) -> [Option<ColliderHandle>; 2] {
+        [
+            Some(self.gripper_collider),
+            self.held.map(|i| self.object_colliders[i.index()]),
+        ]
+    }
+
+    /// The held object's body, if it holds one still in the world.
+    fn held_body(&self) -> Option<RigidBodyHandle> {
+        self.held.and_then(|i| self.objects[i.index()])
     }
 
     /// Whether Rapier keeps a pair (touching or not) of the gripper or the held object with
     /// anything but each other: a coast that moves them needs none (`coast.rs`). The pair
     /// of the gripper and what it holds moves rigidly and stays, stepped or coasted.
     pub(crate) fn coasting_paired(&self) -> bool {
-        let coasting: [Option<ColliderHandle>; 2] = [
-            Some(self.gripper_collider),
-            self.held.map(|i| self.object_colliders[i.index()]),
-        ];
-        self.coasting().any(|c| {
+        let coasting = self.coasting();
+        coasting.iter().flatten().any(|&c| {
             self.pw.narrow_phase.contact_pairs_with(c).any(|p| {
                 !(coasting.contains(&Some(p.collider1)) && coasting.contains(&Some(p.collider2)))
             })
@@ -393,10 +392,7 @@ impl TableWorld {
     /// The poses (f32) of the gripper and the held object now.
     fn kinematic_poses(&self) -> KinematicPoses {
         let at = |h: RigidBodyHandle| self.pw.bodies[h].translation();
-        (
-            at(self.gripper),
-            self.held.and_then(|i| self.objects[i.index()]).map(at),
-        )
+        (at(self.gripper), self.held_body().map(at))
     }
 
     /// Whether this coasting step's broad-phase update may be left out, the next one
@@ -434,12 +430,9 @@ impl TableWorld {
     /// reach (the coast's room) and they had no pair when the coast began.
     fn coast_broad_phase(&mut self) {
         self.broad_phase_saw = Some(self.kinematic_poses());
-        let mut moved = [self.gripper_collider; 2];
-        let n = moved
-            .iter_mut()
-            .zip(self.coasting())
-            .map(|(m, c)| *m = c)
-            .count();
+        let [_, held] = self.coasting();
+        let moved = [self.gripper_collider, held.unwrap_or(self.gripper_collider)];
+        let n = 1 + usize::from(held.is_some());
         let mut events = Vec::new();
         let pw = &mut self.pw;
         pw.broad_phase.update(
