@@ -704,6 +704,17 @@ fn run_records_mcap_and_replay_summarises_it() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("cannot create"), "{}", stderr(&o));
+    // A directory where one planner's file goes: one line naming the path once.
+    let o = run(&[
+        "run",
+        &scene("gen-s2-n9.json"),
+        "--mcap",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.matches(d.to_str().unwrap()).count(), 1, "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     // Not an MCAP file.
     let junk = d.join("junk.mcap");
     std::fs::write(&junk, b"not mcap").unwrap();

@@ -6,7 +6,7 @@ use super::InputError;
 use anyhow::Result;
 use declutter_geom::Scene;
 use declutter_plan::Plan;
-use declutter_record::{RecordOptions, Recorder};
+use declutter_record::{Error as RecordError, RecordOptions, Recorder};
 use declutter_sim::{run_episode, Episode, Motion, NamedEpisode, NoObserver, SimConfig};
 use std::path::{Path, PathBuf};
 
@@ -199,9 +199,11 @@ fn recorded_episode(
     let mut rec = Recorder::create(path, scene, plan, cfg, record_options(a, scene))
         .map_err(|e| InputError(e.to_string()))?;
     let ep = run_episode(scene, plan, cfg, &mut rec);
-    let done = rec
-        .finish(&ep)
-        .map_err(|e| InputError(format!("cannot write {}: {e}", path.display())))?;
+    let done = rec.finish(&ep).map_err(|e| match e {
+        // These name the file already.
+        RecordError::Io { .. } | RecordError::File(_) => InputError(e.to_string()),
+        _ => InputError(format!("cannot write {}: {e}", path.display())),
+    })?;
     Ok((ep, done))
 }
 
