@@ -18,9 +18,10 @@
 //! wait in the heap, ordered by a lower bound on the estimate of any edge to them (the gap
 //! between the two circles plus the heuristic at the nearer side of the far one), and a
 //! disc's edges are made only when that bound pops. In a ring of 10⁵ objects 247,000 discs
-//! waited and 105,000 were released (the search ran 17 % fewer instructions). The pop order is the eager search's: heap entries tie by [`Order`], the
-//! place an edge had in the eager push order, and a batch pops before the edges it may
-//! tie with, so the route is the same bit for bit.
+//! waited and 105,000 were released (the search ran 17 % fewer instructions). The pop
+//! order is the eager search's: heap entries tie by [`Order`], the place an edge had in the
+//! eager push order, and a batch pops before the edges it may tie with, so the route is
+//! the same bit for bit.
 
 use super::geometry::{tangents_from, unit, wall_crossings, Room, Sense};
 use super::world::World;
@@ -130,10 +131,10 @@ struct Entry(f64, Order, Item);
 impl Eq for Entry {}
 impl Ord for Entry {
     fn cmp(&self, o: &Self) -> Ordering {
-        let batch_first = |i: Item| matches!(i, Item::Edge(_));
+        let is_edge = |i: Item| matches!(i, Item::Edge(_));
         o.0.total_cmp(&self.0)
             .then(o.1.cmp(&self.1))
-            .then(batch_first(o.2).cmp(&batch_first(self.2)))
+            .then(is_edge(o.2).cmp(&is_edge(self.2)))
     }
 }
 impl PartialOrd for Entry {
