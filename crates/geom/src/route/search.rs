@@ -517,18 +517,19 @@ impl<'w> Search<'w> {
     /// and make the disc's bitangents.
     fn release(&mut self, bi: usize) {
         let batch = &mut self.batches[bi];
-        let (_, k) = batch.waiting[batch.next];
+        let (bound, k) = batch.waiting[batch.next];
         batch.next += 1;
         let (from, order) = (batch.from, batch.order);
         if let Some(&(key, _)) = batch.waiting.get(batch.next) {
             self.heap.push(Entry(key, order, Item::Batch(bi as u32)));
         }
-        self.bitangents_to(&from, order.expansion, k as usize);
+        self.bitangents_to(&from, order.expansion, k as usize, bound);
     }
 
     /// The bitangents from the current disc of `from` to local disc `k` that leave in its
-    /// sense, queued in the places the eager search gave them.
-    fn bitangents_to(&mut self, from: &Leave, expansion: u32, k: usize) {
+    /// sense, queued in the places the eager search gave them; `bound` is the batch's lower
+    /// bound on their estimates (checked in debug builds).
+    fn bitangents_to(&mut self, from: &Leave, expansion: u32, k: usize, bound: f64) {
         let world = self.world;
         let dj = world.discs[from.disc as usize].1;
         let dk = world.discs[k].1;
@@ -580,7 +581,12 @@ impl<'w> Search<'w> {
                 expansion,
                 place: Self::bitangent_place(k, line),
             };
-            self.push_at(from.edge(arc, to, (p1, p2), dir.norm()), order);
+            let edge = from.edge(arc, to, (p1, p2), dir.norm());
+            debug_assert!(
+                edge.cost + self.to_goal(&p2) >= bound,
+                "a batch's bound {bound} exceeds an edge's estimate"
+            );
+            self.push_at(edge, order);
         }
     }
 
@@ -736,5 +742,34 @@ impl Edge {
     fn minus(mut self, r: f64) -> Edge {
         self.cost -= r;
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The heap pops the smallest estimate, then the smaller order, then a batch before an
+    /// edge of the same estimate and order: the eager search's pop order.
+    #[test]
+    fn entries_pop_by_estimate_then_order_then_batch_first() {
+        let at = |expansion, place| Order { expansion, place };
+        let mut heap = BinaryHeap::new();
+        heap.push(Entry(2.0, at(1, 0), Item::Edge(0)));
+        heap.push(Entry(1.0, at(3, 8), Item::Edge(1)));
+        heap.push(Entry(1.0, at(3, 0), Item::Edge(2)));
+        heap.push(Entry(1.0, at(3, 0), Item::Batch(0)));
+        heap.push(Entry(1.0, at(2, 5), Item::Edge(3)));
+        let popped: Vec<Item> = std::iter::from_fn(|| heap.pop().map(|e| e.2)).collect();
+        assert_eq!(
+            popped,
+            [
+                Item::Edge(3),
+                Item::Batch(0),
+                Item::Edge(2),
+                Item::Edge(1),
+                Item::Edge(0)
+            ]
+        );
     }
 }
