@@ -5,7 +5,9 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use declutter_geom::internals::WallSpace;
+use declutter_geom::internals::{
+    reachability_from, reachability_with_touches, PairCache, WallSpace,
+};
 use declutter_geom::{
     boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, OpenSides, Removed, Side, Walls,
 };
@@ -227,6 +229,14 @@ fn removing_discs_only_adds_reachability() {
             .collect();
         let more = reachability(&cs, &removed);
         assert_eq!(boundary_report(&cs, &removed).fallback_links, 0, "{cs:?}");
+        // From the pairs found once with nothing removed: the same answer, and the same
+        // touch points as a fresh search.
+        let pairs = PairCache::new(&cs);
+        assert_eq!(reachability_from(&cs, &removed, &pairs), more);
+        assert_eq!(
+            reachability_with_touches(&cs, &removed, Some(&pairs)),
+            reachability_with_touches(&cs, &removed, None)
+        );
         for i in 0..cs.len() {
             if removed.contains_index(i) {
                 assert!(!more.flags()[i]);

@@ -8,7 +8,8 @@
 //! crosses, then those overlapping it (nearest the hole first), the first that is reachable
 //! now and whose removal exposes the blocked object through the hole (each a proof on a
 //! small crop). Where none does, a new min-hop chain is planned from there — the frontier of
-//! the current state (one whole-table reachability, which also seeds the new chain), the
+//! the current state (one whole-table reachability from the plan's [`PairCache`], which
+//! also seeds the new chain), the
 //! relocated discs costing no hop and the disc the walk got stuck at barred — up to
 //! [`MAX_REPLANS`] times. So a repair costs a few small reachabilities per blocked step
 //! and, rarely, a replan or two, whatever the scene's size; every relocation it adds is
@@ -19,7 +20,7 @@
 
 use crate::min_rearrange::min_hop_path_through;
 use crate::replay::Replay;
-use declutter_geom::internals::reachability_with_touches;
+use declutter_geom::internals::{reachability_with_touches, PairCache};
 use declutter_geom::{CSpace, DelaunayGraph, ObjIdx, Removed};
 use nalgebra::Point2;
 
@@ -46,6 +47,8 @@ pub(crate) enum Walked {
 /// The replay of one chain with the blockers it adds.
 pub(crate) struct ChainRepair<'a> {
     replay: Replay<'a>,
+    /// The C-space's pairs, for the replans' whole-table reachabilities.
+    pairs: &'a PairCache,
     /// The Delaunay graph the chain was found in, and its points (the centres).
     graph: &'a DelaunayGraph,
     points: &'a [Point2<f64>],
@@ -55,10 +58,11 @@ pub(crate) struct ChainRepair<'a> {
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of the chain that `path` (from `home`) starts on, in `cs`, found in `graph`
-    /// over `points`.
+    /// A repair of the chain that `path` (from `home`) starts on, in `cs` (whose pairs are
+    /// `pairs`), found in `graph` over `points`.
     pub(crate) fn new(
         cs: &'a CSpace,
+        pairs: &'a PairCache,
         graph: &'a DelaunayGraph,
         points: &'a [Point2<f64>],
         path: &[Point2<f64>],
@@ -66,6 +70,7 @@ impl<'a> ChainRepair<'a> {
     ) -> Self {
         ChainRepair {
             replay: Replay::new(cs, path, Some(first)),
+            pairs,
             graph,
             points,
             target: cs.target(),
@@ -107,8 +112,11 @@ impl<'a> ChainRepair<'a> {
     /// first disc (or the target, when it is reachable already: the chain is empty). `None`
     /// when no chain or seed is found.
     fn replan(&mut self, barred: &[bool]) -> Option<Vec<ObjIdx>> {
-        let (reach, touches) =
-            reachability_with_touches(self.replay.cspace(), self.replay.removed());
+        let (reach, touches) = reachability_with_touches(
+            self.replay.cspace(),
+            self.replay.removed(),
+            Some(self.pairs),
+        );
         if reach.is_reachable(self.target) {
             if let Some(seed) = touches[self.target.index()] {
                 self.replay.reseed(seed);

@@ -124,8 +124,24 @@ impl FreeBoundary {
     /// away (`removed` may be shorter than the disc list; missing entries mean kept): cut
     /// the pieces, link them into loops, join the holes to their components.
     pub(crate) fn new(cs: &CSpace, removed: &Removed) -> FreeBoundary {
+        FreeBoundary::cut_by(cs, removed, None)
+    }
+
+    /// [`FreeBoundary::new`] from the pairs of `cs` found with nothing removed, when given.
+    pub(super) fn cut_by(
+        cs: &CSpace,
+        removed: &Removed,
+        pairs: Option<&PairCache>,
+    ) -> FreeBoundary {
         let kept: Vec<bool> = (0..cs.len()).map(|i| !removed.contains_index(i)).collect();
-        let cut = Cutter::new(cs, cs.discs(), &kept).cut();
+        let cutter = Cutter::new(cs, cs.discs(), &kept);
+        let cut = match pairs {
+            Some(cache) => {
+                assert_eq!(cache.discs, cs.len(), "a pair cache of another C-space");
+                cutter.cut_with(&cache.pairs)
+            }
+            None => cutter.cut(),
+        };
         let mut fb = FreeBoundary {
             pieces: cut.pieces,
             exterior: cut.exterior,
@@ -273,7 +289,44 @@ pub fn boundary_report(cs: &CSpace, removed: &Removed) -> BoundaryReport {
 /// Which C-space discs the gripper point can touch from an open side, with the discs
 /// flagged in `removed` taken away. Exact (see the module docs).
 pub fn reachability(cs: &CSpace, removed: &Removed) -> Reachability {
-    let fb = FreeBoundary::new(cs, removed);
+    reachability_by(cs, removed, None)
+}
+
+/// The circle–circle overlaps of a C-space's discs with nothing removed, kept for the
+/// reachabilities of the same C-space with discs removed ([`reachability_from`],
+/// [`reachability_with_touches`]): each then leaves out the pairs of its removed discs
+/// instead of finding the pairs again (about two thirds of a whole-table reachability;
+/// the answers are the same bit for bit). It holds two intervals per overlapping pair
+/// (≈ 0.2 GB at N = 10⁶ in a dense ring).
+#[derive(Debug, Clone)]
+pub struct PairCache {
+    pairs: pieces::Pairs,
+    discs: usize,
+}
+
+impl PairCache {
+    /// The pairs of `cs`'s discs.
+    pub fn new(cs: &CSpace) -> PairCache {
+        let kept = vec![true; cs.len()];
+        PairCache {
+            pairs: Cutter::new(cs, cs.discs(), &kept).pairwise_blocked(),
+            discs: cs.len(),
+        }
+    }
+}
+
+/// [`reachability`] from the pairs of `cs` found once (`pairs`, made by
+/// [`PairCache::new`] from the same `cs`).
+///
+/// # Panics
+/// If `pairs` holds another number of discs than `cs`.
+pub fn reachability_from(cs: &CSpace, removed: &Removed, pairs: &PairCache) -> Reachability {
+    reachability_by(cs, removed, Some(pairs))
+}
+
+/// [`reachability`], from `pairs` when given.
+fn reachability_by(cs: &CSpace, removed: &Removed, pairs: Option<&PairCache>) -> Reachability {
+    let fb = FreeBoundary::cut_by(cs, removed, pairs);
     if fb.has_one_outer_loop_per_component() {
         return fb.reachability();
     }

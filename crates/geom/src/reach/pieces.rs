@@ -28,10 +28,46 @@ struct Scratch {
     outside: Vec<Blocked>,
 }
 
+/// The circle–circle data of the overlapping pairs of kept discs, in the order the grid
+/// finds them: each circle's blocked intervals, and which disc lies inside which. Found
+/// once with nothing removed, it serves any removed set ([`Cutter::cut_with`]): leaving out
+/// the pairs with a removed disc gives exactly, in the same order, what a fresh search of
+/// the kept discs finds (the grid holds every disc, kept or not).
+#[derive(Debug, Clone)]
+pub(super) struct Pairs {
+    /// Per disc, the intervals of its circle inside the other disc of each pair.
+    blocked: Csr<Blocked>,
+    /// (disc, the disc it lies inside), for each pair where one contains the other.
+    covered_by: Vec<(u32, u32)>,
+}
+
+impl Pairs {
+    /// Which discs lie inside another for which `kept` holds.
+    fn covered(&self, kept: impl Fn(usize) -> bool) -> Vec<bool> {
+        let mut covered = vec![false; self.blocked.buckets()];
+        for &(i, by) in &self.covered_by {
+            if kept(by as usize) {
+                covered[i as usize] = true;
+            }
+        }
+        covered
+    }
+}
+
 /// The pieces found, and which discs are touchable from beyond an open side.
 pub(super) struct Cut {
     pub(super) pieces: Vec<Piece>,
     pub(super) exterior: Vec<bool>,
+}
+
+impl Cut {
+    /// No pieces yet, no disc exterior, of `n` discs.
+    fn new(n: usize) -> Cut {
+        Cut {
+            pieces: Vec::new(),
+            exterior: vec![false; n],
+        }
+    }
 }
 
 impl<'a> Cutter<'a> {
@@ -50,28 +86,62 @@ impl<'a> Cutter<'a> {
 
     /// Every piece: circle arcs first (by disc), then the sides (in [`Side::ALL`] order).
     pub(super) fn cut(&self) -> Cut {
-        let (blocked, covered) = self.pairwise_blocked();
-        let mut cut = Cut {
-            pieces: Vec::new(),
-            exterior: vec![false; self.discs.len()],
-        };
+        self.cut_from_kept(&self.pairwise_blocked())
+    }
+
+    /// [`Cutter::cut`] from `pairs`, every one of which is of kept discs.
+    fn cut_from_kept(&self, pairs: &Pairs) -> Cut {
+        let covered = pairs.covered(|_| true);
+        let mut cut = Cut::new(self.discs.len());
         let mut scratch = Scratch::default();
         for (i, &inside_another) in covered.iter().enumerate() {
             if self.kept[i] && !inside_another {
-                self.circle_pieces(i, blocked.bucket(i), &mut scratch, &mut cut);
+                self.circle_pieces(i, pairs.blocked.bucket(i), &mut scratch, &mut cut);
             }
         }
+        self.finish(cut)
+    }
+
+    /// [`Cutter::cut`] from the pairs of a superset of the kept discs (found by a cutter
+    /// of the same discs), leaving out the pairs with a disc not kept here.
+    pub(super) fn cut_with(&self, pairs: &Pairs) -> Cut {
+        let kept = self.kept;
+        if kept.iter().all(|&k| k) {
+            return self.cut_from_kept(pairs);
+        }
+        let covered = pairs.covered(|k| kept[k]);
+        let mut cut = Cut::new(self.discs.len());
+        let mut scratch = Scratch::default();
+        let mut of_kept: Vec<Blocked> = Vec::new();
+        for (i, &inside_another) in covered.iter().enumerate() {
+            if kept[i] && !inside_another {
+                of_kept.clear();
+                of_kept.extend(pairs.blocked.bucket(i).iter().filter(|b| match b.lo_key {
+                    // The pair's other disc: `i` is one of the two.
+                    VKey::CircleCircle(lo, hi, _) => {
+                        kept[if lo as usize == i { hi } else { lo } as usize]
+                    }
+                    _ => true,
+                }));
+                self.circle_pieces(i, &of_kept, &mut scratch, &mut cut);
+            }
+        }
+        self.finish(cut)
+    }
+
+    /// `cut` with the sides' pieces added.
+    fn finish(&self, mut cut: Cut) -> Cut {
         for side in Side::ALL {
             self.side_pieces(side, &mut cut.pieces);
         }
         cut
     }
 
-    /// Blocked intervals from circle–circle overlaps, both sides of each pair at once,
-    /// bucketed per disc; and which discs lie inside another.
-    fn pairwise_blocked(&self) -> (Csr<Blocked>, Vec<bool>) {
+    /// Blocked intervals from circle–circle overlaps of kept discs, both sides of each pair
+    /// at once, bucketed per disc; and which discs lie inside another.
+    pub(super) fn pairwise_blocked(&self) -> Pairs {
         let (discs, kept) = (self.discs, self.kept);
-        let mut covered = vec![false; discs.len()];
+        let mut covered_by: Vec<(u32, u32)> = Vec::new();
         let mut pairs: Vec<(u32, Blocked)> = Vec::new();
         self.grid.for_each_overlapping_pair_among(
             &self.centres,
@@ -83,11 +153,11 @@ impl<'a> Cutter<'a> {
                 let v = dj.c - di.c;
                 let d = v.norm();
                 if d + di.r <= dj.r {
-                    covered[i] = true;
+                    covered_by.push((i as u32, j as u32));
                     return;
                 }
                 if d + dj.r <= di.r {
-                    covered[j] = true;
+                    covered_by.push((j as u32, i as u32));
                     return;
                 }
                 if d >= di.r + dj.r {
@@ -120,7 +190,10 @@ impl<'a> Cutter<'a> {
                 ));
             },
         );
-        (Csr::new(discs.len(), &pairs), covered)
+        Pairs {
+            blocked: Csr::new(discs.len(), &pairs),
+            covered_by,
+        }
     }
 
     /// The intervals of disc `i`'s circle beyond each side's line; `None` when the whole

@@ -84,11 +84,14 @@ pub fn touch_from(
 /// an entry component): a seed for [`touch_from`]. `None` for a disc touched only beyond
 /// an open side, and for every disc where circles meet within rounding of tangency (there
 /// reachability decides on shrunk discs, whose arcs lie inside the real ones).
+///
+/// `pairs`, when given, are those of `cs` ([`PairCache::new`](super::PairCache::new)).
 pub fn reachability_with_touches(
     cs: &CSpace,
     removed: &Removed,
+    pairs: Option<&super::PairCache>,
 ) -> (super::Reachability, Vec<Option<Point2<f64>>>) {
-    let fb = FreeBoundary::new(cs, removed);
+    let fb = FreeBoundary::cut_by(cs, removed, pairs);
     if !fb.has_one_outer_loop_per_component() {
         return (super::reachability(cs, removed), vec![None; cs.len()]);
     }
