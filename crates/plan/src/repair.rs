@@ -27,8 +27,12 @@ use nalgebra::Point2;
 /// The most blockers tried to unblock one step (each a small crop reachability or two).
 const MAX_BLOCKERS: usize = 8;
 
-/// The most times a stuck repair plans a new chain from where it is stuck.
-const MAX_REPLANS: usize = 3;
+/// The most times a stuck repair plans a new chain from where it is stuck (each a
+/// whole-table reachability). Three were too few on a ring of 10⁶ (`gen --preset ring
+/// --seed 1 --obstacles 1000000 --table auto`: the repair failed, the fallback search gave
+/// up, and the plan was not executable); with eight it is replanned, 557 relocations in
+/// 7.0 s. No plan of the measured smaller scenes changed.
+const MAX_REPLANS: usize = 8;
 
 /// What the replay of a chain found.
 #[derive(Debug, Clone, PartialEq, Eq)]
