@@ -335,6 +335,13 @@ impl TableWorld {
         self.unstepped
     }
 
+    /// Note a change besides the kinematic poses (a grasp, a release, a removal, a velocity
+    /// set): the world's revision moves on, and Rapier applies it in its next step.
+    fn change_pending(&mut self) {
+        self.revision += 1;
+        self.unstepped = true;
+    }
+
     /// Whether the gripper put at `g` or the held object put at `held` would stand still in
     /// Rapier's (f32) pose while awake. A step would put it to sleep ([`KINEMATIC_SLEEP`]),
     /// a coast cannot: such a step does not coast (`coast.rs`).
@@ -468,8 +475,7 @@ impl TableWorld {
 
     /// Grasp object `i`: it becomes kinematic and follows [`TableWorld::move_held`].
     pub fn grasp(&mut self, i: ObjIdx) {
-        self.revision += 1;
-        self.unstepped = true;
+        self.change_pending();
         self.awake.retain(|&j| j != i);
         self.held = Some(i);
         if let Some(h) = self.objects[i.index()] {
@@ -483,8 +489,7 @@ impl TableWorld {
 
     /// Let go of the held object `i` where it is: it is dynamic again, at rest, awake.
     pub fn let_go(&mut self, i: ObjIdx) {
-        self.revision += 1;
-        self.unstepped = true;
+        self.change_pending();
         if self.held == Some(i) {
             self.held = None;
         }
@@ -509,8 +514,7 @@ impl TableWorld {
 
     /// Set the linear velocity of object `i` (m/s), waking it; for experiments and tests.
     pub fn set_velocity(&mut self, i: ObjIdx, v: nalgebra::Vector2<f64>) {
-        self.revision += 1;
-        self.unstepped = true;
+        self.change_pending();
         if let Some(h) = self.objects[i.index()] {
             let b = &mut self.pw.bodies[h];
             b.set_linvel(Vector::new(real(v.x), real(v.y)), true);
@@ -524,8 +528,7 @@ impl TableWorld {
 
     /// Take object `i` out of the physics (dropped into the bin).
     pub fn remove(&mut self, i: ObjIdx) {
-        self.revision += 1;
-        self.unstepped = true;
+        self.change_pending();
         self.awake.retain(|&j| j != i);
         if self.held == Some(i) {
             self.held = None;

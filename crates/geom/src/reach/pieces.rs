@@ -86,45 +86,44 @@ impl<'a> Cutter<'a> {
 
     /// Every piece: circle arcs first (by disc), then the sides (in [`Side::ALL`] order).
     pub(super) fn cut(&self) -> Cut {
-        self.cut_from_kept(&self.pairwise_blocked())
-    }
-
-    /// [`Cutter::cut`] from `pairs`, every one of which is of kept discs.
-    fn cut_from_kept(&self, pairs: &Pairs) -> Cut {
-        let covered = pairs.covered(|_| true);
-        let mut cut = Cut::new(self.discs.len());
-        let mut scratch = Scratch::default();
-        for (i, &inside_another) in covered.iter().enumerate() {
-            if self.kept[i] && !inside_another {
-                self.circle_pieces(i, pairs.blocked.bucket(i), &mut scratch, &mut cut);
-            }
-        }
-        self.finish(cut)
+        // Every pair found here is of kept discs.
+        self.cut_from(&self.pairwise_blocked(), None)
     }
 
     /// [`Cutter::cut`] from the pairs of a superset of the kept discs (found by a cutter
     /// of the same discs), leaving out the pairs with a disc not kept here.
     pub(super) fn cut_with(&self, pairs: &Pairs) -> Cut {
-        let kept = self.kept;
-        if kept.iter().all(|&k| k) {
-            return self.cut_from_kept(pairs);
-        }
-        let covered = pairs.covered(|k| kept[k]);
+        let some_removed = self.kept.iter().any(|&k| !k);
+        self.cut_from(pairs, some_removed.then_some(self.kept))
+    }
+
+    /// [`Cutter::cut`] from `pairs`, leaving out those with a disc `filter` does not keep;
+    /// `None` when every pair is of kept discs (the buckets are then used as they are).
+    fn cut_from(&self, pairs: &Pairs, filter: Option<&[bool]>) -> Cut {
+        let covered = pairs.covered(|k| filter.is_none_or(|f| f[k]));
         let mut cut = Cut::new(self.discs.len());
         let mut scratch = Scratch::default();
         let mut of_kept: Vec<Blocked> = Vec::new();
         for (i, &inside_another) in covered.iter().enumerate() {
-            if kept[i] && !inside_another {
-                of_kept.clear();
-                of_kept.extend(pairs.blocked.bucket(i).iter().filter(|b| match b.lo_key {
-                    // The pair's other disc: `i` is one of the two.
-                    VKey::CircleCircle(lo, hi, _) => {
-                        kept[if lo as usize == i { hi } else { lo } as usize]
-                    }
-                    _ => true,
-                }));
-                self.circle_pieces(i, &of_kept, &mut scratch, &mut cut);
+            if !self.kept[i] || inside_another {
+                continue;
             }
+            let bucket = pairs.blocked.bucket(i);
+            let blocked = match filter {
+                None => bucket,
+                Some(kept) => {
+                    of_kept.clear();
+                    of_kept.extend(bucket.iter().filter(|b| match b.lo_key {
+                        // The pair's other disc: `i` is one of the two.
+                        VKey::CircleCircle(lo, hi, _) => {
+                            kept[if lo as usize == i { hi } else { lo } as usize]
+                        }
+                        _ => true,
+                    }));
+                    &of_kept
+                }
+            };
+            self.circle_pieces(i, blocked, &mut scratch, &mut cut);
         }
         self.finish(cut)
     }
