@@ -225,7 +225,7 @@ fn bad_inputs_get_one_line_errors_and_exit_2() {
         &edit(|v| {
             v["objects"][1].as_object_mut().unwrap().remove("radius");
         }),
-        "missing field `radius`",
+        "object 'o1' has neither \"radius\" nor \"shape\"",
     );
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -400,6 +400,74 @@ fn validate_prints_one_line() {
     assert!(
         s.starts_with("ok: paper-fig2 (29 objects, target 'target'"),
         "{s}"
+    );
+}
+
+/// Boxes and polygons: `validate` checks them exactly and says the rest take discs only
+/// so far; `plan`, `run` and `render` refuse them in one line; shape faults name the field.
+#[test]
+fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() {
+    let d = tmpdir("shapes");
+    let shaped = edit(|v| {
+        v["objects"][1] = json!({ "id": "b1", "pos": [0.25, 0.2], "shape": { "box": { "size": [0.1, 0.02], "angle": 0.4 } } });
+        v["objects"][2] = json!({ "id": "p1", "pos": [0.12, 0.3], "shape": { "polygon": { "vertices": [[-0.02, -0.02], [0.03, -0.01], [0.0, 0.03]] } } });
+    });
+    let p = d.join("shaped.json");
+    std::fs::write(&p, &shaped).unwrap();
+    let path = p.to_str().unwrap();
+    let o = run(&["validate", path]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stdout(&o),
+        "ok: unit (3 objects, target 'target', table 0.5 x 0.5 m, open: bottom, gripper radius 0.02 m); \
+         1 box and 1 polygon: plan, run and render take discs only so far\n"
+    );
+    let out = d.join("fig.svg");
+    for args in [
+        vec!["plan", path],
+        vec!["run", path],
+        vec!["render", path, "--out", out.to_str().unwrap()],
+    ] {
+        let o = run(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err,
+            "error: object 'b1' is a box: the scene is valid, but planning, simulation and \
+             figures handle discs only so far (declutter validate checks such scenes)\n",
+            "{args:?}"
+        );
+        assert!(stdout(&o).is_empty() && !out.exists(), "{args:?}");
+    }
+    expect_bad(
+        &d,
+        "clockwise",
+        &edit(
+            |v| v["objects"][2] = json!({ "id": "p", "pos": [0.12, 0.3], "shape": { "polygon": { "vertices": [[0, 0], [0, 0.02], [0.02, 0]] } } }),
+        ),
+        "objects[2].shape.polygon.vertices (object 'p') run clockwise; list them counter-clockwise",
+    );
+    expect_bad(
+        &d,
+        "box-overlap",
+        &edit(|v| {
+            v["objects"][1] = json!({ "id": "b", "pos": [0.25, 0.28], "shape": { "box": { "size": [0.1, 0.02] } } })
+        }),
+        "objects 'target' and 'b' overlap physically (by 0.0",
+    );
+    expect_bad(
+        &d,
+        "radius-and-shape",
+        &edit(|v| v["objects"][1]["shape"] = json!({ "disc": { "radius": 0.02 } })),
+        "object 'o1' has both \"radius\" and \"shape\"",
+    );
+    expect_bad(
+        &d,
+        "unknown-shape",
+        &edit(|v| {
+            v["objects"][1] = json!({ "id": "x", "pos": [0.25, 0.2], "shape": { "ellipse": {} } })
+        }),
+        "invalid scene JSON: objects[1].shape: unknown variant `ellipse`",
     );
 }
 

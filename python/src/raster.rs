@@ -146,7 +146,7 @@ pub(crate) fn draw(scene: &Scene, frame: &Frame, w: u32, h: u32) -> Vec<u8> {
             } else {
                 OBSTACLE
             };
-            c.disc(*p, scene.object(i).radius, colour, 0.0);
+            c.disc(*p, scene.radius(i), colour, 0.0);
         }
     }
     c.disc(frame.gripper, g, GRIPPER, g * 0.35);

@@ -72,10 +72,7 @@ impl PyScene {
     /// The objects' radii, m, in scene order.
     #[getter]
     fn radii(&self) -> Vec<f64> {
-        self.scene
-            .indices()
-            .map(|i| self.scene.object(i).radius)
-            .collect()
+        self.scene.indices().map(|i| self.scene.radius(i)).collect()
     }
 
     /// The target's index in scene order.

@@ -162,7 +162,7 @@ impl TaskCore {
                 });
             for i in scene.indices().take(max_objects) {
                 let row = &mut rows[i.index() * f..(i.index() + 1) * f];
-                let r = scene.object(i).radius;
+                let r = scene.radius(i);
                 let on = world.position(i);
                 let can = reach.as_ref().is_some_and(|fl| fl[i.index()]) && on.is_some();
                 let c = on.unwrap_or_default();

@@ -1,7 +1,7 @@
 //! `declutter validate SCENE`.
 
 use anyhow::Result;
-use declutter_geom::Scene;
+use declutter_geom::{Outline, SceneDoc, Shape};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -10,18 +10,44 @@ pub struct Args {
     scene: PathBuf,
 }
 
+/// Every rule of the scene format, boxes and polygons included ([`SceneDoc::validate`]); a
+/// scene with them is valid but says that the other commands take discs only so far.
 pub fn run(a: Args) -> Result<()> {
-    let s = Scene::from_path(&a.scene)?;
-    let open: Vec<&str> = s.doc().table.open.iter().map(|x| x.name()).collect();
+    let doc = SceneDoc::from_path(&a.scene)?;
+    let outlines = doc.validate()?;
+    let target = doc.objects.iter().find(|o| o.target).map_or("", |o| &o.id);
+    let open: Vec<&str> = doc.table.open.iter().map(|x| x.name()).collect();
+    let count = |kind: &str| {
+        doc.objects
+            .iter()
+            .zip(&outlines)
+            .filter(|(o, outline)| {
+                matches!(outline, Outline::Convex(_))
+                    && o.shape.as_ref().map(Shape::kind) == Some(kind)
+            })
+            .count()
+    };
+    let (boxes, polygons) = (count("box"), count("polygon"));
+    let shapes = if boxes + polygons == 0 {
+        String::new()
+    } else {
+        let n =
+            |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        format!(
+            "; {} and {}: plan, run and render take discs only so far",
+            n(boxes, "box", "boxes"),
+            n(polygons, "polygon", "polygons")
+        )
+    };
     outln!(
-        "ok: {} ({} objects, target '{}', table {} x {} m, open: {}, gripper radius {} m)",
-        s.name(),
-        s.len(),
-        s.id(s.target()),
-        s.width(),
-        s.depth(),
+        "ok: {} ({} objects, target '{}', table {} x {} m, open: {}, gripper radius {} m){shapes}",
+        doc.name,
+        doc.objects.len(),
+        target,
+        doc.table.width,
+        doc.table.depth,
         open.join(","),
-        s.gripper_radius()
+        doc.gripper.radius
     )?;
     Ok(())
 }

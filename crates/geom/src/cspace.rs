@@ -90,7 +90,7 @@ impl CSpace {
             .indices()
             .map(|i| Disc {
                 c: scene.centre(i),
-                r: scene.object(i).radius + g,
+                r: scene.radius(i) + g,
             })
             .collect();
         CSpace {

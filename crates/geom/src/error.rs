@@ -97,6 +97,58 @@ pub enum Error {
         /// Sum of the physical radii.
         sum: f64,
     },
+    /// Two objects overlap physically, one of them not a disc.
+    #[error("objects '{a}' and '{b}' overlap physically (by {depth} m, more than the contact tolerance {tol} m)", tol = crate::tol::TOUCH)]
+    ShapesOverlap {
+        /// First object id.
+        a: String,
+        /// Second object id.
+        b: String,
+        /// How deep (the least translation that separates them).
+        depth: f64,
+    },
+    /// A box or polygon reaches off the table.
+    #[error("object '{id}' spans ({}, {}) to ({}, {}), not fully on the {width} x {depth} table", lo[0], lo[1], hi[0], hi[1])]
+    OutlineOffTable {
+        /// The object id.
+        id: String,
+        /// Its outline's lowest corner.
+        lo: [f64; 2],
+        /// Its outline's highest corner.
+        hi: [f64; 2],
+        /// Table width.
+        width: f64,
+        /// Table depth.
+        depth: f64,
+    },
+    /// A shape's field is invalid.
+    #[error("{field} {problem}")]
+    BadShape {
+        /// Path of the offending field, e.g. `objects[2].shape.polygon.vertices[1] (object 'p')`.
+        field: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// An object has both `radius` and `shape`.
+    #[error("object '{id}' has both \"radius\" and \"shape\" (give one)")]
+    RadiusAndShape {
+        /// The object id.
+        id: String,
+    },
+    /// An object has neither `radius` nor `shape`.
+    #[error("object '{id}' has neither \"radius\" nor \"shape\"")]
+    NoShape {
+        /// The object id.
+        id: String,
+    },
+    /// A valid box or polygon where only discs are handled so far.
+    #[error("object '{id}' is a {kind}: the scene is valid, but planning, simulation and figures handle discs only so far (declutter validate checks such scenes)")]
+    NotADisc {
+        /// The object id.
+        id: String,
+        /// `box` or `polygon`.
+        kind: &'static str,
+    },
     /// `table.open` is empty.
     #[error("table.open is empty: at least one side must be open (bottom, top, left, right)")]
     NoOpenSide,

@@ -386,7 +386,8 @@ impl Packing {
                     format!("o{i}")
                 },
                 pos,
-                radius,
+                radius: Some(radius),
+                shape: None,
                 target: i == 0,
             })
             .collect();

@@ -26,6 +26,7 @@
 //! |---|---|
 //! | scene | [`Scene`], [`SceneDoc`], [`Object`], [`Table`], [`Gripper`], [`Generated`], [`Side`], [`OpenSides`], [`scene_schema_json`] |
 //! | C-space | [`CSpace`], [`Disc`], [`Removed`], [`ObjIdx`] |
+//! | shapes | [`Shape`], [`Outline`], [`ConvexPolygon`], [`ShapeFault`] |
 //! | walls | [`Walls`], [`Aabb`] |
 //! | reachability | [`reachability`], [`Reachability`], [`boundary_report`], [`BoundaryReport`] |
 //! | routing | [`route_to_disc`], [`route_from`], [`Route`] |
@@ -52,6 +53,7 @@ mod removed;
 mod route;
 mod scene;
 mod segment;
+mod shape;
 pub mod tol;
 mod union_find;
 mod voronoi;
@@ -68,6 +70,7 @@ pub use route::{route_from, route_to_disc, Route};
 pub use scene::{
     scene_schema_json, Generated, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table,
 };
+pub use shape::{ConvexPolygon, Outline, Shape, ShapeFault};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};
 

@@ -5,6 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::grid::SpatialGrid;
+use crate::shape::{Outline, Shape};
 use crate::walls::{Aabb, Walls};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
@@ -145,16 +146,24 @@ pub struct Gripper {
     pub home: [f64; 2],
 }
 
-/// One object on the table (a disc).
+/// One object on the table: a disc given by `radius`, or any shape given by `shape`
+/// (exactly one of the two).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(extend("oneOf" = [{ "required": ["radius"] }, { "required": ["shape"] }]))]
 pub struct Object {
     /// Unique, non-empty id.
     pub id: String,
-    /// Centre, metres.
+    /// Centre, metres (a polygon's vertices are relative to it).
     pub pos: [f64; 2],
-    /// Physical radius, metres.
-    pub radius: f64,
+    /// A disc's physical radius, metres: the shorthand of `"shape": {"disc": {"radius":
+    /// r}}`. Give this or `shape`, not both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// The object's shape: a disc, a box or a convex polygon. Give this or `radius`, not
+    /// both. Only `declutter validate` takes boxes and polygons so far.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
     /// Exactly one object is the target.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub target: bool,
@@ -193,6 +202,53 @@ pub struct Generated {
 }
 
 impl SceneDoc {
+    /// Parse a document from JSON text, without validating it.
+    ///
+    /// # Errors
+    /// [`Error::Json`] for malformed JSON, unknown fields or unknown sides, naming the field.
+    pub fn from_json(text: &str) -> Result<SceneDoc> {
+        // serde_path_to_error names the field a type error is in (`table.width: invalid
+        // type: ...`), which serde_json's message alone does not.
+        let mut de = serde_json::Deserializer::from_str(text);
+        let doc: SceneDoc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            match path.as_str() {
+                "." | "" | "?" => Error::Json(inner.to_string()),
+                _ => Error::Json(format!("{path}: {inner}")),
+            }
+        })?;
+        de.end().map_err(|e| Error::Json(e.to_string()))?;
+        Ok(doc)
+    }
+
+    /// Read and parse a scene file, without validating it.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if unreadable, [`Error::Empty`] if empty, then as
+    /// [`SceneDoc::from_json`].
+    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<SceneDoc> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: shown.clone(),
+            source,
+        })?;
+        if text.trim().is_empty() {
+            return Err(Error::Empty { path: shown });
+        }
+        SceneDoc::from_json(&text)
+    }
+
+    /// Check every rule of the scene format, shapes of every kind included: the rules of
+    /// [`Scene::new`] but for its discs-only restriction. The outlines, one per object.
+    ///
+    /// # Errors
+    /// The first rule broken, as a one-line [`Error`] naming the field or object.
+    pub fn validate(&self) -> Result<Vec<Outline>> {
+        validate_doc(self).map(|(_, _, outlines)| outlines)
+    }
+
     /// Pretty JSON with a trailing newline, the form `declutter gen` writes.
     pub fn to_json_pretty(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("scene documents always serialize");
@@ -249,19 +305,7 @@ impl Scene {
     /// [`Error::Json`] for malformed JSON, unknown fields or unknown sides, and every
     /// validation error of [`Scene::new`].
     pub fn from_json(text: &str) -> Result<Scene> {
-        // serde_path_to_error names the field a type error is in (`table.width: invalid
-        // type: ...`), which serde_json's message alone does not.
-        let mut de = serde_json::Deserializer::from_str(text);
-        let doc: SceneDoc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            match path.as_str() {
-                "." | "" | "?" => Error::Json(inner.to_string()),
-                _ => Error::Json(format!("{path}: {inner}")),
-            }
-        })?;
-        de.end().map_err(|e| Error::Json(e.to_string()))?;
-        Scene::new(doc)
+        Scene::new(SceneDoc::from_json(text)?)
     }
 
     /// Read, parse and validate a scene file.
@@ -269,33 +313,38 @@ impl Scene {
     /// # Errors
     /// [`Error::Io`] if unreadable, [`Error::Empty`] if empty, then as [`Scene::from_json`].
     pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Scene> {
-        let path = path.as_ref();
-        let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: shown.clone(),
-            source,
-        })?;
-        if text.trim().is_empty() {
-            return Err(Error::Empty { path: shown });
-        }
-        Scene::from_json(&text)
+        Scene::new(SceneDoc::from_path(path)?)
     }
 
     /// Validate a document.
     ///
     /// Rules: finite numbers; table sizes, radii and gripper radius > 0; non-empty unique ids;
-    /// exactly one target; every object fully on the table; no two objects overlapping
-    /// physically (touching is allowed); at least one open side, none listed twice; `home`
-    /// outside the table, beyond an open side, and not inside any object's C-space disc.
+    /// each object a `radius` or a valid `shape` (not both; a polygon convex,
+    /// counter-clockwise, non-degenerate); exactly one target; every object fully on the
+    /// table; no two objects overlapping physically (touching is allowed, exact tests for
+    /// every pair of shapes); at least one open side, none listed twice; `home` outside
+    /// the table, beyond an open side, and not inside any object's C-space outline.
+    ///
+    /// The planners, the simulator, the recorder and the figures handle discs only so
+    /// far, so a `Scene` holds discs: a box or a polygon that passes every rule is refused
+    /// here with [`Error::NotADisc`] ([`SceneDoc::validate`] checks such scenes). A disc
+    /// given as `"shape": {"disc": ...}` is kept in the `radius` shorthand, so both
+    /// spellings of a scene are one scene (one digest, one recording).
     ///
     /// # Errors
     /// The first rule broken, as a one-line [`Error`] naming the field or object.
-    pub fn new(doc: SceneDoc) -> Result<Scene> {
-        let open = validate_table(&doc.table)?;
-        validate_gripper(&doc.gripper)?;
-        let target = validate_objects(&doc)?;
-        check_overlaps(&doc)?;
-        check_home(&doc, open)?;
+    pub fn new(mut doc: SceneDoc) -> Result<Scene> {
+        let (open, target, outlines) = validate_doc(&doc)?;
+        for (o, outline) in doc.objects.iter_mut().zip(&outlines) {
+            let Outline::Disc(r) = *outline else {
+                return Err(Error::NotADisc {
+                    id: o.id.clone(),
+                    kind: o.shape.as_ref().map_or("disc", Shape::kind),
+                });
+            };
+            o.radius = Some(r);
+            o.shape = None;
+        }
         Ok(Scene {
             target: ObjIdx(target as u32),
             open,
@@ -387,6 +436,16 @@ impl Scene {
             .map(|i| ObjIdx(i as u32))
     }
 
+    /// Radius of (disc) object `i`.
+    ///
+    /// # Panics
+    /// If `i` is out of range for this scene.
+    pub fn radius(&self, i: ObjIdx) -> f64 {
+        self.object(i)
+            .radius
+            .expect("Scene::new keeps every object in the radius shorthand")
+    }
+
     /// Centre of object `i`.
     pub fn centre(&self, i: ObjIdx) -> Point2<f64> {
         let p = self.object(i).pos;
@@ -465,11 +524,22 @@ fn validate_gripper(g: &Gripper) -> Result<()> {
     Ok(())
 }
 
-/// Every object's id, numbers and place on the table, and exactly one target: its index.
-fn validate_objects(doc: &SceneDoc) -> Result<usize> {
-    let t = &doc.table;
+/// Every rule: the open sides, the target's index and the objects' outlines.
+fn validate_doc(doc: &SceneDoc) -> Result<(OpenSides, usize, Vec<Outline>)> {
+    let open = validate_table(&doc.table)?;
+    validate_gripper(&doc.gripper)?;
+    let (target, outlines) = validate_objects(doc)?;
+    check_overlaps(doc, &outlines)?;
+    check_home(doc, open, &outlines)?;
+    Ok((open, target, outlines))
+}
+
+/// Every object's id, numbers, shape and place on the table, and exactly one target: its
+/// index and the outlines.
+fn validate_objects(doc: &SceneDoc) -> Result<(usize, Vec<Outline>)> {
     let mut ids: BTreeMap<&str, usize> = BTreeMap::new();
     let mut target: Option<usize> = None;
+    let mut outlines = Vec::with_capacity(doc.objects.len());
     for (i, o) in doc.objects.iter().enumerate() {
         if o.id.is_empty() {
             return Err(Error::EmptyId { index: i });
@@ -485,23 +555,9 @@ fn validate_objects(doc: &SceneDoc) -> Result<usize> {
         let name = |f: &str| format!("objects[{i}].{f} (object '{}')", o.id);
         finite(|| name("pos[0]"), o.pos[0])?;
         finite(|| name("pos[1]"), o.pos[1])?;
-        positive(|| name("radius"), o.radius)?;
-        let [x, y] = o.pos;
-        let slack = crate::tol::TOUCH;
-        if x - o.radius < -slack
-            || x + o.radius > t.width + slack
-            || y - o.radius < -slack
-            || y + o.radius > t.depth + slack
-        {
-            return Err(Error::OffTable {
-                id: o.id.clone(),
-                x,
-                y,
-                radius: o.radius,
-                width: t.width,
-                depth: t.depth,
-            });
-        }
+        let outline = object_outline(o, &name)?;
+        check_on_table(&doc.table, o, &outline)?;
+        outlines.push(outline);
         if o.target {
             if let Some(f) = target {
                 return Err(Error::TwoTargets {
@@ -514,42 +570,94 @@ fn validate_objects(doc: &SceneDoc) -> Result<usize> {
     }
     let target = target.ok_or(Error::NoTarget)?;
 
-    Ok(target)
+    Ok((target, outlines))
 }
 
-/// No two objects overlap physically (found with a grid, so validation stays O(N)).
-fn check_overlaps(doc: &SceneDoc) -> Result<()> {
+/// The outline of `o` from its `radius` or its `shape` (exactly one given); `name` makes a
+/// field's path.
+fn object_outline(o: &Object, name: &dyn Fn(&str) -> String) -> Result<Outline> {
+    match (o.radius, &o.shape) {
+        (Some(r), None) => {
+            positive(|| name("radius"), r)?;
+            Ok(Outline::Disc(r))
+        }
+        (None, Some(shape)) => Outline::new(shape).map_err(|f| Error::BadShape {
+            field: name(&f.field),
+            problem: f.problem,
+        }),
+        (Some(_), Some(_)) => Err(Error::RadiusAndShape { id: o.id.clone() }),
+        (None, None) => Err(Error::NoShape { id: o.id.clone() }),
+    }
+}
+
+/// Object `o` lies on the table within [`crate::tol::TOUCH`].
+fn check_on_table(t: &Table, o: &Object, outline: &Outline) -> Result<()> {
+    let [x, y] = o.pos;
+    let (lo, hi) = outline.extent(Point2::new(x, y));
+    let slack = crate::tol::TOUCH;
+    if lo.x >= -slack && hi.x <= t.width + slack && lo.y >= -slack && hi.y <= t.depth + slack {
+        return Ok(());
+    }
+    Err(match outline {
+        Outline::Disc(radius) => Error::OffTable {
+            id: o.id.clone(),
+            x,
+            y,
+            radius: *radius,
+            width: t.width,
+            depth: t.depth,
+        },
+        Outline::Convex(_) => Error::OutlineOffTable {
+            id: o.id.clone(),
+            lo: [lo.x, lo.y],
+            hi: [hi.x, hi.y],
+            width: t.width,
+            depth: t.depth,
+        },
+    })
+}
+
+/// No two objects overlap physically (found with a grid on their bounding discs, so
+/// validation stays O(N); each candidate pair tested exactly).
+fn check_overlaps(doc: &SceneDoc, outlines: &[Outline]) -> Result<()> {
     let centres: Vec<Point2<f64>> = doc
         .objects
         .iter()
         .map(|o| Point2::new(o.pos[0], o.pos[1]))
         .collect();
-    let radii: Vec<f64> = doc.objects.iter().map(|o| o.radius).collect();
+    let radii: Vec<f64> = outlines.iter().map(Outline::bounding_radius).collect();
     let grid = SpatialGrid::new(&centres, &radii);
     let mut worst: Option<(usize, usize)> = None;
     grid.for_each_overlapping_pair(&centres, &radii, 0.0, |i, j| {
-        let d = (centres[i] - centres[j]).norm();
-        if d < radii[i] + radii[j] - crate::tol::TOUCH {
+        let depth = outlines[i].penetration(centres[i], &outlines[j], centres[j]);
+        if depth > crate::tol::TOUCH {
             let key = (i.min(j), i.max(j));
             if worst.is_none_or(|w| key < w) {
                 worst = Some(key);
             }
         }
     });
-    if let Some((i, j)) = worst {
-        return Err(Error::Overlap {
-            a: doc.objects[i].id.clone(),
-            b: doc.objects[j].id.clone(),
+    let Some((i, j)) = worst else {
+        return Ok(());
+    };
+    let (a, b) = (doc.objects[i].id.clone(), doc.objects[j].id.clone());
+    Err(match (&outlines[i], &outlines[j]) {
+        (Outline::Disc(ri), Outline::Disc(rj)) => Error::Overlap {
+            a,
+            b,
             distance: (centres[i] - centres[j]).norm(),
-            sum: radii[i] + radii[j],
-        });
-    }
-
-    Ok(())
+            sum: ri + rj,
+        },
+        (oi, oj) => Error::ShapesOverlap {
+            a,
+            b,
+            depth: oi.penetration(centres[i], oj, centres[j]),
+        },
+    })
 }
 
 /// `gripper.home` lies outside the table, beyond an open side, clear of every object.
-fn check_home(doc: &SceneDoc, open: OpenSides) -> Result<()> {
+fn check_home(doc: &SceneDoc, open: OpenSides, outlines: &[Outline]) -> Result<()> {
     let (t, g) = (&doc.table, &doc.gripper);
     let [hx, hy] = g.home;
     if (0.0..=t.width).contains(&hx) && (0.0..=t.depth).contains(&hy) {
@@ -579,9 +687,9 @@ fn check_home(doc: &SceneDoc, open: OpenSides) -> Result<()> {
             depth: c.depth,
         });
     }
-    for o in &doc.objects {
+    for (o, outline) in doc.objects.iter().zip(outlines) {
         let c = Point2::new(o.pos[0], o.pos[1]);
-        if (home - c).norm() < o.radius + g.radius - crate::tol::TOUCH {
+        if outline.signed_distance(c, home) < g.radius - crate::tol::TOUCH {
             return Err(Error::HomeInCollision {
                 x: hx,
                 y: hy,
@@ -665,6 +773,95 @@ mod tests {
         // The target gone, or the wrong number of poses: no scene.
         assert!(s.perceived(&[Some(moved), None, Some(moved)]).is_none());
         assert!(s.perceived(&[None]).is_none());
+    }
+
+    /// A scene of the target and one more object given as JSON (`shape` or `radius`).
+    fn with_object(object: &str) -> SceneDoc {
+        SceneDoc::from_json(&format!(
+            r#"{{ "name": "s", "table": {{ "width": 0.5, "depth": 0.5, "open": ["bottom"] }},
+                 "gripper": {{ "radius": 0.02, "home": [0.25, -0.05] }},
+                 "objects": [ {{ "id": "t", "pos": [0.25, 0.25], "radius": 0.02, "target": true }},
+                              {{ "id": "o", {object} }} ] }}"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn boxes_and_polygons_are_validated_exactly_and_a_scene_of_discs_refuses_them() {
+        // A thin box at 45° whose corner points at the target: their bounding discs overlap
+        // (0.0707 + 0.02 > 0.08 apart), the shapes do not.
+        let thin = |x: f64| {
+            with_object(&format!(
+                r#""pos": [{x}, {x}], "shape": {{ "box": {{ "size": [0.1, 0.004], "angle": 0.7853981633974483 }} }}"#
+            ))
+        };
+        let apart = thin(0.25 + 0.08 / 2f64.sqrt());
+        assert_eq!(apart.validate().unwrap().len(), 2);
+        assert_eq!(
+            Scene::new(apart).unwrap_err().to_string(),
+            "object 'o' is a box: the scene is valid, but planning, simulation and figures \
+             handle discs only so far (declutter validate checks such scenes)"
+        );
+        let e = thin(0.25 + 0.06 / 2f64.sqrt())
+            .validate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("objects 't' and 'o' overlap physically (by 0.0"),
+            "{e}"
+        );
+        // Rotated off the table, and a vertex fault named by its field.
+        let off = with_object(
+            r#""pos": [0.485, 0.1], "shape": { "box": { "size": [0.04, 0.01], "angle": 0.3 } }"#,
+        );
+        assert!(off
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("not fully on the 0.5 x 0.5 table"));
+        let bad = with_object(
+            r#""pos": [0.1, 0.1], "shape": { "polygon": { "vertices": [[0, 0], [0.01, 0], [0.02, 0]] } }"#,
+        );
+        assert_eq!(
+            bad.validate().unwrap_err().to_string(),
+            "objects[1].shape.polygon.vertices[1] (object 'o') lies on the line of its neighbours (leave it out)"
+        );
+        let both = with_object(
+            r#""pos": [0.1, 0.1], "radius": 0.01, "shape": { "disc": { "radius": 0.01 } }"#,
+        );
+        assert_eq!(
+            both.validate().unwrap_err().to_string(),
+            r#"object 'o' has both "radius" and "shape" (give one)"#
+        );
+        let none = with_object(r#""pos": [0.1, 0.1]"#);
+        assert_eq!(
+            none.validate().unwrap_err().to_string(),
+            r#"object 'o' has neither "radius" nor "shape""#
+        );
+        // Home 0.01 below a box's bottom face, within the gripper's 0.02: inside its
+        // C-space; 0.03 below it, clear.
+        let mut low =
+            with_object(r#""pos": [0.25, 0.015], "shape": { "box": { "size": [0.1, 0.03] } }"#);
+        low.gripper.home = [0.29, -0.01];
+        assert!(low
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("collides with object 'o'"));
+        low.gripper.home = [0.29, -0.03];
+        low.validate().unwrap();
+    }
+
+    #[test]
+    fn a_disc_given_as_a_shape_is_the_radius_shorthand() {
+        let shape = Scene::new(with_object(
+            r#""pos": [0.1, 0.1], "shape": { "disc": { "radius": 0.03 } }"#,
+        ))
+        .unwrap();
+        let radius = Scene::new(with_object(r#""pos": [0.1, 0.1], "radius": 0.03"#)).unwrap();
+        assert_eq!(shape, radius);
+        assert_eq!(shape.doc().digest(), radius.doc().digest());
+        assert_eq!(shape.radius(ObjIdx(1)), 0.03);
     }
 
     fn two_discs(x2: f64, r2: f64) -> Result<Scene> {

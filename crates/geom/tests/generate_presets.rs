@@ -4,7 +4,7 @@
 //! gripper cannot pass, its shelf scaled with N; and the same bytes for the same seed.
 
 use declutter_geom::internals::PAPER_SHELF;
-use declutter_geom::{generate, reachability, CSpace, GenParams, Preset, Removed, Scene};
+use declutter_geom::{generate, reachability, CSpace, GenParams, ObjIdx, Preset, Removed, Scene};
 
 fn scene(preset: Preset, seed: u64, n: usize) -> Scene {
     Scene::new(generate(&GenParams::new(preset, seed, n)).expect("generator")).expect("valid")
@@ -19,17 +19,16 @@ fn every_preset_gives_enclosed_scenes_that_meet_the_density_condition() {
             let s = scene(preset, seed, n);
             let objs = &s.doc().objects;
             assert_eq!(objs.len(), n + 1);
-            let target = objs.iter().find(|o| o.target).expect("a target");
-            let r = 2.0 * target.radius;
+            let r = 2.0 * s.radius(s.target());
             for (i, a) in objs.iter().enumerate() {
                 let nearest = objs
                     .iter()
                     .enumerate()
                     .filter(|&(j, _)| j != i)
-                    .map(|(_, b)| {
+                    .map(|(j, b)| {
                         let d =
                             ((a.pos[0] - b.pos[0]).powi(2) + (a.pos[1] - b.pos[1]).powi(2)).sqrt();
-                        d - a.radius - b.radius
+                        d - s.radius(ObjIdx(i as u32)) - s.radius(ObjIdx(j as u32))
                     })
                     .fold(f64::INFINITY, f64::min);
                 assert!(
@@ -55,7 +54,7 @@ fn the_paper_preset_puts_the_target_at_the_back_of_a_scaled_shelf() {
         assert!((doc.table.width - PAPER_SHELF.0 * scale).abs() < 1e-5);
         assert!((doc.table.depth - PAPER_SHELF.1 * scale).abs() < 1e-5);
         let t = doc.objects.iter().find(|o| o.target).unwrap();
-        let behind = doc.table.depth - t.pos[1] - t.radius;
+        let behind = doc.table.depth - t.pos[1] - t.radius.expect("generated objects are discs");
         assert!(
             (0.0..2.0 * doc.gripper.radius).contains(&behind),
             "seed {seed}: {behind} m behind the target"

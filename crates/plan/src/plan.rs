@@ -43,7 +43,7 @@ pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
     let t = scene.target();
     let disc = Disc {
         c: scene.centre(t),
-        r: scene.object(t).radius + scene.gripper_radius(),
+        r: scene.radius(t) + scene.gripper_radius(),
     };
     let alone = declutter_geom::internals::cspace_from_parts(
         vec![disc],

@@ -82,7 +82,7 @@ pub(crate) fn predict(
     // One index for every carried disc's C-space: the widest dilation.
     let rmax = scene
         .indices()
-        .map(|i| scene.object(i).radius)
+        .map(|i| scene.radius(i))
         .fold(scene.gripper_radius(), f64::max);
     let widest = CSpace::with_dilation(scene, rmax);
     let index = widest.index();
@@ -106,7 +106,7 @@ pub(crate) fn predict(
         let routed_out =
             motion == Motion::Routed && pair_gets_out(scene, &removed, o, grasp, &back, &index);
         if !routed_out {
-            let carry = Carry::disc(scene, &removed, o, scene.object(o).radius, back[0]);
+            let carry = Carry::disc(scene, &removed, o, scene.radius(o), back[0]);
             for object in carry.sweeps(&index, &back) {
                 let p = PredictedCollision { object, stage };
                 if !out.contains(&p) {
@@ -192,7 +192,7 @@ fn pair_gets_out(
     back: &[Point2<f64>],
     index: &DiscIndex,
 ) -> bool {
-    let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+    let (g, r) = (scene.gripper_radius(), scene.radius(o));
     let centre = scene.centre(o);
     let alone = Carry::disc(scene, removed, o, r, centre);
     let Some(grasp) = grasp else {
@@ -222,7 +222,7 @@ fn extraction_step(
 ) -> Vector2<f64> {
     let disc = |i: ObjIdx| Disc {
         c: scene.centre(i),
-        r: scene.object(i).radius,
+        r: scene.radius(i),
     };
     let others: Vec<Disc> = scene
         .indices()
@@ -268,12 +268,12 @@ impl<'s> Carry<'s> {
         at: Point2<f64>,
         offset: Vector2<f64>,
     ) -> Self {
-        let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+        let (g, r) = (scene.gripper_radius(), scene.radius(o));
         let objects: Vec<Disc> = scene
             .indices()
             .map(|i| Disc {
                 c: scene.centre(i),
-                r: scene.object(i).radius,
+                r: scene.radius(i),
             })
             .collect();
         let discs = pair_discs(&objects, offset, g, Some(r));
@@ -383,7 +383,7 @@ mod tests {
     /// pin-point disc at `o`'s centre in the C-space of a disc of `o`'s radius, with `o` and
     /// the `removed` objects gone — whether `o` could slide out through an open side.
     fn escapes(scene: &Scene, removed: &Removed, o: ObjIdx) -> bool {
-        let carry = Carry::disc(scene, removed, o, scene.object(o).radius, scene.centre(o));
+        let carry = Carry::disc(scene, removed, o, scene.radius(o), scene.centre(o));
         reaches_out(&carry)
     }
 
@@ -408,7 +408,7 @@ mod tests {
                 let plan = k.plan(&scene).unwrap();
                 let mut removed = Removed::with_capacity(scene.len());
                 for &o in plan.relocations.iter().chain([&scene.target()]) {
-                    let (g, r) = (scene.gripper_radius(), scene.object(o).radius);
+                    let (g, r) = (scene.gripper_radius(), scene.radius(o));
                     let centre = scene.centre(o);
                     let grasp = grasp_point(&cs.disc(o), &plan.path).unwrap();
                     let step = extraction_step(&scene, &removed, o, grasp);
@@ -465,7 +465,7 @@ mod tests {
                     let mut removed = Removed::with_capacity(scene.len());
                     for &o in plan.relocations.iter().chain([&scene.target()]) {
                         let out = escapes(&scene, &removed, o);
-                        let r = scene.object(o).radius;
+                        let r = scene.radius(o);
                         let carry = Carry::disc(&scene, &removed, o, r, scene.centre(o));
                         let back = way_back(&scene, &cs.disc(o), &plan.path);
                         assert_eq!(

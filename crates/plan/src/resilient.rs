@@ -96,10 +96,9 @@ impl SweptRadius {
     fn cspace(self, scene: &Scene) -> CSpace {
         let radius = match self {
             SweptRadius::Gripper => scene.gripper_radius(),
-            SweptRadius::LargestObject => scene
-                .indices()
-                .map(|i| scene.object(i).radius)
-                .fold(0.0, f64::max),
+            SweptRadius::LargestObject => {
+                scene.indices().map(|i| scene.radius(i)).fold(0.0, f64::max)
+            }
         };
         CSpace::with_dilation(scene, radius)
     }
@@ -128,7 +127,7 @@ impl<'a> SweptGraph<'a> {
     /// the walls.
     fn new(scene: &'a Scene, swept: &'a CSpace, margin: WallMargin) -> SweptGraph<'a> {
         let i = scene.target();
-        let radius = swept.disc(i).r - scene.object(i).radius;
+        let radius = swept.disc(i).r - scene.radius(i);
         SweptGraph {
             scene,
             index: swept.index(),
@@ -173,7 +172,7 @@ impl<'a> SweptGraph<'a> {
     fn footprint(&self, n: Node) -> f64 {
         match n {
             Node::Home => 0.0,
-            Node::Object(i) => self.scene.object(i).radius,
+            Node::Object(i) => self.scene.radius(i),
         }
     }
 

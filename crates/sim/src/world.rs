@@ -668,13 +668,13 @@ fn insert_objects(
     let mut object_colliders = Vec::with_capacity(scene.len());
     let mut radii = Vec::with_capacity(scene.len());
     for i in scene.indices() {
-        let o = scene.object(i);
+        let radius = scene.radius(i);
         let body = RigidBodyBuilder::dynamic()
             .translation(to_rapier(scene.centre(i)))
             .user_data(u128::from(i.0))
             .can_sleep(true)
             .build();
-        let col = ColliderBuilder::ball(real(o.radius))
+        let col = ColliderBuilder::ball(real(radius))
             .density(real(cfg.density))
             .friction(real(cfg.contact_friction))
             .restitution(0.0)
@@ -683,7 +683,7 @@ fn insert_objects(
         let (h, ch) = pw.insert(body, col);
         objects.push(Some(h));
         object_colliders.push(ch);
-        radii.push(o.radius);
+        radii.push(radius);
     }
     (objects, object_colliders, radii)
 }

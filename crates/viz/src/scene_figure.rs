@@ -394,7 +394,6 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
     let lw = f.px(0.8);
     let mut g = Group::new();
     for i in scene.indices() {
-        let o = scene.object(i);
         let fill = if i == scene.target() {
             colour::TARGET
         } else if sh.frontier[i.index()] {
@@ -405,7 +404,7 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
         g = g.add(circle(
             f,
             scene.centre(i),
-            o.radius,
+            scene.radius(i),
             fill,
             colour::OUTLINE,
             lw,
@@ -413,11 +412,10 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
     }
     // The prediction of the default (routed) motion, as `declutter plan` prints it.
     for c in &plan.predict(scene, Motion::Routed) {
-        let o = scene.object(c.object);
         g = g.add(circle(
             f,
             scene.centre(c.object),
-            o.radius + f.px(3.0),
+            scene.radius(c.object) + f.px(3.0),
             "none",
             colour::PREDICTED,
             f.px(2.0),
@@ -431,7 +429,7 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
 
 fn relocated(scene: &Scene, i: ObjIdx, order: usize, f: Frame) -> Group {
     let c = scene.centre(i);
-    let rad = scene.object(i).radius;
+    let rad = scene.radius(i);
     Group::new()
         .add(circle(f, c, rad, "none", colour::PATH, f.px(2.5)))
         .add(label(

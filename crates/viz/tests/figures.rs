@@ -105,7 +105,7 @@ fn the_scene_figure_is_to_scale_and_draws_every_part() {
         );
     }
     // A target radius appears exactly as in the scene, in metres.
-    let r = scene.object(scene.target()).radius.to_string();
+    let r = scene.radius(scene.target()).to_string();
     assert!(doc
         .descendants()
         .any(|c| c.has_tag_name("circle") && c.attribute("r") == Some(r.as_str())));

@@ -1,0 +1,525 @@
+//! Object shapes: discs, boxes and convex polygons — the scene format's `shape` field and
+//! the exact geometric facts about shapes that validation needs.
+//!
+//! A [`Shape`] is the document form (`{"disc": {"radius": r}}`, `{"box": {"size": [w, d],
+//! "angle": a}}` or `{"polygon": {"vertices": [[x, y], ...]}}`, vertices relative to the
+//! object's `pos`). [`Outline::new`] validates one and gives its exact outline: a disc's
+//! radius, or a [`ConvexPolygon`] (a box is the polygon of its four corners, CCW). The
+//! overlap test between two outlines ([`Outline::penetration`]) is exact for every pair of
+//! kinds: for two convex polygons the separating-axis depth (the least overlap over both
+//! polygons' edge normals, which is the minimum translation that separates them), for a
+//! disc and a polygon the disc's radius less the signed distance from its centre to the
+//! polygon, for two discs the radii's sum less the centres' distance.
+//!
+//! Written here rather than taken from parry2d (which the simulator uses through Rapier):
+//! parry works in `f32` in the build the simulator needs, and its GJK/EPA queries iterate
+//! to tolerances of their own, where these are closed forms in `f64` with the tolerances of
+//! [`crate::tol`].
+
+use nalgebra::{Point2, Vector2};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// An object's shape as stored in a scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// A disc (the same as the object's `radius` shorthand).
+    Disc {
+        /// Radius, metres.
+        radius: f64,
+    },
+    /// A rectangle centred on `pos`.
+    Box {
+        /// Width along the box's own x axis and depth along its y axis, metres.
+        size: [f64; 2],
+        /// Counter-clockwise rotation of the box's x axis from the table's, radians.
+        #[serde(default)]
+        angle: f64,
+    },
+    /// A convex polygon.
+    Polygon {
+        /// Vertices relative to `pos`, counter-clockwise, at least three, strictly convex.
+        vertices: Vec<[f64; 2]>,
+    },
+}
+
+impl Shape {
+    /// The shape's kind as the scene format spells it: `disc`, `box` or `polygon`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Disc { .. } => "disc",
+            Shape::Box { .. } => "box",
+            Shape::Polygon { .. } => "polygon",
+        }
+    }
+}
+
+/// Why a shape is not valid: a message naming the sub-field (after the object's field
+/// path, which the caller adds).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeFault {
+    /// The sub-field, e.g. `shape.polygon.vertices[2]`.
+    pub field: String,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+impl ShapeFault {
+    fn new(field: impl Into<String>, problem: impl Into<String>) -> ShapeFault {
+        ShapeFault {
+            field: field.into(),
+            problem: problem.into(),
+        }
+    }
+}
+
+/// A validated outline, relative to the object's centre.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outline {
+    /// A disc of this radius.
+    Disc(f64),
+    /// A convex polygon (a box or a polygon).
+    Convex(ConvexPolygon),
+}
+
+impl Outline {
+    /// The outline of `shape`, validated: finite positive sizes, finite angle; a polygon
+    /// with at least three vertices, counter-clockwise, strictly convex (every turn to
+    /// the left, once round), with no repeated vertex.
+    ///
+    /// # Errors
+    /// The first fault, naming its sub-field.
+    pub fn new(shape: &Shape) -> Result<Outline, ShapeFault> {
+        match shape {
+            Shape::Disc { radius } => {
+                positive("shape.disc.radius", *radius)?;
+                Ok(Outline::Disc(*radius))
+            }
+            Shape::Box { size, angle } => {
+                positive("shape.box.size[0]", size[0])?;
+                positive("shape.box.size[1]", size[1])?;
+                if !angle.is_finite() {
+                    return Err(ShapeFault::new(
+                        "shape.box.angle",
+                        format!("must be a finite number, got {angle}"),
+                    ));
+                }
+                Ok(Outline::Convex(ConvexPolygon::rectangle(*size, *angle)))
+            }
+            Shape::Polygon { vertices } => ConvexPolygon::new(vertices).map(Outline::Convex),
+        }
+    }
+
+    /// The radius of the smallest disc round the centre that holds the outline.
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Outline::Disc(r) => *r,
+            Outline::Convex(p) => p.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+        }
+    }
+
+    /// How deep this outline at `a` and `other` at `b` overlap: positive, the least
+    /// translation that separates them (exact); zero when they touch; negative when apart
+    /// (for two discs or a disc and a polygon minus their distance; for two polygons minus
+    /// the widest gap along an edge normal, which is at most their distance).
+    pub fn penetration(&self, a: Point2<f64>, other: &Outline, b: Point2<f64>) -> f64 {
+        match (self, other) {
+            (Outline::Disc(ra), Outline::Disc(rb)) => ra + rb - (b - a).norm(),
+            (Outline::Disc(r), Outline::Convex(p)) => r - p.signed_distance(b, &a),
+            (Outline::Convex(p), Outline::Disc(r)) => r - p.signed_distance(a, &b),
+            (Outline::Convex(p), Outline::Convex(q)) => p.penetration(a, q, b),
+        }
+    }
+
+    /// Signed distance from `p` to the outline centred at `c`: negative inside.
+    pub fn signed_distance(&self, c: Point2<f64>, p: Point2<f64>) -> f64 {
+        match self {
+            Outline::Disc(r) => (p - c).norm() - r,
+            Outline::Convex(poly) => poly.signed_distance(c, &p),
+        }
+    }
+
+    /// The axis-aligned extent of the outline centred at `c`: (lowest, highest) corner.
+    pub fn extent(&self, c: Point2<f64>) -> (Point2<f64>, Point2<f64>) {
+        match self {
+            Outline::Disc(r) => (c - Vector2::new(*r, *r), c + Vector2::new(*r, *r)),
+            Outline::Convex(p) => {
+                let (mut lo, mut hi) = (c, c);
+                for v in &p.vertices {
+                    let w = c + v;
+                    lo = Point2::new(lo.x.min(w.x), lo.y.min(w.y));
+                    hi = Point2::new(hi.x.max(w.x), hi.y.max(w.y));
+                }
+                (lo, hi)
+            }
+        }
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ShapeFault> {
+    if !v.is_finite() {
+        Err(ShapeFault::new(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
+    } else if v <= 0.0 {
+        Err(ShapeFault::new(field, format!("must be > 0, got {v}")))
+    } else {
+        Ok(())
+    }
+}
+
+/// A strictly convex polygon, vertices counter-clockwise relative to its centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvexPolygon {
+    vertices: Vec<Vector2<f64>>,
+}
+
+impl ConvexPolygon {
+    /// Validate `vertices` (relative to the centre) as a strictly convex counter-clockwise
+    /// polygon: at least three, finite, no two consecutive equal, every turn to the left
+    /// (by more than [`crate::tol::CROSS_REL`] of the edges' lengths) and once round.
+    ///
+    /// # Errors
+    /// The first fault, naming `shape.polygon.vertices` or one vertex.
+    pub fn new(vertices: &[[f64; 2]]) -> Result<ConvexPolygon, ShapeFault> {
+        let field = "shape.polygon.vertices";
+        if vertices.len() < 3 {
+            return Err(ShapeFault::new(
+                field,
+                format!(
+                    "has {} vertices; a polygon needs at least 3",
+                    vertices.len()
+                ),
+            ));
+        }
+        for (k, v) in vertices.iter().enumerate() {
+            for (c, x) in v.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(ShapeFault::new(
+                        format!("{field}[{k}][{c}]"),
+                        format!("must be a finite number, got {x}"),
+                    ));
+                }
+            }
+        }
+        let vs: Vec<Vector2<f64>> = vertices.iter().map(|v| Vector2::new(v[0], v[1])).collect();
+        let n = vs.len();
+        let edge = |k: usize| vs[(k + 1) % n] - vs[k];
+        if let Some(k) = (0..n).find(|&k| edge(k).norm() == 0.0) {
+            return Err(ShapeFault::new(
+                format!("{field}[{}]", (k + 1) % n),
+                format!("repeats vertex {k}"),
+            ));
+        }
+        let mut turning = 0.0;
+        let mut area2 = 0.0;
+        for k in 0..n {
+            let (u, w) = (edge(k), edge((k + 1) % n));
+            area2 += vs[k].perp(&vs[(k + 1) % n]);
+            let cross = u.perp(&w);
+            if cross.abs() <= crate::tol::CROSS_REL * u.norm() * w.norm() {
+                return Err(ShapeFault::new(
+                    format!("{field}[{}]", (k + 1) % n),
+                    "lies on the line of its neighbours (leave it out)",
+                ));
+            }
+            if cross < 0.0 {
+                return Err(if (0..n).all(|j| edge(j).perp(&edge((j + 1) % n)) < 0.0) {
+                    ShapeFault::new(field, "run clockwise; list them counter-clockwise")
+                } else {
+                    ShapeFault::new(
+                        format!("{field}[{}]", (k + 1) % n),
+                        "turns right: the polygon is not convex",
+                    )
+                });
+            }
+            turning += u.perp(&w).atan2(u.dot(&w));
+        }
+        // All turns left: once round (TAU) is convex; twice or more is a star.
+        if area2 <= 0.0 || turning > 1.5 * TAU {
+            return Err(ShapeFault::new(
+                field,
+                "wind round more than once (a star, not a convex polygon)",
+            ));
+        }
+        Ok(ConvexPolygon { vertices: vs })
+    }
+
+    /// The rectangle `size[0]` × `size[1]` rotated by `angle`, corners counter-clockwise
+    /// from the box's own (−, −) corner.
+    pub fn rectangle(size: [f64; 2], angle: f64) -> ConvexPolygon {
+        let (s, c) = angle.sin_cos();
+        let (hw, hd) = (0.5 * size[0], 0.5 * size[1]);
+        let corner = |x: f64, y: f64| Vector2::new(c * x - s * y, s * x + c * y);
+        ConvexPolygon {
+            vertices: vec![
+                corner(-hw, -hd),
+                corner(hw, -hd),
+                corner(hw, hd),
+                corner(-hw, hd),
+            ],
+        }
+    }
+
+    /// The vertices relative to the centre, counter-clockwise.
+    pub fn vertices(&self) -> &[Vector2<f64>] {
+        &self.vertices
+    }
+
+    /// The area.
+    pub fn area(&self) -> f64 {
+        let n = self.vertices.len();
+        0.5 * (0..n)
+            .map(|k| self.vertices[k].perp(&self.vertices[(k + 1) % n]))
+            .sum::<f64>()
+    }
+
+    /// The edges as (start, end) relative to the centre.
+    fn edges(&self) -> impl Iterator<Item = (Vector2<f64>, Vector2<f64>)> + '_ {
+        let n = self.vertices.len();
+        (0..n).map(move |k| (self.vertices[k], self.vertices[(k + 1) % n]))
+    }
+
+    /// Signed distance from `p` to the polygon centred at `c`: the distance to the
+    /// boundary, negative inside.
+    pub fn signed_distance(&self, c: Point2<f64>, p: &Point2<f64>) -> f64 {
+        let q = p - c;
+        let mut inside = true;
+        let mut nearest = f64::INFINITY;
+        for (a, b) in self.edges() {
+            let e = b - a;
+            // Left of every CCW edge is inside.
+            if e.perp(&(q - a)) < 0.0 {
+                inside = false;
+            }
+            let t = ((q - a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
+            nearest = nearest.min((q - (a + e * t)).norm());
+        }
+        if inside {
+            -nearest
+        } else {
+            nearest
+        }
+    }
+
+    /// The separating-axis overlap of this polygon at `a` and `other` at `b`: the least,
+    /// over both polygons' edge normals, of how far their projections overlap. Positive,
+    /// it is the exact minimum translation that separates them; negative, minus the widest
+    /// gap along an edge normal.
+    pub fn penetration(&self, a: Point2<f64>, other: &ConvexPolygon, b: Point2<f64>) -> f64 {
+        let offset = b - a;
+        let along = |p: &ConvexPolygon, q: &ConvexPolygon, shift: Vector2<f64>| {
+            p.edges()
+                .map(|(s, e)| {
+                    let n = Vector2::new(e.y - s.y, s.x - e.x).normalize(); // outward
+                    let top = s.dot(&n);
+                    let low = q
+                        .vertices
+                        .iter()
+                        .map(|v| (v + shift).dot(&n))
+                        .fold(f64::INFINITY, f64::min);
+                    top - low
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        along(self, other, offset).min(along(other, self, -offset))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_chacha::ChaCha8Rng;
+    use rand_core::{RngCore, SeedableRng};
+
+    fn unit(rng: &mut ChaCha8Rng) -> f64 {
+        (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A random convex polygon: 3–6 sorted angles on an ellipse, rotated.
+    fn random_polygon(rng: &mut ChaCha8Rng) -> ConvexPolygon {
+        let n = 3 + (rng.next_u64() % 4) as usize;
+        let (rx, ry, rot) = (
+            0.01 + 0.03 * unit(rng),
+            0.01 + 0.03 * unit(rng),
+            TAU * unit(rng),
+        );
+        let mut angles: Vec<f64> = (0..n).map(|_| TAU * unit(rng)).collect();
+        angles.sort_by(f64::total_cmp);
+        let vs: Vec<[f64; 2]> = angles
+            .iter()
+            .map(|t| {
+                let (x, y) = (rx * t.cos(), ry * t.sin());
+                [x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos()]
+            })
+            .collect();
+        ConvexPolygon::new(&vs).unwrap_or_else(|_| ConvexPolygon::rectangle([rx, ry], rot))
+    }
+
+    #[test]
+    fn bad_polygons_are_refused_naming_the_vertex() {
+        let f = |vs: &[[f64; 2]]| ConvexPolygon::new(vs).unwrap_err();
+        assert_eq!(
+            f(&[[0.0, 0.0], [1.0, 0.0]]).problem,
+            "has 2 vertices; a polygon needs at least 3"
+        );
+        let cw = f(&[[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]]);
+        assert_eq!(
+            (cw.field.as_str(), cw.problem.as_str()),
+            (
+                "shape.polygon.vertices",
+                "run clockwise; list them counter-clockwise"
+            )
+        );
+        let dent = f(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]);
+        assert_eq!(
+            (dent.field.as_str(), dent.problem.as_str()),
+            (
+                "shape.polygon.vertices[2]",
+                "turns right: the polygon is not convex"
+            )
+        );
+        let line = f(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [1.0, 1.0]]);
+        assert_eq!(line.field, "shape.polygon.vertices[1]");
+        let twice = f(&[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+        assert_eq!(twice.problem, "repeats vertex 1");
+        // A pentagram: every turn left, twice round.
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let t = TAU * (2 * k) as f64 / 5.0;
+                [t.cos(), t.sin()]
+            })
+            .collect();
+        assert!(f(&star).problem.contains("more than once"));
+        assert!(f(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]])
+            .field
+            .ends_with("[1][0]"));
+        let bad_box = Outline::new(&Shape::Box {
+            size: [0.1, -1.0],
+            angle: 0.0,
+        })
+        .unwrap_err();
+        assert_eq!(bad_box.field, "shape.box.size[1]");
+    }
+
+    #[test]
+    fn a_rectangle_is_counter_clockwise_with_its_area() {
+        let r = ConvexPolygon::rectangle([0.3, 0.1], 0.7);
+        assert!((r.area() - 0.03).abs() < 1e-15);
+        let corners: Vec<[f64; 2]> = r.vertices().iter().map(|v| [v.x, v.y]).collect();
+        assert_eq!(ConvexPolygon::new(&corners).unwrap(), r);
+    }
+
+    /// Signed distance against the distance to 4,000 points along the boundary, and the
+    /// sign against a winding test.
+    #[test]
+    fn signed_distance_agrees_with_dense_boundary_samples() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..200 {
+            let p = random_polygon(&mut rng);
+            let c = Point2::new(unit(&mut rng), unit(&mut rng));
+            let q = c + Vector2::new(0.1 * unit(&mut rng) - 0.05, 0.1 * unit(&mut rng) - 0.05);
+            let samples = 4000;
+            let per = samples / p.vertices().len();
+            let near = p
+                .edges()
+                .flat_map(|(a, b)| {
+                    (0..=per).map(move |k| c + a + (b - a) * (k as f64 / per as f64))
+                })
+                .map(|s| (s - q).norm())
+                .fold(f64::INFINITY, f64::min);
+            let d = p.signed_distance(c, &q);
+            assert!(
+                d.abs() <= near + 1e-15 && near - d.abs() < 3e-5,
+                "{d} vs {near}"
+            );
+            let winding: f64 = p
+                .edges()
+                .map(|(a, b)| {
+                    let (u, w) = (c + a - q, c + b - q);
+                    u.perp(&w).atan2(u.dot(&w))
+                })
+                .sum();
+            assert_eq!(d < 0.0, winding.abs() > 1.0, "inside by winding");
+        }
+    }
+
+    /// The separating-axis depth against the minimum translation found by trying 7,200
+    /// directions (for a direction u, the overlap is h_A(u) + h_B(−u) − (b − a)·u), and its
+    /// sign against grid points lying in both.
+    #[test]
+    fn penetration_agrees_with_brute_force_over_directions_and_points() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (mut apart, mut overlapping) = (0, 0);
+        for _ in 0..300 {
+            let (p, q) = (random_polygon(&mut rng), random_polygon(&mut rng));
+            let a = Point2::origin();
+            let b = Point2::new(0.08 * unit(&mut rng) - 0.04, 0.08 * unit(&mut rng) - 0.04);
+            let support = |poly: &ConvexPolygon, u: Vector2<f64>| {
+                poly.vertices()
+                    .iter()
+                    .map(|v| v.dot(&u))
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            let brute = (0..7200)
+                .map(|k| {
+                    let t = TAU * k as f64 / 7200.0;
+                    let u = Vector2::new(t.cos(), t.sin());
+                    support(&p, u) + support(&q, -u) - (b - a).dot(&u)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let sat = p.penetration(a, &q, b);
+            // Between two sampled directions the overlap changes by at most its slope,
+            // bounded by the polygons' reach, times half the step.
+            let reach = |poly: &ConvexPolygon| Outline::Convex(poly.clone()).bounding_radius();
+            let sampling = (reach(&p) + reach(&q) + (b - a).norm()) * TAU / 7200.0 / 2.0;
+            if sat > 0.0 {
+                overlapping += 1;
+                assert!(
+                    sat <= brute + 1e-12 && brute - sat <= sampling,
+                    "{sat} vs {brute}"
+                );
+            } else {
+                apart += 1;
+                assert!(brute <= sampling, "separated by SAT, {brute} by directions");
+            }
+            // Grid points in both: only where SAT says they overlap.
+            let h = 0.002;
+            let both = (-40..40).any(|i| {
+                (-40..40).any(|j| {
+                    let s = Point2::new(i as f64 * h, j as f64 * h);
+                    p.signed_distance(a, &s) < 0.0 && q.signed_distance(b, &s) < 0.0
+                })
+            });
+            if both {
+                assert!(sat > 0.0);
+            }
+            let o = Outline::Convex(p.clone());
+            assert_eq!(o.penetration(a, &Outline::Convex(q.clone()), b), sat);
+        }
+        assert!(
+            apart > 30 && overlapping > 30,
+            "{apart} apart, {overlapping} overlapping"
+        );
+    }
+
+    #[test]
+    fn disc_and_polygon_penetration_is_the_radius_less_the_signed_distance() {
+        let sq = Outline::Convex(ConvexPolygon::rectangle([0.2, 0.2], 0.0));
+        let d = Outline::Disc(0.05);
+        let c = Point2::new(0.0, 0.0);
+        // The disc's centre 0.08 beyond the square's right face: 0.03 apart.
+        let p = Point2::new(0.18, 0.0);
+        assert!((sq.penetration(c, &d, p) - (-0.03)).abs() < 1e-15);
+        assert_eq!(sq.penetration(c, &d, p), d.penetration(p, &sq, c));
+        // Two discs: the radii's sum less the centres' distance.
+        // Beyond the corner: the corner's distance.
+        let q = Point2::new(0.13, 0.14);
+        let corner = (q - Point2::new(0.1, 0.1)).norm();
+        assert!((d.penetration(q, &sq, c) - (0.05 - corner)).abs() < 1e-15);
+        assert!((Outline::Disc(0.1).penetration(c, &d, p) - (0.15 - 0.18)).abs() < 1e-15);
+    }
+}
