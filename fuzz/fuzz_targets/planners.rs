@@ -6,7 +6,7 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use declutter_geom::{reachability, CSpace, Gripper, Object, Scene, SceneDoc, Side, Table};
+use declutter_geom::{reachability, CSpace, Gripper, ObjIdx, Object, Removed, Scene, SceneDoc, Side, Table};
 use declutter_geom::internals::{CrossingGraph};
 use declutter_plan::{Planner, PlannerKind};
 use libfuzzer_sys::fuzz_target;
@@ -46,13 +46,14 @@ fn scene(inp: &Input) -> Option<Scene> {
         let fits = pos[0] >= r && pos[0] <= w - r && pos[1] >= r && pos[1] <= d - r;
         let apart = objects.iter().all(|o| {
             let (dx, dy) = (o.pos[0] - pos[0], o.pos[1] - pos[1]);
-            (dx * dx + dy * dy).sqrt() >= o.radius + r
+            (dx * dx + dy * dy).sqrt() >= o.radius.unwrap_or(0.0) + r
         });
         if fits && apart {
             objects.push(Object {
                 id: format!("o{}", objects.len()),
                 pos,
-                radius: r,
+                radius: Some(r),
+                shape: None,
                 target: false,
             });
         }
@@ -78,6 +79,7 @@ fn scene(inp: &Input) -> Option<Scene> {
             home,
         },
         objects,
+        generated: None,
     };
     Scene::new(doc).ok()
 }
@@ -90,7 +92,7 @@ fn brute_minimum(scene: &Scene) -> usize {
     (0u32..1 << n)
         .filter(|m| m & (1 << t) == 0)
         .filter(|&m| {
-            let removed: Vec<bool> = (0..n).map(|i| m & (1 << i) != 0).collect();
+            let removed: Removed = (0..n as u32).filter(|i| m & (1 << i) != 0).map(ObjIdx).collect();
             reachability(&cs, &removed).is_reachable(scene.target())
         })
         .map(|m| m.count_ones() as usize)
@@ -130,8 +132,8 @@ fuzz_target!(|inp: Input| {
                 let got = plan.relocations.len();
                 assert_eq!(got, want, "exact {got} relocations, brute force {want}\n{json}");
                 let cs = CSpace::new(&scene);
-                if let Some(g) = CrossingGraph::new(&cs, &[]) {
-                    let bound = g.lower_bound(&[], scene.target());
+                if let Some(g) = CrossingGraph::new(&cs, &Removed::NONE) {
+                    let bound = g.lower_bound(&Removed::NONE, scene.target());
                     assert!(
                         bound.is_some_and(|b| b as usize <= want),
                         "bound {bound:?} > minimum {want}\n{json}"
