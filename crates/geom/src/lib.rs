@@ -26,7 +26,7 @@
 //! |---|---|
 //! | scene | [`Scene`], [`SceneDoc`], [`Object`], [`Table`], [`Gripper`], [`Generated`], [`Side`], [`OpenSides`], [`scene_schema_json`] |
 //! | C-space | [`CSpace`], [`Disc`], [`Removed`], [`ObjIdx`] |
-//! | shapes | [`Shape`], [`Outline`], [`ConvexPolygon`], [`ShapeFault`] |
+//! | shapes | [`Shape`], [`Outline`], [`ConvexPolygon`], [`ShapeFault`], [`ShapeSpace`], [`CObstacle`], [`shaped_reachability`] |
 //! | walls | [`Walls`], [`Aabb`] |
 //! | reachability | [`reachability`], [`Reachability`], [`boundary_report`], [`BoundaryReport`] |
 //! | routing | [`route_to_disc`], [`route_from`], [`Route`] |
@@ -54,6 +54,7 @@ mod route;
 mod scene;
 mod segment;
 mod shape;
+mod shaped;
 pub mod tol;
 mod union_find;
 mod voronoi;
@@ -71,6 +72,7 @@ pub use scene::{
     scene_schema_json, Generated, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table,
 };
 pub use shape::{ConvexPolygon, Outline, Shape, ShapeFault};
+pub use shaped::{shaped_reachability, CObstacle, ShapeSpace};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};
 

@@ -95,6 +95,11 @@ impl Reachability {
             .collect()
     }
 
+    /// Reachability from per-disc flags (the shaped path's answer).
+    pub(crate) fn from_flags(touchable: Vec<bool>) -> Reachability {
+        Reachability { touchable }
+    }
+
     /// The per-disc flags, indexed like the scene's objects.
     pub fn flags(&self) -> &[bool] {
         &self.touchable

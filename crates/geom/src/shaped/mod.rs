@@ -1,0 +1,190 @@
+//! The configuration space of a scene with boxes and convex polygons, and its exact
+//! reachability (issue 27, in progress: the planners do not use it yet).
+//!
+//! A convex object dilated by the gripper disc is a *rounded polygon*: its Minkowski sum
+//! with the disc, bounded by its edges moved out by the radius and arcs of that radius
+//! round its vertices (equivalently the convex hull of the discs at its vertices). A disc
+//! object dilated is a disc. [`ShapeSpace`] holds one such C-obstacle per object
+//! ([`CObstacle`]) and the walls as [`crate::CSpace`] has them (the free box: the table
+//! with each closed side moved in by the gripper's radius).
+//!
+//! [`shaped_reachability`] is the free-space reachability of [`crate::reachability`]
+//! generalised from circles to *elements* — arcs and segments (`boundary.rs`): the same
+//! rules (a C-obstacle is reachable when part of its boundary lies on a free component
+//! that has a piece on an open side, or beyond an open side's line outside every other
+//! C-obstacle and the closed sides' lines), the same symbolic linking of pieces into loops
+//! and the same leftward ray joining holes to their components, and the same retry on
+//! obstacles shrunk by [`crate::tol::TANGENCY_SHRINK_REL`] where rounding near a tangency
+//! leaves the loops inconsistent. On disc scenes it agrees with [`crate::reachability`]
+//! (tested on generated scenes); on shapes it is tested against a flood fill of the
+//! rasterised C-space. It is written for clarity, not yet for the disc path's speed (the
+//! holes are joined by a scan of every piece), and the disc planners keep their own path
+//! until the shapes reach them.
+
+mod boundary;
+
+use crate::cspace::{CSpace, Disc};
+use crate::error::Result;
+use crate::scene::{OpenSides, SceneDoc};
+use crate::shape::{ConvexPolygon, Outline};
+use crate::walls::{Aabb, WallSpace, Walls};
+use crate::ObjIdx;
+use nalgebra::{Point2, Vector2};
+
+pub use boundary::shaped_reachability;
+
+/// One object's C-obstacle: the object dilated by the gripper disc.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CObstacle {
+    /// A disc object dilated: a disc.
+    Disc(Disc),
+    /// A convex polygon centred at `c` dilated by `r`: a rounded polygon.
+    Rounded {
+        /// The polygon's centre (its vertices are relative to it).
+        c: Point2<f64>,
+        /// The polygon.
+        poly: ConvexPolygon,
+        /// The dilation.
+        r: f64,
+    },
+}
+
+impl CObstacle {
+    /// Signed distance from `p` to the C-obstacle's boundary: negative inside.
+    pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
+        match self {
+            CObstacle::Disc(d) => (p - d.c).norm() - d.r,
+            CObstacle::Rounded { c, poly, r } => poly.signed_distance(*c, p) - r,
+        }
+    }
+
+    /// Whether `p` lies in the open interior.
+    pub fn contains_strictly(&self, p: &Point2<f64>) -> bool {
+        self.signed_distance(p) < 0.0
+    }
+
+    /// Its centre and the radius of a disc round it that holds it.
+    pub fn bounding_disc(&self) -> (Point2<f64>, f64) {
+        match self {
+            CObstacle::Disc(d) => (d.c, d.r),
+            CObstacle::Rounded { c, poly, r } => {
+                (*c, Outline::Convex(poly.clone()).bounding_radius() + r)
+            }
+        }
+    }
+
+    /// The same C-obstacle with its dilation grown by `extra` (shrunk where negative).
+    fn dilated(&self, extra: f64) -> CObstacle {
+        match self {
+            CObstacle::Disc(d) => CObstacle::Disc(Disc {
+                c: d.c,
+                r: d.r + extra,
+            }),
+            CObstacle::Rounded { c, poly, r } => CObstacle::Rounded {
+                c: *c,
+                poly: poly.clone(),
+                r: r + extra,
+            },
+        }
+    }
+
+    /// The polygon's vertices in the plane (none for a disc).
+    fn vertices(&self) -> Vec<Point2<f64>> {
+        match self {
+            CObstacle::Disc(_) => Vec::new(),
+            CObstacle::Rounded { c, poly, .. } => poly
+                .vertices()
+                .iter()
+                .map(|v: &Vector2<f64>| c + v)
+                .collect(),
+        }
+    }
+}
+
+/// The C-space of a scene whose objects may be boxes and convex polygons.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeSpace {
+    obstacles: Vec<CObstacle>,
+    walls: WallSpace,
+    target: ObjIdx,
+}
+
+impl ShapeSpace {
+    /// The C-space of a scene document, validated first ([`SceneDoc::validate`]).
+    ///
+    /// # Errors
+    /// The first rule of the scene format the document breaks.
+    pub fn new(doc: &SceneDoc) -> Result<ShapeSpace> {
+        let outlines = doc.validate()?;
+        let g = doc.gripper.radius;
+        let open: OpenSides = doc.table.open.iter().copied().collect();
+        let obstacles = doc
+            .objects
+            .iter()
+            .zip(outlines)
+            .map(|(o, outline)| {
+                let c = Point2::new(o.pos[0], o.pos[1]);
+                match outline {
+                    Outline::Disc(r) => CObstacle::Disc(Disc { c, r: r + g }),
+                    Outline::Convex(poly) => CObstacle::Rounded { c, poly, r: g },
+                }
+            })
+            .collect();
+        let target = doc.objects.iter().position(|o| o.target).unwrap_or(0);
+        Ok(ShapeSpace {
+            obstacles,
+            walls: Walls::new(doc.table.width, doc.table.depth, open).space(g),
+            target: ObjIdx(target as u32),
+        })
+    }
+
+    /// The C-space of discs `cs` as a shape space (its discs, walls and target).
+    pub fn of_discs(cs: &CSpace) -> ShapeSpace {
+        ShapeSpace {
+            obstacles: cs.discs().iter().copied().map(CObstacle::Disc).collect(),
+            walls: cs.walls().clone(),
+            target: cs.target(),
+        }
+    }
+
+    /// The C-obstacles, in the scene's object order.
+    pub fn obstacles(&self) -> &[CObstacle] {
+        &self.obstacles
+    }
+
+    /// Number of C-obstacles.
+    pub fn len(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty()
+    }
+
+    /// The target.
+    pub fn target(&self) -> ObjIdx {
+        self.target
+    }
+
+    /// The free box for the gripper's centre.
+    pub fn bounds(&self) -> Aabb {
+        self.walls.bounds()
+    }
+
+    /// The open sides.
+    pub fn open_sides(&self) -> OpenSides {
+        self.walls.open_sides()
+    }
+
+    /// This space with every C-obstacle's dilation grown by `extra`.
+    fn dilated(&self, extra: f64) -> ShapeSpace {
+        ShapeSpace {
+            obstacles: self.obstacles.iter().map(|o| o.dilated(extra)).collect(),
+            ..self.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

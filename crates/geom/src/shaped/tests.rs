@@ -1,0 +1,325 @@
+//! Oracles for the shaped reachability: the disc path on disc scenes, and a flood fill of
+//! the rasterised C-space on scenes of boxes, polygons and discs.
+
+use super::*;
+use crate::reachability;
+use crate::removed::Removed;
+use crate::scene::Side;
+use crate::{generate, GenParams, Scene};
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+use std::f64::consts::TAU;
+
+#[test]
+fn on_disc_scenes_it_agrees_with_the_disc_path() {
+    let mut compared = 0;
+    for seed in 0..40u64 {
+        let n = [9usize, 30, 80, 200][seed as usize % 4];
+        let params = if seed % 2 == 0 {
+            GenParams::ring_scaled(seed, n)
+        } else {
+            GenParams::paper(seed, n)
+        };
+        let scene = Scene::new(generate(&params).unwrap()).unwrap();
+        let cs = CSpace::new(&scene);
+        let space = ShapeSpace::of_discs(&cs);
+        for step in [0usize, 5, 3] {
+            let removed: Removed = (0..cs.len() as u32)
+                .filter(|k| step > 0 && *k as usize % step == 1)
+                .map(ObjIdx)
+                .collect();
+            assert_eq!(
+                shaped_reachability(&space, &removed),
+                reachability(&cs, &removed),
+                "seed {seed} n {n} removed every {step}"
+            );
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 120);
+}
+
+struct Rng(ChaCha8Rng);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// A random convex polygon of 3–6 vertices on an ellipse, or a box, or a disc.
+fn random_outline(rng: &mut Rng, family: usize) -> Outline {
+    let kind = if family == 3 {
+        (rng.0.next_u64() % 3) as usize
+    } else {
+        family
+    };
+    match kind {
+        0 => Outline::Disc(rng.range(0.01, 0.035)),
+        1 => Outline::Convex(ConvexPolygon::rectangle(
+            [rng.range(0.01, 0.1), rng.range(0.006, 0.04)],
+            rng.range(0.0, TAU),
+        )),
+        _ => {
+            let n = 3 + (rng.0.next_u64() % 4) as usize;
+            let (rx, ry, rot) = (
+                rng.range(0.01, 0.04),
+                rng.range(0.01, 0.04),
+                rng.range(0.0, TAU),
+            );
+            let mut angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
+            angles.sort_by(f64::total_cmp);
+            let vs: Vec<[f64; 2]> = angles
+                .iter()
+                .map(|t| {
+                    let (x, y) = (rx * t.cos(), ry * t.sin());
+                    [x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos()]
+                })
+                .collect();
+            ConvexPolygon::new(&vs).map_or_else(|_| Outline::Disc(rx), Outline::Convex)
+        }
+    }
+}
+
+/// A random scene of one shape family (0 discs, 1 boxes, 2 polygons, 3 mixed): 10 to 39
+/// objects (as many as fit in 3,000 tries) placed without overlap on a table with random
+/// open sides, dense enough that their C-obstacles wall many of them in.
+fn random_space(seed: u64, family: usize) -> ShapeSpace {
+    let mut rng = Rng(ChaCha8Rng::seed_from_u64(seed));
+    let (w, d) = (rng.range(0.15, 0.3), rng.range(0.15, 0.3));
+    let g = rng.range(0.01, 0.03);
+    let mut open = OpenSides::only(Side::ALL[(rng.0.next_u64() % 4) as usize]);
+    for s in Side::ALL {
+        if rng.unit() < 0.25 {
+            open = open.with(s);
+        }
+    }
+    let mut placed: Vec<(Point2<f64>, Outline)> = Vec::new();
+    let want = 10 + (rng.0.next_u64() % 30) as usize;
+    for _ in 0..3000 {
+        if placed.len() == want {
+            break;
+        }
+        let o = random_outline(&mut rng, family);
+        let c = Point2::new(rng.range(0.0, w), rng.range(0.0, d));
+        let (lo, hi) = o.extent(c);
+        let on_table = lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= w && hi.y <= d;
+        if on_table && placed.iter().all(|(p, q)| o.penetration(c, q, *p) < 0.0) {
+            placed.push((c, o));
+        }
+    }
+    let obstacles = placed
+        .into_iter()
+        .map(|(c, o)| match o {
+            Outline::Disc(r) => CObstacle::Disc(Disc { c, r: r + g }),
+            Outline::Convex(poly) => CObstacle::Rounded { c, poly, r: g },
+        })
+        .collect();
+    ShapeSpace {
+        obstacles,
+        walls: Walls::new(w, d, open).space(g),
+        target: ObjIdx(0),
+    }
+}
+
+/// How a flood fill decides that it touched an obstacle.
+#[derive(Clone, Copy)]
+enum Touch {
+    /// A reached pixel within `delta + 1.5 h` of the obstacle and nearer it than any other:
+    /// the straight way from the pixel to the obstacle is free, so the obstacle is
+    /// reachable (the fill's pixels are `delta > h` from everything, so the steps between
+    /// neighbouring pixels are free too).
+    Surely,
+    /// A reached pixel within `1.5 h` of the obstacle: with every obstacle shrunk
+    /// (`delta < 0`) every free way to a reachable obstacle passes such pixels.
+    Maybe,
+}
+
+/// Which obstacles a flood fill of the pixels (side `h`) more than `delta` from every
+/// obstacle touches, from the far edge of a margin beyond the open sides. The free region
+/// is the intersection of the closed sides' half-planes (the free box and what lies
+/// beyond an open side's line but no closed side's, as in the exact rule).
+fn flood(space: &ShapeSpace, h: f64, delta: f64, touch: Touch) -> Vec<bool> {
+    let b = space.bounds();
+    let open = space.open_sides();
+    let margin = 0.1;
+    let grow = |s: Side| if open.contains(s) { margin } else { 0.0 };
+    let (x0, y0) = (b.lo.x - grow(Side::Left), b.lo.y - grow(Side::Bottom));
+    let (x1, y1) = (b.hi.x + grow(Side::Right), b.hi.y + grow(Side::Top));
+    let (nx, ny) = (((x1 - x0) / h) as usize + 1, ((y1 - y0) / h) as usize + 1);
+    let at = |i: usize, j: usize| Point2::new(x0 + i as f64 * h, y0 + j as f64 * h);
+    let region = |p: &Point2<f64>| {
+        b.contains(p, 0.0)
+            || (Side::ALL
+                .iter()
+                .any(|&s| open.contains(s) && b.is_beyond(s, p))
+                && !Side::ALL
+                    .iter()
+                    .any(|&s| !open.contains(s) && b.is_beyond(s, p)))
+    };
+    let dist: Vec<Vec<f64>> = (0..nx * ny)
+        .map(|k| {
+            let p = at(k % nx, k / nx);
+            space
+                .obstacles()
+                .iter()
+                .map(|o| o.signed_distance(&p))
+                .collect()
+        })
+        .collect();
+    let free = |k: usize| region(&at(k % nx, k / nx)) && dist[k].iter().all(|&s| s > delta);
+    let mut seen = vec![false; nx * ny];
+    let mut stack: Vec<usize> = (0..nx * ny)
+        .filter(|&k| {
+            let (i, j) = (k % nx, k / nx);
+            let edge = (i == 0 && open.contains(Side::Left))
+                || (i == nx - 1 && open.contains(Side::Right))
+                || (j == 0 && open.contains(Side::Bottom))
+                || (j == ny - 1 && open.contains(Side::Top));
+            edge && free(k)
+        })
+        .collect();
+    for &k in &stack {
+        seen[k] = true;
+    }
+    let mut touched = vec![false; space.len()];
+    while let Some(k) = stack.pop() {
+        let d = &dist[k];
+        for (o, &s) in d.iter().enumerate() {
+            touched[o] |= match touch {
+                Touch::Surely => {
+                    s <= delta + 1.5 * h && d.iter().enumerate().all(|(j, &t)| j == o || t > s)
+                }
+                Touch::Maybe => s <= 1.5 * h,
+            };
+        }
+        let (i, j) = (k % nx, k / nx);
+        let mut visit = |i: usize, j: usize| {
+            let m = j * nx + i;
+            if !seen[m] && free(m) {
+                seen[m] = true;
+                stack.push(m);
+            }
+        };
+        if i > 0 {
+            visit(i - 1, j);
+        }
+        if i + 1 < nx {
+            visit(i + 1, j);
+        }
+        if j > 0 {
+            visit(i, j - 1);
+        }
+        if j + 1 < ny {
+            visit(i, j + 1);
+        }
+    }
+    touched
+}
+
+/// Per family, on random dense scenes: an obstacle that a flood fill with every obstacle
+/// grown by `2h` surely touches is reachable, and one that a fill with them shrunk by
+/// `2h` does not come near is not; the exact answer must lie between, and the two fills
+/// must decide most obstacles (and find both answers often), or the test checks little.
+#[test]
+fn on_boxes_and_polygons_it_lies_between_two_flood_fills() {
+    let h = 0.0015;
+    for family in 0..4 {
+        let (mut decided, mut checked, mut answers) = (0, 0, [0usize; 2]);
+        for seed in 0..30u64 {
+            let space = random_space(1000 * family as u64 + seed, family);
+            let exact = shaped_reachability(&space, &Removed::NONE);
+            let surely = flood(&space, h, 2.0 * h, Touch::Surely);
+            let maybe = flood(&space, h, -2.0 * h, Touch::Maybe);
+            for k in 0..space.len() {
+                let r = exact.is_reachable(ObjIdx(k as u32));
+                checked += 1;
+                answers[usize::from(r)] += 1;
+                if surely[k] {
+                    assert!(
+                        r,
+                        "family {family} seed {seed}: obstacle {k} touched by the grown fill"
+                    );
+                }
+                if !maybe[k] {
+                    assert!(
+                        !r,
+                        "family {family} seed {seed}: obstacle {k} untouched by the shrunk fill"
+                    );
+                }
+                if surely[k] == maybe[k] {
+                    decided += 1;
+                }
+            }
+        }
+        assert!(
+            decided * 10 >= checked * 8
+                && checked > 300
+                && answers.iter().all(|&a| a * 5 > checked),
+            "family {family}: the fills decided {decided} of {checked}, answers {answers:?}"
+        );
+    }
+}
+
+/// The scene family where a bounding disc gives another answer than the exact shape: a
+/// long thin box at 45° in the corridor between two discs, the target beyond. Exactly,
+/// the gripper passes round the box's upper end (a gap of about 1.8 mm); with the box as
+/// its bounding disc the corridor is shut. Both answers pinned.
+#[test]
+fn a_thin_box_at_45_degrees_leaves_open_a_corridor_its_bounding_disc_shuts() {
+    let doc = SceneDoc::from_json(
+        r#"{ "name": "corridor", "table": { "width": 0.3, "depth": 0.3, "open": ["bottom"] },
+             "gripper": { "radius": 0.01, "home": [0.15, -0.05] },
+             "objects": [
+               { "id": "target", "pos": [0.15, 0.26], "radius": 0.02, "target": true },
+               { "id": "left", "pos": [0.05, 0.15], "radius": 0.05 },
+               { "id": "right", "pos": [0.25, 0.15], "radius": 0.05 },
+               { "id": "box", "pos": [0.15, 0.15],
+                 "shape": { "box": { "size": [0.1, 0.004], "angle": 0.7853981633974483 } } } ] }"#,
+    )
+    .unwrap();
+    let space = ShapeSpace::new(&doc).unwrap();
+    let target = space.target();
+    assert!(shaped_reachability(&space, &Removed::NONE).is_reachable(target));
+    let (c, r) = space.obstacles()[3].bounding_disc();
+    let mut bounded = space.clone();
+    bounded.obstacles[3] = CObstacle::Disc(Disc { c, r });
+    assert!(!shaped_reachability(&bounded, &Removed::NONE).is_reachable(target));
+    // The flood fills agree: the exact gap is real.
+    let h = 0.0003;
+    assert!(flood(&space, h, 2.0 * h, Touch::Surely)[0]);
+    assert!(!flood(&bounded, h, -2.0 * h, Touch::Maybe)[0]);
+}
+
+/// Removing obstacles is leaving them out: the same flags for the kept ones, none for the
+/// removed.
+#[test]
+fn removed_obstacles_are_the_same_as_left_out() {
+    for seed in 0..40u64 {
+        let space = random_space(5000 + seed, 3);
+        let removed: Removed = (0..space.len() as u32)
+            .filter(|k| k % 3 == 1)
+            .map(ObjIdx)
+            .collect();
+        let with = shaped_reachability(&space, &removed);
+        let kept: Vec<usize> = (0..space.len())
+            .filter(|&k| !removed.contains_index(k))
+            .collect();
+        let left_out = ShapeSpace {
+            obstacles: kept.iter().map(|&k| space.obstacles()[k].clone()).collect(),
+            ..space.clone()
+        };
+        let without = shaped_reachability(&left_out, &Removed::NONE);
+        for (m, &k) in kept.iter().enumerate() {
+            assert_eq!(
+                with.is_reachable(ObjIdx(k as u32)),
+                without.is_reachable(ObjIdx(m as u32)),
+                "seed {seed} obstacle {k}"
+            );
+        }
+        assert!(removed.iter().all(|k| !with.is_reachable(k)));
+    }
+}
