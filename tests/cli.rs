@@ -439,6 +439,40 @@ fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() 
         );
         assert!(stdout(&o).is_empty() && !out.exists(), "{args:?}");
     }
+    // Generated shapes: the same bytes twice, valid, refused by plan in one line.
+    for family in ["boxes", "polygons", "mixed"] {
+        let args = ["gen", "--seed", "3", "--obstacles", "9", "--shapes", family];
+        let (a, b) = (run(&args), run(&args));
+        assert!(a.status.success(), "{family}: {}", stderr(&a));
+        assert_eq!(a.stdout, b.stdout, "{family}: not deterministic");
+        let p = d.join(format!("gen-{family}.json"));
+        std::fs::write(&p, &a.stdout).unwrap();
+        let o = run(&["validate", p.to_str().unwrap()]);
+        assert!(
+            stdout(&o).starts_with(&format!("ok: gen-paper-s3-n9-{family} (10 objects")),
+            "{}",
+            stdout(&o)
+        );
+        let o = run(&["plan", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("handle discs only so far"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    let o = run(&[
+        "gen",
+        "--seed",
+        "3",
+        "--obstacles",
+        "9",
+        "--shapes",
+        "ellipses",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o)
+        .contains("unknown shapes 'ellipses' (expected one of: discs, boxes, polygons, mixed)"));
     expect_bad(
         &d,
         "clockwise",

@@ -2,7 +2,7 @@
 
 use super::{output::write_atomic, InputError};
 use anyhow::Result;
-use declutter_geom::{generate, GenParams, Preset};
+use declutter_geom::{generate, GenParams, Preset, ShapeFamily};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -22,6 +22,12 @@ pub struct Args {
     /// for `ring` (room for any N), the preset's own for `paper` (default: the preset's).
     #[arg(long, value_parser = parse_table)]
     table: Option<TableSize>,
+    /// Object shapes: `discs` (the paper's), or `boxes` (the discs' areas, aspect ratios
+    /// 1 to 3, uniform angles), `polygons` (convex 3- to 6-gons of the discs' areas) or
+    /// `mixed` (each object one of the three). Only `validate` takes boxes and polygons so
+    /// far.
+    #[arg(long, value_parser = parse_shapes, default_value = "discs")]
+    shapes: ShapeFamily,
     /// Gripper radius in metres (the C-space dilation).
     #[arg(long, default_value_t = 0.02)]
     gripper_radius: f64,
@@ -35,6 +41,16 @@ pub(super) fn parse_preset(s: &str) -> std::result::Result<Preset, String> {
         let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
         format!(
             "unknown preset '{s}' (expected one of: {})",
+            names.join(", ")
+        )
+    })
+}
+
+fn parse_shapes(s: &str) -> std::result::Result<ShapeFamily, String> {
+    ShapeFamily::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = ShapeFamily::ALL.iter().map(|f| f.name()).collect();
+        format!(
+            "unknown shapes '{s}' (expected one of: {})",
             names.join(", ")
         )
     })
@@ -87,6 +103,7 @@ pub fn run(a: Args) -> Result<()> {
         .into());
     }
     p.gripper_radius = a.gripper_radius;
+    p.shapes = a.shapes;
     let doc = generate(&p)?;
     let text = doc.to_json_pretty();
     match a.out {

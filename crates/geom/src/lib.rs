@@ -31,7 +31,7 @@
 //! | reachability | [`reachability`], [`Reachability`], [`boundary_report`], [`BoundaryReport`] |
 //! | routing | [`route_to_disc`], [`route_from`], [`Route`] |
 //! | graph | [`DelaunayGraph`], [`voronoi_cells`] |
-//! | generator | [`generate`], [`GenParams`], [`Preset`] |
+//! | generator | [`generate`], [`GenParams`], [`Preset`], [`ShapeFamily`] |
 //! | digest | [`Digest`], [`Fnv1a`], [`NotADigest`] |
 //! | errors, tolerances | [`Error`], [`Result`], [`tol`] |
 //!
@@ -64,7 +64,7 @@ pub use cspace::{CSpace, Disc};
 pub use delaunay::DelaunayGraph;
 pub use digest::{Digest, Fnv1a, NotADigest};
 pub use error::{Error, Result};
-pub use generate::{generate, GenParams, Preset};
+pub use generate::{generate, GenParams, Preset, ShapeFamily};
 pub use reach::{boundary_report, reachability, BoundaryReport, Reachability};
 pub use removed::Removed;
 pub use route::{route_from, route_to_disc, Route};

@@ -199,6 +199,12 @@ pub struct Generated {
     pub seed: u64,
     /// Obstacles (the target not counted).
     pub obstacles: usize,
+    /// The shape family (`gen --shapes`); absent for discs.
+    #[serde(
+        default,
+        skip_serializing_if = "crate::generate::ShapeFamily::is_discs"
+    )]
+    pub shapes: crate::generate::ShapeFamily,
 }
 
 impl SceneDoc {

@@ -76,3 +76,76 @@ fn the_ring_preset_keeps_its_layout_and_the_presets_differ() {
     }
     assert_eq!(Preset::from_name("dense"), None);
 }
+
+/// `--shapes`: every object of the family's kinds with a preset disc's area (boxes of
+/// aspect 1–3, polygons of 3–6 vertices), the scene valid, the target enclosed, the same
+/// bytes for the same seed, and a disc family that is the disc generator's.
+#[test]
+fn shape_families_have_the_discs_areas_and_enclose_the_target() {
+    use declutter_geom::{shaped_reachability, Shape, ShapeFamily, ShapeSpace};
+    use std::f64::consts::PI;
+    let (rmin, rmax) = (0.035 / 2.0, 0.05 / 2.0);
+    for family in ShapeFamily::ALL {
+        let mut kinds = std::collections::BTreeSet::new();
+        for (preset, seed, n) in [
+            (Preset::Paper, 0, 9),
+            (Preset::Paper, 1, 30),
+            (Preset::Ring, 2, 30),
+        ] {
+            let params = GenParams {
+                shapes: family,
+                ..GenParams::new(preset, seed, n)
+            };
+            let doc = generate(&params).unwrap();
+            assert_eq!(
+                doc,
+                generate(&params).unwrap(),
+                "{family:?}: not deterministic"
+            );
+            let outlines = doc.validate().unwrap();
+            assert_eq!(doc.generated.unwrap().shapes, family);
+            for (o, outline) in doc.objects.iter().zip(&outlines) {
+                let area = match outline {
+                    declutter_geom::Outline::Disc(r) => PI * r * r,
+                    declutter_geom::Outline::Convex(p) => p.area(),
+                };
+                // Rounding sizes and vertices to 10 µm moves the area by well under 3 %.
+                assert!(
+                    (PI * rmin * rmin * 0.97..=PI * rmax * rmax * 1.03).contains(&area),
+                    "{family:?} {}: area {area}",
+                    o.id
+                );
+                let kind = match &o.shape {
+                    None => "disc",
+                    Some(Shape::Box { size, .. }) => {
+                        let aspect = size[0] / size[1];
+                        assert!(
+                            (0.999..=3.001).contains(&aspect),
+                            "{}: aspect {aspect}",
+                            o.id
+                        );
+                        "box"
+                    }
+                    Some(Shape::Polygon { vertices }) => {
+                        assert!((3..=6).contains(&vertices.len()), "{}", o.id);
+                        "polygon"
+                    }
+                    Some(Shape::Disc { .. }) => panic!("{}: a disc is written as its radius", o.id),
+                };
+                kinds.insert(kind);
+            }
+            let space = ShapeSpace::new(&doc).unwrap();
+            assert!(!shaped_reachability(&space, &Removed::NONE).is_reachable(space.target()));
+            if family == ShapeFamily::Discs {
+                assert_eq!(doc, generate(&GenParams::new(preset, seed, n)).unwrap());
+            }
+        }
+        let want: &[&str] = match family {
+            ShapeFamily::Discs => &["disc"],
+            ShapeFamily::Boxes => &["box"],
+            ShapeFamily::Polygons => &["polygon"],
+            ShapeFamily::Mixed => &["box", "disc", "polygon"],
+        };
+        assert_eq!(kinds.into_iter().collect::<Vec<_>>(), want, "{family:?}");
+    }
+}

@@ -323,3 +323,50 @@ fn removed_obstacles_are_the_same_as_left_out() {
         assert!(removed.iter().all(|k| !with.is_reachable(k)));
     }
 }
+
+/// The oracle at the generator's scale: 500 generated paper-preset scenes (N = 9) per shape
+/// family, each object's exact answer between the two flood fills.
+#[test]
+fn on_500_generated_scenes_per_family_it_lies_between_two_flood_fills() {
+    use crate::ShapeFamily;
+    let h = 0.002;
+    for family in [
+        ShapeFamily::Boxes,
+        ShapeFamily::Polygons,
+        ShapeFamily::Mixed,
+    ] {
+        let (mut decided, mut checked, mut answers) = (0, 0, [0usize; 2]);
+        for seed in 0..500u64 {
+            let params = GenParams {
+                shapes: family,
+                ..GenParams::paper(seed, 9)
+            };
+            let space = ShapeSpace::new(&generate(&params).unwrap()).unwrap();
+            let exact = shaped_reachability(&space, &Removed::NONE);
+            assert!(
+                !exact.is_reachable(space.target()),
+                "{family:?} seed {seed}: target free"
+            );
+            let surely = flood(&space, h, 2.0 * h, Touch::Surely);
+            let maybe = flood(&space, h, -2.0 * h, Touch::Maybe);
+            for k in 0..space.len() {
+                let r = exact.is_reachable(ObjIdx(k as u32));
+                assert!(
+                    !surely[k] || r,
+                    "{family:?} seed {seed}: obstacle {k} surely touched"
+                );
+                assert!(
+                    maybe[k] || !r,
+                    "{family:?} seed {seed}: obstacle {k} not near the fill"
+                );
+                checked += 1;
+                answers[usize::from(r)] += 1;
+                decided += usize::from(surely[k] == maybe[k]);
+            }
+        }
+        assert!(
+            decided * 10 >= checked * 8 && answers.iter().all(|&a| a * 5 > checked),
+            "{family:?}: the fills decided {decided} of {checked}, answers {answers:?}"
+        );
+    }
+}

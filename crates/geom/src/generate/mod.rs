@@ -12,6 +12,9 @@ use crate::scene::{Generated, Gripper, Object, Scene, SceneDoc, Side, Table};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 
+mod shapes;
+pub use shapes::ShapeFamily;
+
 /// Squared length below which a rejection-sampled direction is drawn again.
 const MIN_SQUARED_NORM: f64 = 1e-6;
 
@@ -99,6 +102,9 @@ pub struct GenParams {
     pub gripper_radius: f64,
     /// Physical gaps between a new object and its anchor are uniform in this range, metres.
     pub gap: (f64, f64),
+    /// The objects' shapes: discs (the paper's), or boxes, convex polygons or a mix of the
+    /// same areas ([`ShapeFamily`]).
+    pub shapes: ShapeFamily,
 }
 
 impl GenParams {
@@ -121,6 +127,7 @@ impl GenParams {
             diameter: (0.035, 0.05),
             gripper_radius: 0.02,
             gap: (0.001, 0.02),
+            shapes: ShapeFamily::Discs,
         }
     }
 
@@ -223,7 +230,11 @@ pub fn generate(p: &GenParams) -> Result<SceneDoc> {
     let mut rng = Uniform(ChaCha8Rng::seed_from_u64(p.seed));
     let mut last_err = String::new();
     for _ in 0..ATTEMPTS {
-        match attempt(p, &mut rng) {
+        let tried = match p.shapes {
+            ShapeFamily::Discs => attempt(p, &mut rng),
+            family => shapes::attempt(p, family, &mut rng),
+        };
+        match tried {
             Ok(doc) => return Ok(doc),
             Err(m) => last_err = m,
         }
@@ -237,6 +248,8 @@ pub fn generate(p: &GenParams) -> Result<SceneDoc> {
 /// The target's centre for `preset`: near the table's centre (ring), or at the back with a
 /// wall gap in [`GenParams::gap`] behind it (paper).
 fn target_position(p: &GenParams, r0: f64, rng: &mut Uniform) -> [f64; 2] {
+    // (`r0` is how far the target reaches towards the back wall: its radius, or a shape's
+    // extent along +y.)
     let (w, d) = (p.width, p.depth);
     match p.preset {
         Preset::Ring => [
@@ -376,41 +389,57 @@ impl Packing {
     /// The scene document: the target first, the table open at the bottom, `home` just
     /// below its middle.
     fn into_doc(self, p: &GenParams) -> SceneDoc {
-        let g = p.gripper_radius;
         let objects = (self.pos.into_iter().zip(self.rad))
             .enumerate()
             .map(|(i, (pos, radius))| Object {
-                id: if i == 0 {
-                    "target".to_string()
-                } else {
-                    format!("o{i}")
-                },
+                id: object_id(i),
                 pos,
                 radius: Some(radius),
                 shape: None,
                 target: i == 0,
             })
             .collect();
-        SceneDoc {
-            name: match p.preset {
-                Preset::Ring => format!("gen-s{}-n{}", p.seed, p.obstacles),
-                Preset::Paper => format!("gen-paper-s{}-n{}", p.seed, p.obstacles),
-            },
-            table: Table {
-                width: p.width,
-                depth: p.depth,
-                open: vec![Side::Bottom],
-            },
-            gripper: Gripper {
-                radius: g,
-                home: [q(p.width / 2.0), q(-(g + 0.01))],
-            },
-            objects,
-            generated: Some(Generated {
-                preset: p.preset,
-                seed: p.seed,
-                obstacles: p.obstacles,
-            }),
-        }
+        generated_doc(p, objects)
+    }
+}
+
+/// The id of generated object `i`: `target`, then `o1`, `o2`, ...
+fn object_id(i: usize) -> String {
+    if i == 0 {
+        "target".to_string()
+    } else {
+        format!("o{i}")
+    }
+}
+
+/// The scene document of generated `objects` (the target first): named after the preset,
+/// seed, size and shapes, the table open at the bottom, `home` just below its middle.
+fn generated_doc(p: &GenParams, objects: Vec<Object>) -> SceneDoc {
+    let g = p.gripper_radius;
+    let family = match p.shapes {
+        ShapeFamily::Discs => String::new(),
+        f => format!("-{}", f.name()),
+    };
+    SceneDoc {
+        name: match p.preset {
+            Preset::Ring => format!("gen-s{}-n{}{family}", p.seed, p.obstacles),
+            Preset::Paper => format!("gen-paper-s{}-n{}{family}", p.seed, p.obstacles),
+        },
+        table: Table {
+            width: p.width,
+            depth: p.depth,
+            open: vec![Side::Bottom],
+        },
+        gripper: Gripper {
+            radius: g,
+            home: [q(p.width / 2.0), q(-(g + 0.01))],
+        },
+        objects,
+        generated: Some(Generated {
+            preset: p.preset,
+            seed: p.seed,
+            obstacles: p.obstacles,
+            shapes: p.shapes,
+        }),
     }
 }
