@@ -171,6 +171,48 @@ fn positive(field: &str, v: f64) -> Result<(), ShapeFault> {
     }
 }
 
+/// Whether the closed polygon `vs` turns left at every vertex, by more than
+/// [`crate::tol::CROSS_REL`] of its edges' lengths, once round, with no repeated vertex.
+fn check_turns(vs: &[Vector2<f64>], field: &str) -> Result<(), ShapeFault> {
+    let n = vs.len();
+    let edge = |k: usize| vs[(k + 1) % n] - vs[k];
+    if let Some(k) = (0..n).find(|&k| edge(k).norm() == 0.0) {
+        return Err(ShapeFault::new(
+            format!("{field}[{}]", (k + 1) % n),
+            format!("repeats vertex {k}"),
+        ));
+    }
+    let (mut turning, mut area2) = (0.0, 0.0);
+    for k in 0..n {
+        let (u, w) = (edge(k), edge((k + 1) % n));
+        area2 += vs[k].perp(&vs[(k + 1) % n]);
+        let cross = u.perp(&w);
+        let at = format!("{field}[{}]", (k + 1) % n);
+        if cross.abs() <= crate::tol::CROSS_REL * u.norm() * w.norm() {
+            return Err(ShapeFault::new(
+                at,
+                "lies on the line of its neighbours (leave it out)",
+            ));
+        }
+        if cross < 0.0 {
+            return Err(if (0..n).all(|j| edge(j).perp(&edge((j + 1) % n)) < 0.0) {
+                ShapeFault::new(field, "run clockwise; list them counter-clockwise")
+            } else {
+                ShapeFault::new(at, "turns right: the polygon is not convex")
+            });
+        }
+        turning += cross.atan2(u.dot(&w));
+    }
+    // All turns left: once round (2π) is convex; twice or more is a star.
+    if area2 <= 0.0 || turning > 1.5 * TAU {
+        return Err(ShapeFault::new(
+            field,
+            "wind round more than once (a star, not a convex polygon)",
+        ));
+    }
+    Ok(())
+}
+
 /// A strictly convex polygon, vertices counter-clockwise relative to its centre.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvexPolygon {
@@ -196,55 +238,15 @@ impl ConvexPolygon {
             ));
         }
         for (k, v) in vertices.iter().enumerate() {
-            for (c, x) in v.iter().enumerate() {
-                if !x.is_finite() {
-                    return Err(ShapeFault::new(
-                        format!("{field}[{k}][{c}]"),
-                        format!("must be a finite number, got {x}"),
-                    ));
-                }
+            if let Some((c, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(ShapeFault::new(
+                    format!("{field}[{k}][{c}]"),
+                    format!("must be a finite number, got {x}"),
+                ));
             }
         }
         let vs: Vec<Vector2<f64>> = vertices.iter().map(|v| Vector2::new(v[0], v[1])).collect();
-        let n = vs.len();
-        let edge = |k: usize| vs[(k + 1) % n] - vs[k];
-        if let Some(k) = (0..n).find(|&k| edge(k).norm() == 0.0) {
-            return Err(ShapeFault::new(
-                format!("{field}[{}]", (k + 1) % n),
-                format!("repeats vertex {k}"),
-            ));
-        }
-        let mut turning = 0.0;
-        let mut area2 = 0.0;
-        for k in 0..n {
-            let (u, w) = (edge(k), edge((k + 1) % n));
-            area2 += vs[k].perp(&vs[(k + 1) % n]);
-            let cross = u.perp(&w);
-            if cross.abs() <= crate::tol::CROSS_REL * u.norm() * w.norm() {
-                return Err(ShapeFault::new(
-                    format!("{field}[{}]", (k + 1) % n),
-                    "lies on the line of its neighbours (leave it out)",
-                ));
-            }
-            if cross < 0.0 {
-                return Err(if (0..n).all(|j| edge(j).perp(&edge((j + 1) % n)) < 0.0) {
-                    ShapeFault::new(field, "run clockwise; list them counter-clockwise")
-                } else {
-                    ShapeFault::new(
-                        format!("{field}[{}]", (k + 1) % n),
-                        "turns right: the polygon is not convex",
-                    )
-                });
-            }
-            turning += u.perp(&w).atan2(u.dot(&w));
-        }
-        // All turns left: once round (TAU) is convex; twice or more is a star.
-        if area2 <= 0.0 || turning > 1.5 * TAU {
-            return Err(ShapeFault::new(
-                field,
-                "wind round more than once (a star, not a convex polygon)",
-            ));
-        }
+        check_turns(&vs, field)?;
         Ok(ConvexPolygon { vertices: vs })
     }
 

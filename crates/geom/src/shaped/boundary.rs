@@ -331,52 +331,55 @@ impl<'a> Boundary<'a> {
                 .map(|k| k as u32)
                 .collect();
         }
-        for e in 0..self.elements.len() {
-            let el = self.elements[e];
-            let mut splits = std::mem::take(&mut self.splits[e]);
-            if !el.periodic {
-                splits.push((0.0, Some(el.joints[0])));
-                splits.push((el.geom.end(), Some(el.joints[1])));
+        (0..self.elements.len()).try_for_each(|e| self.cut_element(e))
+    }
+
+    /// Element `e`'s stretches classified, its free runs added as pieces.
+    fn cut_element(&mut self, e: usize) -> Option<()> {
+        let el = self.elements[e];
+        let mut splits = std::mem::take(&mut self.splits[e]);
+        if !el.periodic {
+            splits.push((0.0, Some(el.joints[0])));
+            splits.push((el.geom.end(), Some(el.joints[1])));
+        }
+        splits.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let n = splits.len();
+        // Stretch i runs from split i to split i + 1 (round a full circle, the last wraps
+        // to the first; a circle nothing crosses is one stretch).
+        let count = if el.periodic { n.max(1) } else { n - 1 };
+        let bounds_of = |i: usize| {
+            if n == 0 {
+                return (0.0, TAU);
             }
-            splits.sort_by(|x, y| x.0.total_cmp(&y.0));
-            let n = splits.len();
-            // Stretch i runs from split i to split i + 1 (round a full circle, the last
-            // wraps to the first; a circle nothing crosses is one stretch).
-            let count = if el.periodic { n.max(1) } else { n - 1 };
-            let bounds_of = |i: usize| {
-                if n == 0 {
-                    return (0.0, TAU);
+            let t1 = splits[(i + 1) % n].0;
+            (splits[i].0, if i + 1 == n { t1 + TAU } else { t1 })
+        };
+        let classes: Vec<Class> = (0..count)
+            .map(|i| {
+                let (t0, t1) = bounds_of(i);
+                self.classify(e, 0.5 * (t0 + t1))
+            })
+            .collect();
+        if classes.contains(&Class::Exterior) {
+            self.mark_exterior(e);
+        }
+        let free: Vec<bool> = classes.iter().map(|&c| c == Class::Free).collect();
+        for run in free_runs(&free, el.periodic) {
+            let piece = match run {
+                Run::Circle => {
+                    let v = self.vertex();
+                    (0.0, TAU, v, v)
                 }
-                let t1 = splits[(i + 1) % n].0;
-                (splits[i].0, if i + 1 == n { t1 + TAU } else { t1 })
+                Run::Stretches(at, last) => {
+                    let lo = bounds_of(at).0;
+                    let mut hi = bounds_of(last).1;
+                    if hi < lo {
+                        hi += TAU;
+                    }
+                    (lo, hi, splits[at].1?, splits[(last + 1) % n].1?)
+                }
             };
-            let classes: Vec<Class> = (0..count)
-                .map(|i| {
-                    let (t0, t1) = bounds_of(i);
-                    self.classify(e, 0.5 * (t0 + t1))
-                })
-                .collect();
-            if classes.contains(&Class::Exterior) {
-                self.mark_exterior(e);
-            }
-            let free: Vec<bool> = classes.iter().map(|&c| c == Class::Free).collect();
-            for run in free_runs(&free, el.periodic) {
-                let piece = match run {
-                    Run::Circle => {
-                        let v = self.vertex();
-                        (0.0, TAU, v, v)
-                    }
-                    Run::Stretches(at, last) => {
-                        let lo = bounds_of(at).0;
-                        let mut hi = bounds_of(last).1;
-                        if hi < lo {
-                            hi += TAU;
-                        }
-                        (lo, hi, splits[at].1?, splits[(last + 1) % n].1?)
-                    }
-                };
-                self.add_piece(e, piece);
-            }
+            self.add_piece(e, piece);
         }
         Some(())
     }
@@ -435,6 +438,28 @@ impl<'a> Boundary<'a> {
     /// an open side, or a free stretch beyond one. `None` when the loops are inconsistent.
     fn reachable(&self) -> Option<Vec<bool>> {
         let loops = self.loops()?;
+        let (mut uf, entry) = self.components(&loops)?;
+        let mut flags = self.exterior.clone();
+        for (l, lp) in loops.iter().enumerate() {
+            if entry[&uf.find(l as u32)] {
+                for &k in lp {
+                    if let Owner::Obstacle(o) = self.elements[self.pieces[k].element as usize].owner
+                    {
+                        flags[o as usize] = true;
+                    }
+                }
+            }
+        }
+        for (k, f) in flags.iter_mut().enumerate() {
+            *f &= self.kept[k];
+        }
+        Some(flags)
+    }
+
+    /// The loops' components (each hole joined to the loop its leftward ray meets first)
+    /// and, per component's root, whether it has a piece on an open side; `None` unless
+    /// every component has exactly one counter-clockwise (outer) loop.
+    fn components(&self, loops: &[Vec<usize>]) -> Option<(UnionFind, HashMap<u32, bool>)> {
         let mut loop_of = vec![0u32; self.pieces.len()];
         for (l, lp) in loops.iter().enumerate() {
             for &k in lp {
@@ -468,21 +493,7 @@ impl<'a> Boundary<'a> {
             });
             *entry.entry(root).or_default() |= on_open;
         }
-        let mut flags = self.exterior.clone();
-        for (l, lp) in loops.iter().enumerate() {
-            if entry[&uf.find(l as u32)] {
-                for &k in lp {
-                    if let Owner::Obstacle(o) = self.elements[self.pieces[k].element as usize].owner
-                    {
-                        flags[o as usize] = true;
-                    }
-                }
-            }
-        }
-        for (k, f) in flags.iter_mut().enumerate() {
-            *f &= self.kept[k];
-        }
-        Some(flags)
+        Some((uf, entry))
     }
 
     /// The pieces linked end to start into loops.
@@ -655,35 +666,7 @@ enum Class {
 /// The parameters `(on a, on b)` of every point where two elements meet transversally.
 fn crossings(a: &Geom, b: &Geom) -> Vec<(f64, f64)> {
     match (*a, *b) {
-        (
-            Geom::Arc {
-                c: c1,
-                r: r1,
-                a0: s1,
-                sweep: w1,
-            },
-            Geom::Arc {
-                c: c2,
-                r: r2,
-                a0: s2,
-                sweep: w2,
-            },
-        ) => {
-            let v = c2 - c1;
-            let d = v.norm();
-            if d == 0.0 || d >= r1 + r2 || d <= (r1 - r2).abs() {
-                return Vec::new();
-            }
-            let th = v.y.atan2(v.x);
-            let (h1, h2) = (lens_half_angle(d, r1, r2), lens_half_angle(d, r2, r1));
-            // θ − h1 on the first is θ + π + h2 on the second, and θ + h1 is θ + π − h2.
-            [(th - h1, th + PI + h2), (th + h1, th + PI - h2)]
-                .into_iter()
-                .filter_map(|(x, y)| {
-                    Some((Geom::arc_param(s1, w1, x)?, Geom::arc_param(s2, w2, y)?))
-                })
-                .collect()
-        }
+        (Geom::Arc { .. }, Geom::Arc { .. }) => arc_crossings(a, b),
         (Geom::Seg { p, q }, arc @ Geom::Arc { .. }) => line_crossings(&arc, p, q)
             .into_iter()
             .filter(|(_, u)| (0.0..=1.0).contains(u))
@@ -708,6 +691,39 @@ fn crossings(a: &Geom, b: &Geom) -> Vec<(f64, f64)> {
             }
         }
     }
+}
+
+/// The crossings of two arcs, as [`crossings`].
+fn arc_crossings(a: &Geom, b: &Geom) -> Vec<(f64, f64)> {
+    let (
+        &Geom::Arc {
+            c: c1,
+            r: r1,
+            a0: s1,
+            sweep: w1,
+        },
+        &Geom::Arc {
+            c: c2,
+            r: r2,
+            a0: s2,
+            sweep: w2,
+        },
+    ) = (a, b)
+    else {
+        return Vec::new();
+    };
+    let v = c2 - c1;
+    let d = v.norm();
+    if d == 0.0 || d >= r1 + r2 || d <= (r1 - r2).abs() {
+        return Vec::new();
+    }
+    let th = v.y.atan2(v.x);
+    let (h1, h2) = (lens_half_angle(d, r1, r2), lens_half_angle(d, r2, r1));
+    // θ − h1 on the first is θ + π + h2 on the second, and θ + h1 is θ + π − h2.
+    [(th - h1, th + PI + h2), (th + h1, th + PI - h2)]
+        .into_iter()
+        .filter_map(|(x, y)| Some((Geom::arc_param(s1, w1, x)?, Geom::arc_param(s2, w2, y)?)))
+        .collect()
 }
 
 /// Where element `g` meets the line through `p` and `q`: `(parameter on g, u)` with the
