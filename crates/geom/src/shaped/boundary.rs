@@ -16,14 +16,14 @@
 //! stretches are pieces, oriented with free space on the left (obstacles clockwise, the
 //! box counter-clockwise). A piece ends where a free run ends: at a crossing or a joint.
 
+use super::elements::{crossings, line_crossings, outline_elements, unit, Geom};
 use super::{CObstacle, ShapeSpace};
-use crate::cspace::lens_half_angle;
 use crate::grid::SpatialGrid;
 use crate::removed::Removed;
 use crate::scene::Side;
 use crate::union_find::UnionFind;
 use crate::Reachability;
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
 
@@ -48,48 +48,6 @@ pub fn shaped_reachability(space: &ShapeSpace, removed: &Removed) -> Reachabilit
 enum Owner {
     Obstacle(u32),
     Side(Side),
-}
-
-/// An element's shape: an arc of angles `a0 .. a0 + sweep` (counter-clockwise), or a
-/// segment `p → q`. Its parameter is the angle past `a0`, or the fraction of the way.
-#[derive(Debug, Clone, Copy)]
-enum Geom {
-    Arc {
-        c: Point2<f64>,
-        r: f64,
-        a0: f64,
-        sweep: f64,
-    },
-    Seg {
-        p: Point2<f64>,
-        q: Point2<f64>,
-    },
-}
-
-impl Geom {
-    fn at(&self, t: f64) -> Point2<f64> {
-        match *self {
-            Geom::Arc { c, r, a0, .. } => c + unit(a0 + t) * r,
-            Geom::Seg { p, q } => p + (q - p) * t,
-        }
-    }
-
-    fn end(&self) -> f64 {
-        match *self {
-            Geom::Arc { sweep, .. } => sweep,
-            Geom::Seg { .. } => 1.0,
-        }
-    }
-
-    /// The parameter of the point at angle `a` of an arc, if the arc holds it.
-    fn arc_param(a0: f64, sweep: f64, a: f64) -> Option<f64> {
-        let t = (a - a0).rem_euclid(TAU);
-        (t <= sweep).then_some(t)
-    }
-}
-
-fn unit(a: f64) -> Vector2<f64> {
-    Vector2::new(a.cos(), a.sin())
 }
 
 /// One element of the boundary.
@@ -186,7 +144,7 @@ impl<'a> Boundary<'a> {
                     };
                     self.push(owner, geom, true, [0, 0]);
                 }
-                CObstacle::Rounded { r, .. } => self.add_rounded(owner, &o.vertices(), *r),
+                CObstacle::Rounded { .. } => self.add_rounded(owner, o),
             }
         }
         let b = space.bounds();
@@ -202,35 +160,13 @@ impl<'a> Boundary<'a> {
         }
     }
 
-    /// A rounded polygon's elements: per vertex its arc, then its edge moved out by `r`.
-    fn add_rounded(&mut self, owner: Owner, w: &[Point2<f64>], r: f64) {
-        let m = w.len();
-        let normal = |i: usize| {
-            let e = w[(i + 1) % m] - w[i];
-            Vector2::new(e.y, -e.x).normalize()
-        };
-        let joints: Vec<u32> = (0..2 * m).map(|_| self.vertex()).collect();
-        for i in 0..m {
-            let (n0, n1) = (normal((i + m - 1) % m), normal(i));
-            let a0 = n0.y.atan2(n0.x);
-            let sweep = (n1.y.atan2(n1.x) - a0).rem_euclid(TAU);
-            let arc = Geom::Arc {
-                c: w[i],
-                r,
-                a0,
-                sweep,
-            };
-            self.push(owner, arc, false, [joints[2 * i], joints[2 * i + 1]]);
-            let seg = Geom::Seg {
-                p: w[i] + n1 * r,
-                q: w[(i + 1) % m] + n1 * r,
-            };
-            self.push(
-                owner,
-                seg,
-                false,
-                [joints[2 * i + 1], joints[(2 * i + 2) % (2 * m)]],
-            );
+    /// A rounded polygon's elements ([`outline_elements`]), each joined to the next.
+    fn add_rounded(&mut self, owner: Owner, o: &CObstacle) {
+        let geoms = outline_elements(o);
+        let m = geoms.len();
+        let joints: Vec<u32> = (0..m).map(|_| self.vertex()).collect();
+        for (i, geom) in geoms.into_iter().enumerate() {
+            self.push(owner, geom, false, [joints[i], joints[(i + 1) % m]]);
         }
     }
 
@@ -661,105 +597,4 @@ enum Class {
     Exterior,
     /// Inside another C-obstacle, or beyond a closed side's line.
     Blocked,
-}
-
-/// The parameters `(on a, on b)` of every point where two elements meet transversally.
-fn crossings(a: &Geom, b: &Geom) -> Vec<(f64, f64)> {
-    match (*a, *b) {
-        (Geom::Arc { .. }, Geom::Arc { .. }) => arc_crossings(a, b),
-        (Geom::Seg { p, q }, arc @ Geom::Arc { .. }) => line_crossings(&arc, p, q)
-            .into_iter()
-            .filter(|(_, u)| (0.0..=1.0).contains(u))
-            .map(|(t, u)| (u, t))
-            .collect(),
-        (arc @ Geom::Arc { .. }, Geom::Seg { p, q }) => line_crossings(&arc, p, q)
-            .into_iter()
-            .filter(|(_, u)| (0.0..=1.0).contains(u))
-            .collect(),
-        (Geom::Seg { p: p1, q: q1 }, Geom::Seg { p: p2, q: q2 }) => {
-            let (d1, d2) = (q1 - p1, q2 - p2);
-            let den = d1.perp(&d2);
-            if den == 0.0 {
-                return Vec::new();
-            }
-            let w = p2 - p1;
-            let (t, u) = (w.perp(&d2) / den, w.perp(&d1) / den);
-            if (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u) {
-                vec![(t, u)]
-            } else {
-                Vec::new()
-            }
-        }
-    }
-}
-
-/// The crossings of two arcs, as [`crossings`].
-fn arc_crossings(a: &Geom, b: &Geom) -> Vec<(f64, f64)> {
-    let (
-        &Geom::Arc {
-            c: c1,
-            r: r1,
-            a0: s1,
-            sweep: w1,
-        },
-        &Geom::Arc {
-            c: c2,
-            r: r2,
-            a0: s2,
-            sweep: w2,
-        },
-    ) = (a, b)
-    else {
-        return Vec::new();
-    };
-    let v = c2 - c1;
-    let d = v.norm();
-    if d == 0.0 || d >= r1 + r2 || d <= (r1 - r2).abs() {
-        return Vec::new();
-    }
-    let th = v.y.atan2(v.x);
-    let (h1, h2) = (lens_half_angle(d, r1, r2), lens_half_angle(d, r2, r1));
-    // θ − h1 on the first is θ + π + h2 on the second, and θ + h1 is θ + π − h2.
-    [(th - h1, th + PI + h2), (th + h1, th + PI - h2)]
-        .into_iter()
-        .filter_map(|(x, y)| Some((Geom::arc_param(s1, w1, x)?, Geom::arc_param(s2, w2, y)?)))
-        .collect()
-}
-
-/// Where element `g` meets the line through `p` and `q`: `(parameter on g, u)` with the
-/// point `p + u (q − p)`; a segment `g` only within itself.
-fn line_crossings(g: &Geom, p: Point2<f64>, q: Point2<f64>) -> Vec<(f64, f64)> {
-    let d = q - p;
-    match *g {
-        Geom::Arc { c, r, a0, sweep } => {
-            let f = p - c;
-            let (aa, bb, cc) = (d.norm_squared(), f.dot(&d), f.norm_squared() - r * r);
-            let disc = bb * bb - aa * cc;
-            if aa == 0.0 || disc <= 0.0 {
-                return Vec::new();
-            }
-            let s = disc.sqrt();
-            [(-bb - s) / aa, (-bb + s) / aa]
-                .into_iter()
-                .filter_map(|u| {
-                    let x = p + d * u - c;
-                    Geom::arc_param(a0, sweep, x.y.atan2(x.x)).map(|t| (t, u))
-                })
-                .collect()
-        }
-        Geom::Seg { p: a, q: b } => {
-            let e = b - a;
-            let den = e.perp(&d);
-            if den == 0.0 {
-                return Vec::new();
-            }
-            let w = p - a;
-            let (t, u) = (w.perp(&d) / den, w.perp(&e) / den);
-            if (0.0..=1.0).contains(&t) {
-                vec![(t, u)]
-            } else {
-                Vec::new()
-            }
-        }
-    }
 }

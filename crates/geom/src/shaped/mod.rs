@@ -22,6 +22,7 @@
 //! until the shapes reach them.
 
 mod boundary;
+mod elements;
 
 use crate::cspace::{CSpace, Disc};
 use crate::error::Result;
