@@ -23,6 +23,7 @@
 
 mod boundary;
 mod elements;
+mod route;
 
 use crate::cspace::{CSpace, Disc};
 use crate::error::Result;
@@ -33,6 +34,7 @@ use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
 pub use boundary::shaped_reachability;
+pub use route::{shaped_route, ShapedRoute};
 
 /// One object's C-obstacle: the object dilated by the gripper disc.
 #[derive(Debug, Clone, PartialEq)]

@@ -88,6 +88,11 @@ fn random_outline(rng: &mut Rng, family: usize) -> Outline {
 /// objects (as many as fit in 3,000 tries) placed without overlap on a table with random
 /// open sides, dense enough that their C-obstacles wall many of them in.
 fn random_space(seed: u64, family: usize) -> ShapeSpace {
+    random_space_of(seed, family, 10, 30)
+}
+
+/// [`random_space`] with `least + (0..spread)` objects wanted.
+fn random_space_of(seed: u64, family: usize, least: usize, spread: u64) -> ShapeSpace {
     let mut rng = Rng(ChaCha8Rng::seed_from_u64(seed));
     let (w, d) = (rng.range(0.15, 0.3), rng.range(0.15, 0.3));
     let g = rng.range(0.01, 0.03);
@@ -98,7 +103,7 @@ fn random_space(seed: u64, family: usize) -> ShapeSpace {
         }
     }
     let mut placed: Vec<(Point2<f64>, Outline)> = Vec::new();
-    let want = 10 + (rng.0.next_u64() % 30) as usize;
+    let want = least + (rng.0.next_u64() % spread) as usize;
     for _ in 0..3000 {
         if placed.len() == want {
             break;
@@ -288,6 +293,11 @@ fn a_thin_box_at_45_degrees_leaves_open_a_corridor_its_bounding_disc_shuts() {
     let mut bounded = space.clone();
     bounded.obstacles[3] = CObstacle::Disc(Disc { c, r });
     assert!(!shaped_reachability(&bounded, &Removed::NONE).is_reachable(target));
+    // The router passes the gap; among the bounding disc it finds no way.
+    let home = Point2::new(0.15, -0.05);
+    let route = shaped_route(&space, &Removed::NONE, home, target).expect("through the gap");
+    assert!(route_is_free(&space, &route, 0));
+    assert!(shaped_route(&bounded, &Removed::NONE, home, target).is_none());
     // The flood fills agree: the exact gap is real.
     let h = 0.0003;
     assert!(flood(&space, h, 2.0 * h, Touch::Surely)[0]);
@@ -369,4 +379,202 @@ fn on_500_generated_scenes_per_family_it_lies_between_two_flood_fills() {
             "{family:?}: the fills decided {decided} of {checked}, answers {answers:?}"
         );
     }
+}
+
+/// A point 5 cm beyond the middle of `space`'s first open side: where a gripper starts.
+fn home_of(space: &ShapeSpace) -> Point2<f64> {
+    let b = space.bounds();
+    let side = space.open_sides().iter().next().expect("an open side");
+    let (p, q) = b.segment(side);
+    Point2::from((p.coords + q.coords) / 2.0) + side.outward_normal() * 0.05
+}
+
+/// The length of the shortest 16-connected grid path (pixel side `h`) through pixels more
+/// than `delta` from every obstacle and out of the walls, from `start`'s pixel to one that
+/// `touch` says touches `goal`, plus the way from that pixel to the goal's boundary.
+fn grid_route(
+    space: &ShapeSpace,
+    start: Point2<f64>,
+    goal: usize,
+    h: f64,
+    delta: f64,
+) -> Option<f64> {
+    let b = space.bounds();
+    let (x0, y0) = (b.lo.x - 0.12, b.lo.y - 0.12);
+    let (nx, ny) = (
+        ((b.width() + 0.24) / h) as i64 + 1,
+        ((b.depth() + 0.24) / h) as i64 + 1,
+    );
+    let at = |i: i64, j: i64| Point2::new(x0 + i as f64 * h, y0 + j as f64 * h);
+    let dist: Vec<Vec<f64>> = (0..nx * ny)
+        .map(|k| {
+            let p = at(k % nx, k / nx);
+            space
+                .obstacles()
+                .iter()
+                .map(|o| o.signed_distance(&p))
+                .collect()
+        })
+        .collect();
+    let free = |k: i64| {
+        let p = at(k % nx, k / nx);
+        !space.walls.inside_wall(&p)
+            && space
+                .walls
+                .rects()
+                .iter()
+                .all(|(_, r)| r.distance(&p) > delta)
+            && dist[k as usize].iter().all(|&s| s > delta)
+    };
+    let (si, sj) = (
+        ((start.x - x0) / h).round() as i64,
+        ((start.y - y0) / h).round() as i64,
+    );
+    let s0 = sj * nx + si;
+    if !free(s0) {
+        return None;
+    }
+    let moves: Vec<(i64, i64)> = [(1, 0), (1, 1), (2, 1), (1, 2)]
+        .iter()
+        .flat_map(|&(a, b)| [(a, b), (-b, a), (-a, -b), (b, -a)])
+        .collect();
+    let mut best = vec![f64::INFINITY; (nx * ny) as usize];
+    let mut heap = std::collections::BinaryHeap::new();
+    let first = (start - at(si, sj)).norm();
+    best[s0 as usize] = first;
+    heap.push((std::cmp::Reverse(OrdF(first)), s0));
+    while let Some((std::cmp::Reverse(OrdF(d)), k)) = heap.pop() {
+        if d > best[k as usize] {
+            continue;
+        }
+        let dk = &dist[k as usize];
+        let sg = dk[goal];
+        if sg <= delta + 1.5 * h && dk.iter().enumerate().all(|(j, &t)| j == goal || t > sg) {
+            return Some(d + sg.max(0.0));
+        }
+        let (i, j) = (k % nx, k / nx);
+        for &(di, dj) in &moves {
+            let (a, b) = (i + di, j + dj);
+            if a < 0 || b < 0 || a >= nx || b >= ny {
+                continue;
+            }
+            let m = b * nx + a;
+            let nd = d + h * ((di * di + dj * dj) as f64).sqrt();
+            if nd < best[m as usize] && free(m) {
+                best[m as usize] = nd;
+                heap.push((std::cmp::Reverse(OrdF(nd)), m));
+            }
+        }
+    }
+    None
+}
+
+/// A total order on lengths for the grid search's heap.
+#[derive(PartialEq)]
+struct OrdF(f64);
+impl Eq for OrdF {}
+impl Ord for OrdF {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+impl PartialOrd for OrdF {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// Whether `route` is a free path: every point of its polyline (sampled every 0.2 mm) out
+/// of every C-obstacle's interior but for a micrometre and out of the walls, and its end on
+/// the goal's boundary.
+fn route_is_free(space: &ShapeSpace, route: &ShapedRoute, goal: usize) -> bool {
+    let ok = |p: &Point2<f64>| {
+        !space.walls.inside_wall(p)
+            && space
+                .obstacles()
+                .iter()
+                .all(|o| o.signed_distance(p) > -1e-6)
+    };
+    route.points.windows(2).all(|w| {
+        let n = ((w[1] - w[0]).norm() / 2e-4).ceil().max(1.0) as usize;
+        (0..=n).all(|k| ok(&(w[0] + (w[1] - w[0]) * (k as f64 / n as f64))))
+    }) && space.obstacles()[goal]
+        .signed_distance(&route.contact)
+        .abs()
+        < 1e-9
+}
+
+/// The router against reachability (a route exactly where the goal is reachable), against
+/// the definition (the polyline is free and ends on the goal), on discs against the disc
+/// router (the same length), and against two grid
+/// searches: no longer than a free grid path among obstacles grown by two pixels (plus its
+/// last step), no shorter than the grid path among them shrunk by two pixels, less the
+/// 16-connected grid's 2.7 % and a pixel or two at the ends.
+#[test]
+fn the_router_agrees_with_reachability_the_definition_and_two_grid_searches() {
+    let h = 0.0015;
+    let (mut routed, mut refused, mut compared) = (0, 0, 0);
+    for family in 0..4 {
+        for seed in 0..12u64 {
+            let space = random_space_of(7000 + 100 * family as u64 + seed, family, 4, 9);
+            let reach = shaped_reachability(&space, &Removed::NONE);
+            let home = home_of(&space);
+            for k in (0..space.len()).step_by(2) {
+                let route = shaped_route(&space, &Removed::NONE, home, ObjIdx(k as u32));
+                assert_eq!(
+                    route.is_some(),
+                    reach.is_reachable(ObjIdx(k as u32)),
+                    "family {family} seed {seed} goal {k}"
+                );
+                let Some(route) = route else {
+                    refused += 1;
+                    continue;
+                };
+                routed += 1;
+                assert!(
+                    route_is_free(&space, &route, k),
+                    "family {family} seed {seed} goal {k}: {route:?}"
+                );
+                if family == 0 {
+                    // Discs: the disc router's length.
+                    let discs = space.obstacles().iter().map(|o| match o {
+                        CObstacle::Disc(d) => *d,
+                        CObstacle::Rounded { .. } => unreachable!("family 0 is discs"),
+                    });
+                    let cs = crate::internals::cspace_from_parts(
+                        discs.collect(),
+                        space.walls.clone(),
+                        ObjIdx(k as u32),
+                    );
+                    let disc = crate::route_from(&cs, &Removed::NONE, home, ObjIdx(k as u32))
+                        .expect("routed");
+                    assert!(
+                        (disc.length - route.length).abs() < 1e-9,
+                        "seed {seed} goal {k}: {} vs the disc router's {}",
+                        route.length,
+                        disc.length
+                    );
+                }
+                if let Some(upper) = grid_route(&space, home, k, h, 2.0 * h) {
+                    assert!(
+                        route.length <= upper + 1e-9,
+                        "family {family} seed {seed} goal {k}: {} > grid {upper}",
+                        route.length
+                    );
+                    compared += 1;
+                }
+                if let Some(lower) = grid_route(&space, home, k, h, -2.0 * h) {
+                    assert!(
+                        route.length >= lower / 1.027 - 4.0 * h,
+                        "family {family} seed {seed} goal {k}: {} < grid {lower}",
+                        route.length
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        routed > 60 && refused > 10 && compared > 40,
+        "{routed} routed, {refused} refused, {compared} compared"
+    );
 }
