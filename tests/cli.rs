@@ -403,10 +403,11 @@ fn validate_prints_one_line() {
     );
 }
 
-/// Boxes and polygons: `validate` checks them exactly and says the rest take discs only
-/// so far; `plan`, `run` and `render` refuse them in one line; shape faults name the field.
+/// Boxes and polygons: `validate` checks them exactly; `plan` plans them with
+/// min-rearrange and the baseline (the others say they take discs only so far); `run` and
+/// `render` refuse them in one line; shape faults name the field.
 #[test]
-fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() {
+fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_line() {
     let d = tmpdir("shapes");
     let shaped = edit(|v| {
         v["objects"][1] = json!({ "id": "b1", "pos": [0.25, 0.2], "shape": { "box": { "size": [0.1, 0.02], "angle": 0.4 } } });
@@ -420,11 +421,10 @@ fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() 
     assert_eq!(
         stdout(&o),
         "ok: unit (3 objects, target 'target', table 0.5 x 0.5 m, open: bottom, gripper radius 0.02 m); \
-         1 box and 1 polygon: plan, run and render take discs only so far\n"
+         1 box and 1 polygon: plan takes them (min-rearrange, baseline); run and render take discs only so far\n"
     );
     let out = d.join("fig.svg");
     for args in [
-        vec!["plan", path],
         vec!["run", path],
         vec!["render", path, "--out", out.to_str().unwrap()],
     ] {
@@ -433,13 +433,36 @@ fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() 
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert_eq!(
             err,
-            "error: object 'b1' is a box: the scene is valid, but planning, simulation and \
-             figures handle discs only so far (declutter validate checks such scenes)\n",
+            "error: object 'b1' is a box: the scene is valid, but simulation, figures and the \
+             exact and resilient planners take discs only so far (declutter validate and plan take it)\n",
             "{args:?}"
         );
         assert!(stdout(&o).is_empty() && !out.exists(), "{args:?}");
     }
-    // Generated shapes: the same bytes twice, valid, refused by plan in one line.
+    // `plan`: min-rearrange and the baseline, the others in one line each, JSON too.
+    let o = run(&["plan", path, "--planner", "all"]);
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        out.starts_with("scene 'unit': 2 obstacles + target 'target'"),
+        "{out}"
+    );
+    assert!(
+        out.contains("\nmin-rearrange  relocate ") && out.contains("\nbaseline       relocate "),
+        "{out}"
+    );
+    assert!(
+        err.contains("exact          no plan: exact on") && err.contains("takes discs only so far"),
+        "{err}"
+    );
+    let o = run(&["plan", path, "--planner", "baseline", "--json"]);
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["planner"], "baseline");
+    assert!(
+        v["plan_time_us"].is_u64() && v.get("feasible").is_none(),
+        "{v}"
+    );
+    // Generated shapes: the same bytes twice, valid, planned.
     for family in ["boxes", "polygons", "mixed"] {
         let args = ["gen", "--seed", "3", "--obstacles", "9", "--shapes", family];
         let (a, b) = (run(&args), run(&args));
@@ -454,11 +477,11 @@ fn boxes_and_polygons_validate_and_the_other_commands_refuse_them_in_one_line() 
             stdout(&o)
         );
         let o = run(&["plan", p.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2));
+        assert!(o.status.success(), "{}", stderr(&o));
         assert!(
-            stderr(&o).contains("handle discs only so far"),
+            stdout(&o).contains("min-rearrange  relocate "),
             "{}",
-            stderr(&o)
+            stdout(&o)
         );
     }
     let o = run(&[

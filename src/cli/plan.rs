@@ -2,9 +2,10 @@
 
 use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
-use declutter_geom::Scene;
+use declutter_geom::{Scene, SceneDoc};
 use declutter_plan::{
-    Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind, PredictedCollision, Repair,
+    plan_shapes, Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind,
+    PredictedCollision, Repair,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -163,7 +164,12 @@ struct PlanJson<'s> {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let (kinds, scene) = a.target.load()?;
+    let doc = SceneDoc::from_path(&a.target.scene)?;
+    let scene = match Scene::new(doc.clone()) {
+        Err(declutter_geom::Error::NotADisc { .. }) => return run_shapes(&a, &doc),
+        scene => scene?,
+    };
+    let kinds = a.target.planner.kinds();
     let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let (results, failed) = split_failures(a.target.plan_each(&kinds, &scene, &opts))?;
     let analyses: Vec<Option<Analysis>> = results
@@ -215,6 +221,67 @@ pub fn run(a: Args) -> Result<()> {
             )?,
             None => outln!("{planned}{}  (plan {us} us)", repair_note(p.repair))?,
         }
+    }
+    failed.map_or(Ok(()), Err)
+}
+
+/// `plan` on a scene with boxes or polygons: min-rearrange and the baseline on the exact
+/// rounded-polygon C-space ([`plan_shapes`]), without analyses (they take discs only so
+/// far), tangent paths (clearance 0).
+fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
+    let kinds = a.target.planner.kinds();
+    let results = kinds
+        .iter()
+        .map(|&k| {
+            let t0 = Instant::now();
+            let plan = plan_shapes(doc, k)
+                .with_context(|| format!("{} on {}", k.name(), a.target.scene.display()));
+            (k, plan.map(|p| (p, t0.elapsed().as_micros() as u64)))
+        })
+        .collect();
+    let (results, failed) = split_failures(results)?;
+    let id = |i: declutter_geom::ObjIdx| doc.objects[i.index()].id.as_str();
+    let named = |p: &Plan| NamedPlan {
+        planner: p.planner,
+        relocations: p.relocations.iter().map(|&i| id(i)).collect(),
+        path: p.path.iter().map(|q| [q.x, q.y]).collect(),
+        hops: p.hops,
+        path_length: p.path_length,
+        clearance: p.clearance,
+        repair: p.repair,
+        predicted_collisions: None,
+    };
+    if a.json {
+        let js: Vec<Timed<NamedPlan>> = results
+            .iter()
+            .map(|(p, us)| Timed {
+                value: named(p),
+                plan_time_us: *us,
+            })
+            .collect();
+        print_json(&js, a.target.all())?;
+        return failed.map_or(Ok(()), Err);
+    }
+    let target = doc.objects.iter().find(|o| o.target).map_or("", |o| &o.id);
+    outln!(
+        "scene '{}': {} obstacles + target '{target}', table {} x {} m (boxes and polygons: analyses take discs only so far)",
+        doc.name,
+        doc.objects.len() - 1,
+        doc.table.width,
+        doc.table.depth
+    )?;
+    for (p, us) in &results {
+        let n = named(p);
+        outln!(
+            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m{}  (plan {us} us)",
+            p.planner,
+            n.relocations.len(),
+            n.relocations.join(", "),
+            p.hops,
+            p.path_length,
+            p.clearance,
+            repair_note(p.repair)
+        )?;
     }
     failed.map_or(Ok(()), Err)
 }

@@ -11,7 +11,7 @@ pub struct Args {
 }
 
 /// Every rule of the scene format, boxes and polygons included ([`SceneDoc::validate`]); a
-/// scene with them is valid but says that the other commands take discs only so far.
+/// scene with them is valid, and says which commands take them so far.
 pub fn run(a: Args) -> Result<()> {
     let doc = SceneDoc::from_path(&a.scene)?;
     let outlines = doc.validate()?;
@@ -34,7 +34,7 @@ pub fn run(a: Args) -> Result<()> {
         let n =
             |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
         format!(
-            "; {} and {}: plan, run and render take discs only so far",
+            "; {} and {}: plan takes them (min-rearrange, baseline); run and render take discs only so far",
             n(boxes, "box", "boxes"),
             n(polygons, "polygon", "polygons")
         )

@@ -142,7 +142,7 @@ pub enum Error {
         id: String,
     },
     /// A valid box or polygon where only discs are handled so far.
-    #[error("object '{id}' is a {kind}: the scene is valid, but planning, simulation and figures handle discs only so far (declutter validate checks such scenes)")]
+    #[error("object '{id}' is a {kind}: the scene is valid, but simulation, figures and the exact and resilient planners take discs only so far (declutter validate and plan take it)")]
     NotADisc {
         /// The object id.
         id: String,

@@ -41,6 +41,7 @@ mod predict;
 mod repair;
 mod replay;
 mod resilient;
+mod shaped;
 
 pub use baseline::Baseline;
 pub use error::{Error, Result};
@@ -50,6 +51,7 @@ pub use motion::{Motion, Stage};
 pub use plan::{path_hits, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE};
 pub use predict::{NamedPrediction, PredictedCollision};
 pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};
+pub use shaped::plan_shapes;
 
 use declutter_geom::Scene;
 

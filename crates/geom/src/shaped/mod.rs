@@ -61,6 +61,62 @@ impl CObstacle {
         }
     }
 
+    /// The distance from segment `a → b` to the C-obstacle: negative when the segment
+    /// enters it (then how far is not measured: the value is minus the dilation or less).
+    pub fn segment_gap(&self, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
+        match self {
+            CObstacle::Disc(d) => d.segment_gap(a, b),
+            CObstacle::Rounded { c, poly, r } => {
+                let vs: Vec<Point2<f64>> = poly.vertices().iter().map(|v| c + v).collect();
+                let n = vs.len();
+                let d = if poly.signed_distance(*c, a) < 0.0 {
+                    0.0
+                } else {
+                    (0..n)
+                        .map(|k| crate::segment::segment_distance(*a, *b, vs[k], vs[(k + 1) % n]))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                d - r
+            }
+        }
+    }
+
+    /// The parameter `t` in `[0, 1]` where segment `a → b` first reaches the C-obstacle
+    /// (its signed distance zero), if it does. The signed distance is convex along a line
+    /// (the distance to a convex set, less a constant), so its least value on the segment
+    /// is found by ternary search and the first zero before it by bisection, each to the
+    /// resolution of `t` (100 halvings).
+    pub fn segment_entry(&self, a: &Point2<f64>, b: &Point2<f64>) -> Option<f64> {
+        let v = b - a;
+        let at = |t: f64| self.signed_distance(&(a + v * t));
+        if at(0.0) <= 0.0 {
+            return Some(0.0);
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..100 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if at(m1) <= at(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        let least = 0.5 * (lo + hi);
+        if at(least) > 0.0 {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0, least);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if at(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    }
+
     /// Whether `p` lies in the open interior.
     pub fn contains_strictly(&self, p: &Point2<f64>) -> bool {
         self.signed_distance(p) < 0.0
@@ -168,6 +224,11 @@ impl ShapeSpace {
     /// The target.
     pub fn target(&self) -> ObjIdx {
         self.target
+    }
+
+    /// The walls as obstacles of this space.
+    pub fn walls(&self) -> &WallSpace {
+        &self.walls
     }
 
     /// The free box for the gripper's centre.

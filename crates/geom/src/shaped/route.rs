@@ -128,7 +128,7 @@ impl<'a> World<'a> {
             && self
                 .kept
                 .iter()
-                .all(|&k| segment_gap(&self.space.obstacles()[k], a, b) > -INTERIOR_TOL)
+                .all(|&k| self.space.obstacles()[k].segment_gap(a, b) > -INTERIOR_TOL)
     }
 
     /// Whether the arc of circle `i` from angle `from` sweeping `sweep` (signed) is free:
@@ -167,27 +167,6 @@ impl<'a> World<'a> {
                 .flat_map(|e| crossings(&arc, e))
                 .all(|(t, _)| t <= 1e-12 || t >= len - 1e-12)
         })
-    }
-}
-
-/// The distance from segment `a → b` to C-obstacle `o` less its dilation: negative when the
-/// segment enters it.
-fn segment_gap(o: &CObstacle, a: &Point2<f64>, b: &Point2<f64>) -> f64 {
-    match o {
-        CObstacle::Disc(d) => d.segment_gap(a, b),
-        CObstacle::Rounded { c, poly, r } => {
-            let vs: Vec<Point2<f64>> = poly.vertices().iter().map(|v| c + v).collect();
-            let n = vs.len();
-            let inside = poly.signed_distance(*c, a) < 0.0;
-            let d = if inside {
-                0.0
-            } else {
-                (0..n)
-                    .map(|k| crate::segment::segment_distance(*a, *b, vs[k], vs[(k + 1) % n]))
-                    .fold(f64::INFINITY, f64::min)
-            };
-            d - r
-        }
     }
 }
 

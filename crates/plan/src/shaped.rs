@@ -1,0 +1,324 @@
+//! MINREARRANGE and the baseline on scenes with boxes and convex polygons (issue 27, in
+//! progress), on the exact rounded-polygon C-space of `declutter_geom::ShapeSpace`.
+//!
+//! **MINREARRANGE** is shape-agnostic as the paper defines it (the Voronoi diagram of the
+//! centroids): the frontier is exact reachability among the rounded polygons
+//! ([`shaped_reachability`]), `G` the Delaunay graph of the objects' `pos` (the generator
+//! puts a polygon's area centroid there), `P*` the same min-hop chain, and the path the
+//! router's ([`shaped_route`]) to the first relocation, then the centroids in order. Its
+//! repair is the disc planner's *replan* step alone: the chain is walked one relocation at a
+//! time, each checked reachable with those before it gone (a whole-table reachability per
+//! step); where one is not, or the chain is used up with the target still enclosed, a new
+//! min-hop chain is planned from there (the relocated objects costing no hop) and walked in
+//! turn. Each replan relocates at least the reachable end of its chain, so the walk ends,
+//! and every relocation it adds is reachable at its turn (executable, not minimum).
+//!
+//! **The baseline** goes straight from `home` towards the target's `pos`, stops where the
+//! segment reaches the target's C-obstacle, and relocates every other object whose
+//! C-obstacle the segment enters, in order of first entry.
+//!
+//! Both plan with clearance 0 (tangent paths: the clearance ladder is the disc router's so
+//! far). The exact and resilient planners, the predictions and the feasibility replay take
+//! discs only so far.
+
+use crate::error::{Error, Result};
+use crate::min_rearrange::{min_hop_path, min_hop_path_through};
+use crate::plan::{Plan, Repair};
+use crate::PlannerKind;
+use declutter_geom::{
+    shaped_reachability, shaped_route, DelaunayGraph, ObjIdx, Reachability, Removed, SceneDoc,
+    ShapeSpace,
+};
+use nalgebra::Point2;
+
+/// Plan the scene document `doc` (any shapes) with `kind`: min-rearrange (with its repair)
+/// or the baseline.
+///
+/// # Errors
+/// The scene's first invalid field ([`Error::Scene`]); [`Error::ShapesNotYet`] for the
+/// exact and resilient planners; [`Error::Unfreeable`], [`Error::NoFrontier`],
+/// [`Error::Unroutable`] and [`Error::CrossesWall`] as the disc planners give them.
+pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind) -> Result<Plan> {
+    let space = ShapeSpace::new(doc).map_err(Error::Scene)?;
+    let scene = Shaped { doc, space: &space };
+    scene.ensure_freeable()?;
+    match kind {
+        PlannerKind::MinRearrange => scene.min_rearrange(),
+        PlannerKind::Baseline => scene.baseline(),
+        PlannerKind::Exact | PlannerKind::Resilient => Err(Error::ShapesNotYet(kind.name())),
+    }
+}
+
+/// A shaped scene: its document and its C-space.
+struct Shaped<'a> {
+    doc: &'a SceneDoc,
+    space: &'a ShapeSpace,
+}
+
+impl Shaped<'_> {
+    fn home(&self) -> Point2<f64> {
+        Point2::new(self.doc.gripper.home[0], self.doc.gripper.home[1])
+    }
+
+    fn centre(&self, i: ObjIdx) -> Point2<f64> {
+        let p = self.doc.objects[i.index()].pos;
+        Point2::new(p[0], p[1])
+    }
+
+    fn id(&self, i: ObjIdx) -> String {
+        self.doc.objects[i.index()].id.clone()
+    }
+
+    fn reach(&self, removed: &Removed) -> Reachability {
+        shaped_reachability(self.space, removed)
+    }
+
+    /// With every other object gone the target is reachable.
+    fn ensure_freeable(&self) -> Result<()> {
+        let t = self.space.target();
+        let others: Removed = (0..self.space.len() as u32)
+            .map(ObjIdx)
+            .filter(|&i| i != t)
+            .collect();
+        if self.reach(&others).is_reachable(t) {
+            Ok(())
+        } else {
+            Err(Error::Unfreeable(self.id(t)))
+        }
+    }
+
+    /// The router's path from `home` to `goal` with nothing removed.
+    fn route(&self, goal: ObjIdx) -> Result<Vec<Point2<f64>>> {
+        shaped_route(self.space, &Removed::NONE, self.home(), goal)
+            .map(|r| r.points)
+            .ok_or_else(|| Error::Unroutable(self.id(goal)))
+    }
+
+    fn min_rearrange(&self) -> Result<Plan> {
+        let target = self.space.target();
+        let reach = self.reach(&Removed::NONE);
+        let kind = PlannerKind::MinRearrange;
+        if reach.is_reachable(target) {
+            return Ok(Plan::new(kind, Vec::new(), self.route(target)?, 0.0));
+        }
+        let points: Vec<Point2<f64>> = (0..self.space.len() as u32)
+            .map(|i| self.centre(ObjIdx(i)))
+            .collect();
+        let graph = DelaunayGraph::new(&points);
+        let (chain, _, _) =
+            min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
+        let (order, replanned) = self.walk(&graph, &points, &chain)?;
+        let mut path = self.route(order[0])?;
+        path.extend(order.iter().map(|&o| points[o.index()]));
+        path.push(points[target.index()]);
+        let plan = Plan::new(kind, order, path, 0.0);
+        Ok(match replanned {
+            true => Plan {
+                repair: Repair::Replanned,
+                ..plan
+            },
+            false => plan,
+        })
+    }
+
+    /// The relocations that free the target: `chain`'s (target first) outermost first, each
+    /// reachable at its turn, new chains planned where one is not (see the module docs);
+    /// and whether any was.
+    fn walk(
+        &self,
+        graph: &DelaunayGraph,
+        points: &[Point2<f64>],
+        chain: &[ObjIdx],
+    ) -> Result<(Vec<ObjIdx>, bool)> {
+        let target = self.space.target();
+        let mut queue: Vec<ObjIdx> = chain[1..].to_vec(); // popped from the back: outermost first
+        let (mut order, mut removed, mut replanned) = (Vec::new(), Removed::NONE, false);
+        loop {
+            let reach = self.reach(&removed);
+            if reach.is_reachable(target) && queue.is_empty() {
+                return Ok((order, replanned));
+            }
+            match queue.last() {
+                Some(&o) if reach.is_reachable(o) => {
+                    queue.pop();
+                    order.push(o);
+                    removed.insert(o);
+                }
+                _ if reach.is_reachable(target) => return Ok((order, replanned)),
+                _ => {
+                    replanned = true;
+                    let hop = |k: usize| Some(u32::from(!removed.contains_index(k)));
+                    let (fresh, _, _) =
+                        min_hop_path_through(graph, points, target, reach.flags(), &hop)
+                            .ok_or(Error::NoFrontier)?;
+                    queue = fresh[1..]
+                        .iter()
+                        .copied()
+                        .filter(|&o| !removed.contains(o))
+                        .collect();
+                }
+            }
+        }
+    }
+
+    fn baseline(&self) -> Result<Plan> {
+        let (home, target) = (self.home(), self.space.target());
+        let obstacles = self.space.obstacles();
+        let centre = self.centre(target);
+        let reach_at = obstacles[target.index()]
+            .segment_entry(&home, &centre)
+            .unwrap_or(1.0);
+        let contact = home + (centre - home) * reach_at;
+        if let Some(side) = self.space.walls().segment_enters(&home, &contact) {
+            return Err(Error::CrossesWall(side.name().into()));
+        }
+        let mut hits: Vec<(f64, ObjIdx)> = (0..obstacles.len() as u32)
+            .map(ObjIdx)
+            .filter(|&i| i != target)
+            .filter(|&i| obstacles[i.index()].segment_gap(&home, &contact) < 0.0)
+            .filter_map(|i| {
+                let t = obstacles[i.index()].segment_entry(&home, &contact)?;
+                Some((t, i))
+            })
+            .collect();
+        hits.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let relocations = hits.into_iter().map(|(_, i)| i).collect();
+        Ok(Plan::new(
+            PlannerKind::Baseline,
+            relocations,
+            vec![home, contact],
+            0.0,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Planner;
+    use declutter_geom::{generate, GenParams, Scene, ShapeFamily};
+
+    /// Whether relocating `order` one by one is possible (each reachable at its turn) and
+    /// frees the target.
+    fn executable(space: &ShapeSpace, order: &[ObjIdx]) -> bool {
+        let mut removed = Removed::NONE;
+        for &o in order {
+            if !shaped_reachability(space, &removed).is_reachable(o) {
+                return false;
+            }
+            removed.insert(o);
+        }
+        shaped_reachability(space, &removed).is_reachable(space.target())
+    }
+
+    /// The fewest relocations that free the target, over every subset (small scenes).
+    fn brute_minimum(space: &ShapeSpace) -> usize {
+        let (n, t) = (space.len(), space.target().index());
+        (0u32..1 << n)
+            .filter(|m| m & (1 << t) == 0)
+            .filter(|&m| {
+                let removed: Removed = (0..n as u32)
+                    .filter(|i| m & (1 << i) != 0)
+                    .map(ObjIdx)
+                    .collect();
+                shaped_reachability(space, &removed).is_reachable(space.target())
+            })
+            .map(|m| m.count_ones() as usize)
+            .min()
+            .expect("with everything else gone the target is reachable")
+    }
+
+    #[test]
+    fn plans_on_boxes_and_polygons_are_executable_and_never_below_the_minimum() {
+        for family in [
+            ShapeFamily::Boxes,
+            ShapeFamily::Polygons,
+            ShapeFamily::Mixed,
+        ] {
+            let (mut at_minimum, mut scenes, mut mine, mut base) = (0, 0, 0, 0);
+            for seed in 0..30u64 {
+                let doc = generate(&GenParams {
+                    shapes: family,
+                    ..GenParams::paper(seed, 9)
+                })
+                .unwrap();
+                let space = ShapeSpace::new(&doc).unwrap();
+                let m = plan_shapes(&doc, PlannerKind::MinRearrange).unwrap();
+                assert!(
+                    executable(&space, &m.relocations),
+                    "{family:?} seed {seed}: {m:?}"
+                );
+                assert_eq!(
+                    m.path.first(),
+                    Some(&Point2::new(doc.gripper.home[0], doc.gripper.home[1]))
+                );
+                let b = plan_shapes(&doc, PlannerKind::Baseline).unwrap();
+                // The baseline's segment is free once its relocations are gone.
+                let (home, contact) = (b.path[0], b.path[1]);
+                for (k, o) in space.obstacles().iter().enumerate() {
+                    let gone =
+                        k == space.target().index() || b.relocations.contains(&ObjIdx(k as u32));
+                    assert!(
+                        gone || o.segment_gap(&home, &contact) >= 0.0,
+                        "{family:?} seed {seed}: {k} on the segment"
+                    );
+                }
+                let least = brute_minimum(&space);
+                assert!(m.relocations.len() >= least, "{family:?} seed {seed}");
+                at_minimum += usize::from(m.relocations.len() == least);
+                (scenes, mine, base) = (
+                    scenes + 1,
+                    mine + m.relocations.len(),
+                    base + b.relocations.len(),
+                );
+            }
+            // The paper's finding holds on shapes too: fewer than the baseline, and at the
+            // minimum on most scenes (22 / 21 / 27 of 30 on boxes / polygons / mixed, which
+            // the book quotes).
+            assert!(
+                at_minimum * 2 > scenes,
+                "{family:?}: {at_minimum} of {scenes} at the minimum"
+            );
+            assert!(
+                mine < base,
+                "{family:?}: {mine} relocations vs the baseline's {base}"
+            );
+        }
+        let doc = generate(&GenParams {
+            shapes: ShapeFamily::Boxes,
+            ..GenParams::paper(0, 9)
+        })
+        .unwrap();
+        assert_eq!(
+            plan_shapes(&doc, PlannerKind::Exact).unwrap_err().to_string(),
+            "the exact planner takes discs only so far (min-rearrange and baseline plan boxes and polygons)"
+        );
+    }
+
+    /// On disc scenes whose chain frees the target as it is, the same relocations as the
+    /// disc planner; the baseline's everywhere.
+    #[test]
+    fn on_disc_scenes_the_same_relocations_as_the_disc_planners() {
+        let mut same = 0;
+        for seed in 0..40u64 {
+            let doc = generate(&GenParams::paper(seed, 9)).unwrap();
+            let scene = Scene::new(doc.clone()).unwrap();
+            let disc = crate::MinRearrange::default().plan(&scene).unwrap();
+            let shaped = plan_shapes(&doc, PlannerKind::MinRearrange).unwrap();
+            if disc.repair == Repair::None {
+                assert_eq!(shaped.relocations, disc.relocations, "seed {seed}");
+                assert_eq!(shaped.repair, Repair::None, "seed {seed}");
+                same += 1;
+            }
+            let b = crate::Baseline.plan(&scene).unwrap();
+            assert_eq!(
+                plan_shapes(&doc, PlannerKind::Baseline)
+                    .unwrap()
+                    .relocations,
+                b.relocations,
+                "seed {seed}"
+            );
+        }
+        assert!(same >= 30, "{same}");
+    }
+}
