@@ -404,7 +404,7 @@ fn validate_prints_one_line() {
 }
 
 /// Boxes and polygons: `validate` checks them exactly; `plan` plans them with
-/// min-rearrange and the baseline (the others say they take discs only so far); `run` and
+/// min-rearrange, the baseline and exact (resilient says it takes discs only so far); `run` and
 /// `render` refuse them in one line; shape faults name the field.
 #[test]
 fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_line() {
@@ -421,7 +421,7 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
     assert_eq!(
         stdout(&o),
         "ok: unit (3 objects, target 'target', table 0.5 x 0.5 m, open: bottom, gripper radius 0.02 m); \
-         1 box and 1 polygon: plan takes them (min-rearrange, baseline); run and render take discs only so far\n"
+         1 box and 1 polygon: plan takes them (min-rearrange, baseline, exact); run and render take discs only so far\n"
     );
     let out = d.join("fig.svg");
     for args in [
@@ -434,7 +434,7 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
         assert_eq!(
             err,
             "error: object 'b1' is a box: the scene is valid, but simulation, figures and the \
-             exact and resilient planners take discs only so far (declutter validate and plan take it)\n",
+             resilient planner take discs only so far (declutter validate and plan take it)\n",
             "{args:?}"
         );
         assert!(stdout(&o).is_empty() && !out.exists(), "{args:?}");
@@ -452,7 +452,9 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
         "{out}"
     );
     assert!(
-        err.contains("exact          no plan: exact on") && err.contains("takes discs only so far"),
+        out.contains("\nexact          relocate ")
+            && err.contains("resilient      no plan: resilient on")
+            && err.contains("takes discs only so far"),
         "{err}"
     );
     let o = run(&["plan", path, "--planner", "baseline", "--json"]);

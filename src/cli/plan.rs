@@ -225,9 +225,9 @@ pub fn run(a: Args) -> Result<()> {
     failed.map_or(Ok(()), Err)
 }
 
-/// `plan` on a scene with boxes or polygons: min-rearrange and the baseline on the exact
-/// rounded-polygon C-space ([`plan_shapes`]), without analyses (they take discs only so
-/// far), tangent paths (clearance 0).
+/// `plan` on a scene with boxes or polygons: min-rearrange, the baseline and the exact
+/// planner on the exact rounded-polygon C-space ([`plan_shapes`]), without analyses (they
+/// take discs only so far), tangent paths (clearance 0).
 fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
     let kinds = a.target.planner.kinds();
     let results = kinds

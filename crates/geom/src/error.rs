@@ -142,7 +142,7 @@ pub enum Error {
         id: String,
     },
     /// A valid box or polygon where only discs are handled so far.
-    #[error("object '{id}' is a {kind}: the scene is valid, but simulation, figures and the exact and resilient planners take discs only so far (declutter validate and plan take it)")]
+    #[error("object '{id}' is a {kind}: the scene is valid, but simulation, figures and the resilient planner take discs only so far (declutter validate and plan take it)")]
     NotADisc {
         /// The object id.
         id: String,

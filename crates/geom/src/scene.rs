@@ -805,8 +805,8 @@ mod tests {
         assert_eq!(apart.validate().unwrap().len(), 2);
         assert_eq!(
             Scene::new(apart).unwrap_err().to_string(),
-            "object 'o' is a box: the scene is valid, but simulation, figures and the exact and \
-             resilient planners take discs only so far (declutter validate and plan take it)"
+            "object 'o' is a box: the scene is valid, but simulation, figures and the resilient \
+             planner take discs only so far (declutter validate and plan take it)"
         );
         let e = thin(0.25 + 0.06 / 2f64.sqrt())
             .validate()

@@ -25,7 +25,7 @@ pub enum Error {
     #[error("{0}")]
     Scene(declutter_geom::Error),
     /// A planner that takes discs only so far was given boxes or polygons.
-    #[error("the {0} planner takes discs only so far (min-rearrange and baseline plan boxes and polygons)")]
+    #[error("the {0} planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)")]
     ShapesNotYet(&'static str),
     /// A planner's search exceeded its budget (the scene is too large for it).
     #[error("gave up after {steps} search steps, past its budget for a scene of this size; use min-rearrange or baseline here")]

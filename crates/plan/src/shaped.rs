@@ -17,8 +17,16 @@
 //! segment reaches the target's C-obstacle, and relocates every other object whose
 //! C-obstacle the segment enters, in order of first entry.
 //!
-//! Both plan with clearance 0 (tangent paths: the clearance ladder is the disc router's so
-//! far). The exact and resilient planners, the predictions and the feasibility replay take
+//! **The exact planner** tries removal sets by growing size, each in lexicographic order,
+//! that hold at least one object reachable now, and takes the first that frees the target
+//! and can be relocated in some order: removing objects only grows the free space, so
+//! relocating any reachable member of the set, again and again, finds such an order when
+//! there is one. Among the minimum sets it takes that first one (the disc planner chooses
+//! among them by predicted collisions, which take discs only so far). Past
+//! [`SHAPED_EXACT_SETS`] sets it gives up.
+//!
+//! All three plan with clearance 0 (tangent paths: the clearance ladder is the disc
+//! router's so far). The resilient planner, the predictions and the feasibility replay take
 //! discs only so far.
 
 use crate::error::{Error, Result};
@@ -31,8 +39,13 @@ use declutter_geom::{
 };
 use nalgebra::Point2;
 
-/// Plan the scene document `doc` (any shapes) with `kind`: min-rearrange (with its repair)
-/// or the baseline.
+/// The most removal sets the exact planner tries on a shaped scene before it gives up
+/// ([`Error::SearchLimit`]): each costs a whole-table shaped reachability (about a
+/// millisecond at N = 10), so the search stays within seconds.
+pub const SHAPED_EXACT_SETS: usize = 5_000;
+
+/// Plan the scene document `doc` (any shapes) with `kind`: min-rearrange (with its repair),
+/// the baseline, or the exact planner (see the module docs).
 ///
 /// # Errors
 /// The scene's first invalid field ([`Error::Scene`]); [`Error::ShapesNotYet`] for the
@@ -45,7 +58,8 @@ pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind) -> Result<Plan> {
     match kind {
         PlannerKind::MinRearrange => scene.min_rearrange(),
         PlannerKind::Baseline => scene.baseline(),
-        PlannerKind::Exact | PlannerKind::Resilient => Err(Error::ShapesNotYet(kind.name())),
+        PlannerKind::Exact => scene.exact(),
+        PlannerKind::Resilient => Err(Error::ShapesNotYet(kind.name())),
     }
 }
 
@@ -161,6 +175,66 @@ impl Shaped<'_> {
         }
     }
 
+    fn exact(&self) -> Result<Plan> {
+        let target = self.space.target();
+        let kind = PlannerKind::Exact;
+        let reach = self.reach(&Removed::NONE);
+        if reach.is_reachable(target) {
+            return Ok(Plan::new(kind, Vec::new(), self.route(target)?, 0.0));
+        }
+        let others: Vec<ObjIdx> = (0..self.space.len() as u32)
+            .map(ObjIdx)
+            .filter(|&i| i != target)
+            .collect();
+        let mut tried = 0;
+        for size in 1..=others.len() {
+            let mut pick: Vec<usize> = (0..size).collect();
+            loop {
+                let set: Vec<ObjIdx> = pick.iter().map(|&k| others[k]).collect();
+                if set.iter().any(|&o| reach.is_reachable(o)) {
+                    tried += 1;
+                    if tried > SHAPED_EXACT_SETS {
+                        return Err(Error::SearchLimit {
+                            planner: "exact",
+                            steps: tried - 1,
+                        });
+                    }
+                    if let Some(order) = self.frees(&set) {
+                        let mut path = self.route(order[0])?;
+                        path.extend(order.iter().map(|&o| self.centre(o)));
+                        path.push(self.centre(target));
+                        return Ok(Plan::new(kind, order, path, 0.0));
+                    }
+                }
+                if !next_combination(&mut pick, others.len()) {
+                    break;
+                }
+            }
+        }
+        Err(Error::NoFrontier)
+    }
+
+    /// An order in which relocating `set` frees the target, each reachable at its turn (the
+    /// first reachable member, again and again); `None` when the set does not free it or
+    /// at some turn none is reachable.
+    fn frees(&self, set: &[ObjIdx]) -> Option<Vec<ObjIdx>> {
+        let removed: Removed = set.iter().copied().collect();
+        if !self.reach(&removed).is_reachable(self.space.target()) {
+            return None;
+        }
+        let (mut order, mut removed) = (Vec::with_capacity(set.len()), Removed::NONE);
+        while order.len() < set.len() {
+            let reach = self.reach(&removed);
+            let next = set
+                .iter()
+                .copied()
+                .find(|&o| !removed.contains(o) && reach.is_reachable(o))?;
+            order.push(next);
+            removed.insert(next);
+        }
+        Some(order)
+    }
+
     fn baseline(&self) -> Result<Plan> {
         let (home, target) = (self.home(), self.space.target());
         let obstacles = self.space.obstacles();
@@ -190,6 +264,20 @@ impl Shaped<'_> {
             0.0,
         ))
     }
+}
+
+/// The next `pick.len()`-subset of `0..n` in lexicographic order, in place; `false` after
+/// the last.
+fn next_combination(pick: &mut [usize], n: usize) -> bool {
+    let k = pick.len();
+    let Some(i) = (0..k).rev().find(|&i| pick[i] < n - k + i) else {
+        return false;
+    };
+    pick[i] += 1;
+    for j in i + 1..k {
+        pick[j] = pick[j - 1] + 1;
+    }
+    true
 }
 
 #[cfg(test)]
@@ -265,6 +353,12 @@ mod tests {
                 }
                 let least = brute_minimum(&space);
                 assert!(m.relocations.len() >= least, "{family:?} seed {seed}");
+                let x = plan_shapes(&doc, PlannerKind::Exact).unwrap();
+                assert_eq!(x.relocations.len(), least, "{family:?} seed {seed}: exact");
+                assert!(
+                    executable(&space, &x.relocations),
+                    "{family:?} seed {seed}: exact {x:?}"
+                );
                 at_minimum += usize::from(m.relocations.len() == least);
                 (scenes, mine, base) = (
                     scenes + 1,
@@ -290,8 +384,10 @@ mod tests {
         })
         .unwrap();
         assert_eq!(
-            plan_shapes(&doc, PlannerKind::Exact).unwrap_err().to_string(),
-            "the exact planner takes discs only so far (min-rearrange and baseline plan boxes and polygons)"
+            plan_shapes(&doc, PlannerKind::Resilient)
+                .unwrap_err()
+                .to_string(),
+            "the resilient planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)"
         );
     }
 
