@@ -227,14 +227,15 @@ pub fn run(a: Args) -> Result<()> {
 
 /// `plan` on a scene with boxes or polygons: min-rearrange, the baseline and the exact
 /// planner on the exact rounded-polygon C-space ([`plan_shapes`]), without analyses (they
-/// take discs only so far), tangent paths (clearance 0).
+/// take discs only so far).
 fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
     let kinds = a.target.planner.kinds();
+    let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let results = kinds
         .iter()
         .map(|&k| {
             let t0 = Instant::now();
-            let plan = plan_shapes(doc, k)
+            let plan = plan_shapes(doc, k, &opts)
                 .with_context(|| format!("{} on {}", k.name(), a.target.scene.display()));
             (k, plan.map(|p| (p, t0.elapsed().as_micros() as u64)))
         })

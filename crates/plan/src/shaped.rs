@@ -25,14 +25,17 @@
 //! among them by predicted collisions, which take discs only so far). Past
 //! [`SHAPED_EXACT_SETS`] sets it gives up.
 //!
-//! All three plan with clearance 0 (tangent paths: the clearance ladder is the disc
-//! router's so far). The resilient planner, the predictions and the feasibility replay take
-//! discs only so far.
+//! The routed approach keeps a clearance as the disc planners' does: the largest rung of
+//! the clearance ladder (up to [`PlanOptions::clearance`]) at which a route exists with
+//! every C-obstacle but the goal grown by it. The baseline's segment keeps what it
+//! happens to keep (capped at the option's). The resilient planner, the predictions and
+//! the feasibility replay take discs only so far.
 
 use crate::error::{Error, Result};
 use crate::min_rearrange::{min_hop_path, min_hop_path_through};
-use crate::plan::{Plan, Repair};
+use crate::plan::{Plan, PlanOptions, Repair};
 use crate::PlannerKind;
+use declutter_geom::internals::clearance_ladder;
 use declutter_geom::{
     shaped_reachability, shaped_route, DelaunayGraph, ObjIdx, Reachability, Removed, SceneDoc,
     ShapeSpace,
@@ -51,9 +54,13 @@ pub const SHAPED_EXACT_SETS: usize = 5_000;
 /// The scene's first invalid field ([`Error::Scene`]); [`Error::ShapesNotYet`] for the
 /// exact and resilient planners; [`Error::Unfreeable`], [`Error::NoFrontier`],
 /// [`Error::Unroutable`] and [`Error::CrossesWall`] as the disc planners give them.
-pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind) -> Result<Plan> {
+pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind, opts: &PlanOptions) -> Result<Plan> {
     let space = ShapeSpace::new(doc).map_err(Error::Scene)?;
-    let scene = Shaped { doc, space: &space };
+    let scene = Shaped {
+        doc,
+        space: &space,
+        clearance: opts.clearance,
+    };
     scene.ensure_freeable()?;
     match kind {
         PlannerKind::MinRearrange => scene.min_rearrange(),
@@ -63,10 +70,11 @@ pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind) -> Result<Plan> {
     }
 }
 
-/// A shaped scene: its document and its C-space.
+/// A shaped scene: its document, its C-space and the clearance its routes keep.
 struct Shaped<'a> {
     doc: &'a SceneDoc,
     space: &'a ShapeSpace,
+    clearance: f64,
 }
 
 impl Shaped<'_> {
@@ -101,10 +109,19 @@ impl Shaped<'_> {
         }
     }
 
-    /// The router's path from `home` to `goal` with nothing removed.
-    fn route(&self, goal: ObjIdx) -> Result<Vec<Point2<f64>>> {
-        shaped_route(self.space, &Removed::NONE, self.home(), goal)
-            .map(|r| r.points)
+    /// The router's path from `home` to `goal` with nothing removed, keeping the largest
+    /// clearance of the ladder up to the option's that admits one (everything but the goal
+    /// grown by it), and that clearance.
+    fn route(&self, goal: ObjIdx) -> Result<(Vec<Point2<f64>>, f64)> {
+        clearance_ladder(self.clearance)
+            .into_iter()
+            .find_map(|c| {
+                let space = match c > 0.0 {
+                    true => self.space.grown_except(c, goal),
+                    false => self.space.clone(),
+                };
+                shaped_route(&space, &Removed::NONE, self.home(), goal).map(|r| (r.points, c))
+            })
             .ok_or_else(|| Error::Unroutable(self.id(goal)))
     }
 
@@ -113,7 +130,8 @@ impl Shaped<'_> {
         let reach = self.reach(&Removed::NONE);
         let kind = PlannerKind::MinRearrange;
         if reach.is_reachable(target) {
-            return Ok(Plan::new(kind, Vec::new(), self.route(target)?, 0.0));
+            let (path, c) = self.route(target)?;
+            return Ok(Plan::new(kind, Vec::new(), path, c));
         }
         let points: Vec<Point2<f64>> = (0..self.space.len() as u32)
             .map(|i| self.centre(ObjIdx(i)))
@@ -122,10 +140,10 @@ impl Shaped<'_> {
         let (chain, _, _) =
             min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
         let (order, replanned) = self.walk(&graph, &points, &chain)?;
-        let mut path = self.route(order[0])?;
+        let (mut path, c) = self.route(order[0])?;
         path.extend(order.iter().map(|&o| points[o.index()]));
         path.push(points[target.index()]);
-        let plan = Plan::new(kind, order, path, 0.0);
+        let plan = Plan::new(kind, order, path, c);
         Ok(match replanned {
             true => Plan {
                 repair: Repair::Replanned,
@@ -180,7 +198,8 @@ impl Shaped<'_> {
         let kind = PlannerKind::Exact;
         let reach = self.reach(&Removed::NONE);
         if reach.is_reachable(target) {
-            return Ok(Plan::new(kind, Vec::new(), self.route(target)?, 0.0));
+            let (path, c) = self.route(target)?;
+            return Ok(Plan::new(kind, Vec::new(), path, c));
         }
         let others: Vec<ObjIdx> = (0..self.space.len() as u32)
             .map(ObjIdx)
@@ -200,10 +219,10 @@ impl Shaped<'_> {
                         });
                     }
                     if let Some(order) = self.frees(&set) {
-                        let mut path = self.route(order[0])?;
+                        let (mut path, c) = self.route(order[0])?;
                         path.extend(order.iter().map(|&o| self.centre(o)));
                         path.push(self.centre(target));
-                        return Ok(Plan::new(kind, order, path, 0.0));
+                        return Ok(Plan::new(kind, order, path, c));
                     }
                 }
                 if !next_combination(&mut pick, others.len()) {
@@ -256,12 +275,18 @@ impl Shaped<'_> {
             })
             .collect();
         hits.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let relocations = hits.into_iter().map(|(_, i)| i).collect();
+        let relocations: Vec<ObjIdx> = hits.into_iter().map(|(_, i)| i).collect();
+        // The gap the segment keeps from what stays, capped at the option's.
+        let clearance = (0..obstacles.len() as u32)
+            .map(ObjIdx)
+            .filter(|&i| i != target && !relocations.contains(&i))
+            .map(|i| obstacles[i.index()].segment_gap(&home, &contact))
+            .fold(self.clearance, f64::min);
         Ok(Plan::new(
             PlannerKind::Baseline,
             relocations,
             vec![home, contact],
-            0.0,
+            clearance,
         ))
     }
 }
@@ -331,16 +356,32 @@ mod tests {
                 })
                 .unwrap();
                 let space = ShapeSpace::new(&doc).unwrap();
-                let m = plan_shapes(&doc, PlannerKind::MinRearrange).unwrap();
+                let m =
+                    plan_shapes(&doc, PlannerKind::MinRearrange, &PlanOptions::default()).unwrap();
                 assert!(
                     executable(&space, &m.relocations),
                     "{family:?} seed {seed}: {m:?}"
                 );
+                // The routed leg (the path up to its centroids) keeps the plan's clearance
+                // from everything but the first relocation.
+                let leg = &m.path[..m.path.len() - m.relocations.len() - 1];
+                for (k, o) in space.obstacles().iter().enumerate() {
+                    if k != m.relocations[0].index() {
+                        let gap = leg
+                            .windows(2)
+                            .map(|w| o.segment_gap(&w[0], &w[1]))
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(
+                            gap >= m.clearance - 1e-6,
+                            "{family:?} seed {seed}: {gap} from {k}"
+                        );
+                    }
+                }
                 assert_eq!(
                     m.path.first(),
                     Some(&Point2::new(doc.gripper.home[0], doc.gripper.home[1]))
                 );
-                let b = plan_shapes(&doc, PlannerKind::Baseline).unwrap();
+                let b = plan_shapes(&doc, PlannerKind::Baseline, &PlanOptions::default()).unwrap();
                 // The baseline's segment is free once its relocations are gone.
                 let (home, contact) = (b.path[0], b.path[1]);
                 for (k, o) in space.obstacles().iter().enumerate() {
@@ -353,7 +394,7 @@ mod tests {
                 }
                 let least = brute_minimum(&space);
                 assert!(m.relocations.len() >= least, "{family:?} seed {seed}");
-                let x = plan_shapes(&doc, PlannerKind::Exact).unwrap();
+                let x = plan_shapes(&doc, PlannerKind::Exact, &PlanOptions::default()).unwrap();
                 assert_eq!(x.relocations.len(), least, "{family:?} seed {seed}: exact");
                 assert!(
                     executable(&space, &x.relocations),
@@ -384,7 +425,7 @@ mod tests {
         })
         .unwrap();
         assert_eq!(
-            plan_shapes(&doc, PlannerKind::Resilient)
+            plan_shapes(&doc, PlannerKind::Resilient, &PlanOptions::default())
                 .unwrap_err()
                 .to_string(),
             "the resilient planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)"
@@ -400,7 +441,8 @@ mod tests {
             let doc = generate(&GenParams::paper(seed, 9)).unwrap();
             let scene = Scene::new(doc.clone()).unwrap();
             let disc = crate::MinRearrange::default().plan(&scene).unwrap();
-            let shaped = plan_shapes(&doc, PlannerKind::MinRearrange).unwrap();
+            let shaped =
+                plan_shapes(&doc, PlannerKind::MinRearrange, &PlanOptions::default()).unwrap();
             if disc.repair == Repair::None {
                 assert_eq!(shaped.relocations, disc.relocations, "seed {seed}");
                 assert_eq!(shaped.repair, Repair::None, "seed {seed}");
@@ -408,7 +450,7 @@ mod tests {
             }
             let b = crate::Baseline.plan(&scene).unwrap();
             assert_eq!(
-                plan_shapes(&doc, PlannerKind::Baseline)
+                plan_shapes(&doc, PlannerKind::Baseline, &PlanOptions::default())
                     .unwrap()
                     .relocations,
                 b.relocations,

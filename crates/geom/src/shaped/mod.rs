@@ -248,6 +248,24 @@ impl ShapeSpace {
             ..self.clone()
         }
     }
+
+    /// This space with every C-obstacle but `goal` grown by `clearance`, the walls as they
+    /// are: a route in it keeps `clearance` from everything but what it goes to (the disc
+    /// router's clearance rungs, [`crate::internals::clearance_ladder`]).
+    pub fn grown_except(&self, clearance: f64, goal: ObjIdx) -> ShapeSpace {
+        ShapeSpace {
+            obstacles: self
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, o)| match k == goal.index() {
+                    true => o.clone(),
+                    false => o.dilated(clearance),
+                })
+                .collect(),
+            ..self.clone()
+        }
+    }
 }
 
 #[cfg(test)]
