@@ -451,6 +451,7 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
         out.contains("\nmin-rearrange  relocate ") && out.contains("\nbaseline       relocate "),
         "{out}"
     );
+    assert_eq!(out.matches("  feasible  (plan ").count(), 3, "{out}");
     assert!(
         out.contains("\nexact          relocate ")
             && err.contains("resilient      no plan: resilient on")
@@ -460,10 +461,8 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
     let o = run(&["plan", path, "--planner", "baseline", "--json"]);
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["planner"], "baseline");
-    assert!(
-        v["plan_time_us"].is_u64() && v.get("feasible").is_none(),
-        "{v}"
-    );
+    assert!(v["plan_time_us"].is_u64() && v["feasible"] == true, "{v}");
+    assert!(v.get("predicted_collisions").is_none(), "{v}");
     // Generated shapes: the same bytes twice, valid, planned.
     for family in ["boxes", "polygons", "mixed"] {
         let args = ["gen", "--seed", "3", "--obstacles", "9", "--shapes", family];

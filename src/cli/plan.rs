@@ -4,7 +4,7 @@ use super::output::{print_json, Timed};
 use anyhow::{Context, Result};
 use declutter_geom::{Scene, SceneDoc};
 use declutter_plan::{
-    plan_shapes, Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind,
+    check_shapes, plan_shapes, Check, Motion, NamedPlan, Plan, PlanOptions, Planner, PlannerKind,
     PredictedCollision, Repair,
 };
 use std::path::PathBuf;
@@ -241,6 +241,17 @@ fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
         })
         .collect();
     let (results, failed) = split_failures(results)?;
+    // The feasibility replay, timed (the predictions take discs only so far).
+    let checks: Vec<Option<(Check, u64)>> = results
+        .iter()
+        .map(|(p, _)| {
+            (!a.no_analyses).then(|| {
+                let t0 = Instant::now();
+                check_shapes(p, doc).map(|c| (c, t0.elapsed().as_micros() as u64))
+            })
+        })
+        .map(Option::transpose)
+        .collect::<std::result::Result<_, _>>()?;
     let id = |i: declutter_geom::ObjIdx| doc.objects[i.index()].id.as_str();
     let named = |p: &Plan| NamedPlan {
         planner: p.planner,
@@ -253,11 +264,16 @@ fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
         predicted_collisions: None,
     };
     if a.json {
-        let js: Vec<Timed<NamedPlan>> = results
+        let js: Vec<PlanJson> = results
             .iter()
-            .map(|(p, us)| Timed {
-                value: named(p),
-                plan_time_us: *us,
+            .zip(&checks)
+            .map(|((p, us), check)| PlanJson {
+                plan: Timed {
+                    value: named(p),
+                    plan_time_us: *us,
+                },
+                feasible: check.as_ref().map(|(c, _)| c.feasible()),
+                analysis_time_us: check.as_ref().map(|(_, us)| *us),
             })
             .collect();
         print_json(&js, a.target.all())?;
@@ -265,43 +281,59 @@ fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
     }
     let target = doc.objects.iter().find(|o| o.target).map_or("", |o| &o.id);
     outln!(
-        "scene '{}': {} obstacles + target '{target}', table {} x {} m (boxes and polygons: analyses take discs only so far)",
+        "scene '{}': {} obstacles + target '{target}', table {} x {} m (boxes and polygons: predicted collisions take discs only so far)",
         doc.name,
         doc.objects.len() - 1,
         doc.table.width,
         doc.table.depth
     )?;
-    for (p, us) in &results {
+    for ((p, us), check) in results.iter().zip(&checks) {
         let n = named(p);
-        outln!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m{}  (plan {us} us)",
+        let planned = format!(
+            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m",
             p.planner,
             n.relocations.len(),
             n.relocations.join(", "),
             p.hops,
             p.path_length,
             p.clearance,
-            repair_note(p.repair)
-        )?;
+        );
+        match check {
+            Some((c, an)) => outln!(
+                "{planned}  {}{}  (plan {us} us, analysis {an} us)",
+                feasibility(p, c, &id),
+                repair_note(p.repair)
+            )?,
+            None => outln!("{planned}{}  (plan {us} us)", repair_note(p.repair))?,
+        }
     }
     failed.map_or(Ok(()), Err)
+}
+
+/// `feasible`, or why not: the first relocation not reachable at its turn, or the target
+/// left enclosed (`id` names an object).
+fn feasibility<'s>(
+    p: &Plan,
+    check: &Check,
+    id: &dyn Fn(declutter_geom::ObjIdx) -> &'s str,
+) -> String {
+    if check.feasible() {
+        "feasible".to_string()
+    } else if let Some(&k) = check.unreachable_steps.first() {
+        format!(
+            "NOT feasible: '{}' is not reachable at step {}",
+            id(p.relocations[k]),
+            k + 1
+        )
+    } else {
+        "NOT feasible: the target stays unreachable".to_string()
+    }
 }
 
 /// The summary line's analyses: the predicted collisions of `motion`, and whether the plan
 /// is feasible (with the repair, if any).
 fn analysis_summary(p: &Plan, scene: &Scene, motion: Motion, an: &Analysis) -> String {
-    let check = &an.check;
-    let feas = if check.feasible() {
-        "feasible".to_string()
-    } else if let Some(&k) = check.unreachable_steps.first() {
-        format!(
-            "NOT feasible: '{}' is not reachable at step {}",
-            scene.id(p.relocations[k]),
-            k + 1
-        )
-    } else {
-        "NOT feasible: the target stays unreachable".to_string()
-    };
+    let feas = feasibility(p, &an.check, &|i| scene.id(i));
     let coll: Vec<String> = an
         .predicted
         .iter()

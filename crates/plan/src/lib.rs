@@ -51,7 +51,7 @@ pub use motion::{Motion, Stage};
 pub use plan::{path_hits, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE};
 pub use predict::{NamedPrediction, PredictedCollision};
 pub use resilient::{Resilient, SweptRadius, MAX_RELAXATIONS, SWEEP_COST};
-pub use shaped::{plan_shapes, SHAPED_EXACT_SETS};
+pub use shaped::{check_shapes, plan_shapes, SHAPED_EXACT_SETS};
 
 use declutter_geom::Scene;
 

@@ -25,15 +25,17 @@
 //! among them by predicted collisions, which take discs only so far). Past
 //! [`SHAPED_EXACT_SETS`] sets it gives up.
 //!
+//! [`check_shapes`] is the feasibility replay on shapes.
+//!
 //! The routed approach keeps a clearance as the disc planners' does: the largest rung of
 //! the clearance ladder (up to [`PlanOptions::clearance`]) at which a route exists with
 //! every C-obstacle but the goal grown by it. The baseline's segment keeps what it
 //! happens to keep (capped at the option's). The resilient planner, the predictions and
-//! the feasibility replay take discs only so far.
+//! the predicted collisions take discs only so far.
 
 use crate::error::{Error, Result};
 use crate::min_rearrange::{min_hop_path, min_hop_path_through};
-use crate::plan::{Plan, PlanOptions, Repair};
+use crate::plan::{Check, Plan, PlanOptions, Repair};
 use crate::PlannerKind;
 use declutter_geom::internals::clearance_ladder;
 use declutter_geom::{
@@ -68,6 +70,29 @@ pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind, opts: &PlanOptions) -> Res
         PlannerKind::Exact => scene.exact(),
         PlannerKind::Resilient => Err(Error::ShapesNotYet(kind.name())),
     }
+}
+
+/// The feasibility replay of `plan` on the scene document `doc` (any shapes), as
+/// [`Plan::check`] on discs: which relocations are not reachable at their turn with every
+/// one before them gone, and whether the target is reachable after the last (a whole-table
+/// shaped reachability per step).
+///
+/// # Errors
+/// The scene's first invalid field ([`Error::Scene`]).
+pub fn check_shapes(plan: &Plan, doc: &SceneDoc) -> Result<Check> {
+    let space = ShapeSpace::new(doc).map_err(Error::Scene)?;
+    let mut removed = Removed::NONE;
+    let mut unreachable_steps = Vec::new();
+    for (k, &o) in plan.relocations.iter().enumerate() {
+        if !shaped_reachability(&space, &removed).is_reachable(o) {
+            unreachable_steps.push(k);
+        }
+        removed.insert(o);
+    }
+    Ok(Check {
+        unreachable_steps,
+        target_reachable: shaped_reachability(&space, &removed).is_reachable(space.target()),
+    })
 }
 
 /// A shaped scene: its document, its C-space and the clearance its routes keep.
@@ -361,6 +386,13 @@ mod tests {
                 assert!(
                     executable(&space, &m.relocations),
                     "{family:?} seed {seed}: {m:?}"
+                );
+                assert!(check_shapes(&m, &doc).unwrap().feasible());
+                let none = Plan::new(PlannerKind::MinRearrange, Vec::new(), Vec::new(), 0.0);
+                let check = check_shapes(&none, &doc).unwrap();
+                assert!(
+                    !check.target_reachable && !check.feasible(),
+                    "{family:?} seed {seed}"
                 );
                 // The routed leg (the path up to its centroids) keeps the plan's clearance
                 // from everything but the first relocation.
