@@ -203,16 +203,7 @@ pub fn run(a: Args) -> Result<()> {
         scene.depth()
     )?;
     for ((p, us), an) in results.iter().zip(&analyses) {
-        let ids = p.relocation_ids(&scene);
-        let planned = format!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m",
-            p.planner,
-            ids.len(),
-            ids.join(", "),
-            p.hops,
-            p.path_length,
-            p.clearance,
-        );
+        let planned = planned_line(p, &p.relocation_ids(&scene));
         match an {
             Some(an) => outln!(
                 "{planned}  {}  (plan {us} us, analysis {} us)",
@@ -229,47 +220,13 @@ pub fn run(a: Args) -> Result<()> {
 /// planner on the exact rounded-polygon C-space ([`plan_shapes`]), without analyses (they
 /// take discs only so far).
 fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
-    let kinds = a.target.planner.kinds();
-    let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
-    let results = kinds
-        .iter()
-        .map(|&k| {
-            let t0 = Instant::now();
-            let plan = plan_shapes(doc, k, &opts)
-                .with_context(|| format!("{} on {}", k.name(), a.target.scene.display()));
-            (k, plan.map(|p| (p, t0.elapsed().as_micros() as u64)))
-        })
-        .collect();
-    let (results, failed) = split_failures(results)?;
-    // The feasibility replay, timed (the predictions take discs only so far).
-    let checks: Vec<Option<(Check, u64)>> = results
-        .iter()
-        .map(|(p, _)| {
-            (!a.no_analyses).then(|| {
-                let t0 = Instant::now();
-                check_shapes(p, doc).map(|c| (c, t0.elapsed().as_micros() as u64))
-            })
-        })
-        .map(Option::transpose)
-        .collect::<std::result::Result<_, _>>()?;
-    let id = |i: declutter_geom::ObjIdx| doc.objects[i.index()].id.as_str();
-    let named = |p: &Plan| NamedPlan {
-        planner: p.planner,
-        relocations: p.relocations.iter().map(|&i| id(i)).collect(),
-        path: p.path.iter().map(|q| [q.x, q.y]).collect(),
-        hops: p.hops,
-        path_length: p.path_length,
-        clearance: p.clearance,
-        repair: p.repair,
-        predicted_collisions: None,
-    };
+    let (planned, failed) = plan_shapes_checked(a, doc)?;
     if a.json {
-        let js: Vec<PlanJson> = results
+        let js: Vec<PlanJson> = planned
             .iter()
-            .zip(&checks)
-            .map(|((p, us), check)| PlanJson {
+            .map(|(p, us, check)| PlanJson {
                 plan: Timed {
-                    value: named(p),
+                    value: named_in(p, doc),
                     plan_time_us: *us,
                 },
                 feasible: check.as_ref().map(|(c, _)| c.feasible()),
@@ -287,27 +244,92 @@ fn run_shapes(a: &Args, doc: &SceneDoc) -> Result<()> {
         doc.table.width,
         doc.table.depth
     )?;
-    for ((p, us), check) in results.iter().zip(&checks) {
-        let n = named(p);
-        let planned = format!(
-            "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m",
-            p.planner,
-            n.relocations.len(),
-            n.relocations.join(", "),
-            p.hops,
-            p.path_length,
-            p.clearance,
-        );
+    let id = |i: declutter_geom::ObjIdx| doc.objects[i.index()].id.as_str();
+    for (p, us, check) in &planned {
+        let line = planned_line(p, &named_in(p, doc).relocations);
         match check {
             Some((c, an)) => outln!(
-                "{planned}  {}{}  (plan {us} us, analysis {an} us)",
+                "{line}  {}{}  (plan {us} us, analysis {an} us)",
                 feasibility(p, c, &id),
                 repair_note(p.repair)
             )?,
-            None => outln!("{planned}{}  (plan {us} us)", repair_note(p.repair))?,
+            None => outln!("{line}{}  (plan {us} us)", repair_note(p.repair))?,
         }
     }
     failed.map_or(Ok(()), Err)
+}
+
+/// A shaped plan, its planning time (µs), and its feasibility replay with the time it
+/// took, unless `--no-analyses`.
+type ShapedPlanned = (Plan, u64, Option<(Check, u64)>);
+
+/// Every chosen planner on the shaped `doc`, timed, each plan replayed for feasibility
+/// (the predictions take discs only so far); and the first failure, as
+/// [`split_failures`] gives it.
+fn plan_shapes_checked(
+    a: &Args,
+    doc: &SceneDoc,
+) -> Result<(Vec<ShapedPlanned>, Option<anyhow::Error>)> {
+    let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
+    let results = a
+        .target
+        .planner
+        .kinds()
+        .into_iter()
+        .map(|k| {
+            let t0 = Instant::now();
+            let plan = plan_shapes(doc, k, &opts)
+                .with_context(|| format!("{} on {}", k.name(), a.target.scene.display()));
+            (k, plan.map(|p| (p, t0.elapsed().as_micros() as u64)))
+        })
+        .collect();
+    let (results, failed) = split_failures(results)?;
+    let planned = results
+        .into_iter()
+        .map(|(p, us)| {
+            let check = match a.no_analyses {
+                true => None,
+                false => {
+                    let t0 = Instant::now();
+                    let c = check_shapes(&p, doc)?;
+                    Some((c, t0.elapsed().as_micros() as u64))
+                }
+            };
+            Ok((p, us, check))
+        })
+        .collect::<Result<_>>()?;
+    Ok((planned, failed))
+}
+
+/// Plan `p` of the shaped `doc` with ids for indices, as [`Plan::named`] gives it on discs.
+fn named_in<'s>(p: &'s Plan, doc: &'s SceneDoc) -> NamedPlan<'s> {
+    NamedPlan {
+        planner: p.planner,
+        relocations: p
+            .relocations
+            .iter()
+            .map(|&i| doc.objects[i.index()].id.as_str())
+            .collect(),
+        path: p.path.iter().map(|q| [q.x, q.y]).collect(),
+        hops: p.hops,
+        path_length: p.path_length,
+        clearance: p.clearance,
+        repair: p.repair,
+        predicted_collisions: None,
+    }
+}
+
+/// The summary line's plan: planner, relocations by id, hops, path length, clearance.
+fn planned_line(p: &Plan, ids: &[&str]) -> String {
+    format!(
+        "{:<14} relocate {} [{}]  hops {}  path {:.3} m  clearance {:.4} m",
+        p.planner,
+        ids.len(),
+        ids.join(", "),
+        p.hops,
+        p.path_length,
+        p.clearance,
+    )
 }
 
 /// `feasible`, or why not: the first relocation not reachable at its turn, or the target

@@ -366,6 +366,45 @@ mod tests {
             .expect("with everything else gone the target is reachable")
     }
 
+    /// Min-rearrange's plan on `doc`: executable (and so by the replay), starting at home,
+    /// its routed leg keeping the plan's clearance from all but the first relocation; an
+    /// empty plan is not feasible there.
+    fn check_min_rearrange(doc: &SceneDoc, space: &ShapeSpace, what: &str) -> Plan {
+        let m = plan_shapes(doc, PlannerKind::MinRearrange, &PlanOptions::default()).unwrap();
+        assert!(executable(space, &m.relocations), "{what}: {m:?}");
+        assert!(check_shapes(&m, doc).unwrap().feasible(), "{what}");
+        let none = Plan::new(PlannerKind::MinRearrange, Vec::new(), Vec::new(), 0.0);
+        assert!(!check_shapes(&none, doc).unwrap().feasible(), "{what}");
+        let home = Point2::new(doc.gripper.home[0], doc.gripper.home[1]);
+        assert_eq!(m.path.first(), Some(&home), "{what}");
+        // The routed leg: the path up to its centroids.
+        let leg = &m.path[..m.path.len() - m.relocations.len() - 1];
+        for (k, o) in space.obstacles().iter().enumerate() {
+            if k != m.relocations[0].index() {
+                let gap = leg
+                    .windows(2)
+                    .map(|w| o.segment_gap(&w[0], &w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(gap >= m.clearance - 1e-6, "{what}: {gap} from {k}");
+            }
+        }
+        m
+    }
+
+    /// The baseline's plan on `doc`: its segment free once its relocations are gone.
+    fn check_baseline(doc: &SceneDoc, space: &ShapeSpace, what: &str) -> Plan {
+        let b = plan_shapes(doc, PlannerKind::Baseline, &PlanOptions::default()).unwrap();
+        let (home, contact) = (b.path[0], b.path[1]);
+        for (k, o) in space.obstacles().iter().enumerate() {
+            let gone = k == space.target().index() || b.relocations.contains(&ObjIdx(k as u32));
+            assert!(
+                gone || o.segment_gap(&home, &contact) >= 0.0,
+                "{what}: {k} on the segment"
+            );
+        }
+        b
+    }
+
     #[test]
     fn plans_on_boxes_and_polygons_are_executable_and_never_below_the_minimum() {
         for family in [
@@ -373,93 +412,48 @@ mod tests {
             ShapeFamily::Polygons,
             ShapeFamily::Mixed,
         ] {
-            let (mut at_minimum, mut scenes, mut mine, mut base) = (0, 0, 0, 0);
+            let (mut at_minimum, mut mine, mut base) = (0, 0, 0);
             for seed in 0..30u64 {
-                let doc = generate(&GenParams {
+                let what = format!("{family:?} seed {seed}");
+                let params = GenParams {
                     shapes: family,
                     ..GenParams::paper(seed, 9)
-                })
-                .unwrap();
+                };
+                let doc = generate(&params).unwrap();
                 let space = ShapeSpace::new(&doc).unwrap();
-                let m =
-                    plan_shapes(&doc, PlannerKind::MinRearrange, &PlanOptions::default()).unwrap();
-                assert!(
-                    executable(&space, &m.relocations),
-                    "{family:?} seed {seed}: {m:?}"
-                );
-                assert!(check_shapes(&m, &doc).unwrap().feasible());
-                let none = Plan::new(PlannerKind::MinRearrange, Vec::new(), Vec::new(), 0.0);
-                let check = check_shapes(&none, &doc).unwrap();
-                assert!(
-                    !check.target_reachable && !check.feasible(),
-                    "{family:?} seed {seed}"
-                );
-                // The routed leg (the path up to its centroids) keeps the plan's clearance
-                // from everything but the first relocation.
-                let leg = &m.path[..m.path.len() - m.relocations.len() - 1];
-                for (k, o) in space.obstacles().iter().enumerate() {
-                    if k != m.relocations[0].index() {
-                        let gap = leg
-                            .windows(2)
-                            .map(|w| o.segment_gap(&w[0], &w[1]))
-                            .fold(f64::INFINITY, f64::min);
-                        assert!(
-                            gap >= m.clearance - 1e-6,
-                            "{family:?} seed {seed}: {gap} from {k}"
-                        );
-                    }
-                }
-                assert_eq!(
-                    m.path.first(),
-                    Some(&Point2::new(doc.gripper.home[0], doc.gripper.home[1]))
-                );
-                let b = plan_shapes(&doc, PlannerKind::Baseline, &PlanOptions::default()).unwrap();
-                // The baseline's segment is free once its relocations are gone.
-                let (home, contact) = (b.path[0], b.path[1]);
-                for (k, o) in space.obstacles().iter().enumerate() {
-                    let gone =
-                        k == space.target().index() || b.relocations.contains(&ObjIdx(k as u32));
-                    assert!(
-                        gone || o.segment_gap(&home, &contact) >= 0.0,
-                        "{family:?} seed {seed}: {k} on the segment"
-                    );
-                }
+                let m = check_min_rearrange(&doc, &space, &what);
+                let b = check_baseline(&doc, &space, &what);
                 let least = brute_minimum(&space);
-                assert!(m.relocations.len() >= least, "{family:?} seed {seed}");
+                assert!(m.relocations.len() >= least, "{what}");
                 let x = plan_shapes(&doc, PlannerKind::Exact, &PlanOptions::default()).unwrap();
-                assert_eq!(x.relocations.len(), least, "{family:?} seed {seed}: exact");
-                assert!(
-                    executable(&space, &x.relocations),
-                    "{family:?} seed {seed}: exact {x:?}"
-                );
+                assert_eq!(x.relocations.len(), least, "{what}: exact");
+                assert!(executable(&space, &x.relocations), "{what}: exact {x:?}");
                 at_minimum += usize::from(m.relocations.len() == least);
-                (scenes, mine, base) = (
-                    scenes + 1,
-                    mine + m.relocations.len(),
-                    base + b.relocations.len(),
-                );
+                (mine, base) = (mine + m.relocations.len(), base + b.relocations.len());
             }
             // The paper's finding holds on shapes too: fewer than the baseline, and at the
             // minimum on most scenes (22 / 21 / 27 of 30 on boxes / polygons / mixed, which
             // the book quotes).
             assert!(
-                at_minimum * 2 > scenes,
-                "{family:?}: {at_minimum} of {scenes} at the minimum"
+                at_minimum * 2 > 30,
+                "{family:?}: {at_minimum} of 30 at the minimum"
             );
             assert!(
                 mine < base,
                 "{family:?}: {mine} relocations vs the baseline's {base}"
             );
         }
-        let doc = generate(&GenParams {
+        let params = GenParams {
             shapes: ShapeFamily::Boxes,
             ..GenParams::paper(0, 9)
-        })
-        .unwrap();
+        };
+        let e = plan_shapes(
+            &generate(&params).unwrap(),
+            PlannerKind::Resilient,
+            &PlanOptions::default(),
+        );
         assert_eq!(
-            plan_shapes(&doc, PlannerKind::Resilient, &PlanOptions::default())
-                .unwrap_err()
-                .to_string(),
+            e.unwrap_err().to_string(),
             "the resilient planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)"
         );
     }

@@ -148,81 +148,119 @@ enum Touch {
 /// is the intersection of the closed sides' half-planes (the free box and what lies
 /// beyond an open side's line but no closed side's, as in the exact rule).
 fn flood(space: &ShapeSpace, h: f64, delta: f64, touch: Touch) -> Vec<bool> {
-    let b = space.bounds();
-    let open = space.open_sides();
-    let margin = 0.1;
-    let grow = |s: Side| if open.contains(s) { margin } else { 0.0 };
-    let (x0, y0) = (b.lo.x - grow(Side::Left), b.lo.y - grow(Side::Bottom));
-    let (x1, y1) = (b.hi.x + grow(Side::Right), b.hi.y + grow(Side::Top));
-    let (nx, ny) = (((x1 - x0) / h) as usize + 1, ((y1 - y0) / h) as usize + 1);
-    let at = |i: usize, j: usize| Point2::new(x0 + i as f64 * h, y0 + j as f64 * h);
+    let (b, open) = (space.bounds(), space.open_sides());
+    let grow = |s: Side| if open.contains(s) { 0.1 } else { 0.0 };
+    let lo = Point2::new(b.lo.x - grow(Side::Left), b.lo.y - grow(Side::Bottom));
+    let hi = Point2::new(b.hi.x + grow(Side::Right), b.hi.y + grow(Side::Top));
+    let raster = Raster::new(space, lo, hi, h);
     let region = |p: &Point2<f64>| {
-        b.contains(p, 0.0)
-            || (Side::ALL
-                .iter()
-                .any(|&s| open.contains(s) && b.is_beyond(s, p))
-                && !Side::ALL
-                    .iter()
-                    .any(|&s| !open.contains(s) && b.is_beyond(s, p)))
+        !Side::ALL
+            .iter()
+            .any(|&s| !open.contains(s) && b.is_beyond(s, p))
     };
-    let dist: Vec<Vec<f64>> = (0..nx * ny)
-        .map(|k| {
-            let p = at(k % nx, k / nx);
-            space
-                .obstacles()
-                .iter()
-                .map(|o| o.signed_distance(&p))
-                .collect()
-        })
+    let free = |k: usize| region(&raster.at(k)) && raster.dist[k].iter().all(|&s| s > delta);
+    let (nx, ny) = (raster.nx as i64, raster.ny as i64);
+    let on_open_edge = |k: usize| {
+        let (i, j) = raster.cell(k);
+        (i == 0 && open.contains(Side::Left))
+            || (i == nx - 1 && open.contains(Side::Right))
+            || (j == 0 && open.contains(Side::Bottom))
+            || (j == ny - 1 && open.contains(Side::Top))
+    };
+    let mut stack: Vec<usize> = (0..raster.len())
+        .filter(|&k| on_open_edge(k) && free(k))
         .collect();
-    let free = |k: usize| region(&at(k % nx, k / nx)) && dist[k].iter().all(|&s| s > delta);
-    let mut seen = vec![false; nx * ny];
-    let mut stack: Vec<usize> = (0..nx * ny)
-        .filter(|&k| {
-            let (i, j) = (k % nx, k / nx);
-            let edge = (i == 0 && open.contains(Side::Left))
-                || (i == nx - 1 && open.contains(Side::Right))
-                || (j == 0 && open.contains(Side::Bottom))
-                || (j == ny - 1 && open.contains(Side::Top));
-            edge && free(k)
-        })
-        .collect();
+    let mut seen = vec![false; raster.len()];
     for &k in &stack {
         seen[k] = true;
     }
     let mut touched = vec![false; space.len()];
     while let Some(k) = stack.pop() {
-        let d = &dist[k];
-        for (o, &s) in d.iter().enumerate() {
-            touched[o] |= match touch {
-                Touch::Surely => {
-                    s <= delta + 1.5 * h && d.iter().enumerate().all(|(j, &t)| j == o || t > s)
-                }
-                Touch::Maybe => s <= 1.5 * h,
-            };
+        for (o, t) in touched.iter_mut().enumerate() {
+            *t |= raster.touches(k, o, delta, touch);
         }
-        let (i, j) = (k % nx, k / nx);
-        let mut visit = |i: usize, j: usize| {
-            let m = j * nx + i;
-            if !seen[m] && free(m) {
+        let (i, j) = raster.cell(k);
+        for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+            if let Some(m) = raster
+                .index(i + di, j + dj)
+                .filter(|&m| !seen[m] && free(m))
+            {
                 seen[m] = true;
                 stack.push(m);
             }
-        };
-        if i > 0 {
-            visit(i - 1, j);
-        }
-        if i + 1 < nx {
-            visit(i + 1, j);
-        }
-        if j > 0 {
-            visit(i, j - 1);
-        }
-        if j + 1 < ny {
-            visit(i, j + 1);
         }
     }
     touched
+}
+
+/// Pixels of side `h` over the box `lo .. hi`, each with its signed distance to every
+/// obstacle: what the flood fills and the grid searches share.
+struct Raster {
+    lo: Point2<f64>,
+    h: f64,
+    nx: usize,
+    ny: usize,
+    dist: Vec<Vec<f64>>,
+}
+
+impl Raster {
+    fn new(space: &ShapeSpace, lo: Point2<f64>, hi: Point2<f64>, h: f64) -> Raster {
+        let (nx, ny) = (
+            ((hi.x - lo.x) / h) as usize + 1,
+            ((hi.y - lo.y) / h) as usize + 1,
+        );
+        let mut r = Raster {
+            lo,
+            h,
+            nx,
+            ny,
+            dist: Vec::new(),
+        };
+        r.dist = (0..nx * ny)
+            .map(|k| {
+                let p = r.at(k);
+                space
+                    .obstacles()
+                    .iter()
+                    .map(|o| o.signed_distance(&p))
+                    .collect()
+            })
+            .collect();
+        r
+    }
+
+    fn len(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// Pixel `k`'s column and row.
+    fn cell(&self, k: usize) -> (i64, i64) {
+        ((k % self.nx) as i64, (k / self.nx) as i64)
+    }
+
+    /// The pixel at column `i`, row `j`, if there is one.
+    fn index(&self, i: i64, j: i64) -> Option<usize> {
+        (i >= 0 && j >= 0 && (i as usize) < self.nx && (j as usize) < self.ny)
+            .then(|| j as usize * self.nx + i as usize)
+    }
+
+    /// Pixel `k`'s centre.
+    fn at(&self, k: usize) -> Point2<f64> {
+        let (i, j) = self.cell(k);
+        Point2::new(self.lo.x + i as f64 * self.h, self.lo.y + j as f64 * self.h)
+    }
+
+    /// Whether reaching pixel `k` touches obstacle `o`, as `touch` says (see [`Touch`]).
+    fn touches(&self, k: usize, o: usize, delta: f64, touch: Touch) -> bool {
+        let d = &self.dist[k];
+        let s = d[o];
+        match touch {
+            Touch::Surely => {
+                s <= delta + 1.5 * self.h && d.iter().enumerate().all(|(j, &t)| j == o || t > s)
+            }
+            Touch::Maybe => s <= 1.5 * self.h,
+        }
+    }
 }
 
 /// Per family, on random dense scenes: an obstacle that a flood fill with every obstacle
@@ -400,37 +438,17 @@ fn grid_route(
     delta: f64,
 ) -> Option<f64> {
     let b = space.bounds();
-    let (x0, y0) = (b.lo.x - 0.12, b.lo.y - 0.12);
-    let (nx, ny) = (
-        ((b.width() + 0.24) / h) as i64 + 1,
-        ((b.depth() + 0.24) / h) as i64 + 1,
-    );
-    let at = |i: i64, j: i64| Point2::new(x0 + i as f64 * h, y0 + j as f64 * h);
-    let dist: Vec<Vec<f64>> = (0..nx * ny)
-        .map(|k| {
-            let p = at(k % nx, k / nx);
-            space
-                .obstacles()
-                .iter()
-                .map(|o| o.signed_distance(&p))
-                .collect()
-        })
-        .collect();
-    let free = |k: i64| {
-        let p = at(k % nx, k / nx);
-        !space.walls.inside_wall(&p)
-            && space
-                .walls
-                .rects()
-                .iter()
-                .all(|(_, r)| r.distance(&p) > delta)
-            && dist[k as usize].iter().all(|&s| s > delta)
+    let margin = Vector2::new(0.12, 0.12);
+    let raster = Raster::new(space, b.lo - margin, b.hi + margin, h);
+    let walls = space.walls();
+    let free = |k: usize| {
+        let p = raster.at(k);
+        !walls.inside_wall(&p)
+            && walls.rects().iter().all(|(_, r)| r.distance(&p) > delta)
+            && raster.dist[k].iter().all(|&s| s > delta)
     };
-    let (si, sj) = (
-        ((start.x - x0) / h).round() as i64,
-        ((start.y - y0) / h).round() as i64,
-    );
-    let s0 = sj * nx + si;
+    let cell = |c: f64, lo: f64| ((c - lo) / h).round() as i64;
+    let s0 = raster.index(cell(start.x, raster.lo.x), cell(start.y, raster.lo.y))?;
     if !free(s0) {
         return None;
     }
@@ -438,30 +456,25 @@ fn grid_route(
         .iter()
         .flat_map(|&(a, b)| [(a, b), (-b, a), (-a, -b), (b, -a)])
         .collect();
-    let mut best = vec![f64::INFINITY; (nx * ny) as usize];
+    let mut best = vec![f64::INFINITY; raster.len()];
     let mut heap = std::collections::BinaryHeap::new();
-    let first = (start - at(si, sj)).norm();
-    best[s0 as usize] = first;
-    heap.push((std::cmp::Reverse(OrdF(first)), s0));
+    best[s0] = (start - raster.at(s0)).norm();
+    heap.push((std::cmp::Reverse(OrdF(best[s0])), s0));
     while let Some((std::cmp::Reverse(OrdF(d)), k)) = heap.pop() {
-        if d > best[k as usize] {
+        if d > best[k] {
             continue;
         }
-        let dk = &dist[k as usize];
-        let sg = dk[goal];
-        if sg <= delta + 1.5 * h && dk.iter().enumerate().all(|(j, &t)| j == goal || t > sg) {
-            return Some(d + sg.max(0.0));
+        if raster.touches(k, goal, delta, Touch::Surely) {
+            return Some(d + raster.dist[k][goal].max(0.0));
         }
-        let (i, j) = (k % nx, k / nx);
+        let (i, j) = raster.cell(k);
         for &(di, dj) in &moves {
-            let (a, b) = (i + di, j + dj);
-            if a < 0 || b < 0 || a >= nx || b >= ny {
-                continue;
-            }
-            let m = b * nx + a;
             let nd = d + h * ((di * di + dj * dj) as f64).sqrt();
-            if nd < best[m as usize] && free(m) {
-                best[m as usize] = nd;
+            if let Some(m) = raster
+                .index(i + di, j + dj)
+                .filter(|&m| nd < best[m] && free(m))
+            {
+                best[m] = nd;
                 heap.push((std::cmp::Reverse(OrdF(nd)), m));
             }
         }
