@@ -26,7 +26,7 @@
 //! |---|---|
 //! | scene | [`Scene`], [`SceneDoc`], [`Object`], [`Table`], [`Gripper`], [`Generated`], [`Side`], [`OpenSides`], [`scene_schema_json`] |
 //! | C-space | [`CSpace`], [`Disc`], [`Removed`], [`ObjIdx`] |
-//! | shapes | [`Shape`], [`Outline`], [`ConvexPolygon`], [`ShapeFault`], [`ShapeSpace`], [`CObstacle`], [`shaped_reachability`], [`shaped_route`], [`ShapedRoute`] |
+//! | shapes | [`Shape`], [`Outline`], [`ConvexPolygon`], [`ShapeFault`], [`ShapeSpace`], [`CObstacle`], [`shaped_reachability`], [`shaped_route`] |
 //! | walls | [`Walls`], [`Aabb`] |
 //! | reachability | [`reachability`], [`Reachability`], [`boundary_report`], [`BoundaryReport`] |
 //! | routing | [`route_to_disc`], [`route_from`], [`Route`] |
@@ -72,7 +72,7 @@ pub use scene::{
     scene_schema_json, Generated, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table,
 };
 pub use shape::{ConvexPolygon, Outline, Shape, ShapeFault};
-pub use shaped::{shaped_reachability, shaped_route, CObstacle, ShapeSpace, ShapedRoute};
+pub use shaped::{shaped_reachability, shaped_route, CObstacle, ShapeSpace};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};
 

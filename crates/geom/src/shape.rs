@@ -116,7 +116,7 @@ impl Outline {
     pub fn bounding_radius(&self) -> f64 {
         match self {
             Outline::Disc(r) => *r,
-            Outline::Convex(p) => p.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+            Outline::Convex(p) => p.bounding_radius(),
         }
     }
 
@@ -271,6 +271,11 @@ impl ConvexPolygon {
         &self.vertices
     }
 
+    /// The radius of the smallest disc round the centre that holds the polygon.
+    pub fn bounding_radius(&self) -> f64 {
+        self.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max)
+    }
+
     /// The area.
     pub fn area(&self) -> f64 {
         let n = self.vertices.len();
@@ -331,6 +336,21 @@ impl ConvexPolygon {
     }
 }
 
+/// The points at `angles` (sorted here) of the ellipse of semi-axes `rx`, `ry` turned by
+/// `rot`: the vertices of the tests' random convex polygons (collinear or repeated ones
+/// are left for [`ConvexPolygon::new`] to refuse).
+#[cfg(test)]
+pub(crate) fn ellipse_vertices(mut angles: Vec<f64>, rx: f64, ry: f64, rot: f64) -> Vec<[f64; 2]> {
+    angles.sort_by(f64::total_cmp);
+    angles
+        .iter()
+        .map(|t| {
+            let (x, y) = (rx * t.cos(), ry * t.sin());
+            [x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos()]
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -349,15 +369,8 @@ mod tests {
             0.01 + 0.03 * unit(rng),
             TAU * unit(rng),
         );
-        let mut angles: Vec<f64> = (0..n).map(|_| TAU * unit(rng)).collect();
-        angles.sort_by(f64::total_cmp);
-        let vs: Vec<[f64; 2]> = angles
-            .iter()
-            .map(|t| {
-                let (x, y) = (rx * t.cos(), ry * t.sin());
-                [x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos()]
-            })
-            .collect();
+        let angles: Vec<f64> = (0..n).map(|_| TAU * unit(rng)).collect();
+        let vs = ellipse_vertices(angles, rx, ry, rot);
         ConvexPolygon::new(&vs).unwrap_or_else(|_| ConvexPolygon::rectangle([rx, ry], rot))
     }
 
@@ -476,7 +489,7 @@ mod tests {
             let sat = p.penetration(a, &q, b);
             // Between two sampled directions the overlap changes by at most its slope,
             // bounded by the polygons' reach, times half the step.
-            let reach = |poly: &ConvexPolygon| Outline::Convex(poly.clone()).bounding_radius();
+            let reach = ConvexPolygon::bounding_radius;
             let sampling = (reach(&p) + reach(&q) + (b - a).norm()) * TAU / 7200.0 / 2.0;
             if sat > 0.0 {
                 overlapping += 1;

@@ -335,17 +335,7 @@ impl Packing {
     /// that takes none in [`TRIES_PER_ANCHOR`] tries retires.
     fn grow(&mut self, p: &GenParams, rng: &mut Uniform) -> std::result::Result<(), String> {
         while self.pos.len() < p.obstacles + 1 {
-            if self.active.is_empty() {
-                let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
-                return Err(format!(
-                    "table {} x {} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
-                    p.width,
-                    p.depth,
-                    self.pos.len() - 1,
-                    p.obstacles
-                ));
-            }
-            let k = (rng.unit() * self.active.len() as f64) as usize % self.active.len();
+            let k = pick_anchor(&self.active, rng).ok_or_else(|| table_full(p, self.pos.len()))?;
             let a = self.active[k] as usize;
             let r = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
             let placed = (0..TRIES_PER_ANCHOR).find_map(|_| {
@@ -401,6 +391,24 @@ impl Packing {
             .collect();
         generated_doc(p, objects)
     }
+}
+
+/// The index in `active` of a random anchor, `None` when none is left: the packings' draw.
+fn pick_anchor(active: &[u32], rng: &mut Uniform) -> Option<usize> {
+    (!active.is_empty()).then(|| (rng.unit() * active.len() as f64) as usize % active.len())
+}
+
+/// The error of a packing that ran out of anchors with `placed` objects (the target among
+/// them) on the table.
+fn table_full(p: &GenParams, placed: usize) -> String {
+    let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
+    format!(
+        "table {} x {} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
+        p.width,
+        p.depth,
+        placed - 1,
+        p.obstacles
+    )
 }
 
 /// The id of generated object `i`: `target`, then `o1`, `o2`, ...

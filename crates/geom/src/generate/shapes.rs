@@ -24,7 +24,7 @@
 //! bit *and* that flips a placement test within about 1e-16 m of its threshold.
 
 use super::{
-    generated_doc, object_id, q, target_position, GenParams, Uniform, RING_SCALED_SIDE,
+    generated_doc, object_id, pick_anchor, q, table_full, target_position, GenParams, Uniform,
     TRIES_PER_ANCHOR,
 };
 use crate::removed::Removed;
@@ -290,17 +290,8 @@ impl ShapedPacking {
         rng: &mut Uniform,
     ) -> std::result::Result<(), String> {
         while self.objects.len() < p.obstacles + 1 {
-            if self.active.is_empty() {
-                let fits = (RING_SCALED_SIDE * (p.obstacles as f64).sqrt() * 100.0).ceil() / 100.0;
-                return Err(format!(
-                    "table {} x {} is full after {} of {} obstacles (a table of {fits} x {fits} m fits them: `gen --table auto`)",
-                    p.width,
-                    p.depth,
-                    self.objects.len() - 1,
-                    p.obstacles
-                ));
-            }
-            let k = (rng.unit() * self.active.len() as f64) as usize % self.active.len();
+            let k =
+                pick_anchor(&self.active, rng).ok_or_else(|| table_full(p, self.objects.len()))?;
             let a = self.active[k] as usize;
             let r = q(rng.range(p.diameter.0, p.diameter.1) / 2.0);
             let (shape, outline) = draw(family, r, rng);

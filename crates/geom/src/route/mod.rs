@@ -55,7 +55,7 @@ pub struct Route {
     pub points: Vec<Point2<f64>>,
     /// Exact length of the shortest path (arcs measured as arcs).
     pub length: f64,
-    /// Where the path touches the goal disc.
+    /// Where the path touches the goal.
     pub contact: Point2<f64>,
 }
 

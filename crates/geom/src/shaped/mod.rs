@@ -34,7 +34,7 @@ use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
 pub use boundary::shaped_reachability;
-pub use route::{shaped_route, ShapedRoute};
+pub use route::shaped_route;
 
 /// One object's C-obstacle: the object dilated by the gripper disc.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,13 +67,16 @@ impl CObstacle {
         match self {
             CObstacle::Disc(d) => d.segment_gap(a, b),
             CObstacle::Rounded { c, poly, r } => {
-                let vs: Vec<Point2<f64>> = poly.vertices().iter().map(|v| c + v).collect();
+                let vs = poly.vertices();
                 let n = vs.len();
                 let d = if poly.signed_distance(*c, a) < 0.0 {
                     0.0
                 } else {
                     (0..n)
-                        .map(|k| crate::segment::segment_distance(*a, *b, vs[k], vs[(k + 1) % n]))
+                        .map(|k| {
+                            let (p, q) = (c + vs[k], c + vs[(k + 1) % n]);
+                            crate::segment::segment_distance(*a, *b, p, q)
+                        })
                         .fold(f64::INFINITY, f64::min)
                 };
                 d - r
@@ -126,9 +129,7 @@ impl CObstacle {
     pub fn bounding_disc(&self) -> (Point2<f64>, f64) {
         match self {
             CObstacle::Disc(d) => (d.c, d.r),
-            CObstacle::Rounded { c, poly, r } => {
-                (*c, Outline::Convex(poly.clone()).bounding_radius() + r)
-            }
+            CObstacle::Rounded { c, poly, r } => (*c, poly.bounding_radius() + r),
         }
     }
 

@@ -24,6 +24,7 @@
 use super::elements::{crossings, outline_elements, Geom};
 use super::{CObstacle, ShapeSpace};
 use crate::removed::Removed;
+use crate::route::Route;
 use crate::tol::INTERIOR_TOL;
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
@@ -34,18 +35,6 @@ use std::f64::consts::{PI, TAU};
 /// Largest angle of one side of an arc's circumscribed polygon in a route's polyline (5°).
 const ARC_STEP: f64 = PI / 36.0;
 
-/// A shortest path from a start to contact with a C-obstacle.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShapedRoute {
-    /// Polyline from the start to the contact point (arcs as circumscribed polygons of
-    /// sides at most 5° of arc, so that the polyline stays out of what it wraps).
-    pub points: Vec<Point2<f64>>,
-    /// Exact length (arcs measured as arcs).
-    pub length: f64,
-    /// Where the path touches the goal.
-    pub contact: Point2<f64>,
-}
-
 /// The shortest path for the gripper point from `start` to contact with C-obstacle `goal`
 /// of `space`, the `removed` ones gone. `None` when no path touches the goal (or `start`
 /// lies inside a kept C-obstacle or a wall).
@@ -54,7 +43,7 @@ pub fn shaped_route(
     removed: &Removed,
     start: Point2<f64>,
     goal: ObjIdx,
-) -> Option<ShapedRoute> {
+) -> Option<Route> {
     let world = World::new(space, removed, goal);
     if !world.point_free(&start) {
         return None;
@@ -407,7 +396,7 @@ impl<'w, 'a> Graph<'w, 'a> {
     }
 
     /// Dijkstra from the start (node 0) to the nearest terminal node.
-    fn shortest(&self) -> Option<ShapedRoute> {
+    fn shortest(&self) -> Option<Route> {
         let n = self.nodes.len();
         let mut dist = vec![f64::INFINITY; n];
         let mut prev: Vec<Option<(u32, Option<f64>)>> = vec![None; n];
@@ -434,7 +423,7 @@ impl<'w, 'a> Graph<'w, 'a> {
     }
 
     /// The polyline of the settled chain ending at `end` (arcs as polygons).
-    fn rebuild(&self, end: u32, prev: &[Option<(u32, Option<f64>)>], length: f64) -> ShapedRoute {
+    fn rebuild(&self, end: u32, prev: &[Option<(u32, Option<f64>)>], length: f64) -> Route {
         let mut chain = vec![end];
         while let Some((p, _)) = prev[*chain.last().expect("not empty") as usize] {
             chain.push(p);
@@ -458,7 +447,7 @@ impl<'w, 'a> Graph<'w, 'a> {
             }
             points.push(to.p);
         }
-        ShapedRoute {
+        Route {
             contact: self.nodes[end as usize].p,
             points,
             length,

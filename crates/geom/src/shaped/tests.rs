@@ -70,15 +70,8 @@ fn random_outline(rng: &mut Rng, family: usize) -> Outline {
                 rng.range(0.01, 0.04),
                 rng.range(0.0, TAU),
             );
-            let mut angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
-            angles.sort_by(f64::total_cmp);
-            let vs: Vec<[f64; 2]> = angles
-                .iter()
-                .map(|t| {
-                    let (x, y) = (rx * t.cos(), ry * t.sin());
-                    [x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos()]
-                })
-                .collect();
+            let angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
+            let vs = crate::shape::ellipse_vertices(angles, rx, ry, rot);
             ConvexPolygon::new(&vs).map_or_else(|_| Outline::Disc(rx), Outline::Convex)
         }
     }
@@ -500,7 +493,7 @@ impl PartialOrd for OrdF {
 /// Whether `route` is a free path: every point of its polyline (sampled every 0.2 mm) out
 /// of every C-obstacle's interior but for a micrometre and out of the walls, and its end on
 /// the goal's boundary.
-fn route_is_free(space: &ShapeSpace, route: &ShapedRoute, goal: usize) -> bool {
+fn route_is_free(space: &ShapeSpace, route: &crate::Route, goal: usize) -> bool {
     let ok = |p: &Point2<f64>| {
         !space.walls.inside_wall(p)
             && space
