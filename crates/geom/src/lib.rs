@@ -71,7 +71,7 @@ pub use route::{route_from, route_to_disc, Route};
 pub use scene::{
     scene_schema_json, Generated, Gripper, Object, OpenSides, Scene, SceneDoc, Side, Table,
 };
-pub use shape::{ConvexPolygon, Outline, Shape, ShapeFault};
+pub use shape::{ConvexPolygon, Outline, Reach, Shape, ShapeFault};
 pub use shaped::{shaped_reachability, shaped_route, CObstacle, ShapeSpace};
 pub use voronoi::voronoi_cells;
 pub use walls::{Aabb, Walls};

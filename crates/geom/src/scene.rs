@@ -279,6 +279,9 @@ pub struct Scene {
     doc: SceneDoc,
     target: ObjIdx,
     open: OpenSides,
+    /// Every object's outline, for a scene with boxes or polygons ([`Scene::with_shapes`]);
+    /// `None` for discs alone.
+    outlines: Option<std::sync::Arc<[Outline]>>,
 }
 
 fn finite(field: impl FnOnce() -> String, v: f64) -> Result<()> {
@@ -339,14 +342,35 @@ impl Scene {
     ///
     /// # Errors
     /// The first rule broken, as a one-line [`Error`] naming the field or object.
-    pub fn new(mut doc: SceneDoc) -> Result<Scene> {
+    pub fn new(doc: SceneDoc) -> Result<Scene> {
+        Scene::build(doc, false)
+    }
+
+    /// Validate a document that may hold boxes and convex polygons, as [`Scene::new`] does,
+    /// and keep their outlines ([`Scene::outline`]). What takes such a scene so far: the
+    /// simulator ([`Scene::has_shapes`] says which path it takes) and the planners through
+    /// `declutter_plan::PlannerKind`; the disc-only planner types refuse it. A scene of
+    /// discs alone is the [`Scene::new`] one.
+    ///
+    /// # Errors
+    /// The first rule broken, as [`Scene::new`] (except [`Error::NotADisc`]).
+    pub fn with_shapes(doc: SceneDoc) -> Result<Scene> {
+        Scene::build(doc, true)
+    }
+
+    fn build(mut doc: SceneDoc, shapes: bool) -> Result<Scene> {
         let (open, target, outlines) = validate_doc(&doc)?;
+        let mut all_discs = true;
         for (o, outline) in doc.objects.iter_mut().zip(&outlines) {
             let Outline::Disc(r) = *outline else {
-                return Err(Error::NotADisc {
-                    id: o.id.clone(),
-                    kind: o.shape.as_ref().map_or("disc", Shape::kind),
-                });
+                if !shapes {
+                    return Err(Error::NotADisc {
+                        id: o.id.clone(),
+                        kind: o.shape.as_ref().map_or("disc", Shape::kind),
+                    });
+                }
+                all_discs = false;
+                continue;
             };
             o.radius = Some(r);
             o.shape = None;
@@ -355,7 +379,24 @@ impl Scene {
             target: ObjIdx(target as u32),
             open,
             doc,
+            outlines: (!all_discs).then(|| outlines.into()),
         })
+    }
+
+    /// Whether some object is a box or a polygon ([`Scene::with_shapes`]).
+    pub fn has_shapes(&self) -> bool {
+        self.outlines.is_some()
+    }
+
+    /// The outline of object `i`: its disc, or its box or polygon.
+    ///
+    /// # Panics
+    /// If `i` is out of range for this scene.
+    pub fn outline(&self, i: ObjIdx) -> Outline {
+        match &self.outlines {
+            Some(all) => all[i.index()].clone(),
+            None => Outline::Disc(self.radius(i)),
+        }
     }
 
     /// The scene as perceived later: each object at `poses[i]`, objects whose pose is `None`
@@ -382,10 +423,15 @@ impl Scene {
             })
             .collect();
         let target = kept.iter().position(|&i| i == self.target)?;
+        let outlines = self
+            .outlines
+            .as_ref()
+            .map(|all| kept.iter().map(|i| all[i.index()].clone()).collect());
         let scene = Scene {
             doc,
             target: ObjIdx(target as u32),
             open: self.open,
+            outlines,
         };
         Some((scene, kept))
     }
@@ -442,14 +488,17 @@ impl Scene {
             .map(|i| ObjIdx(i as u32))
     }
 
-    /// Radius of (disc) object `i`.
+    /// Radius of disc object `i`; for a box or a polygon, the radius of the smallest disc
+    /// round its centre that holds it.
     ///
     /// # Panics
     /// If `i` is out of range for this scene.
     pub fn radius(&self, i: ObjIdx) -> f64 {
-        self.object(i)
-            .radius
-            .expect("Scene::new keeps every object in the radius shorthand")
+        match (self.object(i).radius, &self.outlines) {
+            (Some(r), _) => r,
+            (None, Some(all)) => all[i.index()].bounding_radius(),
+            (None, None) => unreachable!("Scene::new keeps every disc in the radius shorthand"),
+        }
     }
 
     /// Centre of object `i`.

@@ -133,6 +133,47 @@ impl Outline {
         }
     }
 
+    /// The signed distance between this outline at `a` and `other` at `b`: their
+    /// distance apart, minus the least separating translation when they overlap. Exact
+    /// for every pair of kinds (two polygons apart are nearest at a vertex of one).
+    pub fn gap(&self, a: Point2<f64>, other: &Outline, b: Point2<f64>) -> f64 {
+        match (self, other) {
+            (Outline::Convex(p), Outline::Convex(q)) => p.gap(a, q, b),
+            _ => -self.penetration(a, other, b),
+        }
+    }
+
+    /// The outline turned by `angle` about its centre (a disc is unchanged).
+    pub fn rotated(&self, angle: f64) -> Outline {
+        match self {
+            Outline::Disc(r) => Outline::Disc(*r),
+            Outline::Convex(p) => Outline::Convex(p.rotated(angle)),
+        }
+    }
+
+    /// How far the outline reaches from its centre towards −x, +x, −y and +y.
+    pub fn reach(&self) -> Reach {
+        match self {
+            Outline::Disc(r) => Reach {
+                left: *r,
+                right: *r,
+                bottom: *r,
+                top: *r,
+            },
+            Outline::Convex(p) => {
+                let most = |f: &dyn Fn(&Vector2<f64>) -> f64| {
+                    p.vertices.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+                };
+                Reach {
+                    left: most(&|v| -v.x),
+                    right: most(&|v| v.x),
+                    bottom: most(&|v| -v.y),
+                    top: most(&|v| v.y),
+                }
+            }
+        }
+    }
+
     /// Signed distance from `p` to the outline centred at `c`: negative inside.
     pub fn signed_distance(&self, c: Point2<f64>, p: Point2<f64>) -> f64 {
         match self {
@@ -211,6 +252,19 @@ fn check_turns(vs: &[Vector2<f64>], field: &str) -> Result<(), ShapeFault> {
         ));
     }
     Ok(())
+}
+
+/// How far an outline reaches from its centre along each axis, m ([`Outline::reach`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reach {
+    /// Towards −x.
+    pub left: f64,
+    /// Towards +x.
+    pub right: f64,
+    /// Towards −y.
+    pub bottom: f64,
+    /// Towards +y.
+    pub top: f64,
 }
 
 /// A strictly convex polygon, vertices counter-clockwise relative to its centre.
@@ -310,6 +364,116 @@ impl ConvexPolygon {
         } else {
             nearest
         }
+    }
+
+    /// The polygon turned by `angle` (counter-clockwise) about its centre.
+    pub fn rotated(&self, angle: f64) -> ConvexPolygon {
+        let (s, c) = angle.sin_cos();
+        ConvexPolygon {
+            vertices: (self.vertices.iter())
+                .map(|v| Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y))
+                .collect(),
+        }
+    }
+
+    /// The polygon reflected through its centre (`−P`, still counter-clockwise).
+    pub fn reflected(&self) -> ConvexPolygon {
+        ConvexPolygon {
+            vertices: self.vertices.iter().map(|v| -v).collect(),
+        }
+    }
+
+    /// The Minkowski sum `P ⊕ Q` (relative to the sum of the centres): the convex hull of
+    /// every sum of a vertex of each, by Andrew's monotone chain, collinear points left out.
+    /// Exact up to the rounding of the sums.
+    pub fn minkowski(&self, other: &ConvexPolygon) -> ConvexPolygon {
+        let mut pts: Vec<Vector2<f64>> = (self.vertices.iter())
+            .flat_map(|a| other.vertices.iter().map(move |b| a + b))
+            .collect();
+        pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        pts.dedup();
+        let mut hull: Vec<Vector2<f64>> = Vec::with_capacity(pts.len() + 1);
+        for pass in [&pts[..], &pts.iter().rev().copied().collect::<Vec<_>>()[..]] {
+            let floor = hull.len();
+            for &p in pass {
+                while hull.len() >= floor + 2 {
+                    let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+                    if (b - a).perp(&(p - b)) > 0.0 {
+                        break;
+                    }
+                    hull.pop();
+                }
+                hull.push(p);
+            }
+            hull.pop();
+        }
+        ConvexPolygon { vertices: hull }
+    }
+
+    /// The centroid (relative to the centre).
+    pub fn centroid(&self) -> Vector2<f64> {
+        let (mut a2, mut m) = (0.0, Vector2::zeros());
+        for (a, b) in self.edges() {
+            let w = a.perp(&b);
+            a2 += w;
+            m += (a + b) * w;
+        }
+        m / (3.0 * a2)
+    }
+
+    /// The mean squared distance of the polygon's area from its centroid: the polar
+    /// moment of inertia over the mass of a uniform plate (`I / m`).
+    pub fn mean_square_radius(&self) -> f64 {
+        let g = self.centroid();
+        let (mut a2, mut j) = (0.0, 0.0);
+        for (a, b) in self.edges() {
+            let (a, b) = (a - g, b - g);
+            let w = a.perp(&b);
+            a2 += w;
+            j += w * (a.norm_squared() + a.dot(&b) + b.norm_squared());
+        }
+        j / (6.0 * a2)
+    }
+
+    /// The mean distance of the polygon's area from its centroid, `(1/A)∫|x − g| dA`, in
+    /// closed form: over the triangle from the centroid to each edge, at distance `h` from
+    /// the edge's line and `s` along it, `∫ρ² dρ dθ = [h³/6 · (s√(h² + s²)/h² +
+    /// asinh(s/h))]` between the edge's ends. The uniform-pressure friction torque of a
+    /// sliding plate spinning about its centroid is `μ m g` times this.
+    pub fn mean_radius(&self) -> f64 {
+        let g = self.centroid();
+        let f = |h: f64, s: f64| {
+            h * h * h / 6.0 * (s * (h * h + s * s).sqrt() / (h * h) + (s / h).asinh())
+        };
+        let total: f64 = self
+            .edges()
+            .map(|(a, b)| {
+                let (a, b) = (a - g, b - g);
+                let e = (b - a).normalize();
+                let h = e.perp(&a).abs();
+                if h == 0.0 {
+                    return 0.0;
+                }
+                f(h, b.dot(&e)) - f(h, a.dot(&e))
+            })
+            .sum();
+        total / self.area()
+    }
+
+    /// The signed distance between this polygon at `a` and `other` at `b`: their distance
+    /// apart (nearest at a vertex of one of them), or minus the separating-axis depth
+    /// when they overlap. Exact.
+    pub fn gap(&self, a: Point2<f64>, other: &ConvexPolygon, b: Point2<f64>) -> f64 {
+        let pen = self.penetration(a, other, b);
+        if pen >= 0.0 {
+            return -pen;
+        }
+        let near = |p: &ConvexPolygon, a: Point2<f64>, q: &ConvexPolygon, b| {
+            (p.vertices.iter())
+                .map(|v| q.signed_distance(b, &(a + v)))
+                .fold(f64::INFINITY, f64::min)
+        };
+        near(self, a, other, b).min(near(other, b, self, a))
     }
 
     /// The separating-axis overlap of this polygon at `a` and `other` at `b`: the least,
@@ -536,5 +700,93 @@ mod tests {
         let corner = (q - Point2::new(0.1, 0.1)).norm();
         assert!((d.penetration(q, &sq, c) - (0.05 - corner)).abs() < 1e-15);
         assert!((Outline::Disc(0.1).penetration(c, &d, p) - (0.15 - 0.18)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_minkowski_sum_holds_exactly_the_overlapping_offsets() {
+        // x ∈ P ⊕ Q exactly when P and −Q at x overlap, and inside by as much as the
+        // separating-axis depth (the least translation that separates them).
+        let mut rng = ChaCha8Rng::seed_from_u64(27);
+        for _ in 0..300 {
+            let (p, q) = (random_polygon(&mut rng), random_polygon(&mut rng));
+            let sum = p.minkowski(&q);
+            let m = sum.vertices().len();
+            assert!(m <= p.vertices().len() + q.vertices().len());
+            assert!((0..m).all(|k| {
+                let (a, b, c) = (
+                    sum.vertices[k],
+                    sum.vertices[(k + 1) % m],
+                    sum.vertices[(k + 2) % m],
+                );
+                (b - a).perp(&(c - b)) > 0.0
+            }));
+            let o = Point2::origin();
+            for _ in 0..40 {
+                let x = Point2::new(0.12 * unit(&mut rng) - 0.06, 0.12 * unit(&mut rng) - 0.06);
+                let pen = p.penetration(o, &q.reflected(), x);
+                let sd = sum.signed_distance(o, &x);
+                if pen > 0.0 {
+                    assert!((sd + pen).abs() < 1e-12, "{sd} {pen}");
+                } else {
+                    assert!(sd >= -pen - 1e-12, "{sd} {pen}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn turning_keeps_the_shape_and_reflecting_keeps_the_winding() {
+        let r = ConvexPolygon::rectangle([0.04, 0.02], 0.0);
+        let t = r.rotated(0.3);
+        assert_eq!(t, ConvexPolygon::rectangle([0.04, 0.02], 0.3));
+        assert!((t.area() - r.area()).abs() < 1e-15);
+        assert!(r.reflected().area() > 0.0);
+    }
+
+    #[test]
+    fn the_moments_of_a_plate_match_their_closed_forms() {
+        let (w, d) = (0.05, 0.02);
+        let r = ConvexPolygon::rectangle([w, d], 0.7);
+        assert!((r.mean_square_radius() - (w * w + d * d) / 12.0).abs() < 1e-15);
+        // A square of side a: a (√2 + asinh 1) / 6 on average from its centre.
+        let sq = ConvexPolygon::rectangle([0.03, 0.03], 0.2);
+        let want = 0.03 * (2f64.sqrt() + 1f64.asinh()) / 6.0;
+        assert!(
+            (sq.mean_radius() - want).abs() < 1e-15,
+            "{}",
+            sq.mean_radius()
+        );
+        // A fine regular polygon is a disc: R²/2 and 2R/3.
+        let n = 2000;
+        let vs: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = TAU * k as f64 / n as f64;
+                [0.02 * a.cos() + 0.01, 0.02 * a.sin()]
+            })
+            .collect();
+        let disc = ConvexPolygon {
+            vertices: vs.iter().map(|v| Vector2::new(v[0], v[1])).collect(),
+        };
+        assert!((disc.centroid() - Vector2::new(0.01, 0.0)).norm() < 1e-15);
+        assert!((disc.mean_square_radius() / (0.02f64 * 0.02 / 2.0) - 1.0).abs() < 1e-5);
+        assert!((disc.mean_radius() / (2.0 * 0.02 / 3.0) - 1.0).abs() < 1e-5);
+        // A triangle against a midpoint-rule sum over a fine grid.
+        let tri = ConvexPolygon::new(&[[-0.01, -0.01], [0.03, 0.0], [0.0, 0.02]]).unwrap();
+        let g = tri.centroid();
+        let (mut n_in, mut sum) = (0usize, 0.0);
+        let k = 800;
+        for i in 0..k {
+            for j in 0..k {
+                let p = Point2::new(
+                    -0.01 + 0.04 * (i as f64 + 0.5) / k as f64,
+                    -0.01 + 0.03 * (j as f64 + 0.5) / k as f64,
+                );
+                if tri.signed_distance(Point2::origin(), &p) < 0.0 {
+                    n_in += 1;
+                    sum += (p.coords - g).norm();
+                }
+            }
+        }
+        assert!((tri.mean_radius() / (sum / n_in as f64) - 1.0).abs() < 1e-3);
     }
 }

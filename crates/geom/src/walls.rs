@@ -16,6 +16,7 @@
 //! `(√2 − 1) · radius` at a wall's outer corners, where the true grown shape is rounded.
 
 use crate::scene::{OpenSides, Side};
+use crate::shape::{ConvexPolygon, Outline, Reach};
 use crate::tol::ON_BOUNDARY;
 use nalgebra::{Point2, Vector2};
 
@@ -302,26 +303,63 @@ impl Walls {
     /// The C-space of these walls for a point `offset` away from the centre of a disc of
     /// radius `r` (the gripper's centre while the disc, carried, sits at `+offset`).
     fn space_shifted(&self, r: f64, offset: Vector2<f64>) -> WallSpace {
+        self.space_reaching(Outline::Disc(r).reach(), offset)
+    }
+
+    /// The C-space of these walls for a point `offset` away from the centre of `outline`
+    /// (the gripper's centre while a carried object sits at `+offset`): exact along the
+    /// closed sides' lines; the wall boxes grown by the outline's axis-aligned reach
+    /// (conservative at their outer corners, as for a disc).
+    pub fn outline_space(&self, outline: &Outline, offset: Vector2<f64>) -> WallSpace {
+        self.space_reaching(outline.reach(), offset)
+    }
+
+    /// The walls' C-space for the centre of a body reaching `r` along the axes, at
+    /// `offset` from the point.
+    fn space_reaching(&self, r: Reach, offset: Vector2<f64>) -> WallSpace {
         let mut bounds = self.table;
-        // The disc's centre `p + offset` keeps `r` from each closed side's line.
+        // The body's extreme `p + offset ± reach` keeps off each closed side's line.
         let t = self.table;
         for side in Side::ALL.into_iter().filter(|&s| !self.is_open(s)) {
             match side {
-                Side::Bottom => bounds.lo.y = t.lo.y + r - offset.y,
-                Side::Left => bounds.lo.x = t.lo.x + r - offset.x,
-                Side::Top => bounds.hi.y = t.hi.y - r - offset.y,
-                Side::Right => bounds.hi.x = t.hi.x - r - offset.x,
+                Side::Bottom => bounds.lo.y = t.lo.y + r.bottom - offset.y,
+                Side::Left => bounds.lo.x = t.lo.x + r.left - offset.x,
+                Side::Top => bounds.hi.y = t.hi.y - r.top - offset.y,
+                Side::Right => bounds.hi.x = t.hi.x - r.right - offset.x,
             }
         }
         let rects = self
             .boxes()
-            .map(|(s, b)| (s, b.grown(r).shifted(-offset)))
+            .map(|(s, b)| {
+                let grown = Aabb {
+                    lo: b.lo - Vector2::new(r.right, r.top),
+                    hi: b.hi + Vector2::new(r.left, r.bottom),
+                };
+                (s, grown.shifted(-offset))
+            })
             .collect();
         WallSpace {
             bounds,
             open: self.open,
             rects,
         }
+    }
+
+    /// The deepest overlap of `outline` at `c` with any wall, if the table has a wall:
+    /// [`Walls::contact`] for a disc, the separating-axis depth against each wall box for
+    /// a polygon (exact).
+    pub fn outline_contact(&self, c: &Point2<f64>, outline: &Outline) -> Option<WallContact> {
+        let poly = match outline {
+            Outline::Disc(r) => return self.contact(c, *r),
+            Outline::Convex(p) => p,
+        };
+        self.boxes()
+            .map(|(side, b)| {
+                let wall = ConvexPolygon::rectangle([b.width(), b.depth()], 0.0);
+                let depth = -poly.gap(*c, &wall, b.centre());
+                WallContact { side, depth }
+            })
+            .reduce(|a, b| if b.depth > a.depth { b } else { a })
     }
 
     /// The C-space of these walls for the gripper's centre (radius `gripper`) holding a

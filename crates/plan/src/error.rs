@@ -27,6 +27,9 @@ pub enum Error {
     /// A planner that takes discs only so far was given boxes or polygons.
     #[error("the {0} planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)")]
     ShapesNotYet(&'static str),
+    /// A planner type that plans discs was given a scene with boxes or polygons.
+    #[error("this planner type plans discs; plan a scene with boxes or polygons through PlannerKind or plan_shapes")]
+    ShapedScene,
     /// A planner's search exceeded its budget (the scene is too large for it).
     #[error("gave up after {steps} search steps, past its budget for a scene of this size; use min-rearrange or baseline here")]
     SearchLimit {

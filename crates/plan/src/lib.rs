@@ -140,7 +140,12 @@ impl Planner for PlannerKind {
         *self
     }
 
+    /// Plan with this planner; a scene with boxes or polygons ([`Scene::has_shapes`]) is
+    /// planned by [`plan_shapes`].
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        if scene.has_shapes() {
+            return plan_shapes(scene.doc(), *self, opts);
+        }
         match self {
             PlannerKind::MinRearrange => MinRearrange::default().plan_with(scene, opts),
             PlannerKind::Baseline => Baseline.plan_with(scene, opts),

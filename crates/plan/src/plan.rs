@@ -34,12 +34,15 @@ impl Default for PlanOptions {
 /// proves a disc enclosed by its neighbours.
 const FIRST_CROP: f64 = 3.0;
 
-/// Whether kept disc `d` can be touched with the `removed` discs gone: exact, decided on
-/// growing crops round it first ([`reachable_by_crops`]). `index` is `cs`'s.
+/// [`Error::ShapedScene`] for a scene with boxes or polygons (the planner types plan discs;
+/// [`crate::PlannerKind`] takes such a scene to [`crate::plan_shapes`]), then
 /// [`Error::Unfreeable`] when the gripper could not touch the target even with every other
 /// object gone (exact: the reachability of the target's disc alone among the walls). Every
 /// planner asks this first, so such a scene gets the same one-line answer from each.
 pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
+    if scene.has_shapes() {
+        return Err(crate::error::Error::ShapedScene);
+    }
     let t = scene.target();
     let disc = Disc {
         c: scene.centre(t),

@@ -53,6 +53,39 @@ pub enum CObstacle {
 }
 
 impl CObstacle {
+    /// The C-obstacle that `fixed` (centred at `c`) is for a point carrying `moving` at
+    /// `offset` from it (translating, not turning): the points at which the two outlines
+    /// would overlap, `fixed ⊕ −moving` moved by `−offset` — a disc for two discs, a
+    /// rounded polygon for a disc and a polygon, and for two polygons the polygon of
+    /// their Minkowski sum (dilation 0). The gripper's C-obstacle of an object is the
+    /// case of a disc `moving` at no offset.
+    pub fn between(
+        fixed: &Outline,
+        c: Point2<f64>,
+        moving: &Outline,
+        offset: Vector2<f64>,
+    ) -> CObstacle {
+        let c = c - offset;
+        match (fixed, moving) {
+            (Outline::Disc(a), Outline::Disc(b)) => CObstacle::Disc(Disc { c, r: a + b }),
+            (Outline::Convex(p), Outline::Disc(r)) => CObstacle::Rounded {
+                c,
+                poly: p.clone(),
+                r: *r,
+            },
+            (Outline::Disc(r), Outline::Convex(q)) => CObstacle::Rounded {
+                c,
+                poly: q.reflected(),
+                r: *r,
+            },
+            (Outline::Convex(p), Outline::Convex(q)) => CObstacle::Rounded {
+                c,
+                poly: p.minkowski(&q.reflected()),
+                r: 0.0,
+            },
+        }
+    }
+
     /// Signed distance from `p` to the C-obstacle's boundary: negative inside.
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         match self {
@@ -134,7 +167,7 @@ impl CObstacle {
     }
 
     /// The same C-obstacle with its dilation grown by `extra` (shrunk where negative).
-    fn dilated(&self, extra: f64) -> CObstacle {
+    pub fn dilated(&self, extra: f64) -> CObstacle {
         match self {
             CObstacle::Disc(d) => CObstacle::Disc(Disc {
                 c: d.c,
@@ -196,6 +229,16 @@ impl ShapeSpace {
             walls: Walls::new(doc.table.width, doc.table.depth, open).space(g),
             target: ObjIdx(target as u32),
         })
+    }
+
+    /// A shape space of its parts: the C-obstacles (one per object, in the scene's order,
+    /// any extra ones after them), the walls' C-space and the target.
+    pub fn from_parts(obstacles: Vec<CObstacle>, walls: WallSpace, target: ObjIdx) -> ShapeSpace {
+        ShapeSpace {
+            obstacles,
+            walls,
+            target,
+        }
     }
 
     /// The C-space of discs `cs` as a shape space (its discs, walls and target).

@@ -584,3 +584,53 @@ fn the_router_agrees_with_reachability_the_definition_and_two_grid_searches() {
         "{routed} routed, {refused} refused, {compared} compared"
     );
 }
+
+#[test]
+fn a_carried_outline_meets_a_fixed_one_on_the_boundary_of_their_c_obstacle() {
+    // For every pair of kinds, the C-obstacle's signed distance at a point is the gap of
+    // the carried outline there (at its offset) to the fixed one: exact.
+    let mut rng = Rng(ChaCha8Rng::seed_from_u64(270));
+    for k in 0..600 {
+        let fixed = random_outline(&mut rng, 3);
+        let moving = random_outline(&mut rng, k % 4);
+        let c = Point2::new(rng.range(-0.02, 0.02), rng.range(-0.02, 0.02));
+        let offset = Vector2::new(rng.range(-0.04, 0.04), rng.range(-0.04, 0.04));
+        let cobs = CObstacle::between(&fixed, c, &moving, offset);
+        for _ in 0..20 {
+            let p = Point2::new(rng.range(-0.15, 0.15), rng.range(-0.15, 0.15));
+            let gap = moving.gap(p + offset, &fixed, c);
+            let sd = cobs.signed_distance(&p);
+            assert!((sd - gap).abs() < 1e-12, "case {k}: {sd} vs {gap}");
+        }
+    }
+}
+
+#[test]
+fn a_carried_outline_kept_in_the_walls_space_stays_out_of_the_walls() {
+    let mut rng = Rng(ChaCha8Rng::seed_from_u64(271));
+    let walls = Walls::new(0.5, 0.4, OpenSides::only(Side::Bottom));
+    let mut inside = 0;
+    for k in 0..300 {
+        let moving = random_outline(&mut rng, k % 4);
+        let offset = Vector2::new(rng.range(-0.04, 0.04), rng.range(-0.04, 0.04));
+        let space = walls.outline_space(&moving, offset);
+        for _ in 0..40 {
+            let p = Point2::new(rng.range(-0.1, 0.6), rng.range(-0.1, 0.5));
+            let b = space.bounds();
+            let free = (b.lo.x..=b.hi.x).contains(&p.x)
+                && p.y <= b.hi.y
+                && !space.inside_wall(&p);
+            let depth = walls.outline_contact(&(p + offset), &moving).map(|c| c.depth);
+            if free && p.y >= b.lo.y {
+                inside += 1;
+                assert!(depth.unwrap() <= 1e-12, "case {k}: {depth:?}");
+            }
+            // Along a closed side's line the space is exact: a point just beyond it puts
+            // the outline into the wall.
+            let top = Point2::new(0.25 - offset.x, b.hi.y + 1e-6);
+            let d = walls.outline_contact(&(top + offset), &moving).unwrap().depth;
+            assert!(d > 0.0 && d < 2e-6, "case {k}: {d}");
+        }
+    }
+    assert!(inside > 1000, "{inside}");
+}
