@@ -376,6 +376,13 @@ impl ConvexPolygon {
         }
     }
 
+    /// The polygon scaled by `f > 0` about its centre.
+    pub fn scaled(&self, f: f64) -> ConvexPolygon {
+        ConvexPolygon {
+            vertices: self.vertices.iter().map(|v| v * f).collect(),
+        }
+    }
+
     /// The polygon reflected through its centre (`−P`, still counter-clockwise).
     pub fn reflected(&self) -> ConvexPolygon {
         ConvexPolygon {

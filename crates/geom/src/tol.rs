@@ -70,3 +70,8 @@ pub const WALL_PENETRATION_TOL: f64 = 1e-3;
 /// simulator, pushes included: a kinematic gripper meets no resistance, so the executor
 /// limits how far it presses into what it touches to keep below this.
 pub const BODY_OVERLAP_TOL: f64 = 3e-3;
+
+/// The least dilation (m) of a carried polygon's C-obstacle against a kept polygon (their
+/// Minkowski sum, a sharp polygon): the routes turn on circles, so a sharp corner is given
+/// this radius — conservative by as much.
+pub const CARRY_ROUNDING: f64 = 1e-6;

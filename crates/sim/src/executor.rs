@@ -35,8 +35,9 @@ use crate::motion::Mover;
 use crate::moves;
 use crate::penetration::{self, Maxima};
 use crate::push::{push_limit, JAM_TIME, NO_PROGRESS, SQUEEZED};
-use crate::world::TableWorld;
-use declutter_geom::{Digest, Fnv1a, ObjIdx, Scene, Side, Walls};
+use crate::shaped_moves;
+use crate::world::{Body, TableWorld};
+use declutter_geom::{Digest, Fnv1a, ObjIdx, Outline, Scene, Side, Walls};
 use declutter_plan::{Plan, PlanOptions, Planner, PlannerKind, Stage};
 use nalgebra::{Point2, Vector2};
 use std::borrow::Cow;
@@ -249,7 +250,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
                 return Ok(());
             }
             pending.remove(0);
-            if self.cfg.replan {
+            if self.cfg.replan && !self.scene.has_shapes() {
                 self.replan(&mut pending);
             }
         }
@@ -370,16 +371,10 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
         };
         self.obs.on_progress(self.t, &self.progress);
         let reach = self.scene.gripper_radius() + self.world.radius(o);
-        let routed = self.cfg.motion == Motion::Routed;
+        let routed = self.routed();
         let planned = approach_path(&self.path, c, reach);
         let mut approach = if routed {
-            let m = moves::approach(
-                &self.scene,
-                &self.world,
-                o,
-                self.world.gripper(),
-                self.cfg.clearance,
-            );
+            let m = self.routed_approach(o, self.world.gripper());
             self.routed_or(m, planned)
         } else {
             planned
@@ -397,7 +392,10 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
                 phase: Phase::Approach,
             });
         };
-        let gap = (c - self.world.gripper()).norm() - reach;
+        let gap = match self.world.is_disc(o) {
+            true => (c - self.world.gripper()).norm() - reach,
+            false => self.shape_gap(o).unwrap_or(f64::INFINITY),
+        };
         if gap > GRASP_REACH {
             return Err(Failure::ShortOf {
                 id: self.id(o),
@@ -405,6 +403,41 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             });
         }
         Ok(approach)
+    }
+
+    /// Whether moves are routed: as configured, and always on a scene with boxes or
+    /// polygons (the paper's motion — the plan's path and its reverse, towed — is defined
+    /// for discs; a shaped scene runs routed whatever [`SimConfig::motion`] says, and its
+    /// metrics say so).
+    fn routed(&self) -> bool {
+        self.cfg.motion == Motion::Routed || self.scene.has_shapes()
+    }
+
+    /// The motion the episode runs ([`Run::routed`]).
+    fn motion(&self) -> Motion {
+        if self.routed() {
+            Motion::Routed
+        } else {
+            Motion::Paper
+        }
+    }
+
+    /// The routed approach to `o` from `from`: among discs (`moves.rs`) or shapes
+    /// (`shaped_moves.rs`).
+    fn routed_approach(&self, o: ObjIdx, from: Point2<f64>) -> Option<moves::RoutedMove> {
+        let (scene, world, c) = (&*self.scene, &self.world, self.cfg.clearance);
+        match scene.has_shapes() {
+            false => moves::approach(scene, world, o, from, c),
+            true => shaped_moves::approach(scene, world, o, from, c),
+        }
+    }
+
+    /// The gap (m) between the gripper and the box or polygon `o` as they lie, exactly
+    /// (negative: overlap); `None` once `o` is off the table.
+    fn shape_gap(&self, o: ObjIdx) -> Option<f64> {
+        self.world
+            .overlap(Body::Gripper, Body::Object(o))
+            .map(|d| -d)
     }
 
     /// The routed move's points, noting the clearance it keeps.
@@ -437,7 +470,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// routes to the perceived pose that stop on contact, straight only where no route
     /// exists. Returns whether the object left the table meanwhile.
     fn close_in(&mut self, o: ObjIdx, reach: f64, approach: &mut Vec<Point2<f64>>) -> bool {
-        let routed = self.cfg.motion == Motion::Routed;
+        let routed = self.routed();
         let tries = if routed {
             CLOSED_LOOP_CORRECTIONS
         } else {
@@ -448,13 +481,20 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
                 return true;
             };
             let gp = self.world.gripper();
-            if (c - gp).norm() - reach <= self.cfg.contact_tolerance {
+            let touching = match self.world.is_disc(o) {
+                true => (c - gp).norm() - reach <= self.cfg.contact_tolerance,
+                false => self.touching(o),
+            };
+            if touching {
                 break;
             }
             let v = gp - c;
-            let contact = c + v * (reach / v.norm().max(MIN_DISTANCE));
+            let contact = match self.world.is_disc(o) {
+                true => c + v * (reach / v.norm().max(MIN_DISTANCE)),
+                false => self.shape_contact(o, gp, c),
+            };
             let path = if routed {
-                let m = moves::approach(&self.scene, &self.world, o, gp, self.cfg.clearance);
+                let m = self.routed_approach(o, gp);
                 self.routed_or(m, vec![gp, contact])
             } else {
                 vec![gp, contact]
@@ -466,6 +506,18 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             }
         }
         false
+    }
+
+    /// Where the gripper going straight from `gp` towards the centre `c` of the box or
+    /// polygon `o` first touches it (`gp` itself if it touches it already).
+    fn shape_contact(&self, o: ObjIdx, gp: Point2<f64>, c: Point2<f64>) -> Point2<f64> {
+        let g = Outline::Disc(self.world.gripper_radius());
+        let Some((p, outline)) = self.world.placed(o) else {
+            return gp;
+        };
+        let cobs = declutter_geom::CObstacle::between(&outline, p, &g, nalgebra::Vector2::zeros());
+        let t = cobs.segment_entry(&gp, &c).unwrap_or(1.0);
+        gp + (c - gp) * t
     }
 
     /// Dwell in contact for the grasp time, then attach `o`. Returns where it was grasped.
@@ -501,7 +553,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             self.progress.stage = Stage::CarryOut;
             self.obs.on_progress(self.t, &self.progress);
         }
-        let mut moved = if self.cfg.motion == Motion::Routed {
+        let mut moved = if self.routed() {
             self.routed_carry(o, c)
         } else {
             None
@@ -520,7 +572,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             Some(moved) => moved,
             None => {
                 // Paper motion, or no route for the pair: the reversed approach, towed.
-                if self.cfg.motion == Motion::Routed {
+                if self.routed() {
                     self.unrouted += 1;
                 }
                 let gp = self.world.gripper();
@@ -542,17 +594,24 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// move completed, or `None` when the pair has no route.
     fn routed_carry(&mut self, o: ObjIdx, c: Point2<f64>) -> Option<bool> {
         let gp = self.world.gripper();
-        let step = moves::extraction(&self.scene, &self.world, o, gp, c);
-        let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
-        let m = moves::carry_out(
-            &self.scene,
-            &self.world,
-            o,
-            from,
-            c - gp,
-            self.bin,
-            self.cfg.clearance,
-        )?;
+        let (scene, world, bin, clearance) =
+            (&*self.scene, &self.world, self.bin, self.cfg.clearance);
+        let (step, m) = if scene.has_shapes() {
+            let step = shaped_moves::extraction(scene, world, o, gp, c - gp);
+            let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
+            (
+                step,
+                shaped_moves::carry_out(scene, world, o, from, c - gp, bin, clearance),
+            )
+        } else {
+            let step = moves::extraction(scene, world, o, gp, c);
+            let from = gp + step.unwrap_or_else(nalgebra::Vector2::zeros);
+            (
+                step,
+                moves::carry_out(scene, world, o, from, c - gp, bin, clearance),
+            )
+        };
+        let m = m?;
         // The pair moves together by `step`; then the gripper follows the route and the
         // object either keeps the grasp offset or goes along the gripper's trail.
         let points = self.follow(m.route);
@@ -612,7 +671,15 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             .map(|(h, off)| (h, off.x.to_bits(), off.y.to_bits()));
         if self.wall_space.as_ref().is_none_or(|(k, _)| *k != key) {
             let space = match self.held {
-                Some((h, off)) => self.walls.pair_space(g, self.world.radius(h), off),
+                Some((h, off)) if self.world.is_disc(h) => {
+                    self.walls.pair_space(g, self.world.radius(h), off)
+                }
+                Some((h, off)) => {
+                    let outline = self.world.placed(h).map(|(_, o)| o.into_owned());
+                    let outline = outline.unwrap_or_else(|| self.world.outline(h).clone());
+                    let held = self.walls.outline_space(&outline, off);
+                    self.walls.space(g).intersect(&held)
+                }
                 None => self.walls.space(g),
             };
             self.wall_space = Some((key, space));
@@ -760,13 +827,17 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
                 .filter(move |&i| Some(i) != skip)
                 .filter_map(move |i| {
                     let squeezed = squeeze[i.index()] > SQUEEZED;
-                    world.position(i).map(|c| (i, c, world.radius(i), squeezed))
+                    world
+                        .placed(i)
+                        .map(|(c, outline)| (i, c, outline, squeezed))
                 })
         };
         let skip = held.map(|h| h.0);
-        let (mut t, mut by) = push_limit(before, p, world.gripper_radius(), others(skip));
+        let gripper = Outline::Disc(world.gripper_radius());
+        let (mut t, mut by) = push_limit(before, p, &gripper, others(skip));
         if let Some((h, now, to)) = held {
-            let (th, bh) = push_limit(now, to, world.radius(h), others(Some(h)));
+            let (_, outline) = world.placed(h).expect("the held object is on the table");
+            let (th, bh) = push_limit(now, to, &outline, others(Some(h)));
             if th < t {
                 (t, by) = (th, bh);
             }
@@ -895,6 +966,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
         let held = self
             .held
             .and_then(|(h, _)| self.world.position(h).map(|p| (p, self.world.radius(h))));
+        let held_disc = self.held.is_none_or(|(h, _)| self.world.is_disc(h));
         let (on, off) = (self.cfg.contact_tolerance, self.cfg.contact_release);
         for k in 0..self.world.len() {
             let i = ObjIdx(k as u32);
@@ -904,9 +976,21 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             let Some(p) = self.world.position(i) else {
                 continue;
             };
-            let r = self.world.radius(i);
-            let gap = ((p - g).norm() - gr - r)
-                .min(held.map_or(f64::INFINITY, |(hp, hr)| (p - hp).norm() - hr - r));
+            let gap = if self.world.is_disc(i) && held_disc {
+                let r = self.world.radius(i);
+                ((p - g).norm() - gr - r)
+                    .min(held.map_or(f64::INFINITY, |(hp, hr)| (p - hp).norm() - hr - r))
+            } else {
+                let to = |b: Body| {
+                    self.world
+                        .overlap(b, Body::Object(i))
+                        .map_or(f64::INFINITY, |d| -d)
+                };
+                to(Body::Gripper).min(
+                    self.held
+                        .map_or(f64::INFINITY, |(h, _)| to(Body::Object(h))),
+                )
+            };
             match (self.contact[k], gap) {
                 (None, gap) if gap <= on => self.contact[k] = Some((p, self.progress.stage)),
                 (Some((start, stage)), gap) if gap > off => {
@@ -958,6 +1042,11 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
 
     /// Whether the gripper is within the contact tolerance of object `o`.
     fn touching(&self, o: ObjIdx) -> bool {
+        if !self.world.is_disc(o) {
+            return self
+                .shape_gap(o)
+                .is_some_and(|gap| gap <= self.cfg.contact_tolerance);
+        }
         self.world.position(o).is_some_and(|c| {
             (c - self.world.gripper()).norm() - self.world.gripper_radius() - self.world.radius(o)
                 <= self.cfg.contact_tolerance
@@ -1020,7 +1109,7 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
             collisions: self.progress.collisions,
             a_plus_b: self.progress.a_plus_b(),
             collisions_by_stage: self.progress.by_stage,
-            motion: self.cfg.motion,
+            motion: self.motion(),
             min_clearance: self.min_clearance,
             unrouted_moves: self.unrouted,
             reapproaches: self.reapproaches,

@@ -30,6 +30,7 @@ mod moves;
 mod penetration;
 mod push;
 mod retrieval;
+mod shaped_moves;
 mod world;
 
 pub use config::{Motion, SimConfig, TimeLimit};

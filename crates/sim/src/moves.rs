@@ -18,7 +18,7 @@ use declutter_geom::{route_from, route_to_disc, CSpace, Disc, ObjIdx, Removed, R
 use nalgebra::{Point2, Vector2};
 
 /// Radius (m) of the pseudo-object at the bin that a carry-out route ends in contact with.
-const BIN_GOAL_RADIUS: f64 = 0.001;
+pub(crate) const BIN_GOAL_RADIUS: f64 = 0.001;
 
 /// Sizes tried between the carried pair's and the gripper's when the pair does not fit.
 const SQUEEZE_STEPS: usize = 4;

@@ -1,6 +1,6 @@
 //! How physical an episode stayed: the deepest penetration of anything into a wall and the
 //! deepest overlap of two bodies, measured after every physics step from the bodies' poses
-//! (discs and wall boxes, exactly), with which bodies and when.
+//! (discs, boxes, polygons and wall boxes, exactly), with which bodies and when.
 //!
 //! The gripper and a held object are kinematic: Rapier makes no contacts between them and
 //! the fixed walls, so only this measurement notices one entering a wall. Pairs of bodies
@@ -101,8 +101,16 @@ pub(crate) fn measure(
     let mut held_wall = None;
     for &i in moving.iter() {
         squeeze[i.index()] = 0.0;
-        let Some(p) = world.position(i) else { continue };
-        let Some(k) = walls.contact(&p, world.radius(i)) else {
+        let contact = if world.is_disc(i) {
+            let Some(p) = world.position(i) else { continue };
+            walls.contact(&p, world.radius(i))
+        } else {
+            let Some((p, outline)) = world.placed(i) else {
+                continue;
+            };
+            walls.outline_contact(&p, &outline)
+        };
+        let Some(k) = contact else {
             continue;
         };
         if Some(i) == held {
@@ -122,10 +130,9 @@ pub(crate) fn measure(
         if grasp(a, b) || grasp(b, a) {
             return;
         }
-        let (Some((pa, ra)), Some((pb, rb))) = (world.disc_of(a), world.disc_of(b)) else {
+        let Some(depth) = world.overlap(a, b) else {
             return;
         };
-        let depth = ra + rb - (pa - pb).norm();
         if pair.is_none_or(|p| depth > p.2) {
             pair = Some((a, b, depth));
         }

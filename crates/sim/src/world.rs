@@ -1,18 +1,28 @@
-//! The Rapier tabletop: dynamic discs, walls on the closed sides, a kinematic gripper disc,
-//! and Coulomb table friction.
+//! The Rapier tabletop: dynamic objects (discs, boxes and convex polygons), walls on the
+//! closed sides, a kinematic gripper disc, and Coulomb table friction.
+//!
+//! A disc is Rapier's ball, a box its cuboid (turned by the box's angle in the body), a
+//! polygon its convex polygon with the scene's vertices unchanged; all of the same density
+//! and friction. A body's frame is the object's `pos` at the scene's orientation, so its
+//! outline now is the scene's turned by the body's angle about `pos`.
 //!
 //! The table is seen from above, so Rapier's gravity is zero. Table friction is applied
 //! before every step as a velocity-level Coulomb model: each sliding object loses
 //! `μ·g·dt` of speed against its velocity (and stops instead of reversing), and its spin
-//! loses `(4/3)·μ·g·dt / R` (the torque `(2/3)·μ·m·g·R` of a uniformly loaded disc over its
-//! moment of inertia `m·R²/2`). Objects whose centre leaves the table fall off it and are
-//! removed from the physics.
+//! loses `μ·g·dt · ρ̄ / k²`: the uniform-pressure friction torque `μ·m·g·ρ̄` (`ρ̄` the mean
+//! distance of its area from its centroid) over its moment of inertia `m·k²` — for a disc
+//! `(4/3)·μ·g·dt / R` (`ρ̄ = 2R/3`, `k² = R²/2`), for a rectangle `w × d`
+//! `ρ̄ = (1/A)∫|x| dA` in closed form and `k² = (w² + d²)/12`
+//! ([`declutter_geom::ConvexPolygon::mean_radius`]). The two are applied apart (a sliding
+//! and spinning plate's friction couples them; the model does not). Objects whose centre
+//! leaves the table fall off it and are removed from the physics.
 
 use crate::config::SimConfig;
 use crate::convert::{from_rapier, real, to_rapier};
-use declutter_geom::{ObjIdx, Scene, Side, Walls};
+use declutter_geom::{ObjIdx, Outline, Scene, Shape, Side, Walls};
 use nalgebra::Point2;
 use rapier2d::prelude::*;
+use std::borrow::Cow;
 
 /// A body of the world, as its colliders' `user_data` records it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -90,6 +100,11 @@ pub struct TableWorld {
     object_colliders: Vec<ColliderHandle>,
     gripper_collider: ColliderHandle,
     radii: Vec<f64>,
+    /// Each object's outline in its body's frame (the scene's).
+    outlines: Vec<Outline>,
+    /// Each polygon's spin lost per unit of speed lost to table friction, `ρ̄ / k²` (1/m);
+    /// `None` for a disc (`4 / (3R)`, computed as it always was).
+    spin_loss: Vec<Option<f64>>,
     gripper: RigidBodyHandle,
     gripper_radius: f64,
     walls: Walls,
@@ -123,6 +138,13 @@ impl TableWorld {
         let mut pw = physics(cfg);
         insert_walls(&mut pw, scene, cfg);
         let (objects, object_colliders, radii) = insert_objects(&mut pw, scene, cfg);
+        let outlines: Vec<Outline> = scene.indices().map(|i| scene.outline(i)).collect();
+        let spin_loss = (outlines.iter())
+            .map(|o| match o {
+                Outline::Disc(_) => None,
+                Outline::Convex(p) => Some(p.mean_radius() / p.mean_square_radius()),
+            })
+            .collect();
         let g = scene.gripper_radius();
         let (gripper, gripper_collider) = insert_gripper(&mut pw, scene, cfg);
         let n = objects.len();
@@ -132,6 +154,8 @@ impl TableWorld {
             object_colliders,
             gripper_collider,
             radii,
+            outlines,
+            spin_loss,
             gripper,
             gripper_radius: g,
             walls: scene.walls(),
@@ -187,9 +211,57 @@ impl TableWorld {
         })
     }
 
-    /// Physical radius of object `i`.
+    /// Physical radius of disc object `i`; for a box or a polygon the radius of the
+    /// smallest disc round its centre that holds it.
     pub fn radius(&self, i: ObjIdx) -> f64 {
         self.radii[i.index()]
+    }
+
+    /// Object `i`'s outline in its body's frame (the scene's outline).
+    pub fn outline(&self, i: ObjIdx) -> &Outline {
+        &self.outlines[i.index()]
+    }
+
+    /// Whether object `i` is a disc.
+    pub(crate) fn is_disc(&self, i: ObjIdx) -> bool {
+        matches!(self.outlines[i.index()], Outline::Disc(_))
+    }
+
+    /// Object `i`'s centre and outline as it lies now (turned by its body's angle), if it
+    /// is on the table.
+    pub fn placed(&self, i: ObjIdx) -> Option<(Point2<f64>, Cow<'_, Outline>)> {
+        let outline = &self.outlines[i.index()];
+        match outline {
+            Outline::Disc(_) => self.position(i).map(|p| (p, Cow::Borrowed(outline))),
+            Outline::Convex(_) => self
+                .pose(i)
+                .map(|(p, a)| (p, Cow::Owned(outline.rotated(a)))),
+        }
+    }
+
+    /// A body's centre and outline as it lies now (the gripper's disc; `None` for a wall
+    /// or an object off the table).
+    pub(crate) fn placed_body(&self, b: Body) -> Option<(Point2<f64>, Cow<'_, Outline>)> {
+        match b {
+            Body::Gripper => Some((
+                self.gripper(),
+                Cow::Owned(Outline::Disc(self.gripper_radius)),
+            )),
+            Body::Object(i) => self.placed(i),
+            Body::Wall(_) => None,
+        }
+    }
+
+    /// How deep two bodies overlap now (negative: their gap), exactly; `None` for a wall
+    /// or an object off the table. Two discs by their radii and centres' distance as the
+    /// measurement always had it.
+    pub(crate) fn overlap(&self, a: Body, b: Body) -> Option<f64> {
+        if let (Some((pa, ra)), Some((pb, rb))) = (self.disc_of(a), self.disc_of(b)) {
+            return Some(ra + rb - (pa - pb).norm());
+        }
+        let (pa, oa) = self.placed_body(a)?;
+        let (pb, ob) = self.placed_body(b)?;
+        Some(-oa.gap(pa, &ob, pb))
     }
 
     /// Number of objects (alive or not).
@@ -221,7 +293,8 @@ impl TableWorld {
     pub(crate) fn disc_of(&self, b: Body) -> Option<(Point2<f64>, f64)> {
         match b {
             Body::Gripper => Some((self.gripper(), self.gripper_radius)),
-            Body::Object(i) => self.position(i).map(|p| (p, self.radius(i))),
+            Body::Object(i) if self.is_disc(i) => self.position(i).map(|p| (p, self.radius(i))),
+            Body::Object(_) => None,
             Body::Wall(_) => None,
         }
     }
@@ -566,7 +639,10 @@ impl TableWorld {
                 v * real((speed - dv) / speed)
             };
             let w = f64::from(b.angvel());
-            let dw = 4.0 / 3.0 * dv / self.radii[i.index()];
+            let dw = match self.spin_loss[i.index()] {
+                None => 4.0 / 3.0 * dv / self.radii[i.index()],
+                Some(per) => dv * per,
+            };
             let nw = if w.abs() <= dw {
                 0.0
             } else {
@@ -658,7 +734,8 @@ fn insert_walls(pw: &mut PhysicsWorld, scene: &Scene, cfg: &SimConfig) {
     }
 }
 
-/// The objects, dynamic discs: their bodies, colliders and radii, in index order.
+/// The objects, dynamic bodies of their shapes: their bodies, colliders and (bounding)
+/// radii, in index order.
 fn insert_objects(
     pw: &mut PhysicsWorld,
     scene: &Scene,
@@ -674,7 +751,7 @@ fn insert_objects(
             .user_data(u128::from(i.0))
             .can_sleep(true)
             .build();
-        let col = ColliderBuilder::ball(real(radius))
+        let col = collider(scene, i)
             .density(real(cfg.density))
             .friction(real(cfg.contact_friction))
             .restitution(0.0)
@@ -704,4 +781,26 @@ fn insert_gripper(
         .user_data(Body::Gripper.tag())
         .build();
     pw.insert(body, col)
+}
+
+/// The collider of object `i`'s shape, in its body's frame: a ball, a cuboid turned by the
+/// box's angle, or the convex polygon of the scene's vertices (kept as they are: Rapier's
+/// `convex_polyline` would drop vertices turning by less than about 1.5°).
+fn collider(scene: &Scene, i: ObjIdx) -> ColliderBuilder {
+    match (&scene.object(i).shape, scene.outline(i)) {
+        (Some(Shape::Box { size, angle }), _) => {
+            ColliderBuilder::cuboid(real(size[0] / 2.0), real(size[1] / 2.0)).rotation(real(*angle))
+        }
+        (_, Outline::Convex(poly)) => {
+            let points: Vec<Vector> = (poly.vertices().iter())
+                .map(|v| Vector::new(real(v.x), real(v.y)))
+                .collect();
+            // A validated polygon's edges are longer than f32's resolution at its size.
+            let shape =
+                rapier2d::parry::shape::ConvexPolygon::from_convex_polyline_unmodified(points)
+                    .expect("a validated polygon has no edge of zero length in f32");
+            ColliderBuilder::new(SharedShape::new(shape))
+        }
+        (_, Outline::Disc(r)) => ColliderBuilder::ball(real(r)),
+    }
 }

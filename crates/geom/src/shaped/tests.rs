@@ -617,10 +617,10 @@ fn a_carried_outline_kept_in_the_walls_space_stays_out_of_the_walls() {
         for _ in 0..40 {
             let p = Point2::new(rng.range(-0.1, 0.6), rng.range(-0.1, 0.5));
             let b = space.bounds();
-            let free = (b.lo.x..=b.hi.x).contains(&p.x)
-                && p.y <= b.hi.y
-                && !space.inside_wall(&p);
-            let depth = walls.outline_contact(&(p + offset), &moving).map(|c| c.depth);
+            let free = (b.lo.x..=b.hi.x).contains(&p.x) && p.y <= b.hi.y && !space.inside_wall(&p);
+            let depth = walls
+                .outline_contact(&(p + offset), &moving)
+                .map(|c| c.depth);
             if free && p.y >= b.lo.y {
                 inside += 1;
                 assert!(depth.unwrap() <= 1e-12, "case {k}: {depth:?}");
@@ -628,7 +628,10 @@ fn a_carried_outline_kept_in_the_walls_space_stays_out_of_the_walls() {
             // Along a closed side's line the space is exact: a point just beyond it puts
             // the outline into the wall.
             let top = Point2::new(0.25 - offset.x, b.hi.y + 1e-6);
-            let d = walls.outline_contact(&(top + offset), &moving).unwrap().depth;
+            let d = walls
+                .outline_contact(&(top + offset), &moving)
+                .unwrap()
+                .depth;
             assert!(d > 0.0 && d < 2e-6, "case {k}: {d}");
         }
     }
