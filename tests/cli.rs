@@ -404,10 +404,11 @@ fn validate_prints_one_line() {
 }
 
 /// Boxes and polygons: `validate` checks them exactly; `plan` plans them with
-/// min-rearrange, the baseline and exact (resilient says it takes discs only so far); `run` and
-/// `render` refuse them in one line; shape faults name the field.
+/// min-rearrange, the baseline and exact (resilient says it takes discs only so far); `run`
+/// executes and records them, `render` draws them; `--replan` refuses them in one line;
+/// shape faults name the field.
 #[test]
-fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_line() {
+fn boxes_and_polygons_validate_plan_run_and_render() {
     let d = tmpdir("shapes");
     let shaped = edit(|v| {
         v["objects"][1] = json!({ "id": "b1", "pos": [0.25, 0.2], "shape": { "box": { "size": [0.1, 0.02], "angle": 0.4 } } });
@@ -421,24 +422,41 @@ fn boxes_and_polygons_validate_plan_and_the_other_commands_refuse_them_in_one_li
     assert_eq!(
         stdout(&o),
         "ok: unit (3 objects, target 'target', table 0.5 x 0.5 m, open: bottom, gripper radius 0.02 m); \
-         1 box and 1 polygon: plan takes them (min-rearrange, baseline, exact); run and render take discs only so far\n"
+         1 box and 1 polygon (planned by min-rearrange, baseline and exact; the resilient planner and --replan take discs only so far)\n"
     );
+    // `run --mcap`: an episode per planner that plans, recorded; the same bytes twice.
+    let mcap = d.join("rec.mcap");
+    let args = ["run", path, "--mcap", mcap.to_str().unwrap(), "--json"];
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["metrics"]["success"], true, "{v}");
+    let first = std::fs::read(&mcap).unwrap();
+    assert!(run(&args).status.success());
+    assert_eq!(first, std::fs::read(&mcap).unwrap());
+    let o = run(&["verify", mcap.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
     let out = d.join("fig.svg");
-    for args in [
-        vec!["run", path],
-        vec!["render", path, "--out", out.to_str().unwrap()],
-    ] {
-        let o = run(&args);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(
-            err,
-            "error: object 'b1' is a box: the scene is valid, but simulation, figures and the \
-             resilient planner take discs only so far (declutter validate and plan take it)\n",
-            "{args:?}"
-        );
-        assert!(stdout(&o).is_empty() && !out.exists(), "{args:?}");
-    }
+    let o = run(&["render", path, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    // The title's words, across the lines it is wrapped into.
+    let words: Vec<&str> = (svg.split("</text>"))
+        .filter_map(|t| t.rsplit('>').next())
+        .flat_map(str::split_whitespace)
+        .collect();
+    assert!(
+        words
+            .join(" ")
+            .contains("collisions not predicted on boxes and polygons"),
+        "{words:?}"
+    );
+    let o = run(&["run", path, "--replan"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o),
+        "error: --replan: replanning takes discs only; scene 'unit' holds boxes or polygons\n"
+    );
     // `plan`: min-rearrange and the baseline, the others in one line each, JSON too.
     let o = run(&["plan", path, "--planner", "all"]);
     let (out, err) = (stdout(&o), stderr(&o));

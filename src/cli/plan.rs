@@ -65,7 +65,7 @@ fn parse_clearance(s: &str) -> std::result::Result<f64, String> {
 }
 
 impl Target {
-    /// Read and validate the scene.
+    /// Read and validate the scene (discs, boxes and polygons).
     pub fn load(&self) -> Result<(Vec<PlannerKind>, Scene)> {
         let scene = Scene::from_path(&self.scene)?;
         Ok((self.planner.kinds(), scene))
@@ -165,10 +165,10 @@ struct PlanJson<'s> {
 
 pub fn run(a: Args) -> Result<()> {
     let doc = SceneDoc::from_path(&a.target.scene)?;
-    let scene = match Scene::new(doc.clone()) {
-        Err(declutter_geom::Error::NotADisc { .. }) => return run_shapes(&a, &doc),
-        scene => scene?,
-    };
+    let scene = Scene::new(doc.clone())?;
+    if scene.has_shapes() {
+        return run_shapes(&a, &doc);
+    }
     let kinds = a.target.planner.kinds();
     let opts = a.target.options(declutter_plan::DEFAULT_CLEARANCE);
     let (results, failed) = split_failures(a.target.plan_each(&kinds, &scene, &opts))?;

@@ -101,6 +101,15 @@ pub fn load_config(path: Option<&Path>) -> Result<SimConfig> {
 pub fn run(a: Args) -> Result<()> {
     let (kinds, scene) = a.target.load()?;
     let cfg = run_config(&a)?;
+    if cfg.replan && scene.has_shapes() {
+        // The perceived scene a replan plans on keeps each object's outline as it was
+        // placed, not turned as a push left it.
+        return Err(InputError(format!(
+            "--replan: replanning takes discs only; scene '{}' holds boxes or polygons",
+            scene.name()
+        ))
+        .into());
+    }
     let all = kinds.len() > 1;
     prepare_recordings(&a, all)?;
     let opts = a.target.options(cfg.clearance);

@@ -141,14 +141,6 @@ pub enum Error {
         /// The object id.
         id: String,
     },
-    /// A valid box or polygon where only discs are handled so far.
-    #[error("object '{id}' is a {kind}: the scene is valid, but simulation, figures and the resilient planner take discs only so far (declutter validate and plan take it)")]
-    NotADisc {
-        /// The object id.
-        id: String,
-        /// `box` or `polygon`.
-        kind: &'static str,
-    },
     /// `table.open` is empty.
     #[error("table.open is empty: at least one side must be open (bottom, top, left, right)")]
     NoOpenSide,

@@ -279,7 +279,7 @@ pub struct Scene {
     doc: SceneDoc,
     target: ObjIdx,
     open: OpenSides,
-    /// Every object's outline, for a scene with boxes or polygons ([`Scene::with_shapes`]);
+    /// Every object's outline, for a scene with boxes or polygons;
     /// `None` for discs alone.
     outlines: Option<std::sync::Arc<[Outline]>>,
 }
@@ -334,41 +334,20 @@ impl Scene {
     /// every pair of shapes); at least one open side, none listed twice; `home` outside
     /// the table, beyond an open side, and not inside any object's C-space outline.
     ///
-    /// The planners, the simulator, the recorder and the figures handle discs only so
-    /// far, so a `Scene` holds discs: a box or a polygon that passes every rule is refused
-    /// here with [`Error::NotADisc`] ([`SceneDoc::validate`] checks such scenes). A disc
-    /// given as `"shape": {"disc": ...}` is kept in the `radius` shorthand, so both
-    /// spellings of a scene are one scene (one digest, one recording).
+    /// Boxes and polygons are kept with their outlines ([`Scene::outline`];
+    /// [`Scene::has_shapes`] tells the simulator and the planners which path to take); what
+    /// takes discs only so far (the resilient planner, replanning, the disc-only planner
+    /// types) refuses such a scene itself. A disc given as `"shape": {"disc": ...}` is kept
+    /// in the `radius` shorthand, so both spellings of a scene are one scene (one digest,
+    /// one recording).
     ///
     /// # Errors
     /// The first rule broken, as a one-line [`Error`] naming the field or object.
-    pub fn new(doc: SceneDoc) -> Result<Scene> {
-        Scene::build(doc, false)
-    }
-
-    /// Validate a document that may hold boxes and convex polygons, as [`Scene::new`] does,
-    /// and keep their outlines ([`Scene::outline`]). What takes such a scene so far: the
-    /// simulator ([`Scene::has_shapes`] says which path it takes) and the planners through
-    /// `declutter_plan::PlannerKind`; the disc-only planner types refuse it. A scene of
-    /// discs alone is the [`Scene::new`] one.
-    ///
-    /// # Errors
-    /// The first rule broken, as [`Scene::new`] (except [`Error::NotADisc`]).
-    pub fn with_shapes(doc: SceneDoc) -> Result<Scene> {
-        Scene::build(doc, true)
-    }
-
-    fn build(mut doc: SceneDoc, shapes: bool) -> Result<Scene> {
+    pub fn new(mut doc: SceneDoc) -> Result<Scene> {
         let (open, target, outlines) = validate_doc(&doc)?;
         let mut all_discs = true;
         for (o, outline) in doc.objects.iter_mut().zip(&outlines) {
             let Outline::Disc(r) = *outline else {
-                if !shapes {
-                    return Err(Error::NotADisc {
-                        id: o.id.clone(),
-                        kind: o.shape.as_ref().map_or("disc", Shape::kind),
-                    });
-                }
                 all_discs = false;
                 continue;
             };
@@ -383,7 +362,7 @@ impl Scene {
         })
     }
 
-    /// Whether some object is a box or a polygon ([`Scene::with_shapes`]).
+    /// Whether some object is a box or a polygon.
     pub fn has_shapes(&self) -> bool {
         self.outlines.is_some()
     }
@@ -842,7 +821,7 @@ mod tests {
     }
 
     #[test]
-    fn boxes_and_polygons_are_validated_exactly_and_a_scene_of_discs_refuses_them() {
+    fn boxes_and_polygons_are_validated_exactly_and_kept_as_outlines() {
         // A thin box at 45° whose corner points at the target: their bounding discs overlap
         // (0.0707 + 0.02 > 0.08 apart), the shapes do not.
         let thin = |x: f64| {
@@ -852,11 +831,8 @@ mod tests {
         };
         let apart = thin(0.25 + 0.08 / 2f64.sqrt());
         assert_eq!(apart.validate().unwrap().len(), 2);
-        assert_eq!(
-            Scene::new(apart).unwrap_err().to_string(),
-            "object 'o' is a box: the scene is valid, but simulation, figures and the resilient \
-             planner take discs only so far (declutter validate and plan take it)"
-        );
+        let scene = Scene::new(apart).unwrap();
+        assert!(scene.has_shapes() && matches!(scene.outline(ObjIdx(1)), Outline::Convex(_)));
         let e = thin(0.25 + 0.06 / 2f64.sqrt())
             .validate()
             .unwrap_err()

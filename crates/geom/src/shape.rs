@@ -174,6 +174,47 @@ impl Outline {
         }
     }
 
+    /// Points round the outline dilated by `r ≥ 0` (its Minkowski sum with a disc of
+    /// radius `r`: the C-space outline of the gripper of radius `r`), counter-clockwise and
+    /// relative to the centre, for drawing: a polygon's edges offset by `r` joined by arcs of
+    /// radius `r` round its vertices, each arc in steps of at most `1/per_turn` of a turn
+    /// (the polygon itself when `r = 0`); a disc as `per_turn` points on the circle of
+    /// radius its radius + `r`. The points lie on the exact outline; the chords between
+    /// them cut inside the arcs by at most `r (1 − cos(π/per_turn))`.
+    pub fn rounded_boundary(&self, r: f64, per_turn: usize) -> Vec<Vector2<f64>> {
+        let step = std::f64::consts::TAU / per_turn.max(3) as f64;
+        let arc = |from: f64, turn: f64, v: Vector2<f64>, radius: f64, out: &mut Vec<_>| {
+            let n = (turn / step).ceil().max(1.0) as usize;
+            out.extend((0..=n).map(|k| {
+                let (s, c) = (from + turn * k as f64 / n as f64).sin_cos();
+                v + Vector2::new(c, s) * radius
+            }));
+        };
+        let mut out = Vec::new();
+        match self {
+            Outline::Disc(rd) => out.extend((0..per_turn.max(3)).map(|k| {
+                let (s, c) = (step * k as f64).sin_cos();
+                Vector2::new(c, s) * (rd + r)
+            })),
+            Outline::Convex(p) if r <= 0.0 => out.extend_from_slice(&p.vertices),
+            Outline::Convex(p) => {
+                let vs = &p.vertices;
+                let n = vs.len();
+                // The outward normal's angle of the edge from vertex k to vertex k + 1.
+                let normal = |k: usize| {
+                    let e = vs[(k + 1) % n] - vs[k];
+                    (-e.x).atan2(e.y)
+                };
+                for k in 0..n {
+                    let from = normal((k + n - 1) % n);
+                    let turn = (normal(k) - from).rem_euclid(std::f64::consts::TAU);
+                    arc(from, turn, vs[k], r, &mut out);
+                }
+            }
+        }
+        out
+    }
+
     /// Signed distance from `p` to the outline centred at `c`: negative inside.
     pub fn signed_distance(&self, c: Point2<f64>, p: Point2<f64>) -> f64 {
         match self {
@@ -543,6 +584,37 @@ mod tests {
         let angles: Vec<f64> = (0..n).map(|_| TAU * unit(rng)).collect();
         let vs = ellipse_vertices(angles, rx, ry, rot);
         ConvexPolygon::new(&vs).unwrap_or_else(|_| ConvexPolygon::rectangle([rx, ry], rot))
+    }
+
+    #[test]
+    fn the_rounded_boundary_lies_on_the_dilated_outline() {
+        let mut rng = ChaCha8Rng::seed_from_u64(27);
+        let c = Point2::new(0.3, -0.2);
+        for _ in 0..200 {
+            let poly = random_polygon(&mut rng);
+            let o = Outline::Convex(poly.clone());
+            let r = 0.005 + 0.03 * unit(&mut rng);
+            let pts = o.rounded_boundary(r, 48);
+            for v in &pts {
+                let d = o.signed_distance(c, c + v);
+                assert!((d - r).abs() < 1e-12, "{d} vs {r}");
+            }
+            // Counter-clockwise, once round: every turn to the left.
+            let n = pts.len();
+            for k in 0..n {
+                let (a, b, d) = (pts[k], pts[(k + 1) % n], pts[(k + 2) % n]);
+                assert!((b - a).perp(&(d - b)) >= -1e-15, "a right turn at {k}");
+            }
+            // No arc step longer than a 48th of a turn.
+            let longest = (0..n).map(|k| (pts[(k + 1) % n] - pts[k]).norm());
+            let edges = (0..n).filter(|&k| (pts[(k + 1) % n] - pts[k]).norm() > r * 0.131);
+            assert!(longest.fold(0.0, f64::max) > 0.0);
+            assert!(edges.count() <= 6, "only the offset edges are long");
+            assert_eq!(o.rounded_boundary(0.0, 48), poly.vertices());
+        }
+        let disc = Outline::Disc(0.02).rounded_boundary(0.01, 48);
+        assert_eq!(disc.len(), 48);
+        assert!(disc.iter().all(|v| (v.norm() - 0.03).abs() < 1e-15));
     }
 
     #[test]

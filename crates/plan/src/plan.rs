@@ -202,6 +202,11 @@ impl Plan {
     /// where the carried object (with the gripper holding it) has no way out, in paper motion
     /// wherever its way back along the approach brings it (see the `predict` module).
     /// Computed on demand: an analysis of the plan, not part of it.
+    ///
+    /// Approximate on a scene with boxes or polygons: each object is taken as its bounding
+    /// disc (round its centre), so the prediction is a superset of what the exact shapes
+    /// would touch along the same motion (`declutter plan` and the figures leave it out on
+    /// such scenes).
     pub fn predict(&self, scene: &Scene, motion: Motion) -> Vec<PredictedCollision> {
         predict(scene, &self.relocations, &self.path, motion)
     }
@@ -212,7 +217,13 @@ impl Plan {
     /// known reachable, [`touch_from`](declutter_geom::internals::touch_from); for the first step, where the path first touches
     /// it), then on the smallest crop that proves it ([`reachable_by_crops`]). A chain costs
     /// about one small reachability per step, whatever the scene's size.
+    ///
+    /// On a scene with boxes or polygons, the exact shaped replay ([`crate::check_shapes`]).
     pub fn check(&self, scene: &Scene) -> Check {
+        if scene.has_shapes() {
+            return crate::check_shapes(self, scene.doc())
+                .expect("a validated scene's document gives its shape space");
+        }
         let cs = CSpace::new(scene);
         Replay::new(&cs, &self.path, self.relocations.first().copied()).check(&self.relocations)
     }

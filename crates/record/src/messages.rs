@@ -1,13 +1,13 @@
 //! Building Foxglove well-known messages from declutter's scene, plan and world.
 
 use crate::view::View;
-use declutter_geom::{Aabb, DelaunayGraph, ObjIdx, Scene};
+use declutter_geom::{Aabb, ConvexPolygon, DelaunayGraph, ObjIdx, Outline, Scene, Shape};
 use declutter_plan::{Plan, PlannerKind};
 use declutter_sim::TableWorld;
 use foxglove::messages::{
     line_primitive, scene_entity_deletion, Color, CubePrimitive, CylinderPrimitive, FrameTransform,
     FrameTransforms, LinePrimitive, Point3, Pose, Quaternion, SceneEntity, SceneEntityDeletion,
-    SceneUpdate, TextPrimitive, Timestamp, Vector3,
+    SceneUpdate, TextPrimitive, Timestamp, TriangleListPrimitive, Vector3,
 };
 use nalgebra::Point2;
 
@@ -20,8 +20,9 @@ pub(crate) const FRAME: &str = "table";
 /// [`FRAME`] in it.
 pub(crate) const CENTRE_FRAME: &str = "view_centre";
 
-/// An object or the gripper that moved less than this (m) since it was last drawn is not
-/// drawn again (a disc looks the same at any heading).
+/// An object or the gripper that moved less than this (m) and, for a box or a polygon,
+/// turned less than this (rad) since it was last drawn is not drawn again (a disc looks the
+/// same at any heading, so its heading is not drawn).
 const REDRAW_TOL: f64 = 1e-6;
 
 /// What an object is, for its colour.
@@ -125,6 +126,13 @@ fn line(
         color: Some(color),
         ..LinePrimitive::default()
     }
+}
+
+/// The outline of `poly` dilated by `r` (its C-space outline), relative to its centre.
+fn rounded(poly: ConvexPolygon, r: f64) -> Vec<Point2<f64>> {
+    (Outline::Convex(poly).rounded_boundary(r, 48).into_iter())
+        .map(Point2::from)
+        .collect()
 }
 
 fn ring(c: Point2<f64>, r: f64) -> Vec<Point2<f64>> {
@@ -355,10 +363,39 @@ pub(crate) struct Moved {
     pub index: u32,
     /// Its centre.
     pub p: Point2<f64>,
+    /// Its body's heading (rad; 0 for a disc, which looks the same at any heading).
+    pub heading: f64,
     /// Its role (colour).
     pub role: Role,
     /// Its radius.
     pub radius: f64,
+}
+
+impl Moved {
+    fn look(&self) -> Look {
+        Look {
+            p: self.p,
+            heading: self.heading,
+            role: self.role,
+        }
+    }
+}
+
+/// What a drawn object shows: where, turned how far, in which colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Look {
+    p: Point2<f64>,
+    heading: f64,
+    role: Role,
+}
+
+impl Look {
+    /// Whether drawing `other` would show the same as this ([`REDRAW_TOL`]).
+    fn same(&self, other: &Look) -> bool {
+        (self.p - other.p).norm() <= REDRAW_TOL
+            && (self.heading - other.heading).abs() <= REDRAW_TOL
+            && self.role == other.role
+    }
 }
 
 /// What changed at one frame time, found by [`SceneTracker::frame`] and drawn by
@@ -391,7 +428,7 @@ impl Hand {
         near(self.gripper, other.gripper)
             && match (self.held, other.held) {
                 (None, None) => true,
-                (Some(a), Some(b)) => a.index == b.index && near(a.p, b.p) && a.role == b.role,
+                (Some(a), Some(b)) => a.index == b.index && a.look().same(&b.look()),
                 _ => false,
             }
     }
@@ -411,7 +448,7 @@ impl Hand {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SceneTracker {
     /// Objects on the table as last sent on `/scene` (`None`: not there).
-    shown: Vec<Option<(Point2<f64>, Role)>>,
+    shown: Vec<Option<Look>>,
     /// The hand as last sent on `/gripper`.
     hand: Option<Hand>,
 }
@@ -438,9 +475,14 @@ impl SceneTracker {
         force: bool,
     ) -> Option<Frame> {
         let moved = |i: ObjIdx| {
-            world.position(i).map(|p| Moved {
+            let (p, heading) = match world.outline(i) {
+                Outline::Disc(_) => (world.position(i)?, 0.0),
+                Outline::Convex(_) => world.pose(i)?,
+            };
+            Some(Moved {
                 index: i.0,
                 p,
+                heading,
                 role: roles[i.index()],
                 radius: world.radius(i),
             })
@@ -452,11 +494,11 @@ impl SceneTracker {
             let now = moved(i);
             let same = match (self.shown[k], now) {
                 (None, None) => true,
-                (Some((q, r)), Some(m)) => (q - m.p).norm() <= REDRAW_TOL && r == m.role,
+                (Some(l), Some(m)) => l.same(&m.look()),
                 _ => false,
             };
             if !same {
-                self.shown[k] = now.map(|m| (m.p, m.role));
+                self.shown[k] = now.map(|m| m.look());
                 changed = true;
             }
             objects.extend(now);
@@ -494,15 +536,67 @@ pub(crate) struct SceneDrawer {
     ids: Vec<String>,
     /// The objects' scene ids, their labels.
     names: Vec<String>,
+    /// Each object's solid.
+    solids: Vec<Solid>,
     objects: Vec<Option<Drawn>>,
     gripper: Drawn,
+}
+
+/// How an object is drawn: a disc as a flat cylinder, a box as a flat cube turned by its
+/// angle, a polygon as a flat prism of triangles (its outline in the body's frame).
+#[derive(Debug, Clone)]
+enum Solid {
+    Disc,
+    Box { size: [f64; 2], angle: f64 },
+    Polygon(ConvexPolygon),
+}
+
+impl Solid {
+    fn of(scene: &Scene, i: ObjIdx) -> Solid {
+        match (&scene.object(i).shape, scene.outline(i)) {
+            (Some(Shape::Box { size, angle }), _) => Solid::Box {
+                size: *size,
+                angle: *angle,
+            },
+            (_, Outline::Convex(p)) => Solid::Polygon(p),
+            (_, Outline::Disc(_)) => Solid::Disc,
+        }
+    }
+}
+
+/// The flat prism of `poly` (top face and sides, the table for its floor) as a triangle
+/// list, relative to its centre.
+fn prism(poly: &ConvexPolygon, height: f64, color: Color) -> TriangleListPrimitive {
+    let vs = poly.vertices();
+    let at = |k: usize, z: f64| Point3 {
+        x: vs[k % vs.len()].x,
+        y: vs[k % vs.len()].y,
+        z,
+    };
+    let top = (1..vs.len() - 1).flat_map(|k| [at(0, height), at(k, height), at(k + 1, height)]);
+    let sides = (0..vs.len()).flat_map(|k| {
+        [
+            at(k, 0.0),
+            at(k + 1, 0.0),
+            at(k + 1, height),
+            at(k, 0.0),
+            at(k + 1, height),
+            at(k, height),
+        ]
+    });
+    TriangleListPrimitive {
+        pose: Some(pose(Point2::origin(), 0.0, 0.0)),
+        points: top.chain(sides).collect(),
+        color: Some(color),
+        ..TriangleListPrimitive::default()
+    }
 }
 
 /// One kept entity, what it shows, and its encoding as a `SceneUpdate` entities field.
 #[derive(Debug, Clone)]
 struct Drawn {
     entity: SceneEntity,
-    shows: Option<(Point2<f64>, Role)>,
+    shows: Option<Look>,
     bytes: Vec<u8>,
 }
 
@@ -515,15 +609,14 @@ impl Drawn {
         }
     }
 
-    /// Whether it already shows `p` in `role`.
-    fn shows(&self, p: Point2<f64>, role: Role) -> bool {
-        self.shows
-            .is_some_and(|(q, r)| (q - p).norm() <= REDRAW_TOL && r == role)
+    /// Whether it already shows `look`.
+    fn shows(&self, look: &Look) -> bool {
+        self.shows.is_some_and(|l| l.same(look))
     }
 
-    /// Re-encode after the entity changed to show `p` in `role`.
-    fn encoded(&mut self, p: Point2<f64>, role: Role) {
-        self.shows = Some((p, role));
+    /// Re-encode after the entity changed to show `look`.
+    fn encoded(&mut self, look: Look) {
+        self.shows = Some(look);
         self.bytes.clear();
         prost::encoding::message::encode(2, &self.entity, &mut self.bytes);
     }
@@ -574,6 +667,7 @@ impl SceneDrawer {
                 .map(|i| format!("object/{}", scene.id(i)))
                 .collect(),
             names: scene.indices().map(|i| scene.id(i).to_string()).collect(),
+            solids: scene.indices().map(|i| Solid::of(scene, i)).collect(),
             objects: vec![None; scene.len()],
             gripper: Drawn::new(gripper),
         }
@@ -581,19 +675,35 @@ impl SceneDrawer {
 
     fn object_entity(&self, k: usize, r: f64) -> SceneEntity {
         let mut e = entity(0.0, self.ids[k].clone());
-        e.cylinders.push(disc(
-            Point2::origin(),
-            0.0,
-            r,
-            OBJECT_HEIGHT,
-            Role::Kept.color(),
-        ));
+        let color = Role::Kept.color();
+        match &self.solids[k] {
+            Solid::Disc => e
+                .cylinders
+                .push(disc(Point2::origin(), 0.0, r, OBJECT_HEIGHT, color)),
+            Solid::Box { size, angle } => e.cubes.push(CubePrimitive {
+                pose: Some(pose(Point2::origin(), OBJECT_HEIGHT / 2.0, *angle)),
+                size: Some(Vector3 {
+                    x: size[0],
+                    y: size[1],
+                    z: OBJECT_HEIGHT,
+                }),
+                color: Some(color),
+            }),
+            Solid::Polygon(p) => e.triangles.push(prism(p, OBJECT_HEIGHT, color)),
+        }
         if self.cspace_rings {
             // The ring's points are relative to the line's pose, so a move rewrites only the
-            // pose.
+            // pose. A box's or a polygon's is its rounded C-space outline.
+            let points = match &self.solids[k] {
+                Solid::Disc => ring(Point2::origin(), r + self.gripper_radius),
+                Solid::Box { size, angle } => {
+                    rounded(ConvexPolygon::rectangle(*size, *angle), self.gripper_radius)
+                }
+                Solid::Polygon(p) => rounded(p.clone(), self.gripper_radius),
+            };
             e.lines.push(line(
                 line_primitive::Type::LineLoop,
-                &ring(Point2::origin(), r + self.gripper_radius),
+                &points,
                 0.001,
                 1.0,
                 RING_COLOR,
@@ -613,7 +723,12 @@ impl SceneDrawer {
         }
         if let Some(h) = d.hand {
             let g = &mut self.gripper;
-            if !g.shows(h.gripper, Role::Kept) {
+            let look = Look {
+                p: h.gripper,
+                heading: 0.0,
+                role: Role::Kept,
+            };
+            if !g.shows(&look) {
                 g.entity.timestamp = ts;
                 set_pose(
                     &mut g.entity.cylinders[0].pose,
@@ -621,7 +736,7 @@ impl SceneDrawer {
                     GRIPPER_HEIGHT / 2.0,
                     0.0,
                 );
-                g.encoded(h.gripper, Role::Kept);
+                g.encoded(look);
             }
         }
     }
@@ -632,16 +747,31 @@ impl SceneDrawer {
             self.objects[k] = Some(Drawn::new(self.object_entity(k, m.radius)));
         }
         let o = self.objects[k].as_mut().expect("entity just made");
-        if o.shows(m.p, m.role) {
+        if o.shows(&m.look()) {
             return;
         }
         let e = &mut o.entity;
         e.timestamp = ts;
-        let c = &mut e.cylinders[0];
-        set_pose(&mut c.pose, m.p, OBJECT_HEIGHT / 2.0, 0.0);
-        c.color = Some(m.role.color());
+        let (z, color) = (OBJECT_HEIGHT / 2.0, Some(m.role.color()));
+        match &self.solids[k] {
+            Solid::Disc => {
+                let c = &mut e.cylinders[0];
+                set_pose(&mut c.pose, m.p, z, 0.0);
+                c.color = color;
+            }
+            Solid::Box { angle, .. } => {
+                let c = &mut e.cubes[0];
+                set_pose(&mut c.pose, m.p, z, m.heading + angle);
+                c.color = color;
+            }
+            Solid::Polygon(_) => {
+                let t = &mut e.triangles[0];
+                set_pose(&mut t.pose, m.p, 0.0, m.heading);
+                t.color = color;
+            }
+        }
         if let Some(l) = e.lines.first_mut() {
-            set_pose(&mut l.pose, m.p, 0.0, 0.0);
+            set_pose(&mut l.pose, m.p, 0.0, m.heading);
         }
         // The objects the Log names are labelled: the target, those to relocate (and so the
         // held one) and those a collision moved; the kept clutter is not.
@@ -654,7 +784,7 @@ impl SceneDrawer {
         if let Some(t) = e.texts.first_mut() {
             set_pose(&mut t.pose, m.p, LABEL_Z, 0.0);
         }
-        o.encoded(m.p, m.role);
+        o.encoded(m.look());
     }
 
     /// The kept entities of `d`'s `/scene` part (`None` when it has none) and of its
@@ -878,15 +1008,32 @@ mod tests {
                     continue;
                 };
                 let i = self.scene.find(id).expect("drawn object exists");
-                let (p, _) = world.pose(i).expect("drawn object is on the table");
-                let c = e.cylinders[0].pose.unwrap().position.unwrap();
+                let (p, heading) = world.pose(i).expect("drawn object is on the table");
+                // The solid's pose, and the heading it is drawn at beyond the body's.
+                let (solid, turned) = match &self.scene.object(i).shape {
+                    Some(Shape::Box { angle, .. }) => (e.cubes[0].pose.unwrap(), *angle),
+                    Some(Shape::Polygon { .. }) => (e.triangles[0].pose.unwrap(), 0.0),
+                    _ => (e.cylinders[0].pose.unwrap(), -heading),
+                };
+                let c = solid.position.unwrap();
                 assert!((c.x - p.x).abs() <= REDRAW_TOL && (c.y - p.y).abs() <= REDRAW_TOL);
+                let q = solid.orientation.unwrap();
+                let drawn = 2.0 * q.z.atan2(q.w);
+                let want = heading + turned;
+                let off = (drawn - want).rem_euclid(std::f64::consts::TAU);
+                assert!(
+                    off.min(std::f64::consts::TAU - off) <= 2.0 * REDRAW_TOL,
+                    "{id}"
+                );
                 if let Some(l) = e.lines.first() {
                     let o = l.pose.unwrap().position.unwrap();
                     assert!((o.x - c.x).abs() < 1e-12 && (o.y - c.y).abs() < 1e-12);
-                    let r = world.radius(i) + self.scene.gripper_radius();
+                    // Every ring point lies on the object's C-space outline.
+                    let outline = world.outline(i);
+                    let g = self.scene.gripper_radius();
                     for q in &l.points {
-                        assert!(((q.x * q.x + q.y * q.y).sqrt() - r).abs() < 1e-9);
+                        let d = outline.signed_distance(Point2::origin(), Point2::new(q.x, q.y));
+                        assert!((d - g).abs() < 1e-9, "{id}: {d}");
                     }
                 }
             }
@@ -922,20 +1069,40 @@ mod tests {
     #[test]
     fn streamed_frames_equal_built_messages() {
         let scene = Scene::new(generate(&GenParams::ring(3, 9)).unwrap()).unwrap();
-        let plan = PlannerKind::Baseline.plan(&scene).unwrap();
+        check_frames(&scene, PlannerKind::Baseline, 4);
+    }
+
+    #[test]
+    fn boxes_and_polygons_are_drawn_turned_as_their_bodies() {
+        let mut params = GenParams::paper(2, 9);
+        params.shapes = declutter_geom::ShapeFamily::Mixed;
+        let scene = Scene::new(generate(&params).unwrap()).unwrap();
+        assert!(scene.has_shapes());
+        // Pushed boxes and polygons turn as they slide, so /scene flows more often.
+        check_frames(&scene, PlannerKind::MinRearrange, 3);
+        let drawer = SceneDrawer::new(&scene, true);
+        let kinds = |f: fn(&Solid) -> bool| drawer.solids.iter().filter(|s| f(s)).count();
+        assert!(kinds(|s| matches!(s, Solid::Box { .. })) > 0);
+        assert!(kinds(|s| matches!(s, Solid::Polygon(_))) > 0);
+    }
+
+    /// Run `kind`'s plan of `scene`, checking every frame, without and with C-space rings;
+    /// fewer than one `/scene` message per `share` `/gripper` messages.
+    fn check_frames(scene: &Scene, kind: PlannerKind, share: u32) {
+        let plan = kind.plan(scene).unwrap();
         for rings in [false, true] {
             let mut c = Check {
-                scene: &scene,
-                roles: initial_roles(&scene, &plan),
+                scene,
+                roles: initial_roles(scene, &plan),
                 tracker: SceneTracker::new(scene.len()),
-                drawer: SceneDrawer::new(&scene, rings),
+                drawer: SceneDrawer::new(scene, rings),
                 held: None,
                 n: 0,
                 sent: [0; 2],
                 deletions: 0,
                 held_frames: 0,
             };
-            let ep = run_episode(&scene, &plan, &SimConfig::default(), &mut c);
+            let ep = run_episode(scene, &plan, &SimConfig::default(), &mut c);
             assert!(ep.metrics.relocated > 0);
             // Every message clears its topic first; the gripper moves most of the time and
             // the table's objects rarely; nothing is sent while nothing moves.
@@ -943,7 +1110,7 @@ mod tests {
             assert_eq!(c.deletions, scene_msgs + hand_msgs);
             assert!(hand_msgs > 100 && scene_msgs >= 2 * ep.metrics.relocated as u32);
             assert!(
-                scene_msgs < hand_msgs / 4,
+                scene_msgs < hand_msgs / share,
                 "{scene_msgs} /scene, {hand_msgs} /gripper"
             );
             assert!((hand_msgs as u64) < ep.metrics.steps);

@@ -11,7 +11,7 @@ use declutter_sim::{run_episode, Motion, NoObserver, SimConfig};
 fn shaped(seed: u64, family: ShapeFamily) -> Scene {
     let mut params = GenParams::paper(seed, 9);
     params.shapes = family;
-    Scene::with_shapes(generate(&params).unwrap()).unwrap()
+    Scene::new(generate(&params).unwrap()).unwrap()
 }
 
 #[test]

@@ -9,11 +9,18 @@
 //! (frontier shaded, target blue, relocated ones outlined red and numbered in order,
 //! predicted collisions ringed orange), walls and open sides, the baseline's segment
 //! (dashed) and the plan's path (red), and `home`.
+//!
+//! Boxes and polygons are drawn as their real outlines, their C-space as the outline
+//! dilated by the gripper (edges offset, vertices rounded: [`Outline::rounded_boundary`],
+//! points on the exact curve every 1/48 turn), the frontier by the exact shaped
+//! reachability; predicted collisions take discs only so far, so a shaped scene's panels
+//! ring none and their titles say so.
 
 use crate::axes::label;
 use crate::style::{colour, r};
 use declutter_geom::{
-    reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Removed, Scene, Side,
+    reachability, shaped_reachability, voronoi_cells, CSpace, DelaunayGraph, ObjIdx, Outline,
+    Removed, Scene, ShapeSpace, Side,
 };
 use declutter_plan::{Motion, Plan};
 use nalgebra::Point2;
@@ -132,12 +139,18 @@ fn wrap(text: &str, chars: usize) -> Vec<String> {
 /// A panel's title: the planner, what it relocates and its predicted collisions.
 fn title(scene: &Scene, plan: &Plan) -> String {
     let names = plan.relocation_ids(scene).join(", ");
-    let predicted = plan.predict(scene, Motion::Routed).len();
-    format!(
-        "{}: relocate {} ({}), {} predicted collision{}",
+    let relocate = format!(
+        "{}: relocate {} ({})",
         plan.planner.name(),
         plan.relocations.len(),
         if names.is_empty() { "none" } else { &names },
+    );
+    if scene.has_shapes() {
+        return format!("{relocate}; collisions not predicted on boxes and polygons");
+    }
+    let predicted = plan.predict(scene, Motion::Routed).len();
+    format!(
+        "{relocate}, {} predicted collision{}",
         predicted,
         if predicted == 1 { "" } else { "s" },
     )
@@ -275,8 +288,14 @@ struct Shared {
 
 impl Shared {
     fn of(scene: &Scene) -> Shared {
+        // A shaped scene's C-space discs are the objects' bounding discs (for the crop).
         let cs = CSpace::new(scene);
-        let frontier = reachability(&cs, &Removed::NONE).flags().to_vec();
+        let frontier = if scene.has_shapes() {
+            let space = ShapeSpace::new(scene.doc()).expect("a validated scene's shape space");
+            shaped_reachability(&space, &Removed::NONE).flags().to_vec()
+        } else {
+            reachability(&cs, &Removed::NONE).flags().to_vec()
+        };
         let pts: Vec<Point2<f64>> = scene.indices().map(|i| scene.centre(i)).collect();
         let graph = DelaunayGraph::new(&pts);
         let cells = voronoi_cells(&pts, &graph, scene.width(), scene.depth());
@@ -322,11 +341,21 @@ fn structure(mut g: Group, scene: &Scene, sh: &Shared, f: Frame) -> Group {
         );
     }
     let dash = format!("{} {}", r(3.0 * lw), r(2.0 * lw));
-    for disc in sh.cs.discs() {
-        g = g.add(
-            circle(f, disc.c, disc.r, "none", colour::CSPACE, lw)
-                .set("stroke-dasharray", dash.as_str()),
-        );
+    for (i, disc) in scene.indices().zip(sh.cs.discs()) {
+        let outline = if scene.has_shapes() {
+            outline(
+                f,
+                scene,
+                i,
+                scene.gripper_radius(),
+                "none",
+                colour::CSPACE,
+                lw,
+            )
+        } else {
+            OutlineNode::Circle(circle(f, disc.c, disc.r, "none", colour::CSPACE, lw))
+        };
+        g = g.add(outline.set("stroke-dasharray", dash.as_str()));
     }
     // The walls' C-space: where the gripper's centre may not go, as the discs show it for
     // the objects (the same boxes the planners and the simulator use).
@@ -401,17 +430,16 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
         } else {
             colour::OBJECT
         };
-        g = g.add(circle(
-            f,
-            scene.centre(i),
-            scene.radius(i),
-            fill,
-            colour::OUTLINE,
-            lw,
-        ));
+        g = g.add(outline(f, scene, i, 0.0, fill, colour::OUTLINE, lw));
     }
-    // The prediction of the default (routed) motion, as `declutter plan` prints it.
-    for c in &plan.predict(scene, Motion::Routed) {
+    // The prediction of the default (routed) motion, as `declutter plan` prints it (discs
+    // only so far).
+    let predicted = if scene.has_shapes() {
+        Vec::new()
+    } else {
+        plan.predict(scene, Motion::Routed)
+    };
+    for c in &predicted {
         g = g.add(circle(
             f,
             scene.centre(c.object),
@@ -429,9 +457,8 @@ fn objects(scene: &Scene, sh: &Shared, plan: &Plan, f: Frame) -> Group {
 
 fn relocated(scene: &Scene, i: ObjIdx, order: usize, f: Frame) -> Group {
     let c = scene.centre(i);
-    let rad = scene.radius(i);
     Group::new()
-        .add(circle(f, c, rad, "none", colour::PATH, f.px(2.5)))
+        .add(outline(f, scene, i, 0.0, "none", colour::PATH, f.px(2.5)))
         .add(label(
             f.x(c.x),
             f.y(c.y) + f.px(LABEL_PX * 0.35),
@@ -613,6 +640,60 @@ fn draw_glyph(glyph: Glyph, at: Point2<f64>, u: f64) -> Group {
                 .set("stroke-width", r(lw))
                 .set("stroke-dasharray", dash(true)),
         ),
+    }
+}
+
+/// A drawn outline: a disc's circle or a box's or polygon's polygon.
+enum OutlineNode {
+    Circle(Circle),
+    Polygon(Polygon),
+}
+
+impl OutlineNode {
+    fn set(self, name: &str, value: &str) -> OutlineNode {
+        match self {
+            OutlineNode::Circle(c) => OutlineNode::Circle(c.set(name, value)),
+            OutlineNode::Polygon(p) => OutlineNode::Polygon(p.set(name, value)),
+        }
+    }
+}
+
+impl From<OutlineNode> for Box<dyn svg::Node> {
+    fn from(o: OutlineNode) -> Box<dyn svg::Node> {
+        match o {
+            OutlineNode::Circle(c) => Box::new(c),
+            OutlineNode::Polygon(p) => Box::new(p),
+        }
+    }
+}
+
+/// Object `i`'s outline dilated by `extra` (0: the object itself; the gripper's radius:
+/// its C-space outline): a circle for a disc, a polygon through points on the rounded
+/// outline for a box or a polygon.
+fn outline(
+    f: Frame,
+    scene: &Scene,
+    i: ObjIdx,
+    extra: f64,
+    fill: &str,
+    stroke: &str,
+    lw: f64,
+) -> OutlineNode {
+    let c = scene.centre(i);
+    match scene.outline(i) {
+        Outline::Disc(rad) => OutlineNode::Circle(circle(f, c, rad + extra, fill, stroke, lw)),
+        o => {
+            let pts: Vec<Point2<f64>> = (o.rounded_boundary(extra, 48).iter())
+                .map(|v| c + v)
+                .collect();
+            OutlineNode::Polygon(
+                Polygon::new()
+                    .set("points", f.points(&pts))
+                    .set("fill", fill)
+                    .set("stroke", stroke)
+                    .set("stroke-width", r(lw)),
+            )
+        }
     }
 }
 
