@@ -205,10 +205,10 @@ impl Outline {
                     let e = vs[(k + 1) % n] - vs[k];
                     (-e.x).atan2(e.y)
                 };
-                for k in 0..n {
+                for (k, &v) in vs.iter().enumerate() {
                     let from = normal((k + n - 1) % n);
                     let turn = (normal(k) - from).rem_euclid(std::f64::consts::TAU);
-                    arc(from, turn, vs[k], r, &mut out);
+                    arc(from, turn, v, r, &mut out);
                 }
             }
         }
