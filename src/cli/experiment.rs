@@ -6,7 +6,7 @@ use super::output::write_atomic;
 use super::run::load_config;
 use super::InputError;
 use anyhow::Result;
-use declutter_geom::Preset;
+use declutter_geom::{Preset, ShapeFamily};
 use declutter_lab::arena::ArenaExperiment;
 use declutter_lab::{FailureRecordings, Spec, Summary};
 use declutter_plan::PlannerKind;
@@ -27,6 +27,11 @@ pub struct Args {
     /// `ring` (clutter grown around a target near the centre of a 0.5 m table).
     #[arg(long, value_parser = super::gen::parse_preset, default_value = "paper")]
     preset: Preset,
+    /// Object shapes: `discs` (the paper's), `boxes`, `polygons` or `mixed`, as
+    /// `declutter gen --shapes` makes them (the resilient planner and `--replan` take
+    /// discs only so far).
+    #[arg(long, value_parser = super::gen::parse_shapes, default_value = "discs")]
+    shapes: ShapeFamily,
     /// Planners, comma-separated, or `all`.
     #[arg(long, value_parser = parse_planners, default_value = "all")]
     planners: Planners,
@@ -132,6 +137,7 @@ pub fn run(a: Args) -> Result<()> {
     config.replan |= a.replan;
     let spec = Spec {
         preset: a.preset,
+        shapes: a.shapes,
         obstacles: a.obstacles,
         seed_start: a.seeds.0,
         seed_end: a.seeds.1,

@@ -46,7 +46,7 @@ pub(super) fn parse_preset(s: &str) -> std::result::Result<Preset, String> {
     })
 }
 
-fn parse_shapes(s: &str) -> std::result::Result<ShapeFamily, String> {
+pub(super) fn parse_shapes(s: &str) -> std::result::Result<ShapeFamily, String> {
     ShapeFamily::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = ShapeFamily::ALL.iter().map(|f| f.name()).collect();
         format!(

@@ -11,7 +11,7 @@
 use crate::error::{io, Error, Result};
 use crate::row::{PlanTime, Row};
 use crate::summary::{Summary, SummaryBuilder};
-use declutter_geom::{generate, GenParams, Preset, Scene};
+use declutter_geom::{generate, GenParams, Preset, Scene, ShapeFamily};
 use declutter_plan::{Planner, PlannerKind};
 use declutter_record::{RecordOptions, Recorder};
 use declutter_sim::{run_episode, NoObserver, SimConfig};
@@ -21,6 +21,11 @@ use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
+/// Whether `shapes` is the default (for serde).
+fn is_discs(shapes: &ShapeFamily) -> bool {
+    *shapes == ShapeFamily::Discs
+}
+
 /// Seeds computed in parallel before their rows are written.
 const CHUNK: usize = 32;
 
@@ -29,6 +34,10 @@ const CHUNK: usize = 32;
 pub struct Spec {
     /// Scene preset.
     pub preset: Preset,
+    /// The objects' shapes (`declutter gen --shapes`). Left out of `manifest.json` for
+    /// discs, so a disc sweep's manifest is what it always was.
+    #[serde(default, skip_serializing_if = "is_discs")]
+    pub shapes: ShapeFamily,
     /// Obstacles per scene.
     pub obstacles: usize,
     /// First seed.
@@ -62,6 +71,20 @@ impl Spec {
         }
         if self.planners.is_empty() {
             return Err(Error::Spec("--planners names no planner".into()));
+        }
+        if self.shapes != ShapeFamily::Discs {
+            let shapes = self.shapes.name();
+            if self.planners.contains(&PlannerKind::Resilient) {
+                return Err(Error::Spec(format!(
+                    "--shapes {shapes}: the resilient planner takes discs only so far; \
+                     name the others (--planners min-rearrange,baseline,exact)"
+                )));
+            }
+            if self.config.replan {
+                return Err(Error::Spec(format!(
+                    "--shapes {shapes}: replanning takes discs only so far"
+                )));
+            }
         }
         if let Some((k, n)) = self.shard {
             if n == 0 || k == 0 || k > n {
@@ -98,11 +121,11 @@ impl Spec {
     /// # Errors
     /// [`Error::Episode`] if the generator fails.
     pub fn scene(&self, seed: u64) -> Result<Scene> {
-        let doc = generate(&GenParams::new(self.preset, seed, self.obstacles)).map_err(|e| {
-            Error::Episode {
-                seed,
-                why: e.to_string(),
-            }
+        let mut params = GenParams::new(self.preset, seed, self.obstacles);
+        params.shapes = self.shapes;
+        let doc = generate(&params).map_err(|e| Error::Episode {
+            seed,
+            why: e.to_string(),
         })?;
         Scene::new(doc).map_err(|e| Error::Episode {
             seed,
@@ -244,6 +267,7 @@ pub struct Outcome {
 /// let dir = std::env::temp_dir().join(format!("declutter-lab-doc-{}", std::process::id()));
 /// let spec = Spec {
 ///     preset: declutter_geom::Preset::Paper,
+///     shapes: declutter_geom::ShapeFamily::Discs,
 ///     obstacles: 9,
 ///     seed_start: 0,
 ///     seed_end: 2,

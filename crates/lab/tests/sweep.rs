@@ -17,6 +17,7 @@ fn tmp(tag: &str) -> PathBuf {
 fn spec(seeds: std::ops::Range<u64>) -> Spec {
     Spec {
         preset: Preset::Ring,
+        shapes: declutter_geom::ShapeFamily::Discs,
         obstacles: 9,
         seed_start: seeds.start,
         seed_end: seeds.end,
@@ -165,6 +166,50 @@ fn bad_arguments_are_refused_before_anything_is_written() {
         assert!(matches!(e, Error::Spec(_)), "{e}");
         assert!(!e.to_string().contains('\n'));
         assert!(!dir.exists(), "{e}: something was written");
+    }
+}
+
+#[test]
+fn a_sweep_of_boxes_runs_them_and_names_them_in_the_manifest() {
+    use declutter_geom::ShapeFamily;
+    let d = tmp("boxes");
+    let s = Spec {
+        shapes: ShapeFamily::Boxes,
+        preset: Preset::Paper,
+        ..spec(0..3)
+    };
+    let out = run(&s, &d, 2, None, QUIET).unwrap();
+    assert_eq!(out.episodes, 6);
+    let manifest = std::fs::read_to_string(d.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"shapes\": \"boxes\""), "{manifest}");
+    let rows = declutter_lab::read_rows(&d.join("episodes.jsonl")).unwrap();
+    assert!(rows.iter().all(|r| r.planned()), "{rows:?}");
+    assert!(rows.iter().filter(|r| r.success).count() >= 5);
+    // The first seed's scene holds boxes; a disc sweep's manifest does not name shapes.
+    assert!(s.scene(0).unwrap().has_shapes());
+    let discs = tmp("discs-manifest");
+    run(&spec(0..1), &discs, 1, None, QUIET).unwrap();
+    let m = std::fs::read_to_string(discs.join("manifest.json")).unwrap();
+    assert!(!m.contains("shapes"), "{m}");
+    // What takes discs only is refused before anything is written.
+    for bad in [
+        Spec {
+            planners: vec![PlannerKind::Resilient],
+            ..s.clone()
+        },
+        Spec {
+            config: SimConfig {
+                replan: true,
+                ..SimConfig::default()
+            },
+            ..s.clone()
+        },
+    ] {
+        let e = run(&bad, &tmp("boxes-bad"), 1, None, QUIET).unwrap_err();
+        assert!(e.to_string().starts_with("--shapes boxes: "), "{e}");
+    }
+    for dir in [d, discs] {
+        let _ = std::fs::remove_dir_all(dir);
     }
 }
 
