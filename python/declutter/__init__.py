@@ -34,6 +34,8 @@ __version__: str = _declutter.__version__
 PLANNERS: Tuple[str, ...] = ("min-rearrange", "baseline", "exact", "resilient")
 #: The generator's presets.
 PRESETS: Tuple[str, ...] = ("paper", "ring")
+#: The generator's object shapes (``generate(shapes=...)``, the CLI's ``--shapes``).
+SHAPES: Tuple[str, ...] = ("discs", "boxes", "polygons", "mixed")
 #: How the gripper moves: routed in the perceived state, or the paper's polyline.
 MOTIONS: Tuple[str, ...] = ("routed", "paper")
 
@@ -44,6 +46,7 @@ __all__ = [
     "Objects",
     "PLANNERS",
     "PRESETS",
+    "SHAPES",
     "Plan",
     "Scene",
     "experiment",
@@ -188,11 +191,19 @@ def as_scene(scene: SceneLike) -> Scene:
     raise TypeError(f"expected a Scene, a JSON string, a dict or a path, got {type(scene).__name__}")
 
 
-def generate(seed: int, obstacles: int = 9, preset: str = "paper", table: Optional[str] = None) -> Scene:
+def generate(
+    seed: int,
+    obstacles: int = 9,
+    preset: str = "paper",
+    table: Optional[str] = None,
+    shapes: str = "discs",
+) -> Scene:
     """The generator's scene for ``seed`` (the CLI's ``gen``): ``obstacles`` obstacles and a
     target, ``preset`` ``"paper"`` (the paper's density, target at the back) or ``"ring"``;
-    ``table="auto"`` sizes a ring preset's table to the count (``--table auto``)."""
-    return Scene(_declutter.generate(seed, obstacles, preset, table))
+    ``table="auto"`` sizes a ring preset's table to the count (``--table auto``);
+    ``shapes`` ``"discs"`` (the paper's), ``"boxes"``, ``"polygons"`` or ``"mixed"``
+    (``--shapes``)."""
+    return Scene(_declutter.generate(seed, obstacles, preset, table, shapes))
 
 
 @dataclass(frozen=True)
@@ -371,6 +382,7 @@ def experiment(
     jobs: Optional[int] = None,
     time_plans: bool = False,
     as_frame: Optional[bool] = None,
+    shapes: str = "discs",
 ):
     """Every planner on every seed's generated scene, simulated, on the Rust thread pool
     (``jobs`` threads, default one per core): the CLI's ``experiment`` rows (the columns of
@@ -379,12 +391,21 @@ def experiment(
     ``seeds``: a count (``100`` = seeds 0..99), a ``range`` or ``(start, end)``. Returns a
     pandas ``DataFrame`` when pandas is installed (``as_frame=None``) or asked for
     (``as_frame=True``), else a list of dicts. ``time_plans`` fills ``plan_time_us``
-    (wall-clock, so not reproducible)."""
+    (wall-clock, so not reproducible). ``shapes`` as for :func:`generate` (the resilient
+    planner takes discs only so far)."""
     start, end = _seed_range(seeds)
     if start < 0:
         raise ValueError(f"seeds must not be negative, got start {start}")
     lines = _declutter.experiment(
-        preset, obstacles, start, end, list(planners), _config_json(config), jobs or 0, time_plans
+        preset,
+        obstacles,
+        start,
+        end,
+        list(planners),
+        _config_json(config),
+        jobs or 0,
+        time_plans,
+        shapes,
     )
     rows = [json.loads(line) for line in lines]
     if as_frame is False:

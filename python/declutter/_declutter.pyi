@@ -73,7 +73,9 @@ class TaskCore:
     def render(self, width: int, height: int) -> bytes: ...
     def finish(self) -> str: ...
 
-def generate(seed: int, obstacles: int, preset: str = "paper", table: Optional[str] = None) -> Scene: ...
+def generate(
+    seed: int, obstacles: int, preset: str = "paper", table: Optional[str] = None, shapes: str = "discs"
+) -> Scene: ...
 def plan(scene: Scene, planner: str = "min-rearrange", clearance: Optional[float] = None) -> Plan: ...
 def run(
     scene: Scene,
@@ -93,6 +95,7 @@ def experiment(
     config: Optional[str] = None,
     jobs: int = 0,
     time_plans: bool = False,
+    shapes_name: str = "discs",
 ) -> List[str]: ...
 def render(
     scene: Scene,
@@ -101,4 +104,5 @@ def render(
     bin: Tuple[float, float],
     width: int = 480,
     height: int = 480,
+    turns: Optional[Sequence[float]] = None,
 ) -> bytes: ...

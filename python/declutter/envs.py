@@ -31,10 +31,12 @@ from . import _declutter
 
 #: Per-object features of the observations, in order: x, y (m), radius (m), on_table (in
 #: the world: not yet in the bin, not pushed off), is_target, reachable (the gripper can reach
-#: it now from home: exact reachability in the perceived state), held, present (a real
-#: object, not padding), and the shape features reserved so that scenes with non-disc
-#: objects fit the same observation without a new environment id: shape_kind (0 disc),
-#: extent_a, extent_b (a disc's radius twice), cos, sin (orientation; 1, 0 for a disc).
+#: it now from home: exact reachability in the perceived state, on the real shapes), held,
+#: present (a real object, not padding), and the shape features: shape_kind (0 disc, 1 box,
+#: 2 polygon), extent_a, extent_b (a disc's radius twice; a box's half sizes along its own
+#: axes; a polygon's half sizes of its bounding box along the axes it was placed with), cos,
+#: sin (orientation: a box's angle, a polygon's turn since placed; 1, 0 for a disc). The
+#: radius of a box or a polygon is its bounding radius.
 OBJECT_FEATURES: Tuple[str, ...] = tuple(_declutter.OBJECT_FEATURES)
 _F = {name: k for k, name in enumerate(OBJECT_FEATURES)}
 
@@ -109,13 +111,16 @@ class _TabletopEnv(gym.Env):
         config: Optional[Dict[str, Any]] = None,
         render_mode: Optional[str] = None,
         render_size: Tuple[int, int] = (480, 480),
+        shapes: str = "discs",
     ) -> None:
-        from . import PRESETS
+        from . import PRESETS, SHAPES
 
         if max_objects < 1:
             raise ValueError(f"max_objects must be >= 1, got {max_objects}")
         if preset not in PRESETS:
             raise ValueError(f"unknown preset '{preset}' (expected one of: {', '.join(PRESETS)})")
+        if shapes not in SHAPES:
+            raise ValueError(f"unknown shapes '{shapes}' (expected one of: {', '.join(SHAPES)})")
         if obstacles + 1 > max_objects:
             raise ValueError(
                 f"obstacles {obstacles} + the target do not fit max_objects {max_objects}"
@@ -127,6 +132,7 @@ class _TabletopEnv(gym.Env):
             )
         self.max_objects = int(max_objects)
         self.preset = preset
+        self.shapes = shapes
         self.obstacles = int(obstacles)
         self.collision_penalty = float(collision_penalty)
         self.invalid_action_penalty = float(invalid_action_penalty)
@@ -158,12 +164,13 @@ class _TabletopEnv(gym.Env):
         else:
             preset = options.get("preset", self.preset)
             obstacles = int(options.get("obstacles", self.obstacles))
+            shapes = options.get("shapes", self.shapes)
             # reset(seed=s) is the generator's scene s (the CLI's `gen --seed s`, the row of
             # seed s in an experiment); a reset without a seed draws the next scene's seed
             # from the environment's generator.
             if seed is None:
                 seed = int(self.np_random.integers(0, 2**63 - 1))
-            scene = Scene(_declutter.generate(seed, obstacles, preset, None))
+            scene = Scene(_declutter.generate(seed, obstacles, preset, None, shapes))
         if len(scene) > self.max_objects:
             raise ValueError(
                 f"scene '{scene.name}' has {len(scene)} objects, more than max_objects "

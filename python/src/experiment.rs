@@ -2,7 +2,7 @@
 //! pool.
 
 use crate::errors::{config, planner, value_error};
-use crate::scene::preset;
+use crate::scene::{preset, shapes};
 use declutter_lab::Spec;
 use pyo3::prelude::*;
 
@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 /// planners as given) — the same bytes for any number of jobs. The pool is made for the
 /// call and gone after it, so no Rust thread outlives it (fork-safe).
 #[pyfunction]
-#[pyo3(signature = (preset_name, obstacles, seed_start, seed_end, planners, config = None, jobs = 0, time_plans = false))]
+#[pyo3(signature = (preset_name, obstacles, seed_start, seed_end, planners, config = None, jobs = 0, time_plans = false, shapes_name = "discs"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn experiment(
     py: Python<'_>,
@@ -24,6 +24,7 @@ pub(crate) fn experiment(
     config: Option<&str>,
     jobs: usize,
     time_plans: bool,
+    shapes_name: &str,
 ) -> PyResult<Vec<String>> {
     let kinds = planners
         .iter()
@@ -31,6 +32,7 @@ pub(crate) fn experiment(
         .collect::<PyResult<Vec<_>>>()?;
     let spec = Spec {
         preset: preset(preset_name)?,
+        shapes: shapes(shapes_name)?,
         obstacles,
         seed_start,
         seed_end,

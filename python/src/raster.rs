@@ -1,19 +1,21 @@
 //! The environments' `rgb_array` picture: the table, its walls, the objects, the gripper,
 //! home and the bin, drawn into an RGB raster by this module (discs with one pixel of
-//! anti-aliased edge; no drawing crate needed for filled boxes and discs).
+//! anti-aliased edge, boxes and polygons filled by pixel centre; no drawing crate needed
+//! for filled boxes, discs and convex polygons).
 //!
 //! World to pixel: the view holds the table with its walls, `home` and the bin, with a
 //! margin, at one scale on both axes (centred), `y` up as in the scene.
 
-use declutter_geom::{Aabb, ObjIdx, Scene, Side};
+use declutter_geom::{Aabb, ObjIdx, Outline, Scene, Side};
 use declutter_sim::BIN_SIZE;
 use nalgebra::Point2;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-/// What moves: each object's centre (`None` once off the table), the gripper, the bin.
+/// What moves: each object's centre and turn since it was placed (`None` once off the
+/// table), the gripper, the bin.
 pub(crate) struct Frame {
-    pub(crate) positions: Vec<Option<Point2<f64>>>,
+    pub(crate) poses: Vec<Option<(Point2<f64>, f64)>>,
     pub(crate) gripper: Point2<f64>,
     pub(crate) bin: Point2<f64>,
 }
@@ -96,6 +98,25 @@ impl Canvas {
         }
     }
 
+    /// A filled convex polygon: `outline` centred at `centre`, every pixel whose centre is
+    /// inside it.
+    fn convex(&mut self, centre: Point2<f64>, outline: &Outline, c: Rgb) {
+        let (lo, hi) = outline.extent(centre);
+        let (x0, y0) = self.to_px(Point2::new(lo.x, hi.y));
+        let (x1, y1) = self.to_px(Point2::new(hi.x, lo.y));
+        for row in Self::span(y0, y1, self.h) {
+            for col in Self::span(x0, x1, self.w) {
+                let p = Point2::new(
+                    self.origin.x + (f64::from(col) + 0.5) / self.scale,
+                    self.origin.y - (f64::from(row) + 0.5) / self.scale,
+                );
+                if outline.signed_distance(centre, p) <= 0.0 {
+                    self.blend(col, row, c, 1.0);
+                }
+            }
+        }
+    }
+
     /// A filled disc; `ring` > 0 draws only an outline that many metres wide.
     fn disc(&mut self, centre: Point2<f64>, r: f64, c: Rgb, ring: f64) {
         let (cx, cy) = self.to_px(centre);
@@ -138,25 +159,30 @@ pub(crate) fn draw(scene: &Scene, frame: &Frame, w: u32, h: u32) -> Vec<u8> {
     c.fill_box(bin, BIN);
     let g = scene.gripper_radius();
     c.disc(scene.home(), g, HOME, g * 0.25);
-    for (k, p) in frame.positions.iter().enumerate() {
+    for (k, pose) in frame.poses.iter().enumerate() {
         let i = ObjIdx(k as u32);
-        if let Some(p) = p {
+        if let Some((p, turn)) = *pose {
             let colour = if i == scene.target() {
                 TARGET
             } else {
                 OBSTACLE
             };
-            c.disc(*p, scene.radius(i), colour, 0.0);
+            match scene.outline(i) {
+                Outline::Disc(r) => c.disc(p, r, colour, 0.0),
+                o => c.convex(p, &o.rotated(turn), colour),
+            }
         }
     }
     c.disc(frame.gripper, g, GRIPPER, g * 0.35);
     c.px
 }
 
-/// `scene` with its objects at `positions` (scene order; `None` for gone) and the gripper
-/// at `gripper`, as `render(...)` of the environments: RGB bytes, `height` rows of `width`.
+/// `scene` with its objects at `positions` (scene order; `None` for gone), turned by
+/// `turns` since they were placed (rad, scene order; `None`: as placed), and the gripper at
+/// `gripper`, as `render(...)` of the environments: RGB bytes, `height` rows of `width`.
 #[pyfunction]
-#[pyo3(signature = (scene, positions, gripper, bin, width = 480, height = 480))]
+#[pyo3(signature = (scene, positions, gripper, bin, width = 480, height = 480, turns = None))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn render<'py>(
     py: Python<'py>,
     scene: &crate::scene::PyScene,
@@ -165,19 +191,25 @@ pub(crate) fn render<'py>(
     bin: (f64, f64),
     width: u32,
     height: u32,
+    turns: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyBytes>> {
     let s = &scene.scene;
-    if positions.len() != s.len() {
-        return Err(crate::errors::value_error(format!(
-            "positions has {} entries, the scene {} objects",
-            positions.len(),
+    let bad = |what: &str, n: usize| {
+        crate::errors::value_error(format!(
+            "{what} has {n} entries, the scene {} objects",
             s.len()
-        )));
+        ))
+    };
+    if positions.len() != s.len() {
+        return Err(bad("positions", positions.len()));
+    }
+    let turns = turns.unwrap_or_else(|| vec![0.0; s.len()]);
+    if turns.len() != s.len() {
+        return Err(bad("turns", turns.len()));
     }
     let frame = Frame {
-        positions: positions
-            .into_iter()
-            .map(|p| p.map(|(x, y)| Point2::new(x, y)))
+        poses: (positions.into_iter().zip(turns))
+            .map(|(p, a)| p.map(|(x, y)| (Point2::new(x, y), a)))
             .collect(),
         gripper: Point2::new(gripper.0, gripper.1),
         bin: Point2::new(bin.0, bin.1),

@@ -2,7 +2,7 @@
 //! generator.
 
 use crate::errors::value_error;
-use declutter_geom::{generate as gen, GenParams, Preset, Scene};
+use declutter_geom::{generate as gen, GenParams, Preset, Scene, ShapeFamily};
 use pyo3::prelude::*;
 use std::sync::Arc;
 
@@ -148,16 +148,31 @@ pub(crate) fn preset(name: &str) -> PyResult<Preset> {
     })
 }
 
+/// The shape family by name (`discs`, `boxes`, `polygons`, `mixed`), `ValueError` naming
+/// the choices otherwise.
+pub(crate) fn shapes(name: &str) -> PyResult<ShapeFamily> {
+    ShapeFamily::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = ShapeFamily::ALL.iter().map(|f| f.name()).collect();
+        value_error(format!(
+            "unknown shapes '{name}' (expected one of: {})",
+            names.join(", ")
+        ))
+    })
+}
+
 /// The scene the generator makes for `seed` (the CLI's `gen --preset P --seed S
-/// --obstacles N`; `table="auto"` sizes a ring preset's table to N, as `--table auto`).
+/// --obstacles N --shapes F`; `table="auto"` sizes a ring preset's table to N, as
+/// `--table auto`).
 #[pyfunction]
-#[pyo3(signature = (seed, obstacles, preset = "paper", table = None))]
+#[pyo3(signature = (seed, obstacles, preset = "paper", table = None, shapes = "discs"))]
 pub(crate) fn generate(
     seed: u64,
     obstacles: usize,
     preset: &str,
     table: Option<&str>,
+    shapes: &str,
 ) -> PyResult<PyScene> {
+    let family = self::shapes(shapes)?;
     let kind = self::preset(preset)?;
     let params = match table {
         None => GenParams::new(kind, seed, obstacles),
@@ -169,6 +184,8 @@ pub(crate) fn generate(
             )))
         }
     };
+    let mut params = params;
+    params.shapes = family;
     let doc = gen(&params).map_err(value_error)?;
     Scene::new(doc).map(PyScene::new).map_err(value_error)
 }

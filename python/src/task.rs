@@ -5,7 +5,9 @@
 use crate::errors::{config, runtime_error};
 use crate::raster::{draw, Frame};
 use crate::scene::PyScene;
-use declutter_geom::{reachability, CSpace, ObjIdx, Removed};
+use declutter_geom::{
+    reachability, shaped_reachability, CSpace, ObjIdx, Outline, Removed, Scene, Shape, ShapeSpace,
+};
 use declutter_sim::{Control, Cycle, Grip, Retrieval};
 use nalgebra::Vector2;
 use pyo3::prelude::*;
@@ -13,10 +15,11 @@ use pyo3::types::PyBytes;
 use std::sync::Mutex;
 
 /// The per-object features of the environments' observations, in order (one home: the
-/// Python side reads this list). `shape_kind` (0 a disc; 1 box and 2 polygon reserved for
-/// non-disc objects), `extent_a`, `extent_b` (a disc's radius twice; half sizes of a box)
-/// and `cos`, `sin` (orientation; 1, 0 for a disc) are there so that scenes with other
-/// shapes fit the same observation.
+/// Python side reads this list). `radius` is a box's or a polygon's bounding radius;
+/// `shape_kind` is 0 for a disc, 1 for a box, 2 for a polygon; `extent_a`, `extent_b` a
+/// disc's radius twice, a box's half sizes along its own axes, a polygon's half sizes of
+/// its bounding box along the axes it was placed with (turning with it); `cos`, `sin` the
+/// orientation (a box's angle, a polygon's turn since it was placed; 1, 0 for a disc).
 pub(crate) const OBJECT_FEATURES: [&str; 13] = [
     "x",
     "y",
@@ -32,6 +35,29 @@ pub(crate) const OBJECT_FEATURES: [&str; 13] = [
     "cos",
     "sin",
 ];
+
+/// Object `i`'s `shape_kind`, `extent_a`, `extent_b`, `cos`, `sin` ([`OBJECT_FEATURES`])
+/// when it has turned by `turn` since it was placed.
+fn shape_features(scene: &Scene, i: ObjIdx, turn: f64) -> [f32; 5] {
+    let (kind, [a, b], heading) = match (&scene.object(i).shape, scene.outline(i)) {
+        (Some(Shape::Box { size, angle }), _) => {
+            (1.0, [size[0] / 2.0, size[1] / 2.0], angle + turn)
+        }
+        (_, Outline::Convex(poly)) => {
+            let half = |f: fn(&nalgebra::Vector2<f64>) -> f64| {
+                let (lo, hi) = (poly.vertices().iter().map(f))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+                        (l.min(v), h.max(v))
+                    });
+                (hi - lo) / 2.0
+            };
+            (2.0, [half(|v| v.x), half(|v| v.y)], turn)
+        }
+        (_, Outline::Disc(r)) => (0.0, [r, r], 0.0),
+    };
+    let (s, c) = heading.sin_cos();
+    [kind, a as f32, b as f32, c as f32, s as f32]
+}
 
 /// What a relocation cycle did, for Python: `(what, failure kind, failure message)`.
 type CycleReport = (&'static str, Option<String>, Option<String>);
@@ -153,7 +179,11 @@ impl TaskCore {
                 .then(|| t.perceived())
                 .flatten()
                 .map(|(p, original)| {
-                    let r = reachability(&CSpace::new(&p), &Removed::NONE);
+                    let r = if p.has_shapes() {
+                        shaped_reachability(&ShapeSpace::of_scene(&p), &Removed::NONE)
+                    } else {
+                        reachability(&CSpace::new(&p), &Removed::NONE)
+                    };
                     let mut flags = vec![false; scene.len()];
                     for (j, &o) in original.iter().enumerate() {
                         flags[o.index()] = r.is_reachable(ObjIdx(j as u32));
@@ -163,10 +193,12 @@ impl TaskCore {
             for i in scene.indices().take(max_objects) {
                 let row = &mut rows[i.index() * f..(i.index() + 1) * f];
                 let r = scene.radius(i);
-                let on = world.position(i);
+                let pose = world.turned(i);
+                let on = pose.map(|(p, _)| p);
                 let can = reach.as_ref().is_some_and(|fl| fl[i.index()]) && on.is_some();
                 let c = on.unwrap_or_default();
                 let flag = |b: bool| if b { 1.0 } else { 0.0 };
+                let [kind, a, b, cos, sin] = shape_features(scene, i, pose.map_or(0.0, |p| p.1));
                 row.copy_from_slice(&[
                     c.x as f32,
                     c.y as f32,
@@ -176,11 +208,11 @@ impl TaskCore {
                     flag(can),
                     flag(t.held() == Some(i)),
                     1.0,
-                    0.0,
-                    r as f32,
-                    r as f32,
-                    1.0,
-                    0.0,
+                    kind,
+                    a,
+                    b,
+                    cos,
+                    sin,
                 ]);
                 mask[i.index()] = u8::from(can);
             }
@@ -269,7 +301,7 @@ impl TaskCore {
         let pixels = self.with(|t| {
             let world = t.world();
             let frame = Frame {
-                positions: scene.indices().map(|i| world.position(i)).collect(),
+                poses: scene.indices().map(|i| world.turned(i)).collect(),
                 gripper: world.gripper(),
                 bin: self.bin,
             };

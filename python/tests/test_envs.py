@@ -143,3 +143,32 @@ def declutter_scene(name):
     from conftest import SCENES
 
     return SCENES / name
+
+
+@pytest.mark.parametrize("shapes", ["boxes", "polygons", "mixed"])
+def test_boxes_and_polygons_fit_the_same_observation(shapes):
+    env = gym.make("declutter/Retrieval-v0", shapes=shapes, render_mode="rgb_array")
+    check_env(env.unwrapped)
+    obs, info = env.reset(seed=2)
+    k = OBJECT_FEATURES.index
+    present = obs[:, k("present")] == 1.0
+    kinds = set(obs[present, k("shape_kind")].tolist())
+    assert kinds - {0.0}, kinds  # some object is a box or a polygon
+    assert np.allclose(obs[present, k("cos")] ** 2 + obs[present, k("sin")] ** 2, 1.0, atol=1e-5)
+    boxes = present & (obs[:, k("shape_kind")] == 1.0)
+    assert (obs[boxes, k("extent_a")] <= obs[boxes, k("radius")]).all()
+    assert info["action_mask"].sum() > 0  # the frontier of the real shapes
+    before = env.render()
+    total, steps, terminated, truncated, info = rollout(env, declutter.policies.planner(), seed=2)
+    # The planner policy's episode is declutter.run's.
+    episode = declutter.run(declutter.generate(2, 9, shapes=shapes))
+    assert terminated and info["success"] and episode.metrics["success"], info
+    assert (info["relocated"], info["collisions"]) == (
+        episode.metrics["relocated"],
+        episode.metrics["collisions"],
+    )
+    assert (env.render() != before).any()
+    rows = declutter.experiment(seeds=2, shapes=shapes, as_frame=False)
+    assert len(rows) == 4
+    with pytest.raises(ValueError, match="unknown shapes"):
+        gym.make("declutter/Retrieval-v0", shapes="ellipses")

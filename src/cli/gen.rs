@@ -24,8 +24,8 @@ pub struct Args {
     table: Option<TableSize>,
     /// Object shapes: `discs` (the paper's), or `boxes` (the discs' areas, aspect ratios
     /// 1 to 3, uniform angles), `polygons` (convex 3- to 6-gons of the discs' areas) or
-    /// `mixed` (each object one of the three). Only `validate` takes boxes and polygons so
-    /// far.
+    /// `mixed` (each object one of the three). Every command takes them but the resilient
+    /// planner and `--replan`.
     #[arg(long, value_parser = parse_shapes, default_value = "discs")]
     shapes: ShapeFamily,
     /// Gripper radius in metres (the C-space dilation).

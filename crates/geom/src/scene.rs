@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::grid::SpatialGrid;
-use crate::shape::{Outline, Shape};
+use crate::shape::{ConvexPolygon, Outline, Shape};
 use crate::walls::{Aabb, Walls};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
@@ -378,34 +378,44 @@ impl Scene {
         }
     }
 
-    /// The scene as perceived later: each object at `poses[i]`, objects whose pose is `None`
-    /// (relocated, pushed off) left out. Returns the scene and, for each of its objects,
-    /// its index in `self`; `None` when the target is gone or `poses` is not one per
-    /// object.
+    /// The scene as perceived later: each object at `poses[i]` (its centre and how far it
+    /// has turned since it was placed, rad), objects whose pose is `None` (relocated,
+    /// pushed off) left out. A box keeps its size with its angle turned, a polygon's
+    /// vertices turn about its centre, a disc ignores the turn. Returns the scene and, for
+    /// each of its objects, its index in `self`; `None` when the target is gone or `poses`
+    /// is not one per object.
     ///
     /// Not validated again: perceived objects may touch, overlap by a contact's
     /// penetration, or hang over an open edge after a push, and the planners accept that.
-    pub fn perceived(&self, poses: &[Option<Point2<f64>>]) -> Option<(Scene, Vec<ObjIdx>)> {
+    pub fn perceived(&self, poses: &[Option<(Point2<f64>, f64)>]) -> Option<(Scene, Vec<ObjIdx>)> {
         if poses.len() != self.len() || poses[self.target.index()].is_none() {
             return None;
         }
         let mut doc = self.doc.clone();
         let mut kept = Vec::with_capacity(self.len());
+        let mut outlines = Vec::new();
         doc.objects = self
             .indices()
             .filter_map(|i| {
-                let p = poses[i.index()]?;
+                let (p, turn) = poses[i.index()]?;
                 kept.push(i);
                 let mut o = self.object(i).clone();
                 o.pos = [p.x, p.y];
+                if let Some(all) = &self.outlines {
+                    o.shape = o.shape.map(|s| s.turned(turn));
+                    outlines.push(match &o.shape {
+                        // From the turned box, so that the outline is the document's.
+                        Some(Shape::Box { size, angle }) => {
+                            Outline::Convex(ConvexPolygon::rectangle(*size, *angle))
+                        }
+                        _ => all[i.index()].rotated(turn),
+                    });
+                }
                 Some(o)
             })
             .collect();
         let target = kept.iter().position(|&i| i == self.target)?;
-        let outlines = self
-            .outlines
-            .as_ref()
-            .map(|all| kept.iter().map(|i| all[i.index()].clone()).collect());
+        let outlines = self.outlines.as_ref().map(|_| outlines.into());
         let scene = Scene {
             doc,
             target: ObjIdx(target as u32),
@@ -797,7 +807,7 @@ mod tests {
         .unwrap();
         let moved = Point2::new(0.3, 0.2);
         let (p, original) = s
-            .perceived(&[None, Some(s.centre(ObjIdx(1))), Some(moved)])
+            .perceived(&[None, Some((s.centre(ObjIdx(1)), 0.0)), Some((moved, 0.0))])
             .unwrap();
         assert_eq!(original, [ObjIdx(1), ObjIdx(2)]);
         assert_eq!(p.len(), 2);
@@ -805,7 +815,9 @@ mod tests {
         assert_eq!(p.centre(ObjIdx(1)), moved);
         assert_eq!(p.id(ObjIdx(1)), "b");
         // The target gone, or the wrong number of poses: no scene.
-        assert!(s.perceived(&[Some(moved), None, Some(moved)]).is_none());
+        assert!(s
+            .perceived(&[Some((moved, 0.0)), None, Some((moved, 0.0))])
+            .is_none());
         assert!(s.perceived(&[None]).is_none());
     }
 

@@ -46,6 +46,28 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The shape turned by `turn` (rad, counter-clockwise) about its centre: a box's angle
+    /// plus `turn`, a polygon's vertices rotated as [`ConvexPolygon::rotated`] rotates them
+    /// (the same floats); a disc unchanged.
+    pub fn turned(self, turn: f64) -> Shape {
+        match self {
+            _ if turn == 0.0 => self,
+            Shape::Disc { .. } => self,
+            Shape::Box { size, angle } => Shape::Box {
+                size,
+                angle: angle + turn,
+            },
+            Shape::Polygon { vertices } => {
+                let (s, c) = turn.sin_cos();
+                Shape::Polygon {
+                    vertices: (vertices.iter())
+                        .map(|v| [c * v[0] - s * v[1], s * v[0] + c * v[1]])
+                        .collect(),
+                }
+            }
+        }
+    }
+
     /// The shape's kind as the scene format spells it: `disc`, `box` or `polygon`.
     pub fn kind(&self) -> &'static str {
         match self {

@@ -20,6 +20,7 @@ fn tmp(tag: &str) -> PathBuf {
 fn spec(planners: Vec<PlannerKind>, shard: Option<(u64, u64)>) -> Spec {
     Spec {
         preset: Preset::Paper,
+        shapes: declutter_geom::ShapeFamily::Discs,
         obstacles: 9,
         seed_start: 0,
         seed_end: 6,

@@ -22,6 +22,7 @@ fn experiment_collision_counts_match_their_golden_table() {
     for motion in [Motion::Paper, Motion::Routed] {
         let spec = declutter_lab::Spec {
             preset: Preset::Paper,
+            shapes: declutter_geom::ShapeFamily::Discs,
             obstacles: 9,
             seed_start: 0,
             seed_end: 50,

@@ -319,11 +319,8 @@ impl<'a, O: Observer + ?Sized> Run<'a, O> {
     /// they are) and, per perceived object, its index in the scene; `None` once the target
     /// is off the table.
     pub(crate) fn perceived(&self) -> Option<(Scene, Vec<ObjIdx>)> {
-        let poses: Vec<Option<Point2<f64>>> = self
-            .scene
-            .indices()
-            .map(|i| self.world.position(i))
-            .collect();
+        let poses: Vec<Option<(Point2<f64>, f64)>> =
+            self.scene.indices().map(|i| self.world.turned(i)).collect();
         self.scene.perceived(&poses)
     }
 

@@ -211,6 +211,16 @@ impl TableWorld {
         })
     }
 
+    /// Object `i`'s centre and how far it has turned since it was placed (rad; 0 for a
+    /// disc, whose heading nothing depends on), if it is on the table: what
+    /// `Scene::perceived` takes.
+    pub fn turned(&self, i: ObjIdx) -> Option<(Point2<f64>, f64)> {
+        match self.outlines[i.index()] {
+            Outline::Disc(_) => self.position(i).map(|p| (p, 0.0)),
+            Outline::Convex(_) => self.pose(i),
+        }
+    }
+
     /// Physical radius of disc object `i`; for a box or a polygon the radius of the
     /// smallest disc round its centre that holds it.
     pub fn radius(&self, i: ObjIdx) -> f64 {

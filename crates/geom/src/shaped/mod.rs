@@ -27,7 +27,7 @@ mod route;
 
 use crate::cspace::{CSpace, Disc};
 use crate::error::Result;
-use crate::scene::{OpenSides, SceneDoc};
+use crate::scene::{OpenSides, Scene, SceneDoc};
 use crate::shape::{ConvexPolygon, Outline};
 use crate::walls::{Aabb, WallSpace, Walls};
 use crate::ObjIdx;
@@ -83,6 +83,15 @@ impl CObstacle {
                 poly: p.minkowski(&q.reflected()),
                 r: 0.0,
             },
+        }
+    }
+
+    /// The gripper's C-obstacle of an object with `outline` centred at `c`: the outline
+    /// dilated by the gripper's radius `g` (the outline is taken, not cloned).
+    pub fn of_object(c: Point2<f64>, outline: Outline, g: f64) -> CObstacle {
+        match outline {
+            Outline::Disc(r) => CObstacle::Disc(Disc { c, r: r + g }),
+            Outline::Convex(poly) => CObstacle::Rounded { c, poly, r: g },
         }
     }
 
@@ -211,17 +220,8 @@ impl ShapeSpace {
         let outlines = doc.validate()?;
         let g = doc.gripper.radius;
         let open: OpenSides = doc.table.open.iter().copied().collect();
-        let obstacles = doc
-            .objects
-            .iter()
-            .zip(outlines)
-            .map(|(o, outline)| {
-                let c = Point2::new(o.pos[0], o.pos[1]);
-                match outline {
-                    Outline::Disc(r) => CObstacle::Disc(Disc { c, r: r + g }),
-                    Outline::Convex(poly) => CObstacle::Rounded { c, poly, r: g },
-                }
-            })
+        let obstacles = (doc.objects.iter().zip(outlines))
+            .map(|(o, outline)| CObstacle::of_object(Point2::new(o.pos[0], o.pos[1]), outline, g))
             .collect();
         let target = doc.objects.iter().position(|o| o.target).unwrap_or(0);
         Ok(ShapeSpace {
@@ -229,6 +229,19 @@ impl ShapeSpace {
             walls: Walls::new(doc.table.width, doc.table.depth, open).space(g),
             target: ObjIdx(target as u32),
         })
+    }
+
+    /// The C-space of a built scene, not validated again: a perceived scene's objects
+    /// ([`Scene::perceived`]) may touch or overlap by a contact's penetration.
+    pub fn of_scene(scene: &Scene) -> ShapeSpace {
+        let g = scene.gripper_radius();
+        ShapeSpace {
+            obstacles: (scene.indices())
+                .map(|i| CObstacle::of_object(scene.centre(i), scene.outline(i), g))
+                .collect(),
+            walls: scene.walls().space(g),
+            target: scene.target(),
+        }
     }
 
     /// A shape space of its parts: the C-obstacles (one per object, in the scene's order,
