@@ -149,12 +149,36 @@ impl<'a> World<'a> {
         }) {
             return false;
         }
-        // Between the samples: no crossing of another obstacle's boundary strictly inside.
-        self.kept.iter().filter(|&&k| k != ci.owner).all(|&k| {
-            outline_elements(&self.space.obstacles()[k])
-                .iter()
-                .flat_map(|e| crossings(&arc, e))
-                .all(|(t, _)| t <= 1e-12 || t >= len - 1e-12)
+        // Between the samples: no dip into a wall, and no crossing of another obstacle's
+        // boundary strictly inside.
+        !self.arc_enters_walls(&arc, len)
+            && self.kept.iter().filter(|&&k| k != ci.owner).all(|&k| {
+                outline_elements(&self.space.obstacles()[k])
+                    .iter()
+                    .flat_map(|e| crossings(&arc, e))
+                    .all(|(t, _)| t <= 1e-12 || t >= len - 1e-12)
+            })
+    }
+
+    /// Whether `arc` (of angle `len`, its ends outside every wall) dips into a grown wall
+    /// between its ends: between consecutive crossings of a wall box's edges, the arc is
+    /// wholly inside or outside the box, so one point of each piece decides it (a tangent
+    /// graze gives two crossings a hair apart, outside on both sides).
+    fn arc_enters_walls(&self, arc: &Geom, len: f64) -> bool {
+        let walls = &self.space.walls;
+        walls.rects().iter().any(|(_, b)| {
+            let mut ts: Vec<f64> = (b.edges().iter())
+                .flat_map(|&(p, q)| crossings(arc, &Geom::Seg { p, q }))
+                .map(|(t, _)| t)
+                .filter(|t| *t > 0.0 && *t < len)
+                .collect();
+            if ts.is_empty() {
+                return false;
+            }
+            ts.extend([0.0, len]);
+            ts.sort_by(f64::total_cmp);
+            ts.windows(2)
+                .any(|w| walls.inside_wall(&arc.at((w[0] + w[1]) / 2.0)))
         })
     }
 }

@@ -637,3 +637,79 @@ fn a_carried_outline_kept_in_the_walls_space_stays_out_of_the_walls() {
     }
     assert!(inside > 1000, "{inside}");
 }
+
+/// The router at the generator's scale: on 500 generated paper-preset scenes (N = 9) per
+/// shape family, a route to every object exactly when reachability says it is reachable,
+/// each route free of every C-obstacle and the walls and ending in contact; and one goal
+/// per scene (the reachable object nearest the table's middle) against the two grid
+/// searches of `the_router_agrees_with_reachability_the_definition_and_two_grid_searches`.
+#[test]
+fn on_500_generated_scenes_per_family_the_router_agrees_with_the_grids() {
+    use crate::ShapeFamily;
+    let h = 0.003;
+    let families = [
+        ShapeFamily::Boxes,
+        ShapeFamily::Polygons,
+        ShapeFamily::Mixed,
+    ];
+    let check = |family: ShapeFamily| {
+        let (mut routed, mut compared) = (0usize, 0usize);
+        for seed in 0..500u64 {
+            let what = format!("{family:?} seed {seed}");
+            let params = GenParams {
+                shapes: family,
+                ..GenParams::paper(seed, 9)
+            };
+            let doc = generate(&params).unwrap();
+            let space = ShapeSpace::new(&doc).unwrap();
+            let home = Point2::new(doc.gripper.home[0], doc.gripper.home[1]);
+            let reach = shaped_reachability(&space, &Removed::NONE);
+            let mut goals = Vec::new();
+            for k in 0..space.len() {
+                let route = shaped_route(&space, &Removed::NONE, home, ObjIdx(k as u32));
+                assert_eq!(
+                    route.is_some(),
+                    reach.is_reachable(ObjIdx(k as u32)),
+                    "{what} {k}"
+                );
+                if let Some(route) = route {
+                    assert!(route_is_free(&space, &route, k), "{what} {k}: {route:?}");
+                    routed += 1;
+                    goals.push((k, route.length));
+                }
+            }
+            let middle = nalgebra::center(&space.bounds().lo, &space.bounds().hi);
+            let centre = |k: usize| space.obstacles()[k].bounding_disc().0;
+            let Some(&(k, length)) = goals.iter().min_by(|a, b| {
+                let d = |k: usize| (centre(k) - middle).norm();
+                d(a.0).total_cmp(&d(b.0))
+            }) else {
+                continue;
+            };
+            if let Some(upper) = grid_route(&space, home, k, h, 2.0 * h) {
+                assert!(
+                    length <= upper + 1e-9,
+                    "{what} {k}: {length} > grid {upper}"
+                );
+                compared += 1;
+            }
+            if let Some(lower) = grid_route(&space, home, k, h, -2.0 * h) {
+                assert!(
+                    length >= lower / 1.027 - 4.0 * h,
+                    "{what} {k}: {length} < grid {lower}"
+                );
+            }
+        }
+        (routed, compared)
+    };
+    let counts: Vec<(usize, usize)> = std::thread::scope(|s| {
+        let handles: Vec<_> = families.map(|f| s.spawn(move || check(f))).into();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (family, (routed, compared)) in families.iter().zip(counts) {
+        assert!(
+            routed >= 1500 && compared >= 450,
+            "{family:?}: {routed} routed, {compared} compared with the grid"
+        );
+    }
+}
