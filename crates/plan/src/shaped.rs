@@ -349,20 +349,23 @@ mod tests {
         shaped_reachability(space, &removed).is_reachable(space.target())
     }
 
-    /// The fewest relocations that free the target, over every subset (small scenes).
+    /// The fewest relocations that free the target: every subset of each size in turn,
+    /// the first size at which one frees it (small scenes).
     fn brute_minimum(space: &ShapeSpace) -> usize {
         let (n, t) = (space.len(), space.target().index());
-        (0u32..1 << n)
-            .filter(|m| m & (1 << t) == 0)
-            .filter(|&m| {
-                let removed: Removed = (0..n as u32)
-                    .filter(|i| m & (1 << i) != 0)
-                    .map(ObjIdx)
-                    .collect();
-                shaped_reachability(space, &removed).is_reachable(space.target())
+        let frees = |m: u32| {
+            let removed: Removed = (0..n as u32)
+                .filter(|i| m & (1 << i) != 0)
+                .map(ObjIdx)
+                .collect();
+            shaped_reachability(space, &removed).is_reachable(space.target())
+        };
+        (0..n)
+            .find(|&size| {
+                (0u32..1 << n)
+                    .filter(|m| m & (1 << t) == 0 && m.count_ones() as usize == size)
+                    .any(frees)
             })
-            .map(|m| m.count_ones() as usize)
-            .min()
             .expect("with everything else gone the target is reachable")
     }
 
@@ -406,14 +409,16 @@ mod tests {
     }
 
     #[test]
-    fn plans_on_boxes_and_polygons_are_executable_and_never_below_the_minimum() {
-        for family in [
+    fn on_500_scenes_per_family_plans_are_executable_and_exact_is_the_brute_force_minimum() {
+        const SEEDS: usize = 500;
+        let families = [
             ShapeFamily::Boxes,
             ShapeFamily::Polygons,
             ShapeFamily::Mixed,
-        ] {
+        ];
+        let per_family = |family: ShapeFamily| {
             let (mut at_minimum, mut mine, mut base) = (0, 0, 0);
-            for seed in 0..30u64 {
+            for seed in 0..SEEDS as u64 {
                 let what = format!("{family:?} seed {seed}");
                 let params = GenParams {
                     shapes: family,
@@ -431,12 +436,19 @@ mod tests {
                 at_minimum += usize::from(m.relocations.len() == least);
                 (mine, base) = (mine + m.relocations.len(), base + b.relocations.len());
             }
+            (at_minimum, mine, base)
+        };
+        let counts: Vec<(usize, usize, usize)> = std::thread::scope(|s| {
+            let handles: Vec<_> = families.map(|f| s.spawn(move || per_family(f))).into();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for (family, (at_minimum, mine, base)) in families.iter().zip(counts) {
+            eprintln!("{family:?}: {at_minimum} of {SEEDS} at the minimum, {mine} relocations against the baseline's {base}");
             // The paper's finding holds on shapes too: fewer than the baseline, and at the
-            // minimum on most scenes (22 / 21 / 27 of 30 on boxes / polygons / mixed, which
-            // the book quotes).
+            // minimum on most scenes (the book quotes the counts).
             assert!(
-                at_minimum * 2 > 30,
-                "{family:?}: {at_minimum} of 30 at the minimum"
+                at_minimum * 2 > SEEDS,
+                "{family:?}: {at_minimum} of {SEEDS} at the minimum"
             );
             assert!(
                 mine < base,
