@@ -404,7 +404,7 @@ fn validate_prints_one_line() {
 }
 
 /// Boxes and polygons: `validate` checks them exactly; `plan` plans them with
-/// min-rearrange, the baseline and exact (resilient says it takes discs only so far); `run`
+/// every planner; `run`
 /// executes and records them, `render` draws them; `--replan` refuses them in one line;
 /// shape faults name the field.
 #[test]
@@ -422,7 +422,7 @@ fn boxes_and_polygons_validate_plan_run_and_render() {
     assert_eq!(
         stdout(&o),
         "ok: unit (3 objects, target 'target', table 0.5 x 0.5 m, open: bottom, gripper radius 0.02 m); \
-         1 box and 1 polygon (planned by min-rearrange, baseline and exact; the resilient planner and --replan take discs only so far)\n"
+         1 box and 1 polygon (every planner plans them; --replan takes discs only so far)\n"
     );
     // `run --mcap`: an episode per planner that plans, recorded; the same bytes twice.
     let mcap = d.join("rec.mcap");
@@ -457,10 +457,10 @@ fn boxes_and_polygons_validate_plan_run_and_render() {
         stderr(&o),
         "error: --replan: replanning takes discs only; scene 'unit' holds boxes or polygons\n"
     );
-    // `plan`: min-rearrange and the baseline, the others in one line each, JSON too.
+    // `plan`: every planner, JSON too.
     let o = run(&["plan", path, "--planner", "all"]);
     let (out, err) = (stdout(&o), stderr(&o));
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(
         out.starts_with("scene 'unit': 2 obstacles + target 'target'"),
         "{out}"
@@ -469,12 +469,10 @@ fn boxes_and_polygons_validate_plan_run_and_render() {
         out.contains("\nmin-rearrange  relocate ") && out.contains("\nbaseline       relocate "),
         "{out}"
     );
-    assert_eq!(out.matches("  feasible  (plan ").count(), 3, "{out}");
+    assert_eq!(out.matches("  feasible  (plan ").count(), 4, "{out}");
     assert!(
-        out.contains("\nexact          relocate ")
-            && err.contains("resilient      no plan: resilient on")
-            && err.contains("takes discs only so far"),
-        "{err}"
+        out.contains("\nexact          relocate ") && out.contains("\nresilient      relocate "),
+        "{out}"
     );
     let o = run(&["plan", path, "--planner", "baseline", "--json"]);
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();

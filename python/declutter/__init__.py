@@ -391,8 +391,7 @@ def experiment(
     ``seeds``: a count (``100`` = seeds 0..99), a ``range`` or ``(start, end)``. Returns a
     pandas ``DataFrame`` when pandas is installed (``as_frame=None``) or asked for
     (``as_frame=True``), else a list of dicts. ``time_plans`` fills ``plan_time_us``
-    (wall-clock, so not reproducible). ``shapes`` as for :func:`generate` (the resilient
-    planner takes discs only so far)."""
+    (wall-clock, so not reproducible). ``shapes`` as for :func:`generate`."""
     start, end = _seed_range(seeds)
     if start < 0:
         raise ValueError(f"seeds must not be negative, got start {start}")

@@ -28,8 +28,7 @@ pub struct Args {
     #[arg(long, value_parser = super::gen::parse_preset, default_value = "paper")]
     preset: Preset,
     /// Object shapes: `discs` (the paper's), `boxes`, `polygons` or `mixed`, as
-    /// `declutter gen --shapes` makes them (the resilient planner and `--replan` take
-    /// discs only so far).
+    /// `declutter gen --shapes` makes them (`--replan` takes discs only so far).
     #[arg(long, value_parser = super::gen::parse_shapes, default_value = "discs")]
     shapes: ShapeFamily,
     /// Planners, comma-separated, or `all`.

@@ -34,7 +34,7 @@ pub fn run(a: Args) -> Result<()> {
         let n =
             |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
         format!(
-            "; {} and {} (planned by min-rearrange, baseline and exact; the resilient planner and --replan take discs only so far)",
+            "; {} and {} (every planner plans them; --replan takes discs only so far)",
             n(boxes, "box", "boxes"),
             n(polygons, "polygon", "polygons")
         )

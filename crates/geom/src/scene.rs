@@ -336,7 +336,7 @@ impl Scene {
     ///
     /// Boxes and polygons are kept with their outlines ([`Scene::outline`];
     /// [`Scene::has_shapes`] tells the simulator and the planners which path to take); what
-    /// takes discs only so far (the resilient planner, replanning, the disc-only planner
+    /// takes discs only so far (replanning, the disc-only planner
     /// types) refuses such a scene itself. A disc given as `"shape": {"disc": ...}` is kept
     /// in the `radius` shorthand, so both spellings of a scene are one scene (one digest,
     /// one recording).

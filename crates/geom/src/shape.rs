@@ -429,6 +429,31 @@ impl ConvexPolygon {
         }
     }
 
+    /// How far the ray from the centre in unit direction `u` runs before it leaves the
+    /// polygon for good: the largest `t ≥ 0` with `t·u` in it (0 when the ray misses it, as
+    /// it can when a polygon's `pos` lies outside its vertices).
+    pub fn exit_distance(&self, u: Vector2<f64>) -> f64 {
+        let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (a, b) in self.edges() {
+            let e = b - a;
+            // The outward normal of a counter-clockwise edge; inside is n·x ≤ n·a.
+            let n = Vector2::new(e.y, -e.x);
+            let (nu, na) = (n.dot(&u), n.dot(&a));
+            if nu > 0.0 {
+                t1 = t1.min(na / nu);
+            } else if nu < 0.0 {
+                t0 = t0.max(na / nu);
+            } else if na < 0.0 {
+                return 0.0;
+            }
+        }
+        if t0 <= t1 {
+            t1.max(0.0)
+        } else {
+            0.0
+        }
+    }
+
     /// The polygon turned by `angle` (counter-clockwise) about its centre.
     pub fn rotated(&self, angle: f64) -> ConvexPolygon {
         let (s, c) = angle.sin_cos();
@@ -606,6 +631,28 @@ mod tests {
         let angles: Vec<f64> = (0..n).map(|_| TAU * unit(rng)).collect();
         let vs = ellipse_vertices(angles, rx, ry, rot);
         ConvexPolygon::new(&vs).unwrap_or_else(|_| ConvexPolygon::rectangle([rx, ry], rot))
+    }
+
+    #[test]
+    fn the_exit_distance_is_where_the_ray_leaves_the_polygon() {
+        let r = ConvexPolygon::rectangle([0.04, 0.02], 0.0);
+        assert!((r.exit_distance(Vector2::new(1.0, 0.0)) - 0.02).abs() < 1e-15);
+        assert!((r.exit_distance(Vector2::new(0.0, -1.0)) - 0.01).abs() < 1e-15);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..300 {
+            let p = random_polygon(&mut rng);
+            let a = TAU * unit(&mut rng);
+            let u = Vector2::new(a.cos(), a.sin());
+            let t = p.exit_distance(u);
+            let o = Point2::origin();
+            // On the boundary there, outside just beyond.
+            assert!(p.signed_distance(o, &(o + u * t)).abs() < 1e-12);
+            assert!(p.signed_distance(o, &(o + u * (t + 1e-9))) > 0.0);
+        }
+        // A polygon beside its `pos`: the ray away from it misses it.
+        let beside = ConvexPolygon::new(&[[0.01, 0.0], [0.03, 0.0], [0.02, 0.02]]).unwrap();
+        assert_eq!(beside.exit_distance(Vector2::new(-1.0, 0.0)), 0.0);
+        assert!((beside.exit_distance(Vector2::new(1.0, 0.0)) - 0.03).abs() < 1e-15);
     }
 
     #[test]

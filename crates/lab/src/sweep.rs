@@ -72,19 +72,11 @@ impl Spec {
         if self.planners.is_empty() {
             return Err(Error::Spec("--planners names no planner".into()));
         }
-        if self.shapes != ShapeFamily::Discs {
-            let shapes = self.shapes.name();
-            if self.planners.contains(&PlannerKind::Resilient) {
-                return Err(Error::Spec(format!(
-                    "--shapes {shapes}: the resilient planner takes discs only so far; \
-                     name the others (--planners min-rearrange,baseline,exact)"
-                )));
-            }
-            if self.config.replan {
-                return Err(Error::Spec(format!(
-                    "--shapes {shapes}: replanning takes discs only so far"
-                )));
-            }
+        if self.shapes != ShapeFamily::Discs && self.config.replan {
+            return Err(Error::Spec(format!(
+                "--shapes {}: replanning takes discs only so far",
+                self.shapes.name()
+            )));
         }
         if let Some((k, n)) = self.shard {
             if n == 0 || k == 0 || k > n {

@@ -192,22 +192,18 @@ fn a_sweep_of_boxes_runs_them_and_names_them_in_the_manifest() {
     let m = std::fs::read_to_string(discs.join("manifest.json")).unwrap();
     assert!(!m.contains("shapes"), "{m}");
     // What takes discs only is refused before anything is written.
-    for bad in [
-        Spec {
-            planners: vec![PlannerKind::Resilient],
-            ..s.clone()
+    let bad = Spec {
+        config: SimConfig {
+            replan: true,
+            ..SimConfig::default()
         },
-        Spec {
-            config: SimConfig {
-                replan: true,
-                ..SimConfig::default()
-            },
-            ..s.clone()
-        },
-    ] {
-        let e = run(&bad, &tmp("boxes-bad"), 1, None, QUIET).unwrap_err();
-        assert!(e.to_string().starts_with("--shapes boxes: "), "{e}");
-    }
+        ..s.clone()
+    };
+    let e = run(&bad, &tmp("boxes-bad"), 1, None, QUIET).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "--shapes boxes: replanning takes discs only so far"
+    );
     for dir in [d, discs] {
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -24,9 +24,6 @@ pub enum Error {
     /// The scene document breaks a rule of the scene format.
     #[error("{0}")]
     Scene(declutter_geom::Error),
-    /// A planner that takes discs only so far was given boxes or polygons.
-    #[error("the {0} planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)")]
-    ShapesNotYet(&'static str),
     /// A planner type that plans discs was given a scene with boxes or polygons.
     #[error("this planner type plans discs; plan a scene with boxes or polygons through PlannerKind or plan_shapes")]
     ShapedScene,

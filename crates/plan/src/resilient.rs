@@ -33,13 +33,21 @@
 //! Edges are tested lazily inside a lexicographic (hops, length) Dijkstra over the complete
 //! graph, each test a [`DiscIndex`] segment query in time proportional to the segment's
 //! length: `O(N²)` tests per replan in the worst case, none beyond the settled target.
+//!
+//! **Boxes and polygons** ([`plan_swept_shapes`], what `PlannerKind::Resilient` plans on a
+//! scene with them): the swept disc is tested against the real outlines — an object is cut
+//! when the segment enters its outline dilated by the swept radius (a rounded polygon,
+//! [`CObstacle::of_object`]), the index of bounding discs only proposing candidates — and
+//! an end object's footprint is where the segment leaves its outline, not its bounding
+//! disc. Nam et al. swept the end effector's disc, which is what the default does on any
+//! shape; [`SweptRadius::LargestObject`] takes the largest bounding radius.
 
 use crate::baseline::segment_clearance;
 use crate::error::{Error, Result};
 use crate::plan::{Plan, PlanOptions};
 use crate::{Planner, PlannerKind};
 use declutter_geom::internals::{segment_box_distance, DiscIndex};
-use declutter_geom::{CSpace, ObjIdx, Removed, Scene};
+use declutter_geom::{CObstacle, CSpace, ObjIdx, Outline, Removed, Scene};
 use nalgebra::{Point2, Vector2};
 
 /// The resilient planner.
@@ -73,6 +81,11 @@ struct SweptGraph<'a> {
     wall_margin: f64,
     /// Edge relaxations so far, against [`MAX_RELAXATIONS`].
     work: std::cell::Cell<usize>,
+    /// On a scene with boxes or polygons, every object's outline grown by the swept radius
+    /// (the index's discs are then their bounding discs, candidates only).
+    shapes: Option<Vec<CObstacle>>,
+    /// Where sweeps from relocated objects' places are tested from.
+    places: Places,
 }
 
 /// The planner's work budget over all its replans: a unit per node scanned or relaxed, and
@@ -113,6 +126,16 @@ enum WallMargin {
     Gripper,
 }
 
+/// Where a sweep from a relocated object's place starts being tested.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Places {
+    /// Past its footprint, as at the ends (see the module doc).
+    Footprint,
+    /// At its centre: a neighbour's grown outline may reach into the place of a long box
+    /// (with footprints, 9 of 1,500 generated shaped plans were not executable).
+    Centre,
+}
+
 /// Which edges the swept graph has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Edges {
@@ -125,7 +148,12 @@ enum Edges {
 impl<'a> SweptGraph<'a> {
     /// The graph of `scene` for the disc whose C-space is `swept`, keeping `margin` from
     /// the walls.
-    fn new(scene: &'a Scene, swept: &'a CSpace, margin: WallMargin) -> SweptGraph<'a> {
+    fn new(
+        scene: &'a Scene,
+        swept: &'a CSpace,
+        margin: WallMargin,
+        places: Places,
+    ) -> SweptGraph<'a> {
         let i = scene.target();
         let radius = swept.disc(i).r - scene.radius(i);
         SweptGraph {
@@ -142,6 +170,12 @@ impl<'a> SweptGraph<'a> {
                 .map(|(_, b)| (b.centre(), (b.hi - b.lo) / 2.0))
                 .collect(),
             work: std::cell::Cell::new(0),
+            shapes: scene.has_shapes().then(|| {
+                (scene.indices())
+                    .map(|k| CObstacle::of_object(scene.centre(k), scene.outline(k), radius))
+                    .collect()
+            }),
+            places,
         }
     }
 
@@ -168,11 +202,17 @@ impl<'a> SweptGraph<'a> {
         }
     }
 
-    /// How far along a segment from node `n` its footprint reaches (0 for `home`).
-    fn footprint(&self, n: Node) -> f64 {
+    /// How far along a segment from node `n` in direction `u` its footprint reaches (0 for
+    /// `home`, and for a relocated object's place with [`Places::Centre`]): a disc's radius,
+    /// where the ray leaves a box's or a polygon's outline.
+    fn footprint(&self, n: Node, u: Vector2<f64>, gone: &Removed) -> f64 {
         match n {
             Node::Home => 0.0,
-            Node::Object(i) => self.scene.radius(i),
+            Node::Object(i) if self.places == Places::Centre && gone.contains(i) => 0.0,
+            Node::Object(i) => match self.scene.outline(i) {
+                Outline::Disc(r) => r,
+                Outline::Convex(p) => p.exit_distance(u),
+            },
         }
     }
 
@@ -182,11 +222,14 @@ impl<'a> SweptGraph<'a> {
     fn cuts(&self, a: Node, b: Node, gone: &Removed) -> Option<Vec<ObjIdx>> {
         let (pa, pb) = (self.position(a), self.position(b));
         let len = (pb - pa).norm();
-        let (ra, rb) = (self.footprint(a), self.footprint(b));
-        if len <= ra + rb {
+        if len == 0.0 {
             return Some(Vec::new());
         }
         let u = (pb - pa) / len;
+        let (ra, rb) = (self.footprint(a, u, gone), self.footprint(b, -u, gone));
+        if len <= ra + rb {
+            return Some(Vec::new());
+        }
         let (qa, qb) = (pa + u * ra, pb - u * rb);
         if self
             .walls
@@ -201,12 +244,21 @@ impl<'a> SweptGraph<'a> {
                 skip.insert(i);
             }
         }
-        let cut: Vec<ObjIdx> = self
-            .index
-            .segment_hits(&qa, &qb, &skip)
-            .into_iter()
-            .map(|(_, i)| i)
-            .collect();
+        let hits = self.index.segment_hits(&qa, &qb, &skip);
+        let cut: Vec<ObjIdx> = match &self.shapes {
+            None => hits.into_iter().map(|(_, i)| i).collect(),
+            Some(shapes) => {
+                let mut exact: Vec<(f64, ObjIdx)> = (hits.into_iter())
+                    .filter_map(|(_, i)| {
+                        let o = &shapes[i.index()];
+                        (o.segment_gap(&qa, &qb) < 0.0)
+                            .then(|| (o.segment_entry(&qa, &qb).unwrap_or(0.0), i))
+                    })
+                    .collect();
+                exact.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+                exact.into_iter().map(|(_, i)| i).collect()
+            }
+        };
         // A sweep through the target is no edge: the target is fetched, never relocated
         // (the path can end at it instead).
         (!cut.contains(&self.scene.target())).then_some(cut)
@@ -305,8 +357,54 @@ impl Planner for Resilient {
     /// as objects are relocated (walls in the way).
     fn plan_with(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
         crate::plan::ensure_freeable(scene)?;
-        let swept = self.swept.cspace(scene);
+        self.plan_freeable(scene, opts)
+    }
+}
+
+/// [`Resilient`]'s plan of a scene with boxes or polygons (see the module doc), its target
+/// freeable (the caller checked), the path's clearance measured on the real shapes.
+///
+/// # Errors
+/// As [`Resilient`]'s.
+pub(crate) fn plan_swept_shapes(
+    resilient: &Resilient,
+    scene: &Scene,
+    opts: &PlanOptions,
+) -> Result<Plan> {
+    resilient.plan_freeable(scene, opts)
+}
+
+impl Resilient {
+    /// The plan of a scene whose target can be freed. On a scene with shapes the sweeps
+    /// leave relocated objects' places from their centres ([`Places::Centre`]), and where
+    /// that finds no way at all from their footprints, as on discs.
+    fn plan_freeable(&self, scene: &Scene, opts: &PlanOptions) -> Result<Plan> {
+        let relocations = if scene.has_shapes() {
+            match self.relocations(scene, Places::Centre) {
+                Err(Error::Unroutable(_)) => self.relocations(scene, Places::Footprint),
+                done => done,
+            }
+        } else {
+            self.relocations(scene, Places::Footprint)
+        }?;
         let target = scene.target();
+        let mut path = vec![scene.home()];
+        path.extend(relocations.iter().map(|&o| scene.centre(o)));
+        path.push(scene.centre(target));
+        let mut kept_gone: Removed = relocations.iter().copied().collect();
+        kept_gone.insert(target);
+        let clearance = first_leg_clearance(scene, &kept_gone, path[0], path[1]);
+        Ok(Plan::new(
+            PlannerKind::Resilient,
+            relocations,
+            path,
+            clearance.min(opts.clearance),
+        ))
+    }
+
+    /// The relocations: the first object of each successive minimum-hop path.
+    fn relocations(&self, scene: &Scene, places: Places) -> Result<Vec<ObjIdx>> {
+        let swept = self.swept.cspace(scene);
         let mut gone = Removed::with_capacity(scene.len());
         let mut relocations = Vec::new();
         // Nam et al.'s graph (free edges only) while it connects; where it does not (a
@@ -314,41 +412,75 @@ impl Planner for Resilient {
         // even those find no way past the walls (a swept disc wider than a gap the gripper
         // fits), walls that keep only the gripper's radius, as in every other planner's
         // C-space.
-        let mut graph = SweptGraph::new(scene, &swept, WallMargin::Disc);
+        let mut graph = SweptGraph::new(scene, &swept, WallMargin::Disc, places);
         let edges = if graph.path(&gone, Edges::Free)?.is_some() {
             Edges::Free
         } else {
             Edges::Through
         };
         if edges == Edges::Through && graph.path(&gone, Edges::Through)?.is_none() {
-            graph = SweptGraph::new(scene, &swept, WallMargin::Gripper);
+            graph = SweptGraph::new(scene, &swept, WallMargin::Gripper, places);
         }
         loop {
             let order = graph
                 .path(&gone, edges)?
-                .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
+                .ok_or_else(|| Error::Unroutable(scene.id(scene.target()).into()))?;
             match order.first() {
                 Some(&i) => {
                     relocations.push(i);
                     gone.insert(i);
                 }
-                None => break,
+                None => return Ok(relocations),
             }
         }
-        let mut path = vec![scene.home()];
-        path.extend(relocations.iter().map(|&o| scene.centre(o)));
-        path.push(scene.centre(target));
-        let cs = CSpace::new(scene);
-        let mut kept_gone = gone.clone();
-        kept_gone.insert(target);
-        let clearance = segment_clearance(&cs, &kept_gone, path[0], path[1]).min(opts.clearance);
-        Ok(Plan::new(self.kind(), relocations, path, clearance))
     }
+}
+
+/// The clearance segment `a → b` keeps from the kept objects (not in `gone`), each
+/// dilated by the gripper (its real outline on a scene with shapes).
+fn first_leg_clearance(scene: &Scene, gone: &Removed, a: Point2<f64>, b: Point2<f64>) -> f64 {
+    if !scene.has_shapes() {
+        return segment_clearance(&CSpace::new(scene), gone, a, b);
+    }
+    (scene.indices())
+        .filter(|&k| !gone.contains(k))
+        .map(|k| {
+            CObstacle::of_object(scene.centre(k), scene.outline(k), scene.gripper_radius())
+                .segment_gap(&a, &b)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A thin box standing beside the gripper's straight way to the target: its bounding
+    /// disc would be cut by the sweep, the box is not, so the target is fetched at once;
+    /// the same scene with the box as its bounding disc relocates it.
+    #[test]
+    fn the_sweep_meets_a_box_as_it_is_not_its_bounding_disc() {
+        let scene = |object: &str| {
+            Scene::from_json(&format!(
+                r#"{{ "name": "beside", "table": {{ "width": 0.3, "depth": 0.3, "open": ["bottom"] }},
+                     "gripper": {{ "radius": 0.02, "home": [0.15, -0.03] }},
+                     "objects": [
+                       {{ "id": "t", "pos": [0.15, 0.25], "radius": 0.02, "target": true }},
+                       {{ "id": "b", "pos": [0.18, 0.12], {object} }} ] }}"#
+            ))
+            .unwrap()
+        };
+        let boxed =
+            scene(r#""shape": { "box": { "size": [0.12, 0.004], "angle": 1.5707963267948966 } }"#);
+        assert!(boxed.has_shapes());
+        let plan = PlannerKind::Resilient.plan(&boxed).unwrap();
+        assert!(plan.relocations.is_empty(), "{plan:?}");
+        assert!(plan.check(&boxed).feasible());
+        let r = boxed.radius(ObjIdx(1));
+        let disc = scene(&format!(r#""radius": {r}"#));
+        let plan = PlannerKind::Resilient.plan(&disc).unwrap();
+        assert_eq!(plan.relocations, [ObjIdx(1)]);
+    }
 
     #[test]
     fn the_largest_object_disc_finds_no_way_through_dense_clutter() {
@@ -360,7 +492,7 @@ mod tests {
         let gone = Removed::NONE;
         let wide = SweptRadius::LargestObject.cspace(&s);
         assert_eq!(
-            SweptGraph::new(&s, &wide, WallMargin::Disc)
+            SweptGraph::new(&s, &wide, WallMargin::Disc, Places::Footprint)
                 .path(&gone, Edges::Free)
                 .unwrap(),
             None
@@ -373,10 +505,12 @@ mod tests {
         .unwrap();
         assert!(planned.check(&s).feasible());
         let narrow = SweptRadius::Gripper.cspace(&s);
-        assert!(SweptGraph::new(&s, &narrow, WallMargin::Disc)
-            .path(&gone, Edges::Free)
-            .unwrap()
-            .is_some());
+        assert!(
+            SweptGraph::new(&s, &narrow, WallMargin::Disc, Places::Footprint)
+                .path(&gone, Edges::Free)
+                .unwrap()
+                .is_some()
+        );
         let plan = Resilient::default().plan(&s).unwrap();
         assert!(!plan.relocations.is_empty());
         assert!(plan.check(&s).feasible());

@@ -30,8 +30,9 @@
 //! The routed approach keeps a clearance as the disc planners' does: the largest rung of
 //! the clearance ladder (up to [`PlanOptions::clearance`]) at which a route exists with
 //! every C-obstacle but the goal grown by it. The baseline's segment keeps what it
-//! happens to keep (capped at the option's). The resilient planner, the predictions and
-//! the predicted collisions take discs only so far.
+//! happens to keep (capped at the option's). The resilient planner plans on the real
+//! outlines in `crate::resilient`; the predicted collisions take bounding discs
+//! (`Plan::predict`).
 
 use crate::error::{Error, Result};
 use crate::min_rearrange::{min_hop_path, min_hop_path_through};
@@ -39,8 +40,8 @@ use crate::plan::{Check, Plan, PlanOptions, Repair};
 use crate::PlannerKind;
 use declutter_geom::internals::clearance_ladder;
 use declutter_geom::{
-    shaped_reachability, shaped_route, DelaunayGraph, ObjIdx, Reachability, Removed, SceneDoc,
-    ShapeSpace,
+    shaped_reachability, shaped_route, DelaunayGraph, ObjIdx, Reachability, Removed, Scene,
+    SceneDoc, ShapeSpace,
 };
 use nalgebra::Point2;
 
@@ -50,11 +51,11 @@ use nalgebra::Point2;
 pub const SHAPED_EXACT_SETS: usize = 5_000;
 
 /// Plan the scene document `doc` (any shapes) with `kind`: min-rearrange (with its repair),
-/// the baseline, or the exact planner (see the module docs).
+/// the baseline, the exact planner (see the module docs) or the resilient planner (its
+/// swept disc against the real outlines, `crate::Resilient`).
 ///
 /// # Errors
-/// The scene's first invalid field ([`Error::Scene`]); [`Error::ShapesNotYet`] for the
-/// exact and resilient planners; [`Error::Unfreeable`], [`Error::NoFrontier`],
+/// The scene's first invalid field ([`Error::Scene`]); [`Error::Unfreeable`], [`Error::NoFrontier`],
 /// [`Error::Unroutable`] and [`Error::CrossesWall`] as the disc planners give them.
 pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind, opts: &PlanOptions) -> Result<Plan> {
     let space = ShapeSpace::new(doc).map_err(Error::Scene)?;
@@ -68,7 +69,10 @@ pub fn plan_shapes(doc: &SceneDoc, kind: PlannerKind, opts: &PlanOptions) -> Res
         PlannerKind::MinRearrange => scene.min_rearrange(),
         PlannerKind::Baseline => scene.baseline(),
         PlannerKind::Exact => scene.exact(),
-        PlannerKind::Resilient => Err(Error::ShapesNotYet(kind.name())),
+        PlannerKind::Resilient => {
+            let scene = Scene::new(doc.clone()).map_err(Error::Scene)?;
+            crate::resilient::plan_swept_shapes(&crate::Resilient::default(), &scene, opts)
+        }
     }
 }
 
@@ -433,6 +437,13 @@ mod tests {
                 let x = plan_shapes(&doc, PlannerKind::Exact, &PlanOptions::default()).unwrap();
                 assert_eq!(x.relocations.len(), least, "{what}: exact");
                 assert!(executable(&space, &x.relocations), "{what}: exact {x:?}");
+                let r = plan_shapes(&doc, PlannerKind::Resilient, &PlanOptions::default());
+                let r = r.unwrap_or_else(|e| panic!("{what}: resilient: {e}"));
+                assert!(r.relocations.len() >= least, "{what}: resilient");
+                assert!(
+                    executable(&space, &r.relocations),
+                    "{what}: resilient {r:?}"
+                );
                 at_minimum += usize::from(m.relocations.len() == least);
                 (mine, base) = (mine + m.relocations.len(), base + b.relocations.len());
             }
@@ -455,19 +466,6 @@ mod tests {
                 "{family:?}: {mine} relocations vs the baseline's {base}"
             );
         }
-        let params = GenParams {
-            shapes: ShapeFamily::Boxes,
-            ..GenParams::paper(0, 9)
-        };
-        let e = plan_shapes(
-            &generate(&params).unwrap(),
-            PlannerKind::Resilient,
-            &PlanOptions::default(),
-        );
-        assert_eq!(
-            e.unwrap_err().to_string(),
-            "the resilient planner takes discs only so far (min-rearrange, baseline and exact plan boxes and polygons)"
-        );
     }
 
     /// On disc scenes whose chain frees the target as it is, the same relocations as the
