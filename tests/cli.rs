@@ -558,6 +558,13 @@ fn gen_is_deterministic_and_matches_committed_scenes() {
             "{file} drifted: regenerate with declutter gen --preset ring --seed {seed} --obstacles {n}"
         );
     }
+    let args = "gen --preset paper --seed 2 --obstacles 9 --shapes mixed";
+    let o = run(&args.split(' ').collect::<Vec<_>>());
+    let committed = std::fs::read(root().join("scenes/gen-paper-s2-n9-mixed.json")).unwrap();
+    assert_eq!(
+        o.stdout, committed,
+        "drifted: regenerate with declutter {args}"
+    );
 }
 
 #[test]

@@ -28,6 +28,12 @@ const EXPECTED: &[(&str, &[&str], &[&str])] = &[
     ("gen-s2-n9.json", &["o1"], &["o4", "o5"]),
     ("gen-s3-n9.json", &["o5"], &["o1", "o2"]),
     ("gen-s5-n30.json", &["o7"], &["o10", "o5", "o3"]),
+    // Boxes, polygons and discs: `gen --preset paper --seed 2 --obstacles 9 --shapes mixed`.
+    (
+        "gen-paper-s2-n9-mixed.json",
+        &["o6", "o2"],
+        &["o7", "o6", "o2"],
+    ),
     (
         "gen-s11-n100.json",
         &["o39", "o2", "o8"],

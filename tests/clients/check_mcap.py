@@ -11,7 +11,9 @@ the metadata and attachments are there. It also replays every entity topic under
 seek rule — at every message time, between them and past the end, the last message at or
 before that time taken alone must show exactly the entities that playing from the start
 shows — and checks that the last /scene and /gripper messages come after the last event
-(the final state held). /progress is checked the same way: after a seek anywhere, its last
+(the final state held), and that every object on /scene and /gripper is drawn as the solid of
+its shape in the scene.json attachment (a disc a cylinder of its diameter, a box a cube of its
+size, a polygon a triangle list of its prism), with a unit orientation. /progress is checked the same way: after a seek anywhere, its last
 message alone counts every event so far, carries the latest 20 with their Log texts and
 times, and A and B as /metrics says. Exits 1 with one line per problem.
 """
@@ -53,6 +55,39 @@ def apply(state, update):
             state.pop(d.id, None)
     for e in update.entities:
         state[e.id] = e.SerializeToString(deterministic=True)
+
+
+def solid_problems(path, scene, updates):
+    """Each drawn object's solid is its shape's, of the right size, with a unit quaternion."""
+    shapes = {o["id"]: o.get("shape") or {"disc": {"radius": o["radius"]}} for o in scene["objects"]}
+    problems = []
+    for topic in ("/scene", "/gripper"):
+        for _t, update in updates[topic]:
+            for e in update.entities:
+                if not e.id.startswith("object/"):
+                    continue
+                oid = e.id[len("object/"):]
+                kind, spec = next(iter(shapes[oid].items()))
+                solids = {"disc": list(e.cylinders), "box": list(e.cubes),
+                          "polygon": list(e.triangles)}
+                drawn = [k for k, v in solids.items() if v]
+                if drawn != [kind] or len(solids[kind]) != 1:
+                    problems.append(f"{path}: {e.id} ({kind}) drawn as {drawn}")
+                    return problems
+                solid = solids[kind][0]
+                q = solid.pose.orientation
+                if abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) > 1e-9:
+                    problems.append(f"{path}: {e.id} orientation {q} is not a unit quaternion")
+                if kind == "disc" and abs(solid.size.x - 2 * spec["radius"]) > 1e-12:
+                    problems.append(f"{path}: {e.id} cylinder {solid.size.x} wide, not {2 * spec['radius']}")
+                if kind == "box" and (abs(solid.size.x - spec["size"][0]) > 1e-12
+                                      or abs(solid.size.y - spec["size"][1]) > 1e-12):
+                    problems.append(f"{path}: {e.id} cube {solid.size} for a box {spec['size']}")
+                if kind == "polygon":
+                    n = len(spec["vertices"])
+                    if len(solid.points) != 3 * (n - 2) + 6 * n:
+                        problems.append(f"{path}: {e.id} prism of {len(solid.points)} points for {n} vertices")
+    return problems
 
 
 def seek_problems(path, updates):
@@ -186,9 +221,12 @@ def check(path):
             if final_metrics and (recorded["relocated"], recorded["collisions"]) != (
                 final_metrics["A"], final_metrics["B"]):
                 problems.append(f"{path}: final /metrics {final_metrics} != metadata {recorded}")
-        names = sorted(a.name for a in reader.iter_attachments())
+        attachments = {a.name: a.data for a in reader.iter_attachments()}
+        names = sorted(attachments)
         if names != ["plan.json", "scene.json"]:
             problems.append(f"{path}: attachments {names}")
+        else:
+            problems += solid_problems(path, json.loads(attachments["scene.json"]), updates)
         if not problems:
             n = sum(counts.values())
             seeks = sum(len(m) for m in updates.values())

@@ -67,6 +67,43 @@ fn the_committed_fig2_drawing_is_regenerated_byte_for_byte() {
     );
 }
 
+/// Boxes and polygons are drawn as their outlines and their rounded C-space outlines: per
+/// panel, for each shaped object a polygon through its vertices (and one more for each
+/// relocated one) and a rounded polygon of more points; circles for the discs alone.
+#[test]
+fn boxes_and_polygons_are_drawn_as_their_outlines() {
+    use declutter_geom::{ObjIdx, Outline};
+    let (scene, text) = figure_of("gen-paper-s2-n9-mixed.json");
+    let doc = parse(&text);
+    let panels = PlannerKind::ALL.len();
+    let shaped: Vec<ObjIdx> = (scene.indices())
+        .filter(|&i| matches!(scene.outline(i), Outline::Convex(_)))
+        .collect();
+    let discs = scene.len() - shaped.len();
+    assert!(!shaped.is_empty() && discs > 0);
+    let points =
+        |n: roxmltree::Node<'_, '_>| n.attribute("points").map_or(0, |p| p.split(' ').count());
+    let polygons: Vec<usize> = (doc.descendants())
+        .filter(|n| n.has_tag_name("polygon"))
+        .map(points)
+        .collect();
+    for &i in &shaped {
+        let Outline::Convex(p) = scene.outline(i) else {
+            unreachable!()
+        };
+        let k = p.vertices().len();
+        // Its outline (at least once per panel) and its C-space outline (with arcs).
+        assert!(
+            polygons.iter().filter(|&&n| n == k).count() >= panels,
+            "{i:?}"
+        );
+        assert!(polygons.iter().any(|&n| n > 4 * k), "{i:?}");
+    }
+    // The discs' circles: a physical and a C-space one per disc per panel, the home disc.
+    assert!(count(&doc, "circle") >= panels * (2 * discs + 1));
+    assert!(text.contains("collisions not"));
+}
+
 #[test]
 fn the_scene_figure_is_to_scale_and_draws_every_part() {
     let (scene, text) = fig2();
