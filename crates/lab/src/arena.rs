@@ -24,7 +24,8 @@
 use crate::error::{io, Error, Result};
 use crate::row::Row;
 use crate::sweep::{read_rows, RunFiles, Spec};
-use declutter_plan::{Exact, Planner, PlannerKind};
+use declutter_geom::ShapeFamily;
+use declutter_plan::{Planner, PlannerKind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -220,15 +221,21 @@ impl ArenaExperiment {
                 .into_iter()
                 .filter_map(|s| {
                     let scene = spec.scene(s).ok()?;
-                    Some((s, Exact.plan(&scene).ok()?.relocations.len()))
+                    // PlannerKind plans boxes and polygons too (the Exact type plans discs).
+                    Some((s, PlannerKind::Exact.plan(&scene).ok()?.relocations.len()))
                 })
                 .collect()
         });
         let motion = spec.config.motion.name();
         let replan = if spec.config.replan { "-replan" } else { "" };
+        // Boxes and polygons are named; discs, the paper's, are not (their names unchanged).
+        let shapes = match spec.shapes {
+            ShapeFamily::Discs => String::new(),
+            other => format!("-{}", other.name()),
+        };
         Ok(ArenaExperiment {
             name: format!(
-                "{}-n{}-{motion}{replan}",
+                "{}-n{}{shapes}-{motion}{replan}",
                 spec.preset.name(),
                 spec.obstacles
             ),
@@ -269,14 +276,18 @@ impl ArenaExperiment {
     /// The experiment's properties: `(name, type, value)`.
     fn properties(&self) -> Vec<(&'static str, &'static str, String)> {
         let s = &self.spec;
-        vec![
+        let mut props = vec![
             ("preset", "VARCHAR(32)", s.preset.name().to_string()),
             ("obstacles", "INTEGER", s.obstacles.to_string()),
             ("motion", "VARCHAR(16)", s.config.motion.name().to_string()),
             ("replan", "BOOLEAN", bit(s.config.replan)),
             ("seed_start", "INTEGER", s.seed_start.to_string()),
             ("seed_end", "INTEGER", s.seed_end.to_string()),
-        ]
+        ];
+        if s.shapes != ShapeFamily::Discs {
+            props.insert(1, ("shapes", "VARCHAR(16)", s.shapes.name().to_string()));
+        }
+        props
     }
 
     /// The run property columns: [`RUN_PROPERTIES`], and the minimum's two with exact.

@@ -138,3 +138,21 @@ fn the_database_has_one_experiment_per_sweep_and_shards_join() {
     assert!(write_sqlite(&[], &bad).is_err());
     assert!(!bad.exists());
 }
+
+/// A sweep of boxes is named by its shapes, carries them as a property, and still gets the
+/// exact planner's minimum per seed (planned on the real shapes).
+#[test]
+fn a_sweep_of_boxes_is_named_by_its_shapes_and_keeps_the_minimum() {
+    let dir = tmp("boxes");
+    let s = Spec {
+        shapes: declutter_geom::ShapeFamily::Boxes,
+        ..spec(vec![PlannerKind::MinRearrange, PlannerKind::Exact], None)
+    };
+    run(&s, &dir, 2, None, QUIET).unwrap();
+    let e = ArenaExperiment::load(&dir).unwrap();
+    let log = e.ompl_log();
+    assert!(log.contains("\nExperiment paper-n9-boxes-routed\n7 experiment properties\n"));
+    assert!(log.contains("\nshapes VARCHAR(16) = boxes\n"), "{log}");
+    assert!(log.contains("minimum_relocations INTEGER"), "{log}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
