@@ -403,19 +403,24 @@ fn validate_prints_one_line() {
     );
 }
 
-/// Boxes and polygons: `validate` checks them exactly; `plan` plans them with
-/// every planner; `run`
-/// executes and records them, `render` draws them; `--replan` refuses them in one line;
-/// shape faults name the field.
-#[test]
-fn boxes_and_polygons_validate_plan_run_and_render() {
-    let d = tmpdir("shapes");
+/// The unit scene with a box and a polygon, written into `d`.
+fn shaped_scene(d: &Path) -> PathBuf {
     let shaped = edit(|v| {
         v["objects"][1] = json!({ "id": "b1", "pos": [0.25, 0.2], "shape": { "box": { "size": [0.1, 0.02], "angle": 0.4 } } });
         v["objects"][2] = json!({ "id": "p1", "pos": [0.12, 0.3], "shape": { "polygon": { "vertices": [[-0.02, -0.02], [0.03, -0.01], [0.0, 0.03]] } } });
     });
     let p = d.join("shaped.json");
     std::fs::write(&p, &shaped).unwrap();
+    p
+}
+
+/// Boxes and polygons: `validate` checks them exactly; `run` executes and records them
+/// (the same bytes twice, verified), `render` draws them; `--replan` refuses them in one
+/// line.
+#[test]
+fn boxes_and_polygons_validate_run_and_render() {
+    let d = tmpdir("shapes");
+    let p = shaped_scene(&d);
     let path = p.to_str().unwrap();
     let o = run(&["validate", path]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -457,7 +462,14 @@ fn boxes_and_polygons_validate_plan_run_and_render() {
         stderr(&o),
         "error: --replan: replanning takes discs only; scene 'unit' holds boxes or polygons\n"
     );
-    // `plan`: every planner, JSON too.
+}
+
+/// `plan` plans boxes and polygons with every planner (JSON too), and generated shapes.
+#[test]
+fn boxes_and_polygons_plan_with_every_planner_and_generate() {
+    let d = tmpdir("shapes-plan");
+    let p = shaped_scene(&d);
+    let path = p.to_str().unwrap();
     let o = run(&["plan", path, "--planner", "all"]);
     let (out, err) = (stdout(&o), stderr(&o));
     assert_eq!(o.status.code(), Some(0), "{err}");
@@ -501,6 +513,12 @@ fn boxes_and_polygons_validate_plan_run_and_render() {
             stdout(&o)
         );
     }
+}
+
+/// Shape faults name the field, in one line.
+#[test]
+fn shape_faults_name_the_field() {
+    let d = tmpdir("shape-faults");
     let o = run(&[
         "gen",
         "--seed",
