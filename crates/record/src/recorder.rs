@@ -754,11 +754,17 @@ impl Drop for Recorder<'_> {
 }
 
 /// The plan as JSON (the same keys as `declutter plan --json`, without the timings and the
-/// feasibility), its predicted collisions those of `motion`, the motion the recording runs.
+/// feasibility), its predicted collisions those of `motion`, the motion the recording runs
+/// — left out on a scene with boxes or polygons, as `plan --json` leaves them (they take
+/// bounding discs there).
 pub(crate) fn plan_json(scene: &Scene, plan: &Plan, motion: declutter_plan::Motion) -> String {
-    let predicted = plan.predict(scene, motion);
+    let named = if scene.has_shapes() {
+        plan.named(scene)
+    } else {
+        plan.named_with(scene, &plan.predict(scene, motion))
+    };
     // Through a `Value`, so the keys come out in the map's order, as they always have.
-    let v = serde_json::to_value(plan.named_with(scene, &predicted)).expect("plan serializes");
+    let v = serde_json::to_value(named).expect("plan serializes");
     serde_json::to_string_pretty(&v).expect("plan serializes")
 }
 
