@@ -73,6 +73,14 @@ pub const PREDICTION: f64 = 0.005;
 /// Rapier's solver iterations per step.
 pub const SOLVER_ITERATIONS: usize = 8;
 
+/// Rapier's solver iterations per step in a scene with boxes or polygons. With
+/// [`SOLVER_ITERATIONS`], a polygon pushed along a chain sprang 1.3 mm into a wall when the
+/// solver let go of it (`gen --preset paper --seed 74 --shapes polygons`, the exact plan;
+/// 3 of 1,200 shaped episodes past 1 mm); with 16 the deepest of the 1,200 (seeds 0..100,
+/// every planner, boxes, polygons and mixed) is 0.94 mm, at no cost in episode time. Disc
+/// scenes keep 8, so their results are unchanged.
+pub const SHAPED_SOLVER_ITERATIONS: usize = 16;
+
 /// The sleep timer (s) of the kinematic bodies, the gripper and the held object: they sleep
 /// in the first step they stand still in (Rapier's own timer is half a second for every
 /// body). Only steps count Rapier's timer, not coasts, so with it a gripper that slept in a
@@ -136,6 +144,9 @@ impl TableWorld {
     /// Build the world of `scene` with the gripper at `home`.
     pub fn new(scene: &Scene, cfg: &SimConfig) -> TableWorld {
         let mut pw = physics(cfg);
+        if scene.has_shapes() {
+            pw.integration_parameters.num_solver_iterations = SHAPED_SOLVER_ITERATIONS;
+        }
         insert_walls(&mut pw, scene, cfg);
         let (objects, object_colliders, radii) = insert_objects(&mut pw, scene, cfg);
         let outlines: Vec<Outline> = scene.indices().map(|i| scene.outline(i)).collect();

@@ -53,7 +53,8 @@ fn box_and_polygon_episodes_stay_physical_and_mostly_succeed() {
             }
         }
     }
-    // Measured: 33 of 36 (the rest jam pressing a box against a wall while carrying).
+    // Measured: 33 of 36 (the rest jam while carrying: the held object presses a kept one
+    // that cannot give way).
     assert!(successes * 10 >= runs * 8, "{successes} of {runs}");
 }
 
