@@ -72,3 +72,47 @@ fn a_shaped_episode_is_the_same_twice_and_paper_motion_runs_routed() {
     assert_eq!(b.metrics.motion, Motion::Routed);
     assert_eq!(a.events, b.events);
 }
+
+/// At scale (release builds, as CI runs it: `cargo test --release -p declutter-sim --test
+/// shapes`): every planner on seeds 0..100 of each family, nothing into a wall beyond 1 mm
+/// (`WALL_PENETRATION_TOL`) nor between bodies beyond `BODY_OVERLAP_TOL`, and each planner
+/// succeeding on at least 80 % (measured 87–99 %). Debug builds run 3 seeds.
+#[test]
+fn at_scale_shaped_episodes_stay_out_of_the_walls() {
+    let seeds: u64 = if cfg!(debug_assertions) { 3 } else { 100 };
+    let families = [
+        ShapeFamily::Boxes,
+        ShapeFamily::Polygons,
+        ShapeFamily::Mixed,
+    ];
+    let per_family = |family: ShapeFamily| {
+        let mut successes = [0u64; PlannerKind::ALL.len()];
+        for seed in 0..seeds {
+            let scene = shaped(seed, family);
+            for (k, kind) in PlannerKind::ALL.into_iter().enumerate() {
+                let plan = kind.plan(&scene).unwrap();
+                let m = run_episode(&scene, &plan, &SimConfig::default(), &mut NoObserver).metrics;
+                let what = format!("{family:?} seed {seed} {kind}");
+                if let Some(w) = &m.penetration.wall {
+                    assert!(w.depth <= WALL_PENETRATION_TOL, "{what}: {w}");
+                }
+                if let Some(b) = &m.penetration.bodies {
+                    assert!(b.depth <= BODY_OVERLAP_TOL, "{what}: {b}");
+                }
+                successes[k] += u64::from(m.success);
+            }
+        }
+        successes
+    };
+    let all: Vec<[u64; 4]> = std::thread::scope(|s| {
+        let handles: Vec<_> = families.map(|f| s.spawn(move || per_family(f))).into();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    if seeds >= 100 {
+        for (family, successes) in families.iter().zip(all) {
+            for (kind, n) in PlannerKind::ALL.iter().zip(successes) {
+                assert!(n * 10 >= seeds * 8, "{family:?} {kind}: {n} of {seeds}");
+            }
+        }
+    }
+}
