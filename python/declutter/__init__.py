@@ -157,6 +157,11 @@ class Scene:
         """``(preset, seed)`` for a generated scene, else ``None``."""
         return self._core.generated
 
+    @property
+    def has_shapes(self) -> bool:
+        """Whether some object is a box or a polygon (``radii`` are then bounding radii)."""
+        return self._core.has_shapes
+
     def __len__(self) -> int:
         return len(self._core)
 
@@ -278,7 +283,8 @@ class Plan:
 
     def predict(self, motion: str = "routed") -> List[Dict[str, str]]:
         """The kept objects executing the plan with ``motion`` is expected to touch, as
-        ``{"id", "stage"}`` in order of first contact."""
+        ``{"id", "stage"}`` in order of first contact (on a scene with boxes or polygons,
+        each taken as its bounding disc: an over-prediction)."""
         return [{"id": i, "stage": s} for i, s in self._core.predict(motion)]
 
     def check(self) -> Check:

@@ -102,14 +102,22 @@ impl PyPlan {
     }
 
     /// The plan as the CLI's `plan --json` prints it (without the times), with the
-    /// predictions for `motion`.
+    /// predictions for `motion` — none on a scene with boxes or polygons, as the CLI
+    /// leaves them out there (they take bounding discs).
     #[pyo3(signature = (motion = "routed"))]
     fn to_json(&self, py: Python<'_>, motion: &str) -> PyResult<String> {
         let m = self::motion(motion)?;
         let s = &self.scene.scene;
-        let (predicted, feasible) = py.detach(|| (self.plan.predict(s, m), self.plan.check(s)));
-        let mut v =
-            serde_json::to_value(self.plan.named_with(s, &predicted)).map_err(value_error)?;
+        let shapes = s.has_shapes();
+        let (predicted, feasible) = py.detach(|| {
+            let predicted = (!shapes).then(|| self.plan.predict(s, m));
+            (predicted, self.plan.check(s))
+        });
+        let named = match &predicted {
+            Some(p) => self.plan.named_with(s, p),
+            None => self.plan.named(s),
+        };
+        let mut v = serde_json::to_value(named).map_err(value_error)?;
         v["feasible"] = feasible.feasible().into();
         Ok(v.to_string())
     }

@@ -48,6 +48,12 @@ impl PyScene {
         self.scene.name()
     }
 
+    /// Whether some object is a box or a polygon.
+    #[getter]
+    fn has_shapes(&self) -> bool {
+        self.scene.has_shapes()
+    }
+
     /// The objects' ids, in scene order.
     #[getter]
     fn ids(&self) -> Vec<String> {

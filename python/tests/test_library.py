@@ -92,7 +92,11 @@ def test_plan_agrees_with_the_clis_json(cli, path):
         assert p.relocations == w["relocations"]
         assert np.array_equal(p.path, np.array(w["path"]).reshape(-1, 2))
         assert p.hops == w["hops"] and p.check().feasible == w["feasible"]
-        assert p.predict() == w["predicted_collisions"]
+        # Left out on boxes and polygons, where the predictions take bounding discs.
+        if scene.has_shapes:
+            assert "predicted_collisions" not in w
+        else:
+            assert p.predict() == w["predicted_collisions"]
 
 
 def test_run_is_deterministic_and_matches_the_cli(cli, tmp_path):
