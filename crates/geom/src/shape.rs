@@ -645,8 +645,10 @@ mod tests {
             let u = Vector2::new(a.cos(), a.sin());
             let t = p.exit_distance(u);
             let o = Point2::origin();
-            // On the boundary there, outside just beyond.
-            assert!(p.signed_distance(o, &(o + u * t)).abs() < 1e-12);
+            // On the boundary there (0 only for a ray that misses it, its centre outside),
+            // outside just beyond.
+            let at = p.signed_distance(o, &(o + u * t));
+            assert!(at.abs() < 1e-12 || (t == 0.0 && at > 0.0), "{at} at {t}");
             assert!(p.signed_distance(o, &(o + u * (t + 1e-9))) > 0.0);
         }
         // A polygon beside its `pos`: the ray away from it misses it.

@@ -112,9 +112,17 @@ fn check_seek_rule(bytes: &[u8], what: &str) -> usize {
 }
 
 fn record(scene: &Scene, kind: PlannerKind, cfg: &SimConfig, rings: bool) -> (Episode, Vec<u8>) {
+    // A file of its own per call: the tests run in parallel and may record the same
+    // scene and planner at once.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = std::env::temp_dir().join(format!("declutter-seek-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("{}-{}-{rings}.mcap", scene.name(), kind.name()));
+    let path = dir.join(format!(
+        "{}-{}-{rings}-{call}.mcap",
+        scene.name(),
+        kind.name()
+    ));
     let plan = kind.plan(scene).unwrap();
     let opts = RecordOptions {
         cspace_rings: rings,
