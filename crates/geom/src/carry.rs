@@ -40,6 +40,18 @@ pub const EXTRACT: f64 = 0.005;
 /// for the extraction direction.
 pub const TOUCHING: f64 = 0.005;
 
+/// The unit direction straight away from every one of the outward `normals` (their sum,
+/// normalised), every touched object falling behind it so the move slides along none of
+/// them; `None` when there are none, they cancel out, or no such direction is their sum.
+pub fn away_from(normals: &[Vector2<f64>]) -> Option<Vector2<f64>> {
+    let away: Vector2<f64> = normals.iter().sum();
+    if normals.is_empty() || away.norm() < f64::EPSILON {
+        return None;
+    }
+    let u = away.normalize();
+    normals.iter().all(|n| n.dot(&u) > 0.0).then_some(u)
+}
+
 /// The first leg of a carry-out: a short translation ([`EXTRACT`]) of the `gripper`
 /// holding the `held` object straight away from every one of `others` (the objects still
 /// on the table, discs of their own radii) that either of them touches, so the object does
@@ -57,16 +69,7 @@ pub fn extraction(others: &[Disc], gripper: Disc, held: Disc) -> Option<Vector2<
             }
         }
     }
-    let away: Vector2<f64> = normals.iter().sum();
-    if normals.is_empty() || away.norm() < f64::EPSILON {
-        return None;
-    }
-    let u = away.normalize();
-    // Every touched object must fall behind: the move may not slide along any of them.
-    if normals.iter().any(|n| n.dot(&u) <= 0.0) {
-        return None;
-    }
-    let step = u * EXTRACT;
+    let step = away_from(&normals)? * EXTRACT;
     let clear = others.iter().all(|d| {
         let (p, r) = (d.c, d.r);
         (c + step - p).norm() >= ro + r && (g + step - p).norm() >= rg + r

@@ -82,7 +82,7 @@ pub use walls::{Aabb, Walls};
 /// not part of the API this crate promises to keep (as spade's `internals`): they change
 /// whenever the planners need them to.
 pub mod internals {
-    pub use crate::carry::{extraction, pair_discs, EXTRACT, TOUCHING};
+    pub use crate::carry::{away_from, extraction, pair_discs, EXTRACT, TOUCHING};
     pub use crate::cspace::DiscIndex;
     pub use crate::generate::PAPER_SHELF;
     pub use crate::reach::{

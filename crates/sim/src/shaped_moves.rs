@@ -21,7 +21,7 @@
 
 use crate::moves::{CarryMove, Hold, RoutedMove, BIN_GOAL_RADIUS};
 use crate::world::TableWorld;
-use declutter_geom::internals::{clearance_ladder, WallSpace, EXTRACT, TOUCHING};
+use declutter_geom::internals::{away_from, clearance_ladder, WallSpace, EXTRACT, TOUCHING};
 use declutter_geom::tol::CARRY_ROUNDING;
 use declutter_geom::{
     shaped_route, CObstacle, Disc, ObjIdx, Outline, Removed, Route, Scene, ShapeSpace,
@@ -218,15 +218,7 @@ pub(crate) fn extraction(
         .filter(|o| o.signed_distance(&g) < TOUCHING)
         .collect();
     let normals: Vec<Vector2<f64>> = near.iter().filter_map(|o| normal(o, g)).collect();
-    let away: Vector2<f64> = normals.iter().sum();
-    if normals.is_empty() || away.norm() < f64::EPSILON {
-        return None;
-    }
-    let u = away.normalize();
-    if normals.iter().any(|n| n.dot(&u) <= 0.0) {
-        return None;
-    }
-    let step = u * EXTRACT;
+    let step = away_from(&normals)? * EXTRACT;
     let to = g + step;
     let walls = scene.walls();
     let pair_walls = walls
