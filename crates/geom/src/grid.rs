@@ -63,12 +63,15 @@ impl SpatialGrid {
         g
     }
 
+    /// The cell coordinate of `v` along an axis starting at `lo` with `n` cells, clamped
+    /// (NaN to 0). `x as usize` truncates, which is `floor` for the positive `x` it is
+    /// given (and inlines, where `floor` is a call without SSE4.1).
     fn coord(&self, v: f64, lo: f64, n: usize) -> usize {
-        let k = ((v - lo) / self.cell).floor();
-        if k <= 0.0 {
-            0
+        let x = (v - lo) / self.cell;
+        if x > 0.0 {
+            (x as usize).min(n - 1)
         } else {
-            (k as usize).min(n - 1)
+            0
         }
     }
 

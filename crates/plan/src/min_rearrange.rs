@@ -26,7 +26,7 @@ use crate::greedy::greedy_set_after;
 use crate::plan::{Plan, PlanOptions, Repair};
 use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
-use declutter_geom::internals::{reachability_from, route_with_clearance, PairCache};
+use declutter_geom::internals::route_with_clearance;
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Removed, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -168,12 +168,7 @@ impl Planner for MinRearrange {
         crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let target = scene.target();
-        // The pairs are kept for the repair's replans, which reuse them.
-        let pairs = self.repair.then(|| PairCache::new(&cs));
-        let reach = match &pairs {
-            Some(pairs) => reachability_from(&cs, &Removed::NONE, pairs),
-            None => reachability(&cs, &Removed::NONE),
-        };
+        let reach = reachability(&cs, &Removed::NONE);
         let home = scene.home();
         let route = |goal: ObjIdx| {
             route_with_clearance(&cs, &Removed::NONE, &reach, home, goal, opts.clearance)
@@ -197,11 +192,11 @@ impl Planner for MinRearrange {
             Plan::new(self.kind(), order, path, c)
         };
         let plan = along(relocations);
-        let Some(pairs) = &pairs else {
+        if !self.repair {
             return Ok(plan);
-        };
+        }
         Ok(
-            match ChainRepair::new(&cs, pairs, &graph, &points, &plan.path, plan.relocations[0])
+            match ChainRepair::new(&cs, &graph, &points, &plan.path, plan.relocations[0])
                 .run(&plan.relocations)
             {
                 Walked::Frees => plan,

@@ -8,8 +8,8 @@
 //! crosses, then those overlapping it (nearest the hole first), the first that is reachable
 //! now and whose removal exposes the blocked object through the hole (each a proof on a
 //! small crop). Where none does, a new min-hop chain is planned from there — the frontier of
-//! the current state (one whole-table reachability from the plan's [`PairCache`], which
-//! also seeds the new chain), the
+//! the current state (one whole-table reachability from a [`PairCache`] found at the first
+//! replan, which also seeds the new chain), the
 //! relocated discs costing no hop and the disc the walk got stuck at barred — up to
 //! [`MAX_REPLANS`] times. So a repair costs a few small reachabilities per blocked step
 //! and, rarely, a replan or two, whatever the scene's size; every relocation it adds is
@@ -23,6 +23,7 @@ use crate::replay::Replay;
 use declutter_geom::internals::{reachability_with_touches, PairCache};
 use declutter_geom::{CSpace, DelaunayGraph, ObjIdx, Removed};
 use nalgebra::Point2;
+use std::cell::OnceCell;
 
 /// The most blockers tried to unblock one step (each a small crop reachability or two).
 const MAX_BLOCKERS: usize = 8;
@@ -51,8 +52,9 @@ pub(crate) enum Walked {
 /// The replay of one chain with the blockers it adds.
 pub(crate) struct ChainRepair<'a> {
     replay: Replay<'a>,
-    /// The C-space's pairs, for the replans' whole-table reachabilities.
-    pairs: &'a PairCache,
+    /// The C-space's pairs, for the replans' whole-table reachabilities: found at the
+    /// first replan (most chains need none) and kept for the next.
+    pairs: OnceCell<PairCache>,
     /// The Delaunay graph the chain was found in, and its points (the centres).
     graph: &'a DelaunayGraph,
     points: &'a [Point2<f64>],
@@ -62,11 +64,10 @@ pub(crate) struct ChainRepair<'a> {
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of the chain that `path` (from `home`) starts on, in `cs` (whose pairs are
-    /// `pairs`), found in `graph` over `points`.
+    /// A repair of the chain that `path` (from `home`) starts on, in `cs`, found in
+    /// `graph` over `points`.
     pub(crate) fn new(
         cs: &'a CSpace,
-        pairs: &'a PairCache,
         graph: &'a DelaunayGraph,
         points: &'a [Point2<f64>],
         path: &[Point2<f64>],
@@ -74,7 +75,7 @@ impl<'a> ChainRepair<'a> {
     ) -> Self {
         ChainRepair {
             replay: Replay::new(cs, path, Some(first)),
-            pairs,
+            pairs: OnceCell::new(),
             graph,
             points,
             target: cs.target(),
@@ -119,7 +120,10 @@ impl<'a> ChainRepair<'a> {
         let (reach, touches) = reachability_with_touches(
             self.replay.cspace(),
             self.replay.removed(),
-            Some(self.pairs),
+            Some(
+                self.pairs
+                    .get_or_init(|| PairCache::new(self.replay.cspace())),
+            ),
         );
         if reach.is_reachable(self.target) {
             if let Some(seed) = touches[self.target.index()] {

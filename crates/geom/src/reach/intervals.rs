@@ -18,7 +18,17 @@ pub(super) type Gap = (f64, f64, Option<VKey>, Option<VKey>);
 
 /// `a` in `[0, 2π)`.
 pub(super) fn norm_angle(a: f64) -> f64 {
-    let r = a.rem_euclid(TAU);
+    // `rem_euclid` bit for bit, without its `fmod` call on the usual inputs (within one
+    // turn of `[0, 2π)`): below, `a % TAU` is `a`; above, `a - TAU` is exact (Sterbenz).
+    let r = if (0.0..TAU).contains(&a) {
+        a
+    } else if a < 0.0 && a > -TAU {
+        a + TAU
+    } else if (TAU..2.0 * TAU).contains(&a) {
+        a - TAU
+    } else {
+        a.rem_euclid(TAU)
+    };
     if r >= TAU {
         0.0
     } else {
@@ -106,4 +116,48 @@ pub(super) fn arcs_overlap(a0: f64, a1: f64, b0: f64, b1: f64) -> bool {
 pub(super) fn angle_in(t: f64, a0: f64, a1: f64) -> bool {
     let t = norm_angle(t);
     (t >= a0 && t <= a1) || (t + TAU >= a0 && t + TAU <= a1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// The definition `norm_angle` shortcuts.
+    fn by_rem_euclid(a: f64) -> f64 {
+        let r = a.rem_euclid(TAU);
+        if r >= TAU {
+            0.0
+        } else {
+            r
+        }
+    }
+
+    #[test]
+    fn norm_angle_is_rem_euclid_bit_for_bit() {
+        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let edges = [
+            0.0,
+            -0.0,
+            TAU,
+            -TAU,
+            2.0 * TAU,
+            -2.0 * TAU,
+            PI,
+            -PI,
+            1e-300,
+            -1e-300,
+        ];
+        let near = edges.iter().flat_map(|&e| [e, e.next_up(), e.next_down()]);
+        let random = (0..100_000).map(|_| (next() - 0.4) * 5.0 * TAU);
+        for a in near.chain(random) {
+            assert_eq!(norm_angle(a).to_bits(), by_rem_euclid(a).to_bits(), "{a:e}");
+        }
+    }
 }

@@ -138,14 +138,17 @@ impl FreeBoundary {
         let mut best = Point2::new(f64::INFINITY, 0.0);
         for &k in lp {
             let p = &self.pieces[k as usize];
-            let mut cands = vec![self.start_point(p), self.end_point(p)];
-            if let PieceGeom::Arc { disc, a0, a1 } = p.geom {
-                if angle_in(PI, a0, a1) {
+            let westmost = match p.geom {
+                PieceGeom::Arc { disc, a0, a1 } if angle_in(PI, a0, a1) => {
                     let d = self.discs[disc as usize];
-                    cands.push(Point2::new(d.c.x - d.r, d.c.y));
+                    Some(Point2::new(d.c.x - d.r, d.c.y))
                 }
-            }
-            for c in cands {
+                _ => None,
+            };
+            for c in [self.start_point(p), self.end_point(p)]
+                .into_iter()
+                .chain(westmost)
+            {
                 if c.x < best.x {
                     best = c;
                 }
@@ -196,9 +199,8 @@ impl FreeBoundary {
                 loop_of[k as usize] = l as u32;
             }
         }
-        let holes: Vec<usize> = (0..nl)
-            .filter(|&l| self.signed_area(&self.loops[l]) < 0.0)
-            .collect();
+        self.areas = self.loops.iter().map(|lp| self.signed_area(lp)).collect();
+        let holes: Vec<usize> = (0..nl).filter(|&l| self.areas[l] < 0.0).collect();
         if !holes.is_empty() {
             let rows = RayRows::new(self);
             for &h in &holes {

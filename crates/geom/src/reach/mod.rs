@@ -116,6 +116,9 @@ pub(crate) struct FreeBoundary {
     loops: Vec<Vec<u32>>,
     /// Component id of each loop.
     component: Vec<u32>,
+    /// Signed area of each loop ([`FreeBoundary::signed_area`]: positive counter-clockwise),
+    /// found once when the holes are joined.
+    areas: Vec<f64>,
     ncomp: usize,
     /// Pieces whose end was linked to the nearest free start because no start had its
     /// vertex key (rounding near tangency).
@@ -152,6 +155,7 @@ impl FreeBoundary {
             exterior: cut.exterior,
             loops: Vec::new(),
             component: Vec::new(),
+            areas: Vec::new(),
             ncomp: 0,
             fallback_links: Vec::new(),
             discs: cs.discs().to_vec(),
@@ -245,9 +249,9 @@ impl FreeBoundary {
     /// The number of counter-clockwise (outer) loops of each component.
     fn outer_loops(&self) -> Vec<u32> {
         let mut outer = vec![0u32; self.ncomp];
-        for (l, lp) in self.loops.iter().enumerate() {
-            if self.signed_area(lp) > 0.0 {
-                outer[self.component[l] as usize] += 1;
+        for (&area, &c) in self.areas.iter().zip(&self.component) {
+            if area > 0.0 {
+                outer[c as usize] += 1;
             }
         }
         outer

@@ -64,7 +64,8 @@ impl Cut {
     /// No pieces yet, no disc exterior, of `n` discs.
     fn new(n: usize) -> Cut {
         Cut {
-            pieces: Vec::new(),
+            // About one free arc per disc, and a few stretches of the sides.
+            pieces: Vec::with_capacity(n + 8),
             exterior: vec![false; n],
         }
     }
@@ -141,7 +142,9 @@ impl<'a> Cutter<'a> {
     pub(super) fn pairwise_blocked(&self) -> Pairs {
         let (discs, kept) = (self.discs, self.kept);
         let mut covered_by: Vec<(u32, u32)> = Vec::new();
-        let mut pairs: Vec<(u32, Blocked)> = Vec::new();
+        // An entry per disc of each pair: in clutter a C-space disc overlaps four to six
+        // others, so this is one growth at most, and no reallocation on the way up to it.
+        let mut pairs: Vec<(u32, Blocked)> = Vec::with_capacity(4 * discs.len());
         self.grid.for_each_overlapping_pair_among(
             &self.centres,
             &self.radii,
