@@ -46,7 +46,7 @@ mod shaped;
 pub use baseline::Baseline;
 pub use error::{Error, Result};
 pub use exact::{minimum_sets, Exact, MAX_CANDIDATES, MAX_SETS, MAX_WORK, MORE_CANDIDATE_SETS};
-pub use min_rearrange::{min_hop_path, MinRearrange};
+pub use min_rearrange::{min_hop_path, MinRearrange, PARALLEL_FROM};
 pub use motion::{Motion, Stage};
 pub use plan::{path_hits, Check, NamedPlan, Plan, PlanOptions, Repair, DEFAULT_CLEARANCE};
 pub use predict::{NamedPrediction, PredictedCollision};

@@ -26,8 +26,8 @@ use crate::greedy::greedy_set_after;
 use crate::plan::{Plan, PlanOptions, Repair};
 use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
-use declutter_geom::internals::route_with_clearance;
-use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Removed, Scene};
+use declutter_geom::internals::{reachability_from, route_with_clearance, PairCache};
+use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Reachability, Removed, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -168,7 +168,12 @@ impl Planner for MinRearrange {
         crate::plan::ensure_freeable(scene)?;
         let cs = CSpace::new(scene);
         let target = scene.target();
-        let reach = reachability(&cs, &Removed::NONE);
+        let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
+        let Frontier {
+            reach,
+            graph,
+            pairs,
+        } = Frontier::new(&cs, &points);
         let home = scene.home();
         let route = |goal: ObjIdx| {
             route_with_clearance(&cs, &Removed::NONE, &reach, home, goal, opts.clearance)
@@ -178,8 +183,7 @@ impl Planner for MinRearrange {
             let (r, c) = route(target)?;
             return Ok(Plan::new(self.kind(), Vec::new(), r.points, c));
         }
-        let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
-        let graph = DelaunayGraph::new(&points);
+        let graph = graph.unwrap_or_else(|| DelaunayGraph::new(&points));
         let (chain, _, _) =
             min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
         // chain = target, ..., t: relocate from t inward.
@@ -196,7 +200,7 @@ impl Planner for MinRearrange {
             return Ok(plan);
         }
         Ok(
-            match ChainRepair::new(&cs, &graph, &points, &plan.path, plan.relocations[0])
+            match ChainRepair::new(&cs, pairs, &graph, &points, &plan.path, plan.relocations[0])
                 .run(&plan.relocations)
             {
                 Walked::Frees => plan,
@@ -222,6 +226,57 @@ impl Planner for MinRearrange {
                 },
             },
         )
+    }
+}
+
+/// Scenes of at least this many objects find the frontier and the Delaunay graph at once,
+/// on two threads of rayon's pool (the caller's: a sweep's, else the global one), the graph
+/// whether or not the target turns out reachable, and the frontier from the pairs a repair's
+/// replans reuse ([`PairCache`]: large scenes replan most). Below it the two run one after
+/// the other, the graph only where the target is not reachable, the pairs only at a first
+/// replan. The answer is the same either way (pure functions). Measured on this
+/// repository's 2-core VM (criterion medians, the book's Benchmarks chapter): at N = 10⁴
+/// 19.9 / 20.5 ms against 22.6 / 26.3 ms one after the other, at 10⁵ 284 / 314 ms against
+/// 357 / 398 ms; at N = 5,000 and below handing a job to another thread costs what it saves
+/// or more (5,000: 10.5 against 9.9 ms; 100: 310 against 170 µs).
+pub const PARALLEL_FROM: usize = 8192;
+
+/// The plan's first stage: the reachability with nothing removed, and what is found beside
+/// it from [`PARALLEL_FROM`] objects on.
+struct Frontier {
+    reach: Reachability,
+    /// The Delaunay graph of the centres (`None`: found when needed).
+    graph: Option<DelaunayGraph>,
+    /// The pairs the reachability was found from (`None`: found at a first replan).
+    pairs: Option<PairCache>,
+}
+
+impl Frontier {
+    fn new(cs: &CSpace, points: &[Point2<f64>]) -> Frontier {
+        Frontier::found(cs, points, cs.len() >= PARALLEL_FROM)
+    }
+
+    /// The frontier, with the graph and the pairs found beside it when `beside` holds.
+    fn found(cs: &CSpace, points: &[Point2<f64>], beside: bool) -> Frontier {
+        if !beside {
+            return Frontier {
+                reach: reachability(cs, &Removed::NONE),
+                graph: None,
+                pairs: None,
+            };
+        }
+        let ((reach, pairs), graph) = rayon::join(
+            || {
+                let pairs = PairCache::new(cs);
+                (reachability_from(cs, &Removed::NONE, &pairs), pairs)
+            },
+            || DelaunayGraph::new(points),
+        );
+        Frontier {
+            reach,
+            graph: Some(graph),
+            pairs: Some(pairs),
+        }
     }
 }
 
@@ -257,4 +312,30 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
     let mut path = leg.points;
     path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));
     Some(Plan::new(PlannerKind::MinRearrange, order, path, clearance))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use declutter_geom::{generate, GenParams};
+
+    #[test]
+    fn the_frontier_found_beside_the_graph_is_the_one_found_alone() {
+        for (seed, n) in [(3u64, 300usize), (1, 2_000)] {
+            let scene = Scene::new(generate(&GenParams::ring_scaled(seed, n)).unwrap()).unwrap();
+            let cs = CSpace::new(&scene);
+            let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
+            let alone = Frontier::found(&cs, &points, false);
+            let beside = Frontier::found(&cs, &points, true);
+            assert!(alone.graph.is_none() && alone.pairs.is_none());
+            assert_eq!(alone.reach, beside.reach, "N = {n}");
+            assert_eq!(beside.graph, Some(DelaunayGraph::new(&points)), "N = {n}");
+            let pairs = beside.pairs.expect("found beside");
+            assert_eq!(reachability_from(&cs, &Removed::NONE, &pairs), alone.reach);
+            assert!(
+                alone.reach.flags().iter().any(|&f| f),
+                "N = {n}: nothing reachable"
+            );
+        }
+    }
 }

@@ -52,8 +52,9 @@ pub(crate) enum Walked {
 /// The replay of one chain with the blockers it adds.
 pub(crate) struct ChainRepair<'a> {
     replay: Replay<'a>,
-    /// The C-space's pairs, for the replans' whole-table reachabilities: found at the
-    /// first replan (most chains need none) and kept for the next.
+    /// The C-space's pairs, for the replans' whole-table reachabilities: given (a large
+    /// scene's plan finds them first) or found at the first replan (most chains need none),
+    /// and kept for the next.
     pairs: OnceCell<PairCache>,
     /// The Delaunay graph the chain was found in, and its points (the centres).
     graph: &'a DelaunayGraph,
@@ -64,10 +65,11 @@ pub(crate) struct ChainRepair<'a> {
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of the chain that `path` (from `home`) starts on, in `cs`, found in
-    /// `graph` over `points`.
+    /// A repair of the chain that `path` (from `home`) starts on, in `cs` (with its pairs,
+    /// when found already), found in `graph` over `points`.
     pub(crate) fn new(
         cs: &'a CSpace,
+        pairs: Option<PairCache>,
         graph: &'a DelaunayGraph,
         points: &'a [Point2<f64>],
         path: &[Point2<f64>],
@@ -75,7 +77,7 @@ impl<'a> ChainRepair<'a> {
     ) -> Self {
         ChainRepair {
             replay: Replay::new(cs, path, Some(first)),
-            pairs: OnceCell::new(),
+            pairs: pairs.map(OnceCell::from).unwrap_or_default(),
             graph,
             points,
             target: cs.target(),
