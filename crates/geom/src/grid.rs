@@ -205,13 +205,7 @@ mod tests {
 
     #[test]
     fn pairs_match_brute_force() {
-        let mut s = 12345_u64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_rng::unit_stream(12345_u64);
         let n = 300;
         let c: Vec<_> = (0..n).map(|_| Point2::new(next(), next() * 0.5)).collect();
         let r: Vec<_> = (0..n).map(|_| 0.01 + 0.03 * next()).collect();

@@ -55,6 +55,8 @@ mod scene;
 mod segment;
 mod shape;
 mod shaped;
+#[cfg(test)]
+mod test_rng;
 pub mod tol;
 mod union_find;
 mod voronoi;

@@ -135,13 +135,7 @@ mod tests {
 
     #[test]
     fn norm_angle_is_rem_euclid_bit_for_bit() {
-        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_rng::unit_stream(0x9e37_79b9_7f4a_7c15_u64);
         let edges = [
             0.0,
             -0.0,
