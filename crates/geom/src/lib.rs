@@ -40,6 +40,7 @@
 //!
 //! Cargo features: none.
 
+mod angle;
 mod carry;
 mod cspace;
 mod csr;

@@ -79,13 +79,86 @@ impl PartialOrd for Key {
 ///
 /// Minimises `(hops, Euclidean length)` lexicographically; exact ties go to the path whose
 /// end vertex has the lower index.
+///
+/// Every hop costs one, so the search goes layer by layer (breadth first): a vertex `h`
+/// hops away can only be reached from layer `h − 1`, so its length is settled once that
+/// layer has been relaxed. Of equal candidates it keeps the one from the vertex settled
+/// first (by length, then index), as Dijkstra on `(hops, length)` does, with the same sums,
+/// so the chain is [`min_hop_path_through`]'s with every hop costing one, bit for bit
+/// (tested against it), without a heap or a sort: a ring of 10⁵ objects, whose chain is 172 hops
+/// long, settles nearly every vertex on the way.
 pub fn min_hop_path(
     graph: &DelaunayGraph,
     points: &[Point2<f64>],
     source: ObjIdx,
     frontier: &[bool],
 ) -> Option<(Vec<ObjIdx>, u32, f64)> {
-    min_hop_path_through(graph, points, source, frontier, &|_| Some(1))
+    let n = graph.len();
+    let mut len = vec![f64::INFINITY; n];
+    let mut prev = vec![u32::MAX; n];
+    // The layer each vertex is in (`u32::MAX`: not reached yet).
+    let mut layer_of = vec![u32::MAX; n];
+    len[source.index()] = 0.0;
+    layer_of[source.index()] = 0;
+    let (mut layer, mut next) = (vec![source.0], Vec::new());
+    let mut hops = 0;
+    while !layer.is_empty() {
+        hops += 1;
+        for &u in &layer {
+            let u = u as usize;
+            for w in graph.neighbours(ObjIdx(u as u32)) {
+                let k = w.index();
+                let cand = len[u] + (points[k] - points[u]).norm();
+                if layer_of[k] == u32::MAX {
+                    layer_of[k] = hops;
+                    next.push(w.0);
+                } else if layer_of[k] != hops || !settles_first(&len, &prev, cand, u, k) {
+                    continue;
+                }
+                len[k] = cand;
+                prev[k] = u as u32;
+            }
+        }
+        // The first frontier vertex Dijkstra would settle in this layer.
+        let end = next
+            .iter()
+            .copied()
+            .filter(|&v| frontier[v as usize])
+            .min_by(|&a, &b| len[a as usize].total_cmp(&len[b as usize]).then(a.cmp(&b)));
+        if let Some(end) = end {
+            return Some((chain_to(&prev, end), hops, len[end as usize]));
+        }
+        std::mem::swap(&mut layer, &mut next);
+        next.clear();
+    }
+    None
+}
+
+/// Whether `u` (in the layer being relaxed) improves on `k`'s predecessor with `cand`:
+/// shorter, or as long and settled before it (Dijkstra relaxes in settle order, by length
+/// then index, and keeps the first of equal candidates), so no layer need be sorted.
+fn settles_first(len: &[f64], prev: &[u32], cand: f64, u: usize, k: usize) -> bool {
+    match cand.total_cmp(&len[k]) {
+        Ordering::Less => true,
+        Ordering::Equal => {
+            let p = prev[k] as usize;
+            len[u].total_cmp(&len[p]).then(u.cmp(&p)) == Ordering::Less
+        }
+        Ordering::Greater => false,
+    }
+}
+
+/// The chain that `prev` links back from `end` to the source (whose `prev` is unset),
+/// source first.
+fn chain_to(prev: &[u32], end: u32) -> Vec<ObjIdx> {
+    let mut chain = vec![ObjIdx(end)];
+    let mut cur = end as usize;
+    while prev[cur] != u32::MAX {
+        cur = prev[cur] as usize;
+        chain.push(ObjIdx(cur as u32));
+    }
+    chain.reverse();
+    chain
 }
 
 /// [`min_hop_path`] where entering vertex `k` costs `hop(k)` hops, `None` for a vertex the
@@ -116,14 +189,7 @@ pub(crate) fn min_hop_path_through(
         }
         done[u] = true;
         if u != source.index() && frontier[u] {
-            let mut chain = vec![ObjIdx(v)];
-            let mut cur = u;
-            while prev[cur] != u32::MAX {
-                cur = prev[cur] as usize;
-                chain.push(ObjIdx(cur as u32));
-            }
-            chain.reverse();
-            return Some((chain, hops, len));
+            return Some((chain_to(&prev, v), hops, len));
         }
         for w in graph.neighbours(ObjIdx(v)) {
             let k = w.index();
@@ -318,6 +384,52 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
 mod tests {
     use super::*;
     use declutter_geom::{generate, GenParams};
+
+    /// The layered search is Dijkstra's with every hop costing one, bit for bit: random
+    /// scenes and random frontiers, and lattices (whose lengths tie exactly).
+    #[test]
+    fn the_layered_min_hop_path_is_dijkstras() {
+        let mut next = {
+            let mut s = 0x2545_f491_4f6c_dd1d_u64;
+            move || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                s
+            }
+        };
+        let mut compared = 0;
+        for case in 0..60 {
+            let n = 20 + (next() % 400) as usize;
+            let points: Vec<Point2<f64>> = (0..n)
+                .map(|i| {
+                    if case % 3 == 0 {
+                        Point2::new((i % 17) as f64 * 0.1, (i / 17) as f64 * 0.1)
+                    } else {
+                        let u = |x: u64| (x >> 11) as f64 / (1u64 << 53) as f64;
+                        Point2::new(u(next()), u(next()))
+                    }
+                })
+                .collect();
+            let graph = DelaunayGraph::new(&points);
+            let frontier: Vec<bool> = (0..n).map(|_| next() % 23 == 0).collect();
+            for source in [0, n / 2, n - 1].map(|i| ObjIdx(i as u32)) {
+                let dijkstra =
+                    min_hop_path_through(&graph, &points, source, &frontier, &|_| Some(1));
+                let layered = min_hop_path(&graph, &points, source, &frontier);
+                let bits = |p: &Option<(Vec<ObjIdx>, u32, f64)>| {
+                    p.as_ref().map(|(c, h, l)| (c.clone(), *h, l.to_bits()))
+                };
+                assert_eq!(
+                    bits(&layered),
+                    bits(&dijkstra),
+                    "case {case}, source {source:?}"
+                );
+                compared += usize::from(dijkstra.is_some());
+            }
+        }
+        assert!(compared > 100, "only {compared} chains compared");
+    }
 
     #[test]
     fn the_frontier_found_beside_the_graph_is_the_one_found_alone() {

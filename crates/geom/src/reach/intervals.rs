@@ -1,6 +1,7 @@
 //! Blocked intervals along a circle or a side, and the free gaps between them.
 
 use super::VKey;
+use crate::angle::rem_tau;
 use std::f64::consts::TAU;
 
 /// An interval of blocked parameter (an angle on a circle, a distance along a side) with
@@ -16,19 +17,9 @@ pub(super) struct Blocked {
 /// A free CCW arc `(a0, a1, key at a0, key at a1)` of a circle; no keys on a full circle.
 pub(super) type Gap = (f64, f64, Option<VKey>, Option<VKey>);
 
-/// `a` in `[0, 2π)`.
+/// `a` in `[0, 2π)`: [`rem_tau`], with the `TAU` it can round to taken as 0.
 pub(super) fn norm_angle(a: f64) -> f64 {
-    // `rem_euclid` bit for bit, without its `fmod` call on the usual inputs (within one
-    // turn of `[0, 2π)`): below, `a % TAU` is `a`; above, `a - TAU` is exact (Sterbenz).
-    let r = if (0.0..TAU).contains(&a) {
-        a
-    } else if a < 0.0 && a > -TAU {
-        a + TAU
-    } else if (TAU..2.0 * TAU).contains(&a) {
-        a - TAU
-    } else {
-        a.rem_euclid(TAU)
-    };
+    let r = rem_tau(a);
     if r >= TAU {
         0.0
     } else {
@@ -121,37 +112,21 @@ pub(super) fn angle_in(t: f64, a0: f64, a1: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
-    /// The definition `norm_angle` shortcuts.
-    fn by_rem_euclid(a: f64) -> f64 {
-        let r = a.rem_euclid(TAU);
-        if r >= TAU {
-            0.0
-        } else {
-            r
-        }
-    }
-
+    /// `norm_angle` is `rem_euclid` (`rem_tau`, tested bit for bit in `angle.rs`) except
+    /// where that rounds up to `TAU`, which it takes as 0.
     #[test]
-    fn norm_angle_is_rem_euclid_bit_for_bit() {
-        let mut next = crate::test_rng::unit_stream(0x9e37_79b9_7f4a_7c15_u64);
-        let edges = [
-            0.0,
-            -0.0,
-            TAU,
-            -TAU,
-            2.0 * TAU,
-            -2.0 * TAU,
-            PI,
-            -PI,
-            1e-300,
-            -1e-300,
-        ];
-        let near = edges.iter().flat_map(|&e| [e, e.next_up(), e.next_down()]);
-        let random = (0..100_000).map(|_| (next() - 0.4) * 5.0 * TAU);
-        for a in near.chain(random) {
-            assert_eq!(norm_angle(a).to_bits(), by_rem_euclid(a).to_bits(), "{a:e}");
+    fn norm_angle_stays_below_a_turn() {
+        for a in [-1e-300_f64, -1e-17] {
+            assert_eq!(a.rem_euclid(TAU), TAU, "{a:e}");
+            assert_eq!(norm_angle(a), 0.0, "{a:e}");
+        }
+        for a in [0.0, 1.0, -1.0, 7.0, -7.0, 100.0, TAU] {
+            assert_eq!(
+                norm_angle(a).to_bits(),
+                a.rem_euclid(TAU).to_bits(),
+                "{a:e}"
+            );
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Small planar facts the router is built from: unit vectors, rotation sense, tangents
 //! from a point, and where a circle meets a segment.
 
+use crate::angle::rem_tau;
 use crate::cspace::Disc;
 use crate::tol::CROSS_REL;
 use nalgebra::{Point2, Vector2};
@@ -49,10 +50,9 @@ impl Sense {
 
     /// The angle (in `[0, 2π)`) from `from` to `to` going round in this sense.
     pub(super) fn ahead(self, from: f64, to: f64) -> f64 {
-        use std::f64::consts::TAU;
         match self {
-            Sense::Ccw => (to - from).rem_euclid(TAU),
-            Sense::Cw => (from - to).rem_euclid(TAU),
+            Sense::Ccw => rem_tau(to - from),
+            Sense::Cw => rem_tau(from - to),
         }
     }
 }
@@ -133,6 +133,27 @@ impl Room {
         let slack = Self::SLACK * (d + hs[1].abs());
         hs.iter().any(|&h| h >= lo - slack && h <= hi + slack)
     }
+
+    /// Whether [`Room::admits`] may hold for some disc of radius at most `r_max` whose
+    /// centre lies within `spread` of `v` (`d = |v|`), with `hs = [rj − rk, rj + rk]`: no
+    /// when it holds for none, so a block of discs can be skipped whole. Over the arc, `w ·
+    /// n(a)` for such a centre `w` stays within `spread` of `v · n(a)`, and each `h` lies in
+    /// `[rj − r_max, rj + r_max]`; the slack covers twice [`Room::admits`]'s and rounding.
+    pub(super) fn admits_within(
+        &self,
+        v: Vector2<f64>,
+        d: f64,
+        spread: f64,
+        rj: f64,
+        r_max: f64,
+    ) -> bool {
+        let (f0, f1) = (v.dot(&self.n0), v.dot(&self.n1));
+        let hi = if self.contains(v) { d } else { f0.max(f1) } + spread;
+        let lo = if self.contains(-v) { -d } else { f0.min(f1) } - spread;
+        let reach = d + spread + rj.abs() + r_max;
+        let slack = 2.0 * Self::SLACK * reach + 64.0 * f64::EPSILON * (1.0 + reach);
+        rj - r_max <= hi + slack && rj + r_max >= lo - slack
+    }
 }
 
 #[cfg(test)]
@@ -179,6 +200,46 @@ mod tests {
         assert!(
             taken > 10_000 && ruled_out > 10_000,
             "{taken} taken, {ruled_out} ruled out"
+        );
+    }
+
+    /// [`Room::admits_within`] never rules out a ball that holds a disc [`Room::admits`]
+    /// admits: 100,000 random arcs and balls, eight random discs in each.
+    #[test]
+    fn room_never_rules_out_a_ball_holding_an_admitted_disc() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let (mut admitted, mut ruled_out) = (0, 0);
+        for _ in 0..100_000 {
+            let rj = 0.01 + 0.1 * u();
+            let v0 = unit(TAU * u()) * (0.6 * u());
+            let spread = 0.2 * u();
+            let (from, room) = (TAU * u(), 3.0 * u());
+            let sense = if u() < 0.5 { Sense::Ccw } else { Sense::Cw };
+            let r = Room::new(from, room, sense).expect("less than half a turn");
+            let discs: Vec<(Vector2<f64>, f64)> = (0..8)
+                .map(|_| {
+                    (
+                        v0 + unit(TAU * u()) * (spread * u().sqrt()),
+                        0.01 + 0.1 * u(),
+                    )
+                })
+                .collect();
+            let r_max = discs.iter().map(|d| d.1).fold(0.0, f64::max);
+            let any = discs
+                .iter()
+                .any(|&(v, rk)| r.admits(v, v.norm(), [rj - rk, rj + rk]));
+            let within = r.admits_within(v0, v0.norm(), spread, rj, r_max);
+            assert!(
+                within || !any,
+                "ruled out: v0 {v0:?} spread {spread} rj {rj}"
+            );
+            admitted += usize::from(any);
+            ruled_out += usize::from(!within);
+        }
+        assert!(
+            admitted > 10_000 && ruled_out > 10_000,
+            "{admitted} admitted, {ruled_out} ruled out"
         );
     }
 }

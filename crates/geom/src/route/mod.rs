@@ -34,6 +34,7 @@ use crate::walls::Aabb;
 use crate::ObjIdx;
 use nalgebra::Point2;
 
+mod blocks;
 mod geometry;
 mod search;
 mod world;

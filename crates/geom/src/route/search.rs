@@ -26,12 +26,13 @@
 use super::geometry::{tangents_from, unit, wall_crossings, Room, Sense};
 use super::world::World;
 use super::Route;
+use crate::angle::rem_tau;
 use crate::cspace::lens_half_angle;
 use crate::tol::{ANGLE_EPS, SAME_POINT, SWEEP_SLACK};
 use nalgebra::Point2;
 use std::cmp::Ordering;
 use std::collections::{BTreeSet, BinaryHeap};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 /// Largest angle of one side of an arc's circumscribed polygon (5°).
 const ARC_STEP: f64 = PI / 36.0;
@@ -48,10 +49,27 @@ struct Batch {
     from: Leave,
     /// The expansion's order (place 0).
     order: Order,
-    /// (lower bound on the estimate of any edge to the disc, local disc), ascending.
-    waiting: Vec<(f64, u32)>,
-    /// The first one not yet released.
-    next: usize,
+    /// The discs not yet released, the least (bound, disc) on top: a heap, not a sorted
+    /// list, since most expansions release fewer than half their discs before the search
+    /// ends (a ring of 10⁵ objects: 105,000 of 247,000), and a heap is built in linear time.
+    waiting: BinaryHeap<Waiting>,
+}
+
+/// A disc waiting in a [`Batch`]: (lower bound on the estimate of any edge to it, local
+/// disc), ordered so that the heap's top is the least bound, ties by the lower disc (the
+/// order a sorted list released them in).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Waiting(f64, u32);
+impl Eq for Waiting {}
+impl Ord for Waiting {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+impl PartialOrd for Waiting {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
 }
 
 /// A search state: where the path is after an edge.
@@ -379,7 +397,7 @@ impl<'w> Search<'w> {
             } else {
                 (from + sweep, -sweep)
             };
-            if !world.arc_free(disc as usize, lo.rem_euclid(TAU), len) {
+            if !world.arc_free(disc as usize, rem_tau(lo), len) {
                 return false;
             }
             if reaches_goal && p == q {
@@ -477,12 +495,17 @@ impl<'w> Search<'w> {
         let world = self.world;
         let dj = world.discs[from.disc as usize].1;
         let room = Room::new(from.angle, from.room, from.sense);
-        let mut waiting: Vec<(f64, u32)> = Vec::new();
-        for (k, dk) in world.discs.iter().enumerate().take(world.goal_local()) {
+        let mut waiting: Vec<Waiting> = Vec::new();
+        // Whole blocks first: a block no disc of which the room admits is skipped.
+        let blocks = world.blocks.iter().filter(|(b, _)| {
+            let v = b.centre - dj.c;
+            room.is_none_or(|room| room.admits_within(v, v.norm(), b.spread, dj.r, b.r_max))
+        });
+        for k in blocks.flat_map(|(_, ids)| ids).map(|&k| k as usize) {
             if k == from.disc as usize {
                 continue;
             }
-            let dk = dk.1;
+            let dk = world.discs[k].1;
             let v = dk.c - dj.c;
             let d = v.norm();
             // No departure within the room is tangent to `dk`: skip the angles.
@@ -492,13 +515,12 @@ impl<'w> Search<'w> {
             // Any edge to `dk` runs at least the gap between the circles, and ends where
             // the heuristic is at least `goal_gap`.
             let bound = from.cost + (d - dj.r - dk.r).max(0.0) + self.goal_gap[k];
-            waiting.push((bound - BOUND_SLACK * (1.0 + bound), k as u32));
+            waiting.push(Waiting(bound - BOUND_SLACK * (1.0 + bound), k as u32));
         }
-        if waiting.is_empty() {
+        let waiting = BinaryHeap::from(waiting);
+        let Some(&Waiting(key, _)) = waiting.peek() else {
             return;
-        }
-        waiting.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let key = waiting[0].0;
+        };
         let order = Order {
             expansion: self.next.expansion,
             place: 0,
@@ -507,7 +529,6 @@ impl<'w> Search<'w> {
             from,
             order,
             waiting,
-            next: 0,
         });
         let bi = (self.batches.len() - 1) as u32;
         self.heap.push(Entry(key, order, Item::Batch(bi)));
@@ -517,10 +538,9 @@ impl<'w> Search<'w> {
     /// and make the disc's bitangents.
     fn release(&mut self, bi: usize) {
         let batch = &mut self.batches[bi];
-        let (bound, k) = batch.waiting[batch.next];
-        batch.next += 1;
+        let Waiting(bound, k) = batch.waiting.pop().expect("a queued batch has a disc");
         let (from, order) = (batch.from, batch.order);
-        if let Some(&(key, _)) = batch.waiting.get(batch.next) {
+        if let Some(&Waiting(key, _)) = batch.waiting.peek() {
             self.heap.push(Entry(key, order, Item::Batch(bi as u32)));
         }
         self.bitangents_to(&from, order.expansion, k as usize, bound);

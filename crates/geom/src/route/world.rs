@@ -2,7 +2,9 @@
 //! dilation (boxes, [`crate::walls::WallSpace`]), with the exact tests the search asks of them
 //! (segments, arcs, where the gripper may touch the goal).
 
+use super::blocks::Blocks;
 use super::geometry::{unit, wall_crossings, Sense};
+use crate::angle::rem_tau;
 use crate::cspace::{lens_half_angle, CSpace, Disc};
 use crate::grid::SpatialGrid;
 use crate::scene::Side;
@@ -20,6 +22,8 @@ pub(super) struct World<'a> {
     /// Relevant kept discs: (scene index, disc); the goal is the last one.
     pub(super) discs: Vec<(u32, Disc)>,
     pub(super) grid: SpatialGrid,
+    /// The discs other than the goal in blocks, for expansions to rule out whole blocks.
+    pub(super) blocks: Blocks,
     /// The edges of the grown wall boxes.
     walls: Vec<(Point2<f64>, Point2<f64>)>,
     /// The corners of the grown wall boxes outside every other one: point nodes of the
@@ -33,6 +37,7 @@ pub(super) struct World<'a> {
 impl<'a> World<'a> {
     /// The world of `cs` with the given relevant discs and the goal disc appended last.
     pub(super) fn new(cs: &'a CSpace, mut discs: Vec<(u32, Disc)>, goal: (u32, Disc)) -> Self {
+        let blocks = Blocks::new(&discs.iter().map(|d| d.1).collect::<Vec<Disc>>());
         discs.push(goal);
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.1.c).collect();
         let radii: Vec<f64> = discs.iter().map(|d| d.1.r).collect();
@@ -51,6 +56,7 @@ impl<'a> World<'a> {
             covered: vec![OnceCell::new(); discs.len()],
             discs,
             grid,
+            blocks,
             walls,
             wall_ends,
         }
@@ -151,7 +157,7 @@ impl<'a> World<'a> {
         self.covered[k]
             .get_or_init(|| self.covered_arcs(k))
             .iter()
-            .any(|&(lo, sweep)| (a - lo).rem_euclid(TAU) < sweep)
+            .any(|&(lo, sweep)| rem_tau(a - lo) < sweep)
     }
 
     /// The arcs of local disc `k`'s circle (start, CCW sweep) that lie deeper than
@@ -225,7 +231,7 @@ impl<'a> World<'a> {
     pub(super) fn arc_free(&self, j: usize, a0: f64, s: f64) -> bool {
         let dj = self.discs[j].1;
         let within = |t: f64| {
-            let x = (t - a0).rem_euclid(TAU);
+            let x = rem_tau(t - a0);
             x > ANGLE_EPS && x < s - ANGLE_EPS
         };
         let r = dj.r;
