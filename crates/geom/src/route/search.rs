@@ -49,26 +49,31 @@ struct Batch {
     from: Leave,
     /// The expansion's order (place 0).
     order: Order,
-    /// The discs not yet released, the least (bound, disc) on top: a heap, not a sorted
-    /// list, since most expansions release fewer than half their discs before the search
-    /// ends (a ring of 10⁵ objects: 105,000 of 247,000), and a heap is built in linear time.
-    waiting: BinaryHeap<Waiting>,
+    /// (lower bound on the estimate of any edge to the disc, local disc), ascending.
+    waiting: Vec<(Key, u32)>,
+    /// The first one not yet released.
+    next: usize,
 }
 
-/// A disc waiting in a [`Batch`]: (lower bound on the estimate of any edge to it, local
-/// disc), ordered so that the heap's top is the least bound, ties by the lower disc (the
-/// order a sorted list released them in).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Waiting(f64, u32);
-impl Eq for Waiting {}
-impl Ord for Waiting {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+/// A length as a key that orders as [`f64::total_cmp`] does, compared as an integer: the
+/// heap and the batches compare keys millions of times in a large route (a ring of 10⁵
+/// objects: 247,000 waiting discs sorted, 120,000 heap pushes), and `total_cmp` with its
+/// bit twiddling on both sides of every comparison was a quarter of the search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Key(u64);
+
+impl Key {
+    /// The key of `x`: negative values with every bit flipped, the others with the sign bit
+    /// set, so that unsigned order is `total_cmp`'s.
+    fn of(x: f64) -> Key {
+        let b = x.to_bits();
+        Key(if b >> 63 == 1 { !b } else { b | 1 << 63 })
     }
-}
-impl PartialOrd for Waiting {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+    /// The length back.
+    fn value(self) -> f64 {
+        let b = self.0;
+        f64::from_bits(if b >> 63 == 1 { b & !(1 << 63) } else { !b })
     }
 }
 
@@ -145,12 +150,12 @@ enum Item {
 /// the smaller order, then a batch before an edge (a batch's order is its expansion's
 /// first place, and the edges it makes come after it).
 #[derive(Clone, Copy, PartialEq)]
-struct Entry(f64, Order, Item);
+struct Entry(Key, Order, Item);
 impl Eq for Entry {}
 impl Ord for Entry {
     fn cmp(&self, o: &Self) -> Ordering {
         let is_edge = |i: Item| matches!(i, Item::Edge(_));
-        o.0.total_cmp(&self.0)
+        o.0.cmp(&self.0)
             .then(o.1.cmp(&self.1))
             .then(is_edge(o.2).cmp(&is_edge(self.2)))
     }
@@ -288,8 +293,11 @@ impl<'w> Search<'w> {
             seg: (self.start, self.start),
             cost: 0.0,
         });
-        self.heap
-            .push(Entry(self.to_goal(&self.start), self.next, Item::Edge(0)));
+        self.heap.push(Entry(
+            Key::of(self.to_goal(&self.start)),
+            self.next,
+            Item::Edge(0),
+        ));
     }
 
     /// Per local disc, the heuristic's least value on its circle (0 for the goal).
@@ -335,7 +343,7 @@ impl<'w> Search<'w> {
         if f <= self.limit {
             self.edges.push(e);
             let ei = (self.edges.len() - 1) as u32;
-            self.heap.push(Entry(f, order, Item::Edge(ei)));
+            self.heap.push(Entry(Key::of(f), order, Item::Edge(ei)));
         } else {
             self.cut = true;
         }
@@ -495,7 +503,7 @@ impl<'w> Search<'w> {
         let world = self.world;
         let dj = world.discs[from.disc as usize].1;
         let room = Room::new(from.angle, from.room, from.sense);
-        let mut waiting: Vec<Waiting> = Vec::new();
+        let mut waiting: Vec<(Key, u32)> = Vec::new();
         // Whole blocks first: a block no disc of which the room admits is skipped.
         let blocks = world.blocks.iter().filter(|(b, _)| {
             let v = b.centre - dj.c;
@@ -515,12 +523,13 @@ impl<'w> Search<'w> {
             // Any edge to `dk` runs at least the gap between the circles, and ends where
             // the heuristic is at least `goal_gap`.
             let bound = from.cost + (d - dj.r - dk.r).max(0.0) + self.goal_gap[k];
-            waiting.push(Waiting(bound - BOUND_SLACK * (1.0 + bound), k as u32));
+            waiting.push((Key::of(bound - BOUND_SLACK * (1.0 + bound)), k as u32));
         }
-        let waiting = BinaryHeap::from(waiting);
-        let Some(&Waiting(key, _)) = waiting.peek() else {
+        if waiting.is_empty() {
             return;
-        };
+        }
+        waiting.sort_unstable();
+        let key = waiting[0].0;
         let order = Order {
             expansion: self.next.expansion,
             place: 0,
@@ -529,6 +538,7 @@ impl<'w> Search<'w> {
             from,
             order,
             waiting,
+            next: 0,
         });
         let bi = (self.batches.len() - 1) as u32;
         self.heap.push(Entry(key, order, Item::Batch(bi)));
@@ -538,12 +548,13 @@ impl<'w> Search<'w> {
     /// and make the disc's bitangents.
     fn release(&mut self, bi: usize) {
         let batch = &mut self.batches[bi];
-        let Waiting(bound, k) = batch.waiting.pop().expect("a queued batch has a disc");
+        let (bound, k) = batch.waiting[batch.next];
+        batch.next += 1;
         let (from, order) = (batch.from, batch.order);
-        if let Some(&Waiting(key, _)) = batch.waiting.peek() {
+        if let Some(&(key, _)) = batch.waiting.get(batch.next) {
             self.heap.push(Entry(key, order, Item::Batch(bi as u32)));
         }
-        self.bitangents_to(&from, order.expansion, k as usize, bound);
+        self.bitangents_to(&from, order.expansion, k as usize, bound.value());
     }
 
     /// The bitangents from the current disc of `from` to local disc `k` that leave in its
@@ -769,17 +780,37 @@ impl Edge {
 mod tests {
     use super::*;
 
+    /// [`Key`] orders as `total_cmp` and gives the length back bit for bit: the edges of
+    /// zero, the infinities, NaNs, neighbours of each, and random lengths of both signs.
+    #[test]
+    fn keys_order_as_total_cmp_and_round_trip() {
+        let mut next = crate::test_rng::unit_stream(5);
+        let special = [0.0, -0.0, 1e-300, -1e-300, f64::MIN_POSITIVE, f64::INFINITY];
+        let mut xs: Vec<f64> = special
+            .iter()
+            .flat_map(|&x: &f64| [x, -x, x.next_up(), x.next_down()])
+            .chain([f64::NAN, -f64::NAN, f64::MAX, f64::MIN])
+            .collect();
+        xs.extend((0..2_000).map(|_| (next() - 0.5) * 10f64.powi((next() * 40.0) as i32 - 20)));
+        for &x in &xs {
+            assert_eq!(Key::of(x).value().to_bits(), x.to_bits(), "{x:e}");
+            for &y in &xs {
+                assert_eq!(Key::of(x).cmp(&Key::of(y)), x.total_cmp(&y), "{x:e} {y:e}");
+            }
+        }
+    }
+
     /// The heap pops the smallest estimate, then the smaller order, then a batch before an
     /// edge of the same estimate and order: the eager search's pop order.
     #[test]
     fn entries_pop_by_estimate_then_order_then_batch_first() {
         let at = |expansion, place| Order { expansion, place };
         let mut heap = BinaryHeap::new();
-        heap.push(Entry(2.0, at(1, 0), Item::Edge(0)));
-        heap.push(Entry(1.0, at(3, 8), Item::Edge(1)));
-        heap.push(Entry(1.0, at(3, 0), Item::Edge(2)));
-        heap.push(Entry(1.0, at(3, 0), Item::Batch(0)));
-        heap.push(Entry(1.0, at(2, 5), Item::Edge(3)));
+        heap.push(Entry(Key::of(2.0), at(1, 0), Item::Edge(0)));
+        heap.push(Entry(Key::of(1.0), at(3, 8), Item::Edge(1)));
+        heap.push(Entry(Key::of(1.0), at(3, 0), Item::Edge(2)));
+        heap.push(Entry(Key::of(1.0), at(3, 0), Item::Batch(0)));
+        heap.push(Entry(Key::of(1.0), at(2, 5), Item::Edge(3)));
         let popped: Vec<Item> = std::iter::from_fn(|| heap.pop().map(|e| e.2)).collect();
         assert_eq!(
             popped,
