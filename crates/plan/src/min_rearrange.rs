@@ -4,10 +4,12 @@
 //! reachability). `G` is the Delaunay graph of all centroids, the dual of their Voronoi
 //! diagram. `P*` minimises `(hops, Euclidean length of the centroid polyline)`
 //! lexicographically over every `t ∈ T` and every path target → t in `G`. Where the paper
-//! runs one BFS per `t` (`O(N³)` overall), one Dijkstra from the target on the lexicographic
+//! runs one BFS per `t` (`O(N³)` overall), one search from the target on the lexicographic
 //! cost stops at the first frontier vertex it settles, which is the optimum over all of
-//! `T` at once. Among equal-hop paths it finds the shortest, not just whichever a BFS
-//! happens to return, so its `P*` is never longer than the paper's.
+//! `T` at once: breadth first, each layer's lengths settled from the layer before
+//! ([`min_hop_path`], Dijkstra's answer bit for bit without its heap). Among equal-hop
+//! paths it finds the shortest, not just whichever a BFS happens to return, so its `P*` is
+//! never longer than the paper's.
 //!
 //! **Repair (beyond the paper).** Delaunay adjacency does not promise that removing one
 //! obstacle exposes the next: on some scenes removing the whole chain does not free the
