@@ -86,9 +86,9 @@ impl PartialOrd for Key {
 /// hops away can only be reached from layer `h − 1`, so its length is settled once that
 /// layer has been relaxed. Of equal candidates it keeps the one from the vertex settled
 /// first (by length, then index), as Dijkstra on `(hops, length)` does, with the same sums,
-/// so the chain is [`min_hop_path_through`]'s with every hop costing one, bit for bit
-/// (tested against it), without a heap or a sort: a ring of 10⁵ objects, whose chain is 172 hops
-/// long, settles nearly every vertex on the way.
+/// so the chain is that Dijkstra's (the one the repair's replans run, where hops may cost
+/// nothing), bit for bit (tested against it), without a heap or a sort: a ring of 10⁵
+/// objects, whose chain is 172 hops long, settles nearly every vertex on the way.
 pub fn min_hop_path(
     graph: &DelaunayGraph,
     points: &[Point2<f64>],
