@@ -9,10 +9,12 @@
 //!
 //! Expanding from a disc tries a bitangent to every other disc of the world, so the cheap
 //! rejections come first, each only of edges the exact checks would reject too (the search
-//! and its answer are the same bit for bit): a disc no line tangent at a point of the free
-//! arc can touch is skipped before any angle is computed ([`Room`], a range of dot
-//! products), and a bitangent that arrives where its circle lies inside another disc is
-//! dropped before its segment is looked at ([`World::covered_at`]).
+//! and its answer are the same bit for bit): a block of discs no such line can touch is
+//! skipped with one test of its bounding ball ([`Room::admits_within`], the blocks of
+//! `blocks.rs`), a disc no line tangent at a point of the free arc can touch is skipped
+//! before any angle is computed ([`Room`], a range of dot products), and a bitangent that
+//! arrives where its circle lies inside another disc is dropped before its segment is
+//! looked at ([`World::covered_at`]).
 //!
 //! The bitangents of an expansion are made lazily ([`Batch`]): the discs that pass [`Room`]
 //! wait in the heap, ordered by a lower bound on the estimate of any edge to them (the gap
@@ -57,8 +59,9 @@ struct Batch {
 
 /// A length as a key that orders as [`f64::total_cmp`] does, compared as an integer: the
 /// heap and the batches compare keys millions of times in a large route (a ring of 10⁵
-/// objects: 247,000 waiting discs sorted, 120,000 heap pushes), and `total_cmp` with its
-/// bit twiddling on both sides of every comparison was a quarter of the search.
+/// objects: 247,000 waiting discs sorted, about 115,000 heap pushes), and integer keys
+/// instead of `total_cmp`'s bit twiddling on both sides of every comparison take 5 % off
+/// that search's instructions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Key(u64);
 
