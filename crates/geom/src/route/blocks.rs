@@ -41,11 +41,7 @@ impl Blocks {
                 members: Csr::new(0, &[]),
             };
         }
-        let (mut lo, mut hi) = (discs[0].c, discs[0].c);
-        for d in discs {
-            lo = Point2::new(lo.x.min(d.c.x), lo.y.min(d.c.y));
-            hi = Point2::new(hi.x.max(d.c.x), hi.y.max(d.c.y));
-        }
+        let (lo, hi, _) = centre_box(discs.iter().copied());
         let (w, h) = ((hi.x - lo.x).max(MIN_EXTENT), (hi.y - lo.y).max(MIN_EXTENT));
         let cell = (w * h * BLOCK / n as f64).sqrt().max(MIN_EXTENT);
         let nx = ((w / cell) as usize + 1).min(n);
@@ -88,21 +84,27 @@ impl Blocks {
 
 impl Block {
     /// The block of `discs` (not empty).
-    fn of(discs: impl Iterator<Item = Disc> + Clone) -> Block {
-        let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
-        let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let mut r_max = 0.0_f64;
-        for d in discs {
-            lo = Point2::new(lo.x.min(d.c.x), lo.y.min(d.c.y));
-            hi = Point2::new(hi.x.max(d.c.x), hi.y.max(d.c.y));
-            r_max = r_max.max(d.r);
-        }
+    fn of(discs: impl Iterator<Item = Disc>) -> Block {
+        let (lo, hi, r_max) = centre_box(discs);
         Block {
             centre: nalgebra::center(&lo, &hi),
             spread: 0.5 * (hi - lo).norm(),
             r_max,
         }
     }
+}
+
+/// The box bounding the centres of `discs` (not empty), and their largest radius.
+fn centre_box(discs: impl Iterator<Item = Disc>) -> (Point2<f64>, Point2<f64>, f64) {
+    let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut r_max = 0.0_f64;
+    for d in discs {
+        lo = Point2::new(lo.x.min(d.c.x), lo.y.min(d.c.y));
+        hi = Point2::new(hi.x.max(d.c.x), hi.y.max(d.c.y));
+        r_max = r_max.max(d.r);
+    }
+    (lo, hi, r_max)
 }
 
 #[cfg(test)]

@@ -125,11 +125,18 @@ impl Room {
         s * cross(self.n0, u) >= 0.0 && s * cross(u, self.n1) >= 0.0
     }
 
-    /// Whether some normal `n(a)` of the arc has `v · n(a)` within slack of one of `hs`.
-    pub(super) fn admits(&self, v: Vector2<f64>, d: f64, hs: [f64; 2]) -> bool {
+    /// The range `(lo, hi)` of `v · n(a)` over the arc's normals `n(a)` (`d = |v|`): its
+    /// ends, or `±d` where the arc holds `±v`.
+    fn range(&self, v: Vector2<f64>, d: f64) -> (f64, f64) {
         let (f0, f1) = (v.dot(&self.n0), v.dot(&self.n1));
         let hi = if self.contains(v) { d } else { f0.max(f1) };
         let lo = if self.contains(-v) { -d } else { f0.min(f1) };
+        (lo, hi)
+    }
+
+    /// Whether some normal `n(a)` of the arc has `v · n(a)` within slack of one of `hs`.
+    pub(super) fn admits(&self, v: Vector2<f64>, d: f64, hs: [f64; 2]) -> bool {
+        let (lo, hi) = self.range(v, d);
         let slack = Self::SLACK * (d + hs[1].abs());
         hs.iter().any(|&h| h >= lo - slack && h <= hi + slack)
     }
@@ -147,9 +154,8 @@ impl Room {
         rj: f64,
         r_max: f64,
     ) -> bool {
-        let (f0, f1) = (v.dot(&self.n0), v.dot(&self.n1));
-        let hi = if self.contains(v) { d } else { f0.max(f1) } + spread;
-        let lo = if self.contains(-v) { -d } else { f0.min(f1) } - spread;
+        let (lo, hi) = self.range(v, d);
+        let (lo, hi) = (lo - spread, hi + spread);
         let reach = d + spread + rj.abs() + r_max;
         let slack = 2.0 * Self::SLACK * reach + 64.0 * f64::EPSILON * (1.0 + reach);
         rj - r_max <= hi + slack && rj + r_max >= lo - slack
@@ -162,6 +168,13 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use rand_core::{RngCore, SeedableRng};
     use std::f64::consts::TAU;
+
+    /// A random departure room of less than half a turn: (from, room, sense).
+    fn random_room(u: &mut impl FnMut() -> f64) -> (f64, f64, Sense) {
+        let (from, room) = (TAU * u(), 3.0 * u());
+        let sense = if u() < 0.5 { Sense::Ccw } else { Sense::Cw };
+        (from, room, sense)
+    }
 
     /// [`Room::admits`] never rules out a bitangent the exact angle test (the search's:
     /// departure angle within `room` of `from` in `sense`) would take: 200,000 random arcs
@@ -176,8 +189,7 @@ mod tests {
             let d = 0.005 + 0.5 * u();
             let th = TAU * u();
             let v = unit(th) * d;
-            let (from, room) = (TAU * u(), 3.0 * u());
-            let sense = if u() < 0.5 { Sense::Ccw } else { Sense::Cw };
+            let (from, room, sense) = random_room(&mut u);
             let mut departures = Vec::new();
             if d > (rj - rk).abs() {
                 let al = ((rj - rk) / d).acos();
@@ -214,8 +226,7 @@ mod tests {
             let rj = 0.01 + 0.1 * u();
             let v0 = unit(TAU * u()) * (0.6 * u());
             let spread = 0.2 * u();
-            let (from, room) = (TAU * u(), 3.0 * u());
-            let sense = if u() < 0.5 { Sense::Ccw } else { Sense::Cw };
+            let (from, room, sense) = random_room(&mut u);
             let r = Room::new(from, room, sense).expect("less than half a turn");
             let discs: Vec<(Vector2<f64>, f64)> = (0..8)
                 .map(|_| {
