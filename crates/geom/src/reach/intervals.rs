@@ -30,7 +30,7 @@ pub(super) fn norm_angle(a: f64) -> f64 {
 /// Sort `iv` and merge overlapping intervals in place (an interval that extends the last
 /// one takes over its upper key); `iv` keeps the merged ones, in order.
 pub(super) fn merge_sorted(iv: &mut Vec<Blocked>) {
-    iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
+    sort_stably(iv);
     let mut kept = 0;
     for k in 0..iv.len() {
         let b = iv[k];
@@ -48,14 +48,44 @@ pub(super) fn merge_sorted(iv: &mut Vec<Blocked>) {
     iv.truncate(kept);
 }
 
-/// The free CCW arcs of a circle with the given blocked intervals; `None` when it is fully
-/// covered. With nothing blocked, one full-circle arc without end keys.
-pub(super) fn circle_gaps(iv: &mut Vec<Blocked>) -> Option<Vec<Gap>> {
+/// Below this many intervals [`sort_stably`] sorts by insertion: a circle's list is a
+/// handful (one per overlapping neighbour and side), where the standard library's stable
+/// sort spends more on choosing its method than on sorting.
+const INSERTION_SORT_BELOW: usize = 24;
+
+/// Sort by `(lo, hi)` ([`f64::total_cmp`]), equal intervals keeping their order: the
+/// standard library's stable sort, by insertion on short lists (the same order, both
+/// being stable sorts by the same comparison).
+fn sort_stably(iv: &mut [Blocked]) {
+    let before = |a: &Blocked, b: &Blocked| {
+        a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)) == std::cmp::Ordering::Less
+    };
+    if iv.len() >= INSERTION_SORT_BELOW {
+        iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
+        return;
+    }
+    for k in 1..iv.len() {
+        let b = iv[k];
+        let mut j = k;
+        while j > 0 && before(&b, &iv[j - 1]) {
+            iv[j] = iv[j - 1];
+            j -= 1;
+        }
+        iv[j] = b;
+    }
+}
+
+/// The free CCW arcs of a circle with the given blocked intervals, into `out` (cleared
+/// first); `false` when it is fully covered. With nothing blocked, one full-circle arc
+/// without end keys.
+pub(super) fn circle_gaps(iv: &mut Vec<Blocked>, out: &mut Vec<Gap>) -> bool {
+    out.clear();
     if iv.iter().any(|b| b.hi - b.lo >= TAU) {
-        return None;
+        return false;
     }
     if iv.is_empty() {
-        return Some(vec![(0.0, TAU, None, None)]);
+        out.push((0.0, TAU, None, None));
+        return true;
     }
     merge_sorted(iv);
     let m = iv;
@@ -78,9 +108,8 @@ pub(super) fn circle_gaps(iv: &mut Vec<Blocked>) -> Option<Vec<Gap>> {
     let m = &m[first..];
     let last = m[m.len() - 1];
     if last.hi - TAU >= m[0].lo {
-        return None;
+        return false;
     }
-    let mut out = Vec::with_capacity(m.len());
     for k in 0..m.len() {
         let (g0, k0) = (m[k].hi, m[k].hi_key);
         let (g1, k1) = if k + 1 < m.len() {
@@ -92,7 +121,7 @@ pub(super) fn circle_gaps(iv: &mut Vec<Blocked>) -> Option<Vec<Gap>> {
             out.push((g0, g1, Some(k0), Some(k1)));
         }
     }
-    Some(out)
+    true
 }
 
 /// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (angles may exceed 2π) share a stretch of

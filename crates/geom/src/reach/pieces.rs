@@ -2,7 +2,7 @@
 //! intervals of each pair of overlapping discs and of the sides) and free stretches of the
 //! table's sides.
 
-use super::intervals::{arcs_overlap, circle_gaps, merge_sorted, norm_angle, Blocked};
+use super::intervals::{arcs_overlap, circle_gaps, merge_sorted, norm_angle, Blocked, Gap};
 use super::{Piece, PieceGeom, VKey};
 use crate::cspace::{lens_half_angle, CSpace, Disc};
 use crate::csr::Csr;
@@ -26,6 +26,7 @@ pub(super) struct Cutter<'a> {
 struct Scratch {
     iv: Vec<Blocked>,
     outside: Vec<Blocked>,
+    gaps: Vec<Gap>,
 }
 
 /// The circle–circle data of the overlapping pairs of kept discs, in the order the grid
@@ -229,7 +230,7 @@ impl<'a> Cutter<'a> {
     /// it beyond an open side is free (so it is touchable from outside the table). `iv`
     /// and `outside` are scratch buffers.
     fn circle_pieces(&self, i: usize, pairwise: &[Blocked], scratch: &mut Scratch, cut: &mut Cut) {
-        let Scratch { iv, outside } = scratch;
+        let Scratch { iv, outside, gaps } = scratch;
         iv.clear();
         iv.extend_from_slice(pairwise);
         let n_cc = iv.len();
@@ -244,17 +245,17 @@ impl<'a> Cutter<'a> {
             outside.clear();
             outside.extend_from_slice(&iv[..n_cc]);
             outside.extend(iv[n_cc..].iter().filter(|b| side_is(b, false)).copied());
-            if let Some(gaps) = circle_gaps(outside) {
+            if circle_gaps(outside, gaps) {
                 let mut beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
                 if beyond_open.any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi))) {
                     cut.exterior[i] = true;
                 }
             }
         }
-        let Some(gaps) = circle_gaps(iv) else {
+        if !circle_gaps(iv, gaps) {
             return;
-        };
-        for (g0, g1, k0, k1) in gaps {
+        }
+        for &(g0, g1, k0, k1) in gaps.iter() {
             cut.pieces.push(Piece {
                 geom: PieceGeom::Arc {
                     disc: i as u32,

@@ -20,6 +20,13 @@
 //! until the path found is no longer than `U`, which makes the answer exact and keeps the
 //! work local in large scenes.
 //!
+//! The search is A*. Its heuristic is the straight distance to the goal, or, in a world of
+//! at least [`CORE_FROM`] discs, the distance round a *core* (`core.rs`): the largest disc
+//! round the target's centre that touches no obstacle the search sees, which no path can
+//! enter. Where the route must go round the clutter the target sits in, that bound is much
+//! nearer the truth, so far fewer states are settled; it is consistent, so the route is as
+//! short as without it.
+//!
 //! The returned polyline replaces each arc by its circumscribed polygon (tangent to the
 //! circle at both ends and at every ≤ 5° step), so it never cuts into the disc it wraps;
 //! it may come within `r·(1/cos 2.5° − 1) ≈ 0.001·r` of a neighbouring disc (or a grown
@@ -35,10 +42,12 @@ use crate::ObjIdx;
 use nalgebra::Point2;
 
 mod blocks;
+mod core;
 mod geometry;
 mod search;
 mod world;
 
+use self::core::Core;
 use search::{Outcome, Search};
 use world::World;
 
@@ -91,10 +100,39 @@ pub fn route_to_disc_in(
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
+    route_in(cs, removed, reach, start, goal, anchor_of(cs, removed))
+}
+
+/// [`route_to_disc_in`] with the search's core round `anchor` ([`Core`]: the centre of a
+/// disc of `cs` that is kept, or of a kept disc of a C-space whose exposed discs `cs`
+/// holds grown, as the clearance ladder's rungs do).
+fn route_in(
+    cs: &CSpace,
+    removed: &Removed,
+    reach: &Reachability,
+    start: Point2<f64>,
+    goal: ObjIdx,
+    anchor: Option<Point2<f64>>,
+) -> Option<Route> {
     let b = cs.bounds();
     let relevant =
         |i: usize, d: &Disc| reach.is_reachable(ObjIdx(i as u32)) || pokes_past_a_side(&b, d);
-    route_among(cs, removed, start, goal, relevant)
+    route_among(cs, removed, start, goal, anchor, relevant)
+}
+
+/// Searches among at least this many discs measure their heuristic round a core
+/// ([`Core`]). A route that wraps a large clutter does much less with it: the first leg on
+/// the ring of 10⁵ objects (`ring_scaled`, 1,492 discs) runs 250 M instructions in the
+/// search against 359 M. In the small worlds of smaller rings (123 to 463 discs, N = 10³ to
+/// 5·10⁴) the straight distance is nearly as good: with the core the search ran between
+/// 12 % fewer and 6 % more instructions. Below the threshold a route is found exactly as
+/// before the core existed.
+const CORE_FROM: usize = 1024;
+
+/// The centre of `cs`'s target where it is kept: the anchor of a search's core.
+fn anchor_of(cs: &CSpace, removed: &Removed) -> Option<Point2<f64>> {
+    let t = cs.target();
+    (!removed.contains(t)).then(|| cs.disc(t).c)
 }
 
 /// The shortest path from `start` to contact with `goal` keeping the largest clearance of
@@ -122,6 +160,7 @@ pub fn route_with_clearance(
         return None;
     }
     let b = cs.bounds();
+    let anchor = anchor_of(cs, removed);
     clearance_ladder(max).into_iter().find_map(|c| {
         if c <= 0.0 {
             return route_to_disc_in(cs, removed, reach, start, goal).map(|r| (r, c));
@@ -133,7 +172,16 @@ pub fn route_with_clearance(
         let grown_reach = reachability(&grown, &Removed::NONE);
         grown_reach
             .is_reachable(local_goal)
-            .then(|| route_to_disc_in(&grown, &Removed::NONE, &grown_reach, start, local_goal))
+            .then(|| {
+                route_in(
+                    &grown,
+                    &Removed::NONE,
+                    &grown_reach,
+                    start,
+                    local_goal,
+                    anchor,
+                )
+            })
             .flatten()
             .map(|r| (r, c))
     })
@@ -157,7 +205,9 @@ pub fn route_from(
     start: Point2<f64>,
     goal: ObjIdx,
 ) -> Option<Route> {
-    route_among(cs, removed, start, goal, |_, _| true)
+    route_among(cs, removed, start, goal, anchor_of(cs, removed), |_, _| {
+        true
+    })
 }
 
 /// The ellipse-bounded search with the discs for which `relevant` holds as obstacles.
@@ -166,18 +216,26 @@ fn route_among(
     removed: &Removed,
     start: Point2<f64>,
     goal: ObjIdx,
+    anchor: Option<Point2<f64>>,
     relevant: impl Fn(usize, &Disc) -> bool,
+) -> Option<Route> {
+    route_among_from(cs, removed, start, goal, anchor, relevant, CORE_FROM)
+}
+
+/// [`route_among`], with a core from worlds of `core_from` discs on (the tests force it).
+fn route_among_from(
+    cs: &CSpace,
+    removed: &Removed,
+    start: Point2<f64>,
+    goal: ObjIdx,
+    anchor: Option<Point2<f64>>,
+    relevant: impl Fn(usize, &Disc) -> bool,
+    core_from: usize,
 ) -> Option<Route> {
     let goal_disc = cs.disc(goal);
     let is_kept = |i: usize| !removed.contains_index(i);
-    if cs
-        .discs()
-        .iter()
-        .enumerate()
-        .any(|(i, d)| is_kept(i) && d.contains_strictly(&start))
-    {
-        return None;
-    }
+    // Found once, for the first world large enough to use it.
+    let mut core: Option<Option<Core>> = None;
     let straight = ((start - goal_disc.c).norm() - goal_disc.r).max(0.0);
     let mut bound = 1.5 * straight + 4.0 * goal_disc.r + ROUTE_BOUND_SLACK;
     loop {
@@ -199,7 +257,19 @@ fn route_among(
         // out without the bound cutting anything proves there is no path even among these
         // discs, hence none among all of them (a start in a closed pocket stops here).
         let limit = if all { f64::INFINITY } else { bound };
-        let world = World::new(cs, discs, (goal.0, goal_disc));
+        let core = match core {
+            None if discs.len() >= core_from => *core.insert(anchor.and_then(|o| {
+                let obstacles = cs
+                    .discs()
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, d)| i == goal.index() || (is_kept(i) && relevant(i, d)));
+                let walls = cs.walls().rects().iter().map(|(_, r)| r);
+                Core::round(o, obstacles.map(|(_, d)| d), walls, &cs.bounds())
+            })),
+            found => found.flatten(),
+        };
+        let world = World::new(cs, discs, (goal.0, goal_disc), core);
         match Search::new(&world, start, limit).run() {
             Outcome::Found(r) => return Some(r),
             Outcome::Unreachable => return None,
@@ -222,6 +292,69 @@ mod tests {
             crate::walls::WallSpace::for_point(crate::Aabb::table(1.0, 1.0), open),
             ObjIdx(0),
         )
+    }
+
+    /// With a core or without, a route is as long (the heuristic changes the order of
+    /// the search, not its answer): generated clutter, a removed set or none, routes from
+    /// `home` to reachable discs.
+    #[test]
+    fn a_core_changes_no_route_length() {
+        let (mut compared, mut cores) = (0, 0);
+        for (seed, n) in [(1u64, 300usize), (2, 600), (3, 1200)] {
+            let scene = crate::Scene::new(
+                crate::generate(&crate::GenParams::ring_scaled(seed, n)).unwrap(),
+            )
+            .unwrap();
+            let cs = CSpace::new(&scene);
+            let some: Removed = (0..n as u32)
+                .step_by(11)
+                .map(ObjIdx)
+                .filter(|&k| k != cs.target())
+                .collect();
+            for removed in [Removed::NONE, some] {
+                let reach = reachability(&cs, &removed);
+                let b = cs.bounds();
+                let relevant = |i: usize, d: &Disc| {
+                    reach.is_reachable(ObjIdx(i as u32)) || pokes_past_a_side(&b, d)
+                };
+                let anchor = anchor_of(&cs, &removed);
+                let obstacles = cs
+                    .discs()
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, d)| !removed.contains_index(i) && relevant(i, d));
+                let walls = cs.walls().rects().iter().map(|(_, r)| r);
+                let core =
+                    anchor.and_then(|o| Core::round(o, obstacles.map(|(_, d)| d), walls, &b));
+                cores += usize::from(core.is_some());
+                for goal in reach.reachable().into_iter().step_by(5) {
+                    let route = |core_from| {
+                        route_among_from(
+                            &cs,
+                            &removed,
+                            scene.home(),
+                            goal,
+                            anchor,
+                            relevant,
+                            core_from,
+                        )
+                    };
+                    let (plain, cored) = (route(usize::MAX).unwrap(), route(0).unwrap());
+                    let tol = 1e-9 * (1.0 + plain.length);
+                    assert!(
+                        (plain.length - cored.length).abs() <= tol,
+                        "seed {seed} goal {goal:?}: {} against {} with a core",
+                        plain.length,
+                        cored.length
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(
+            compared > 100 && cores == 6,
+            "{compared} routes, {cores} cores"
+        );
     }
 
     #[test]

@@ -1,4 +1,6 @@
 //! The search itself: lazy A* over tangent states, as a type whose stages are named.
+//! The heuristic ([`Search::to_goal`]) is the distance to the goal round the world's core
+//! where it has one (`core.rs`), else the straight distance.
 //!
 //! [`Search::new`] builds the point nodes (the start, the wall ends, the goal's free-arc
 //! ends); [`Search::run`] pops edges, checks each only when it is popped
@@ -303,20 +305,35 @@ impl<'w> Search<'w> {
         ));
     }
 
-    /// Per local disc, the heuristic's least value on its circle (0 for the goal).
+    /// Per local disc, a lower bound on the heuristic on its circle (0 for the goal): the
+    /// gap between it and the goal, or round the core from its centre less its radius
+    /// where the disc lies outside the core (each of its points is then as far from its
+    /// centre round the core as straight).
     fn goal_gaps(world: &World) -> Vec<f64> {
         let goal = world.goal();
         world
             .discs
             .iter()
-            .map(|(_, d)| ((d.c - goal.c).norm() - d.r - goal.r).max(0.0))
+            .map(|(_, d)| {
+                let centres = match world.core {
+                    Some(core) if core.misses(d) => core.around(&d.c, &goal.c),
+                    _ => (d.c - goal.c).norm(),
+                };
+                (centres - d.r - goal.r).max(0.0)
+            })
             .collect()
     }
 
-    /// The heuristic: straight distance from `p` to the goal circle.
+    /// The heuristic: the distance from `p` to the goal's centre round the core (straight
+    /// without one), less the goal's radius. A path to any point of the goal's circle is at
+    /// least that long (the core lies outside the goal), and the heuristic is consistent.
     fn to_goal(&self, p: &Point2<f64>) -> f64 {
         let goal = self.world.goal();
-        ((p - goal.c).norm() - goal.r).max(0.0)
+        let centre = match self.world.core {
+            Some(core) => core.around(p, &goal.c),
+            None => (p - goal.c).norm(),
+        };
+        (centre - goal.r).max(0.0)
     }
 
     /// Whether reaching `s` touches the goal.

@@ -3,6 +3,7 @@
 //! (segments, arcs, where the gripper may touch the goal).
 
 use super::blocks::Blocks;
+use super::core::Core;
 use super::geometry::{unit, wall_crossings, Sense};
 use crate::angle::rem_tau;
 use crate::cspace::{lens_half_angle, CSpace, Disc};
@@ -32,11 +33,19 @@ pub(super) struct World<'a> {
     /// Per local disc, once asked: the arcs of its circle deep inside another disc
     /// ([`World::covered_at`]), as (start angle, CCW sweep).
     covered: Vec<OnceCell<Vec<(f64, f64)>>>,
+    /// A disc no path enters, outside the goal, for the heuristic ([`Core`]).
+    pub(super) core: Option<Core>,
 }
 
 impl<'a> World<'a> {
-    /// The world of `cs` with the given relevant discs and the goal disc appended last.
-    pub(super) fn new(cs: &'a CSpace, mut discs: Vec<(u32, Disc)>, goal: (u32, Disc)) -> Self {
+    /// The world of `cs` with the given relevant discs and the goal disc appended last, and
+    /// the search's core (kept where the goal lies outside it).
+    pub(super) fn new(
+        cs: &'a CSpace,
+        mut discs: Vec<(u32, Disc)>,
+        goal: (u32, Disc),
+        core: Option<Core>,
+    ) -> Self {
         let blocks = Blocks::new(&discs.iter().map(|d| d.1).collect::<Vec<Disc>>());
         discs.push(goal);
         let centres: Vec<Point2<f64>> = discs.iter().map(|d| d.1.c).collect();
@@ -59,6 +68,7 @@ impl<'a> World<'a> {
             blocks,
             walls,
             wall_ends,
+            core: core.filter(|c| c.misses(&goal.1)),
         }
     }
 
