@@ -234,6 +234,14 @@ fn route_among_from(
 ) -> Option<Route> {
     let goal_disc = cs.disc(goal);
     let is_kept = |i: usize| !removed.contains_index(i);
+    if cs
+        .discs()
+        .iter()
+        .enumerate()
+        .any(|(i, d)| is_kept(i) && d.contains_strictly(&start))
+    {
+        return None;
+    }
     // Found once, for the first world large enough to use it.
     let mut core: Option<Option<Core>> = None;
     let straight = ((start - goal_disc.c).norm() - goal_disc.r).max(0.0);
@@ -437,6 +445,28 @@ mod tests {
                 .any(|p| (p - Point2::new(0.0, 0.0)).norm() < 1e-12),
             "wraps the wall end at (0,0)"
         );
+    }
+
+    #[test]
+    fn a_start_inside_a_kept_disc_has_no_route() {
+        let c = cs(
+            vec![
+                Disc {
+                    c: Point2::new(0.2, 0.5),
+                    r: 0.05,
+                },
+                Disc {
+                    c: Point2::new(0.6, 0.5),
+                    r: 0.1,
+                },
+            ],
+            OpenSides::only(Side::Bottom),
+        );
+        let inside = Point2::new(0.62, 0.5);
+        assert!(route_from(&c, &Removed::NONE, inside, ObjIdx(0)).is_none());
+        let without = Removed::NONE.with(ObjIdx(1));
+        let r = route_from(&c, &without, inside, ObjIdx(0)).expect("free once removed");
+        assert!((r.length - (0.42 - 0.05)).abs() < 1e-12);
     }
 
     #[test]
