@@ -21,8 +21,9 @@
 //! The bitangents of an expansion are made lazily ([`Batch`]): the discs that pass [`Room`]
 //! wait in the heap, ordered by a lower bound on the estimate of any edge to them (the gap
 //! between the two circles plus the heuristic at the nearer side of the far one), and a
-//! disc's edges are made only when that bound pops. In a ring of 10⁵ objects 247,000 discs
-//! waited and 105,000 were released (the search ran 17 % fewer instructions). The pop
+//! disc's edges are made only when that bound pops. In a ring of 10⁵ objects (measured
+//! before the core) 247,000 discs waited and 105,000 were released (the search ran 17 %
+//! fewer instructions). The pop
 //! order is the eager search's: heap entries tie by [`Order`], the place an edge had in the
 //! eager push order, and a batch pops before the edges it may tie with, so the route is
 //! the same bit for bit.
@@ -61,9 +62,9 @@ struct Batch {
 
 /// A length as a key that orders as [`f64::total_cmp`] does, compared as an integer: the
 /// heap and the batches compare keys millions of times in a large route (a ring of 10⁵
-/// objects: 247,000 waiting discs sorted, about 115,000 heap pushes), and integer keys
-/// instead of `total_cmp`'s bit twiddling on both sides of every comparison take 5 % off
-/// that search's instructions.
+/// objects, before the core: 247,000 waiting discs sorted, about 115,000 heap pushes), and
+/// integer keys instead of `total_cmp`'s bit twiddling on both sides of every comparison
+/// take 5 % off that search's instructions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Key(u64);
 
