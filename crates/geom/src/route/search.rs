@@ -23,10 +23,9 @@
 //! between the two circles plus the heuristic at the nearer side of the far one), and a
 //! disc's edges are made only when that bound pops. In a ring of 10⁵ objects (measured
 //! before the core) 247,000 discs waited and 105,000 were released (the search ran 17 %
-//! fewer instructions). The pop
-//! order is the eager search's: heap entries tie by [`Order`], the place an edge had in the
-//! eager push order, and a batch pops before the edges it may tie with, so the route is
-//! the same bit for bit.
+//! fewer instructions). The pop order is the eager search's: heap entries tie by
+//! [`Order`], the place an edge had in the eager push order, and a batch pops before the
+//! edges it may tie with, so the route is the same bit for bit.
 
 use super::geometry::{tangents_from, unit, wall_crossings, Room, Sense};
 use super::world::World;
