@@ -227,8 +227,8 @@ impl<'a> Cutter<'a> {
     }
 
     /// The free arcs of disc `i` given its pairwise blocked intervals, and whether part of
-    /// it beyond an open side is free (so it is touchable from outside the table). `iv`
-    /// and `outside` are scratch buffers.
+    /// it beyond an open side is free (so it is touchable from outside the table).
+    /// `scratch` holds the buffers reused from circle to circle.
     fn circle_pieces(&self, i: usize, pairwise: &[Blocked], scratch: &mut Scratch, cut: &mut Cut) {
         let Scratch { iv, outside, gaps } = scratch;
         iv.clear();
