@@ -57,17 +57,15 @@ const INSERTION_SORT_BELOW: usize = 24;
 /// standard library's stable sort, by insertion on short lists (the same order, both
 /// being stable sorts by the same comparison).
 fn sort_stably(iv: &mut [Blocked]) {
-    let before = |a: &Blocked, b: &Blocked| {
-        a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)) == std::cmp::Ordering::Less
-    };
+    let order = |a: &Blocked, b: &Blocked| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi));
     if iv.len() >= INSERTION_SORT_BELOW {
-        iv.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
+        iv.sort_by(order);
         return;
     }
     for k in 1..iv.len() {
         let b = iv[k];
         let mut j = k;
-        while j > 0 && before(&b, &iv[j - 1]) {
+        while j > 0 && order(&b, &iv[j - 1]).is_lt() {
             iv[j] = iv[j - 1];
             j -= 1;
         }

@@ -14,7 +14,7 @@
 //! to the goal is consistent (it is a distance of the plane without the core, and the goal
 //! lies outside the core), so A* stays exact with it.
 
-use crate::cspace::Disc;
+use crate::cspace::{CSpace, Disc};
 use crate::walls::Aabb;
 use nalgebra::Point2;
 
@@ -49,6 +49,19 @@ impl Core {
         }
         let r = r * (1.0 - CORE_SHRINK);
         (r > 0.0).then_some(Core { o: anchor, r })
+    }
+
+    /// [`Core::round`] among the discs of `cs` for which `obstacle` holds, its wall boxes
+    /// and its free box.
+    pub(super) fn round_in(
+        cs: &CSpace,
+        anchor: Point2<f64>,
+        obstacle: impl Fn(usize, &Disc) -> bool,
+    ) -> Option<Core> {
+        let discs = cs.discs().iter().enumerate();
+        let walls = cs.walls().rects().iter().map(|(_, r)| r);
+        let obstacles = discs.filter(|&(i, d)| obstacle(i, d)).map(|(_, d)| d);
+        Core::round(anchor, obstacles, walls, &cs.bounds())
     }
 
     /// Whether `d` lies outside the core (touching it at most): every point of `d` is then

@@ -40,6 +40,7 @@ use crate::tol::ROUTE_BOUND_SLACK;
 use crate::walls::Aabb;
 use crate::ObjIdx;
 use nalgebra::Point2;
+use std::cell::OnceCell;
 
 mod blocks;
 mod core;
@@ -243,7 +244,7 @@ fn route_among_from(
         return None;
     }
     // Found once, for the first world large enough to use it.
-    let mut core: Option<Option<Core>> = None;
+    let core = OnceCell::new();
     let straight = ((start - goal_disc.c).norm() - goal_disc.r).max(0.0);
     let mut bound = 1.5 * straight + 4.0 * goal_disc.r + ROUTE_BOUND_SLACK;
     loop {
@@ -265,18 +266,15 @@ fn route_among_from(
         // out without the bound cutting anything proves there is no path even among these
         // discs, hence none among all of them (a start in a closed pocket stops here).
         let limit = if all { f64::INFINITY } else { bound };
-        let core = match core {
-            None if discs.len() >= core_from => *core.insert(anchor.and_then(|o| {
-                let obstacles = cs
-                    .discs()
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, d)| i == goal.index() || (is_kept(i) && relevant(i, d)));
-                let walls = cs.walls().rects().iter().map(|(_, r)| r);
-                Core::round(o, obstacles.map(|(_, d)| d), walls, &cs.bounds())
-            })),
-            found => found.flatten(),
-        };
+        let core = (discs.len() >= core_from)
+            .then(|| {
+                *core.get_or_init(|| {
+                    let obstacle =
+                        |i, d: &Disc| i == goal.index() || (is_kept(i) && relevant(i, d));
+                    anchor.and_then(|o| Core::round_in(cs, o, obstacle))
+                })
+            })
+            .flatten();
         let world = World::new(cs, discs, (goal.0, goal_disc), core);
         match Search::new(&world, start, limit).run() {
             Outcome::Found(r) => return Some(r),
@@ -326,14 +324,8 @@ mod tests {
                     reach.is_reachable(ObjIdx(i as u32)) || pokes_past_a_side(&b, d)
                 };
                 let anchor = anchor_of(&cs, &removed);
-                let obstacles = cs
-                    .discs()
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, d)| !removed.contains_index(i) && relevant(i, d));
-                let walls = cs.walls().rects().iter().map(|(_, r)| r);
-                let core =
-                    anchor.and_then(|o| Core::round(o, obstacles.map(|(_, d)| d), walls, &b));
+                let kept_relevant = |i, d: &Disc| !removed.contains_index(i) && relevant(i, d);
+                let core = anchor.and_then(|o| Core::round_in(&cs, o, kept_relevant));
                 cores += usize::from(core.is_some());
                 for goal in reach.reachable().into_iter().step_by(5) {
                     let route = |core_from| {
