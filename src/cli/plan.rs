@@ -122,7 +122,7 @@ pub struct Args {
     motion: Motion,
     /// Print the plan alone, without its analyses (the predicted collisions and the
     /// feasibility replay), which on huge scenes take far longer than planning (a ring of
-    /// 10⁵: 0.43 s to plan, 78 s to analyse).
+    /// 10⁵: 0.21 s to plan, 58 s to analyse).
     #[arg(long, conflicts_with = "motion")]
     no_analyses: bool,
     /// Print JSON (an array for `all`) instead of a readable summary.
