@@ -85,6 +85,45 @@ impl DelaunayGraph {
         self.adj.bucket(a.index()).binary_search(&b.0).is_ok()
     }
 
+    /// The third vertex of the triangle on the left of the edge `a → b` (an edge of the
+    /// graph), `None` where the outer face is (a hull edge). `at` gives the positions the
+    /// graph was built from. Decided from the adjacency with exact orientation tests
+    /// (`robust`, Shewchuk's predicates, which spade itself uses), so it is the
+    /// triangulation's face even where points are collinear: of the common neighbours
+    /// strictly on the left, the one whose triangle holds no other (a common neighbour
+    /// that is not the face's lies behind it).
+    pub fn face_left(
+        &self,
+        at: impl Fn(usize) -> Point2<f64>,
+        a: ObjIdx,
+        b: ObjIdx,
+    ) -> Option<ObjIdx> {
+        let coord = |i: u32| {
+            let p = at(i as usize);
+            robust::Coord { x: p.x, y: p.y }
+        };
+        let left = |p: u32, q: u32, r: u32| robust::orient2d(coord(p), coord(q), coord(r)) > 0.0;
+        let (na, nb) = (self.adj.bucket(a.index()), self.adj.bucket(b.index()));
+        let (mut i, mut j) = (0, 0);
+        let mut face: Option<u32> = None;
+        while i < na.len() && j < nb.len() {
+            match na[i].cmp(&nb[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => {
+                    let x = na[i];
+                    let inside = |f: u32| left(b.0, f, x) && left(f, a.0, x);
+                    if left(a.0, b.0, x) && face.is_none_or(inside) {
+                        face = Some(x);
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        face.map(ObjIdx)
+    }
+
     /// All undirected edges `(a, b)` with `a < b`, ascending.
     pub fn edges(&self) -> impl Iterator<Item = (ObjIdx, ObjIdx)> + '_ {
         (0..self.len() as u32).flat_map(move |a| {

@@ -54,6 +54,12 @@ pub const SAME_POINT: f64 = 1e-15;
 /// zero (start on the goal) still admits the path.
 pub const ROUTE_BOUND_SLACK: f64 = 1e-3;
 
+/// How far (m) two grown discs must overlap, and keep off the goal's circle, for the
+/// clearance ladder's enclosure proof (`route/enclosure.rs`) to count the edge between them
+/// as closed: the µm past tangency from which reachability decides exactly, so the proof
+/// and the rung's reachability agree.
+pub const ENCLOSURE_MARGIN: f64 = 1e-6;
+
 /// Smallest extent (m) of a spatial grid and of its cells, and of a reachability ray
 /// bucket: a scene whose objects all share one point still gets a valid grid.
 pub const MIN_EXTENT: f64 = 1e-9;

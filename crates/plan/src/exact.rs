@@ -310,9 +310,16 @@ fn plan_for(scene: &Scene, cs: &CSpace, set: &[ObjIdx], max_clearance: f64) -> R
     let target = scene.target();
     let removed: Removed = set.iter().copied().collect();
     let reach = reachability(cs, &removed);
-    let (route, clearance) =
-        route_with_clearance(cs, &removed, &reach, scene.home(), target, max_clearance)
-            .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
+    let (route, clearance) = route_with_clearance(
+        cs,
+        &removed,
+        &reach,
+        scene.home(),
+        target,
+        max_clearance,
+        None,
+    )
+    .ok_or_else(|| Error::Unroutable(scene.id(target).into()))?;
     let relocations = feasible_order(cs, &Removed::NONE, entry_order(cs, &route.points, set));
     Ok(Plan::new(
         PlannerKind::Exact,

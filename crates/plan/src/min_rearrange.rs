@@ -243,12 +243,22 @@ impl Planner for MinRearrange {
             pairs,
         } = Frontier::new(&cs, &points);
         let home = scene.home();
-        let route = |goal: ObjIdx| {
-            route_with_clearance(&cs, &Removed::NONE, &reach, home, goal, opts.clearance)
-                .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
+        // The graph, where it is at hand, lets a clearance rung that cannot reach its goal
+        // be passed without a reachability (the answer is the same).
+        let route = |goal: ObjIdx, graph: Option<&DelaunayGraph>| {
+            route_with_clearance(
+                &cs,
+                &Removed::NONE,
+                &reach,
+                home,
+                goal,
+                opts.clearance,
+                graph,
+            )
+            .ok_or_else(|| Error::Unroutable(scene.id(goal).into()))
         };
         if reach.is_reachable(target) {
-            let (r, c) = route(target)?;
+            let (r, c) = route(target, graph.as_ref())?;
             return Ok(Plan::new(self.kind(), Vec::new(), r.points, c));
         }
         let graph = graph.unwrap_or_else(|| DelaunayGraph::new(&points));
@@ -256,7 +266,7 @@ impl Planner for MinRearrange {
             min_hop_path(&graph, &points, target, reach.flags()).ok_or(Error::NoFrontier)?;
         // chain = target, ..., t: relocate from t inward.
         let relocations: Vec<ObjIdx> = chain[1..].iter().rev().copied().collect();
-        let (first, c) = route(relocations[0])?;
+        let (first, c) = route(relocations[0], Some(&graph))?;
         let along = |order: Vec<ObjIdx>| {
             let mut path = first.points.clone();
             path.extend(order.iter().map(|&o| points[o.index()]));
@@ -376,6 +386,7 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
         scene.home(),
         first,
         opts.clearance,
+        None,
     )?;
     let mut path = leg.points;
     path.extend(order.iter().chain([&target]).map(|&o| scene.centre(o)));

@@ -33,6 +33,7 @@
 //! wall) that nearly touches that arc. `length` is the exact length of the geodesic (arcs as arcs).
 
 use crate::cspace::{CSpace, Disc};
+use crate::delaunay::DelaunayGraph;
 use crate::reach::{reachability, Reachability};
 use crate::removed::Removed;
 use crate::scene::Side;
@@ -44,11 +45,13 @@ use std::cell::OnceCell;
 
 mod blocks;
 mod core;
+mod enclosure;
 mod geometry;
 mod search;
 mod world;
 
 use self::core::Core;
+use enclosure::Enclosure;
 use search::{Outcome, Search};
 use world::World;
 
@@ -149,6 +152,10 @@ fn anchor_of(cs: &CSpace, removed: &Removed) -> Option<Point2<f64>> {
 /// therefore changes neither the grown reachability of the rest nor any route; a rung
 /// costs a reachability of the exposed discs (the frontier: about √N of N in clutter), and
 /// a rung whose goal is not reachable costs no search.
+///
+/// `graph`, where given, is the Delaunay graph of `cs`'s disc centres (in index order): a
+/// rung whose goal it shows walled in by the grown discs is passed without its
+/// reachability (`enclosure.rs`), and the answer is the same.
 pub fn route_with_clearance(
     cs: &CSpace,
     removed: &Removed,
@@ -156,21 +163,20 @@ pub fn route_with_clearance(
     start: Point2<f64>,
     goal: ObjIdx,
     max: f64,
+    graph: Option<&DelaunayGraph>,
 ) -> Option<(Route, f64)> {
     if !reach.is_reachable(goal) {
         return None;
     }
-    let b = cs.bounds();
     let anchor = anchor_of(cs, removed);
     clearance_ladder(max).into_iter().find_map(|c| {
         if c <= 0.0 {
             return route_to_disc_in(cs, removed, reach, start, goal).map(|r| (r, c));
         }
-        let (grown, local_goal) = cs.grown_subset(c, goal, |k, grown| {
-            let exposed = reach.is_reachable(ObjIdx(k as u32)) || pokes_past_a_side(&b, grown);
-            !removed.contains_index(k) && exposed
-        });
-        let grown_reach = reachability(&grown, &Removed::NONE);
+        if graph.is_some_and(|g| Enclosure::proves(cs, removed, g, goal, c)) {
+            return None;
+        }
+        let (grown, local_goal, grown_reach) = rung_reachability(cs, removed, reach, goal, c);
         grown_reach
             .is_reachable(local_goal)
             .then(|| {
@@ -186,6 +192,25 @@ pub fn route_with_clearance(
             .flatten()
             .map(|r| (r, c))
     })
+}
+
+/// A clearance rung's world: the exposed discs of `cs` (kept, and reachable under `reach`
+/// or reaching past a side) but `goal` grown by `c`, `goal`'s index in it, and its
+/// reachability.
+fn rung_reachability(
+    cs: &CSpace,
+    removed: &Removed,
+    reach: &Reachability,
+    goal: ObjIdx,
+    c: f64,
+) -> (CSpace, ObjIdx, Reachability) {
+    let b = cs.bounds();
+    let (grown, local_goal) = cs.grown_subset(c, goal, |k, grown| {
+        let exposed = reach.is_reachable(ObjIdx(k as u32)) || pokes_past_a_side(&b, grown);
+        !removed.contains_index(k) && exposed
+    });
+    let grown_reach = reachability(&grown, &Removed::NONE);
+    (grown, local_goal, grown_reach)
 }
 
 /// Whether disc `d` reaches past a side of the free box `b`: a path round the outside of
