@@ -45,6 +45,7 @@ impl DelaunayGraph {
             // Only non-finite coordinates make spade refuse; validated scenes have none, and
             // such input gets a graph without edges.
             if let Ok(t) = DelaunayTriangulation::<Site>::bulk_load(sites) {
+                entries.reserve_exact(2 * t.num_undirected_edges());
                 for e in t.undirected_edges() {
                     let [a, b] = e.vertices();
                     let (a, b) = (a.data().idx, b.data().idx);

@@ -39,11 +39,14 @@ impl FreeBoundary {
         self.link_unmatched(&mut next);
         let np = self.pieces.len();
         let mut seen = vec![false; np];
+        // Each loop is gathered here and stored at its size: one allocation a loop, where
+        // growing each from empty took several on the long outer loops.
+        let mut lp = Vec::new();
         for k in 0..np {
             if seen[k] {
                 continue;
             }
-            let mut lp = Vec::new();
+            lp.clear();
             let mut cur = k;
             while !seen[cur] {
                 seen[cur] = true;
@@ -53,7 +56,7 @@ impl FreeBoundary {
                     None => break,
                 }
             }
-            self.loops.push(lp);
+            self.loops.push(lp.clone());
         }
     }
 

@@ -143,9 +143,11 @@ impl<'a> Cutter<'a> {
     pub(super) fn pairwise_blocked(&self) -> Pairs {
         let (discs, kept) = (self.discs, self.kept);
         let mut covered_by: Vec<(u32, u32)> = Vec::new();
-        // An entry per disc of each pair: in clutter a C-space disc overlaps four to six
-        // others, so this is one growth at most, and no reallocation on the way up to it.
-        let mut pairs: Vec<(u32, Blocked)> = Vec::with_capacity(4 * discs.len());
+        // An entry per disc of each pair: in clutter a C-space disc overlaps four to seven
+        // others (5.3 entries a disc on the ring of 100, 6.5 on the ring of 10⁴, about 4 on
+        // the replay's crops), so this holds them without a reallocation (from 4n, the
+        // whole-table pairs grew once, a copy of them all: 1.7 % of the N = 100 plan).
+        let mut pairs: Vec<(u32, Blocked)> = Vec::with_capacity(7 * discs.len());
         self.grid.for_each_overlapping_pair_among(
             &self.centres,
             &self.radii,
