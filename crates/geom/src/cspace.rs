@@ -332,6 +332,28 @@ impl DiscIndex<'_> {
         self.segment_hits_of(self.cs, a, b, removed)
     }
 
+    /// Whether segment `a → b` keeps at least `margin` off every disc not in `removed`
+    /// (but `except`, when given) ([`Disc::segment_gap`]).
+    pub fn segment_clear(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &Removed,
+        except: Option<ObjIdx>,
+        margin: f64,
+    ) -> bool {
+        let reach = Vector2::new(margin, margin);
+        let lo = Point2::new(a.x.min(b.x), a.y.min(b.y)) - reach;
+        let hi = Point2::new(a.x.max(b.x), a.y.max(b.y)) + reach;
+        let mut clear = true;
+        self.grid.for_each_in_box(lo, hi, |j| {
+            if clear && except.is_none_or(|e| e.index() != j) && !removed.contains_index(j) {
+                clear = self.cs.discs[j].segment_gap(a, b) >= margin;
+            }
+        });
+        clear
+    }
+
     /// The discs other than `i` whose interiors overlap disc `i`'s, in index order.
     pub fn overlapping(&self, i: ObjIdx) -> Vec<ObjIdx> {
         let d = self.cs.disc(i);

@@ -60,6 +60,12 @@ pub const ROUTE_BOUND_SLACK: f64 = 1e-3;
 /// and the rung's reachability agree.
 pub const ENCLOSURE_MARGIN: f64 = 1e-6;
 
+/// How far (m) the straight way from a replay's seed to the next object's circle must keep
+/// off every other kept disc (and inside the free box) for it to prove the object reachable
+/// without a crop (`reach/seeded.rs`): well past the rounding of a gap (~1e-17 m), and far
+/// more than the nudge that puts the next seed just inside the circle (~1e-11 m).
+pub const STRAIGHT_TOUCH_MARGIN: f64 = 1e-9;
+
 /// Smallest extent (m) of a spatial grid and of its cells, and of a reachability ray
 /// bucket: a scene whose objects all share one point still gets a valid grid.
 pub const MIN_EXTENT: f64 = 1e-9;

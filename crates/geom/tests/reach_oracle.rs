@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use declutter_geom::internals::{
-    reachability_from, reachability_with_touches, PairCache, WallSpace,
+    reachability_from, reachability_with_touches, touch_straight, PairCache, WallSpace,
 };
 use declutter_geom::{
     boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, OpenSides, Removed, Side, Walls,
@@ -265,6 +265,83 @@ fn removing_discs_only_adds_reachability() {
             assert_eq!(sub_r.flags()[k], more.flags()[i]);
         }
     }
+}
+
+/// Chains of straight touches, as a replay takes them, every claim checked by the exact
+/// whole-table reachability: from a touch point of a reachable disc, the discs within four
+/// radii are tried straight on and by way of the centre of the disc removed last, and the
+/// first proved is removed and seeds the next step; a disc proved reachable must be, and
+/// the point returned must be free with it removed (and, as the next seed, prove only what
+/// is true). On random C-spaces (walls as boxes
+/// or lines, any open sides) and generated dense scenes.
+#[test]
+fn a_straight_touch_is_a_proof() {
+    use declutter_geom::{generate, GenParams, Scene};
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED + 11);
+    let (mut proved, mut refused) = (0usize, 0usize);
+    for round in 0..160u64 {
+        let cs = if round % 2 == 0 {
+            random_cspace(&mut rng)
+        } else {
+            let n = 20 + (round as usize * 13) % 180;
+            let p = GenParams::ring_scaled(round, n);
+            CSpace::new(&Scene::new(generate(&p).expect("generator")).expect("valid"))
+        };
+        let index = cs.index();
+        let mut removed: Removed = (0..cs.len() as u32)
+            .filter(|_| rng.next_u32() % 8 == 0)
+            .map(ObjIdx)
+            .collect();
+        let (reach, touches) = reachability_with_touches(&cs, &removed, None);
+        let Some(start) = (0..cs.len()).find(|&k| reach.flags()[k] && touches[k].is_some()) else {
+            continue;
+        };
+        let mut seed = touches[start].expect("a touch");
+        let mut via: Option<Point2<f64>> = None;
+        for _step in 0..12 {
+            let near: Vec<usize> = (0..cs.len())
+                .filter(|&k| {
+                    let d = cs.discs()[k];
+                    !removed.contains_index(k) && (d.c - seed).norm() <= 4.0 * d.r
+                })
+                .collect();
+            if near.is_empty() {
+                break;
+            }
+            // Try the near discs from a random one on; the first proved is the next step.
+            let from = rng.next_u32() as usize % near.len();
+            let by_hole = via.map(|v| [seed, v]);
+            let found = (0..near.len()).find_map(|k| {
+                let i = ObjIdx(near[(from + k) % near.len()] as u32);
+                let p = touch_straight(&cs, &index, &removed, i, &[seed])
+                    .or_else(|| touch_straight(&cs, &index, &removed, i, &by_hole?));
+                refused += usize::from(p.is_none());
+                p.map(|p| (i, p))
+            });
+            let Some((i, p)) = found else {
+                break;
+            };
+            proved += 1;
+            assert!(
+                reachability(&cs, &removed).is_reachable(i),
+                "round {round}: a straight touch proved unreachable disc {i:?} reachable"
+            );
+            removed.insert(i);
+            for (k, d) in cs.discs().iter().enumerate() {
+                assert!(
+                    removed.contains_index(k) || (p - d.c).norm() > d.r,
+                    "round {round}: the point beside {i:?} lies in disc {k}"
+                );
+            }
+            (seed, via) = (p, Some(cs.disc(i).c));
+        }
+    }
+    eprintln!("{proved} straight touches proved, {refused} refused");
+    assert!(proved > 300, "too few proofs checked: {proved}");
+    assert!(
+        refused > 20,
+        "never refused: {refused} (the scenes are too sparse)"
+    );
 }
 
 #[test]

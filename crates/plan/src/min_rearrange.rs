@@ -28,7 +28,7 @@ use crate::greedy::greedy_set_after;
 use crate::plan::{Plan, PlanOptions, Repair};
 use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
-use declutter_geom::internals::{reachability_from, route_with_clearance, PairCache};
+use declutter_geom::internals::{reachability_with_touches, route_with_clearance, PairCache};
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Reachability, Removed, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -239,6 +239,7 @@ impl Planner for MinRearrange {
         let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
         let Frontier {
             reach,
+            touches,
             graph,
             pairs,
         } = Frontier::new(&cs, &points);
@@ -278,8 +279,14 @@ impl Planner for MinRearrange {
             return Ok(plan);
         }
         Ok(
-            match ChainRepair::new(&cs, pairs, &graph, &points, &plan.path, plan.relocations[0])
-                .run(&plan.relocations)
+            match ChainRepair::new(
+                &cs,
+                pairs,
+                &graph,
+                &points,
+                touches[plan.relocations[0].index()],
+            )
+            .run(&plan.relocations)
             {
                 Walked::Frees => plan,
                 Walked::Unblocked(order) => Plan {
@@ -323,6 +330,9 @@ pub const PARALLEL_FROM: usize = 8192;
 /// it from [`PARALLEL_FROM`] objects on.
 struct Frontier {
     reach: Reachability,
+    /// Beside each reachable disc, a free point the gripper reaches
+    /// ([`reachability_with_touches`]): where the repair's replay starts.
+    touches: Vec<Option<Point2<f64>>>,
     /// The Delaunay graph of the centres (`None`: found when needed).
     graph: Option<DelaunayGraph>,
     /// The pairs the reachability was found from (`None`: found at a first replan).
@@ -337,21 +347,25 @@ impl Frontier {
     /// The frontier, with the graph and the pairs found beside it when `beside` holds.
     fn found(cs: &CSpace, points: &[Point2<f64>], beside: bool) -> Frontier {
         if !beside {
+            let (reach, touches) = reachability_with_touches(cs, &Removed::NONE, None);
             return Frontier {
-                reach: reachability(cs, &Removed::NONE),
+                reach,
+                touches,
                 graph: None,
                 pairs: None,
             };
         }
-        let ((reach, pairs), graph) = rayon::join(
+        let ((reach, touches, pairs), graph) = rayon::join(
             || {
                 let pairs = PairCache::new(cs);
-                (reachability_from(cs, &Removed::NONE, &pairs), pairs)
+                let (reach, touches) = reachability_with_touches(cs, &Removed::NONE, Some(&pairs));
+                (reach, touches, pairs)
             },
             || DelaunayGraph::new(points),
         );
         Frontier {
             reach,
+            touches,
             graph: Some(graph),
             pairs: Some(pairs),
         }
@@ -396,6 +410,7 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use declutter_geom::internals::reachability_from;
     use declutter_geom::{generate, GenParams};
 
     /// The layered search is Dijkstra's with every hop costing one, bit for bit: random

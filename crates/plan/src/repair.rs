@@ -19,7 +19,7 @@
 //! (`min_rearrange.rs`).
 
 use crate::min_rearrange::min_hop_path_through;
-use crate::replay::Replay;
+use crate::replay::{Replay, Seed};
 use declutter_geom::internals::{reachability_with_touches, PairCache};
 use declutter_geom::{CSpace, DelaunayGraph, ObjIdx, Removed};
 use nalgebra::Point2;
@@ -65,18 +65,19 @@ pub(crate) struct ChainRepair<'a> {
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of the chain that `path` (from `home`) starts on, in `cs` (with its pairs,
-    /// when found already), found in `graph` over `points`.
+    /// A repair of a chain in `cs` (with its pairs, when found already), found in `graph`
+    /// over `points`, whose replay starts at `seed`: a free point beside the chain's first
+    /// disc that the whole-table reachability found reachable (`None`: the first step is
+    /// decided on crops).
     pub(crate) fn new(
         cs: &'a CSpace,
         pairs: Option<PairCache>,
         graph: &'a DelaunayGraph,
         points: &'a [Point2<f64>],
-        path: &[Point2<f64>],
-        first: ObjIdx,
+        seed: Option<Point2<f64>>,
     ) -> Self {
         ChainRepair {
-            replay: Replay::new(cs, path, Some(first)),
+            replay: Replay::seeded(cs, seed.map(Seed::at)),
             pairs: pairs.map(OnceCell::from).unwrap_or_default(),
             graph,
             points,
@@ -129,7 +130,7 @@ impl<'a> ChainRepair<'a> {
         );
         if reach.is_reachable(self.target) {
             if let Some(seed) = touches[self.target.index()] {
-                self.replay.reseed(seed);
+                self.replay.reseed(Seed::at(seed));
             }
             return Some(Vec::new());
         }
@@ -148,7 +149,7 @@ impl<'a> ChainRepair<'a> {
             .filter(|&o| !self.replay.is_removed(o))
             .collect();
         let seed = touches[next.first()?.index()]?;
-        self.replay.reseed(seed);
+        self.replay.reseed(Seed::at(seed));
         Some(next)
     }
 
@@ -178,7 +179,7 @@ impl<'a> ChainRepair<'a> {
         let Some(seed) = self.replay.seed() else {
             return false;
         };
-        for e in self.blockers(d, seed) {
+        for e in self.blockers(d, seed.at) {
             let Some(at_e) = self.replay.touch(e) else {
                 continue;
             };

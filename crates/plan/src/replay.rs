@@ -2,15 +2,17 @@
 //! crops: [`Plan::check`](crate::Plan::check)'s analysis, min-rearrange's decision whether a
 //! chain frees the target, and the ground its repair works on.
 //!
-//! Each step is first decided through the hole the step before left: a closed crop round
-//! the object and a free point known reachable (the *seed*: where the path first touches
-//! the first object, then where each step was touched) proves it reachable
-//! ([`touch_from`]). Where that crop proves nothing the step is decided on the smallest
-//! crop of the table that does ([`reachable_by_crops`](declutter_geom::internals::reachable_by_crops)),
-//! exact either way.
+//! Each step is first decided through the hole the step before left, from a free point
+//! known reachable (the *seed*: beside the first object where the planner's whole-table
+//! reachability touches it, or where the path first touches it; then where each step was
+//! touched): a straight way from the seed onto the object, clear of every
+//! kept disc, proves it reachable ([`touch_straight`]: a few segment tests), else a closed
+//! crop round the object and the seed does ([`touch_from`]). Where neither proves anything
+//! the step is decided on the smallest crop of the table that does
+//! ([`reachable_by_crops`](declutter_geom::internals::reachable_by_crops)), exact every way.
 
 use crate::plan::{reachable_now, Check};
-use declutter_geom::internals::{touch_from, DiscIndex};
+use declutter_geom::internals::{touch_from, touch_straight, DiscIndex};
 use declutter_geom::{CSpace, ObjIdx, Removed};
 use nalgebra::Point2;
 
@@ -20,7 +22,25 @@ pub(crate) struct Replay<'a> {
     index: DiscIndex<'a>,
     removed: Removed,
     /// A free point known reachable with `removed` gone: where the last step was touched.
-    seed: Option<Point2<f64>>,
+    seed: Option<Seed>,
+}
+
+/// A free point known reachable with a replay's removals, and a point a straight way on
+/// from it may pass ([`touch_straight`]): the centre of the object it was touched beside
+/// (removed since: the hole it left), or where the path touches the first object.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Seed {
+    /// The point.
+    pub(crate) at: Point2<f64>,
+    /// The point a way on may pass, if any.
+    via: Option<Point2<f64>>,
+}
+
+impl Seed {
+    /// A seed at free point `at`, touched beside no object in particular.
+    pub(crate) fn at(at: Point2<f64>) -> Seed {
+        Seed { at, via: None }
+    }
 }
 
 impl<'a> Replay<'a> {
@@ -28,30 +48,46 @@ impl<'a> Replay<'a> {
     /// (the first relocation, or the target): if the path reaches it without entering any
     /// other disc or a wall, that point is reachable.
     pub(crate) fn new(cs: &'a CSpace, path: &[Point2<f64>], first: Option<ObjIdx>) -> Self {
-        let index = cs.index();
+        let mut replay = Replay::seeded(cs, None);
         let first = first.unwrap_or(cs.target());
-        let seed = first_touch(cs, &index, path, first);
+        replay.seed = first_touch(cs, &replay.index, path, first);
+        replay
+    }
+
+    /// A replay of `cs` with nothing removed, seeded at `seed` (a free point known
+    /// reachable), if any.
+    pub(crate) fn seeded(cs: &'a CSpace, seed: Option<Seed>) -> Self {
         Replay {
             cs,
-            index,
+            index: cs.index(),
             removed: Removed::with_capacity(cs.len()),
             seed,
         }
     }
 
-    /// A reachable point beside disc `d` now, found through the hole the last step left
-    /// when the crop round `d` and the seed proves it ([`touch_from`]); `None` when that
-    /// crop does not (`d` may still be reachable another way).
-    pub(crate) fn touch(&self, d: ObjIdx) -> Option<Point2<f64>> {
+    /// A reachable point beside disc `d` now (just inside its circle), found through the
+    /// hole the last step left when a straight way from the seed ([`touch_straight`]) or
+    /// the crop round `d` and the seed ([`touch_from`]) proves it; `None` when neither does
+    /// (`d` may still be reachable another way).
+    pub(crate) fn touch(&self, d: ObjIdx) -> Option<Seed> {
         let disc = self.cs.disc(d);
         let seed = self
             .seed
-            .filter(|s| (s - disc.c).norm() <= SEED_REACH * disc.r)?;
-        touch_from(self.cs, &self.index, &self.removed, d, seed)
+            .filter(|s| (s.at - disc.c).norm() <= SEED_REACH * disc.r)?;
+        let (cs, index, removed) = (self.cs, &self.index, &self.removed);
+        // Straight on, else by way of the hole the object before left.
+        let by_hole = seed.via.map(|v| [seed.at, v]);
+        let at = touch_straight(cs, index, removed, d, &[seed.at])
+            .or_else(|| touch_straight(cs, index, removed, d, &by_hole?))
+            .or_else(|| touch_from(cs, index, removed, d, seed.at))?;
+        Some(Seed {
+            at,
+            via: Some(disc.c),
+        })
     }
 
-    /// Whether disc `d` can be touched now: through the hole the last step left when the
-    /// crop round it proves so (the seed moves to `d`), else on crops
+    /// Whether disc `d` can be touched now: through the hole the last step left when
+    /// [`Replay::touch`] proves so (the seed moves to `d`), else on crops
     /// ([`reachable_by_crops`](declutter_geom::internals::reachable_by_crops)).
     pub(crate) fn reachable(&mut self, d: ObjIdx) -> bool {
         if let Some(touch) = self.touch(d) {
@@ -71,13 +107,13 @@ impl<'a> Replay<'a> {
         self.removed.remove(d);
     }
 
-    /// Move the seed to `p`, a reachable free point with the current removals.
-    pub(crate) fn reseed(&mut self, p: Point2<f64>) {
-        self.seed = Some(p);
+    /// Move the seed to `seed`, reachable with the current removals.
+    pub(crate) fn reseed(&mut self, seed: Seed) {
+        self.seed = Some(seed);
     }
 
     /// The seed: a free point known reachable with the current removals, if any.
-    pub(crate) fn seed(&self) -> Option<Point2<f64>> {
+    pub(crate) fn seed(&self) -> Option<Seed> {
         self.seed
     }
 
@@ -128,13 +164,9 @@ const SEED_REACH: f64 = 4.0;
 const SEED_BACKOFF: f64 = 0.05;
 
 /// A point of `path` just before it first touches disc `d`, if it gets there without
-/// entering any other kept disc or crossing a wall: a reachable free point beside `d`.
-fn first_touch(
-    cs: &CSpace,
-    index: &DiscIndex,
-    path: &[Point2<f64>],
-    d: ObjIdx,
-) -> Option<Point2<f64>> {
+/// entering any other kept disc or crossing a wall: a reachable free point beside `d`, the
+/// way on to `d` being where the path touches it.
+fn first_touch(cs: &CSpace, index: &DiscIndex, path: &[Point2<f64>], d: ObjIdx) -> Option<Seed> {
     let mut walked = 0.0;
     for (k, w) in path.windows(2).enumerate() {
         if cs.crosses_wall(&w[0], &w[1]).is_some() {
@@ -144,7 +176,10 @@ fn first_touch(
         if let Some(&(t, hit)) = index.segment_hits(&w[0], &w[1], &Removed::NONE).first() {
             let at = walked + t * length;
             let back = (SEED_BACKOFF * cs.disc(d).r).min(0.5 * at);
-            return (hit == d && back > 0.0).then(|| point_at(&path[..=k + 1], at - back));
+            return (hit == d && back > 0.0).then(|| Seed {
+                at: point_at(&path[..=k + 1], at - back),
+                via: Some(point_at(&path[..=k + 1], at)),
+            });
         }
         walked += length;
     }

@@ -12,6 +12,7 @@ use super::{FreeBoundary, PieceGeom};
 use crate::cspace::{CSpace, DiscIndex};
 use crate::removed::Removed;
 use crate::scene::{OpenSides, Side};
+use crate::tol::{STRAIGHT_TOUCH_MARGIN, ZERO_DIR};
 use crate::ObjIdx;
 use nalgebra::{Point2, Vector2};
 
@@ -77,6 +78,63 @@ pub fn touch_from(
     }
     let component = fb.component_at(seed - shift)?;
     fb.arc_point_in(component, at.0).map(|p| p + shift)
+}
+
+/// A point just inside kept disc `i`'s circle, reachable on the table with the `removed`
+/// discs gone, when the polyline `way` — from its first point, a free point reachable with
+/// `removed` gone (a replay's seed), through the others — and on from its last point
+/// straight onto the nearest point of `i`'s circle proves it. `None` when it does not (ask
+/// [`touch_from`]), or when `way` is empty.
+///
+/// The polyline proves it when it stays inside every closed side's line and at least
+/// [`STRAIGHT_TOUCH_MARGIN`] off every kept disc but `i`. It may cross `i`: where it first
+/// meets `i`'s disc it is on the circle, free and joined to the seed (so `i` is reachable),
+/// and with `i` removed all of it is free (so the point returned, at its end, is reachable
+/// then).
+///
+/// The cheap first try of each step of a replay (straight on from the seed, then by way
+/// of the centre of the object removed the step before): through the hole it left, the
+/// next object is usually in plain sight. A few segment tests over the discs near the way,
+/// where [`touch_from`] cuts and links the boundary of a crop of a dozen discs or more.
+pub fn touch_straight(
+    cs: &CSpace,
+    index: &DiscIndex,
+    removed: &Removed,
+    i: ObjIdx,
+    way: &[Point2<f64>],
+) -> Option<Point2<f64>> {
+    // Inside every closed side's line: the free box, and beyond an open side where nothing
+    // but discs blocks the gripper (as the reachability has it); a convex region, so a
+    // segment with both ends in it lies in it. The wall boxes lie beyond those lines; the
+    // segment is kept out of them too, a check that costs four box tests.
+    let free_box = cs.bounds();
+    let inside = |p: &Point2<f64>| {
+        Side::ALL
+            .iter()
+            .all(|&s| cs.is_open(s) || free_box.inside_distance(s, p) >= STRAIGHT_TOUCH_MARGIN)
+    };
+    let clear = |a: &Point2<f64>, b: &Point2<f64>| {
+        inside(a)
+            && inside(b)
+            && cs.crosses_wall(a, b).is_none()
+            && index.segment_clear(a, b, removed, Some(i), STRAIGHT_TOUCH_MARGIN)
+    };
+    let d = cs.disc(i);
+    // Straight from `from` onto the circle's nearest point: the point just inside the
+    // circle there (free once `i` is removed, the next step's seed, as the crop's is).
+    let onto = |from: &Point2<f64>| {
+        let out = from - d.c;
+        let dist = out.norm();
+        if dist <= ZERO_DIR {
+            return None;
+        }
+        let unit = out / dist;
+        clear(from, &(d.c + unit * d.r)).then(|| d.c + unit * (d.r * (1.0 - ARC_NUDGE)))
+    };
+    let last = way.last()?;
+    way.windows(2)
+        .all(|w| clear(&w[0], &w[1]))
+        .then(|| onto(last))?
 }
 
 /// [`reachability`](super::reachability) with, for each reachable disc, a free point
