@@ -210,6 +210,10 @@ pub(super) struct Search<'w> {
     settled: Vec<u32>,
 }
 
+/// The edges a search allocates room for at once (its heap as many, its batches a quarter,
+/// its settled list half): the N = 100 leg's search grew its vectors 17 times from empty.
+const SEARCH_CAPACITY: usize = 128;
+
 impl<'w> Search<'w> {
     /// The point nodes of `world` for a path from `start`, and the seed.
     pub(super) fn new(world: &'w World<'w>, start: Point2<f64>, limit: f64) -> Self {
@@ -228,16 +232,18 @@ impl<'w> Search<'w> {
             first_terminal: points.len(),
             points,
             on_disc: vec![Vec::new(); world.goal_local()],
-            edges: Vec::new(),
-            batches: Vec::new(),
+            // Sized for a short leg's search (about a hundred edges and a few dozen
+            // batches and settled states at N = 100), grown past that.
+            edges: Vec::with_capacity(SEARCH_CAPACITY),
+            batches: Vec::with_capacity(SEARCH_CAPACITY / 4),
             goal_gap: Self::goal_gaps(world),
             next: Order {
                 expansion: 0,
                 place: 0,
             },
-            heap: BinaryHeap::new(),
+            heap: BinaryHeap::with_capacity(SEARCH_CAPACITY),
             closed: BTreeSet::new(),
-            settled: Vec::new(),
+            settled: Vec::with_capacity(SEARCH_CAPACITY / 2),
         };
         search.add_goal_vertices();
         search.seed();
