@@ -90,7 +90,8 @@ pub mod internals {
     pub use crate::generate::PAPER_SHELF;
     pub use crate::reach::{
         crop_verdict, reachability_from, reachability_with_touches, reachable_by_crops, touch_from,
-        touch_straight, CropVerdict, CrossingGraph, Expansion, PairCache, CROPS_FROM, CROP_GROWTH,
+        touch_straight, touched_from_outside, CropVerdict, CrossingGraph, Expansion, PairCache,
+        CROPS_FROM, CROP_GROWTH,
     };
     pub use crate::route::{clearance_ladder, route_to_disc_in, route_with_clearance};
     pub use crate::segment::segment_box_distance;

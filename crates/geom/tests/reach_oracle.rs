@@ -6,7 +6,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use declutter_geom::internals::{
-    reachability_from, reachability_with_touches, touch_straight, PairCache, WallSpace,
+    reachability_from, reachability_with_touches, touch_straight, touched_from_outside, PairCache,
+    WallSpace,
 };
 use declutter_geom::{
     boundary_report, reachability, Aabb, CSpace, Disc, ObjIdx, OpenSides, Removed, Side, Walls,
@@ -341,6 +342,46 @@ fn a_straight_touch_is_a_proof() {
     assert!(
         refused > 20,
         "never refused: {refused} (the scenes are too sparse)"
+    );
+}
+
+/// A disc touched straight from beyond an open side is reachable, by the exact whole-table
+/// reachability: every disc of random C-spaces (walls as boxes or lines, any open sides)
+/// with random discs removed, and each disc alone among the walls (as the planners ask
+/// whether the target can be freed at all).
+#[test]
+fn a_touch_from_outside_is_a_proof() {
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED + 12);
+    let (mut proved, mut refused) = (0usize, 0usize);
+    for _ in 0..300 {
+        let cs = random_cspace(&mut rng);
+        let removed: Removed = (0..cs.len() as u32)
+            .filter(|_| rng.next_u32() % 3 == 0)
+            .map(ObjIdx)
+            .collect();
+        let reach = reachability(&cs, &removed);
+        for i in (0..cs.len()).filter(|&k| !removed.contains_index(k)) {
+            let i = ObjIdx(i as u32);
+            if touched_from_outside(&cs, &removed, i) {
+                proved += 1;
+                assert!(reach.is_reachable(i), "{i:?} of {cs:?} with {removed:?}");
+            } else {
+                refused += 1;
+            }
+            let alone = declutter_geom::internals::cspace_from_parts(
+                vec![cs.disc(i)],
+                cs.walls().clone(),
+                ObjIdx(0),
+            );
+            if touched_from_outside(&alone, &Removed::NONE, ObjIdx(0)) {
+                assert!(reachability(&alone, &Removed::NONE).is_reachable(ObjIdx(0)));
+            }
+        }
+    }
+    eprintln!("{proved} touches from outside proved, {refused} refused");
+    assert!(
+        proved > 500 && refused > 500,
+        "{proved} proved, {refused} refused"
     );
 }
 

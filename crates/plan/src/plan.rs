@@ -37,7 +37,8 @@ const FIRST_CROP: f64 = 3.0;
 /// [`Error::ShapedScene`] for a scene with boxes or polygons (the planner types plan discs;
 /// [`crate::PlannerKind`] takes such a scene to [`crate::plan_shapes`]), then
 /// [`Error::Unfreeable`] when the gripper could not touch the target even with every other
-/// object gone (exact: the reachability of the target's disc alone among the walls). Every
+/// object gone (exact: the reachability of the target's disc alone among the walls, unless
+/// a straight way out to an open side proves it first). Every
 /// planner asks this first, so such a scene gets the same one-line answer from each.
 pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
     if scene.has_shapes() {
@@ -53,7 +54,10 @@ pub(crate) fn ensure_freeable(scene: &Scene) -> crate::error::Result<()> {
         scene.walls().space(scene.gripper_radius()),
         ObjIdx(0),
     );
-    if reachability(&alone, &Removed::NONE).is_reachable(ObjIdx(0)) {
+    // Straight out to an open side, most targets; else the reachability decides.
+    if declutter_geom::internals::touched_from_outside(&alone, &Removed::NONE, ObjIdx(0))
+        || reachability(&alone, &Removed::NONE).is_reachable(ObjIdx(0))
+    {
         Ok(())
     } else {
         Err(crate::error::Error::Unfreeable(scene.id(t).into()))

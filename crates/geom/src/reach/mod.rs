@@ -35,7 +35,7 @@ pub use local::{crop_verdict, reachable_by_crops, CropVerdict, CROPS_FROM, CROP_
 mod pieces;
 mod seeded;
 
-pub use seeded::{reachability_with_touches, touch_from, touch_straight};
+pub use seeded::{reachability_with_touches, touch_from, touch_straight, touched_from_outside};
 
 use pieces::Cutter;
 

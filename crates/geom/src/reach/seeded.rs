@@ -103,20 +103,8 @@ pub fn touch_straight(
     i: ObjIdx,
     way: &[Point2<f64>],
 ) -> Option<Point2<f64>> {
-    // Inside every closed side's line: the free box, and beyond an open side where nothing
-    // but discs blocks the gripper (as the reachability has it); a convex region, so a
-    // segment with both ends in it lies in it. The wall boxes lie beyond those lines; the
-    // segment is kept out of them too, a check that costs four box tests.
-    let free_box = cs.bounds();
-    let inside = |p: &Point2<f64>| {
-        Side::ALL
-            .iter()
-            .all(|&s| cs.is_open(s) || free_box.inside_distance(s, p) >= STRAIGHT_TOUCH_MARGIN)
-    };
     let clear = |a: &Point2<f64>, b: &Point2<f64>| {
-        inside(a)
-            && inside(b)
-            && cs.crosses_wall(a, b).is_none()
+        in_open_space(cs, a, b)
             && index.segment_clear(a, b, removed, Some(i), STRAIGHT_TOUCH_MARGIN)
     };
     let d = cs.disc(i);
@@ -135,6 +123,43 @@ pub fn touch_straight(
     way.windows(2)
         .all(|w| clear(&w[0], &w[1]))
         .then(|| onto(last))?
+}
+
+/// Whether segment `a → b` lies where only discs block the gripper: inside every closed
+/// side's line by [`STRAIGHT_TOUCH_MARGIN`] (the free box, and beyond an open side, as the
+/// reachability has it: a convex region, so a segment with both ends in it lies in it) and
+/// out of the wall boxes (beyond those lines; four box tests).
+fn in_open_space(cs: &CSpace, a: &Point2<f64>, b: &Point2<f64>) -> bool {
+    let free_box = cs.bounds();
+    let inside = |p: &Point2<f64>| {
+        Side::ALL
+            .iter()
+            .all(|&s| cs.is_open(s) || free_box.inside_distance(s, p) >= STRAIGHT_TOUCH_MARGIN)
+    };
+    inside(a) && inside(b) && cs.crosses_wall(a, b).is_none()
+}
+
+/// Whether kept disc `i` (with the `removed` discs gone) can be touched straight from
+/// beyond an open side: from the point of its circle farthest towards that side, straight
+/// out past the side's line, the way lies where only discs block the gripper and keeps
+/// [`STRAIGHT_TOUCH_MARGIN`] off every other kept disc (it cannot enter `i`: it leaves the
+/// circle along its normal). `true` proves [`reachability`](super::reachability) says
+/// reachable; `false` proves nothing. It tests every disc, so it is for a C-space of a few:
+/// whether the target alone among the walls can be freed at all.
+pub fn touched_from_outside(cs: &CSpace, removed: &Removed, i: ObjIdx) -> bool {
+    let d = cs.disc(i);
+    let free_box = cs.bounds();
+    Side::ALL.iter().filter(|&&s| cs.is_open(s)).any(|&s| {
+        let n = s.outward_normal();
+        let from = d.c + n * d.r;
+        let out = from + n * (free_box.inside_distance(s, &from).max(0.0) + STRAIGHT_TOUCH_MARGIN);
+        in_open_space(cs, &from, &out)
+            && cs.discs().iter().enumerate().all(|(k, e)| {
+                k == i.index()
+                    || removed.contains_index(k)
+                    || e.segment_gap(&from, &out) >= STRAIGHT_TOUCH_MARGIN
+            })
+    })
 }
 
 /// [`reachability`](super::reachability) with, for each reachable disc, a free point
