@@ -297,6 +297,24 @@ impl CSpace {
         hits
     }
 
+    /// Whether segment `a → b` keeps at least `margin` off every disc not in `removed`
+    /// (but `except`, when given) ([`Disc::segment_gap`]); [`DiscIndex::segment_clear`]
+    /// for a large scene.
+    pub fn segment_clear(
+        &self,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &Removed,
+        except: Option<ObjIdx>,
+        margin: f64,
+    ) -> bool {
+        self.discs.iter().enumerate().all(|(j, d)| {
+            except.is_some_and(|e| e.index() == j)
+                || removed.contains_index(j)
+                || d.segment_gap(a, b) >= margin
+        })
+    }
+
     /// The discs bucketed for many segment queries (a whole path against a large scene).
     pub fn index(&self) -> DiscIndex<'_> {
         let centres: Vec<Point2<f64>> = self.discs.iter().map(|d| d.c).collect();
@@ -332,8 +350,7 @@ impl DiscIndex<'_> {
         self.segment_hits_of(self.cs, a, b, removed)
     }
 
-    /// Whether segment `a → b` keeps at least `margin` off every disc not in `removed`
-    /// (but `except`, when given) ([`Disc::segment_gap`]).
+    /// The same as [`CSpace::segment_clear`], looking only at the discs near the segment.
     pub fn segment_clear(
         &self,
         a: &Point2<f64>,

@@ -154,11 +154,7 @@ pub fn touched_from_outside(cs: &CSpace, removed: &Removed, i: ObjIdx) -> bool {
         let from = d.c + n * d.r;
         let out = from + n * (free_box.inside_distance(s, &from).max(0.0) + STRAIGHT_TOUCH_MARGIN);
         in_open_space(cs, &from, &out)
-            && cs.discs().iter().enumerate().all(|(k, e)| {
-                k == i.index()
-                    || removed.contains_index(k)
-                    || e.segment_gap(&from, &out) >= STRAIGHT_TOUCH_MARGIN
-            })
+            && cs.segment_clear(&from, &out, removed, Some(i), STRAIGHT_TOUCH_MARGIN)
     })
 }
 
