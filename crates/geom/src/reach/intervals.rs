@@ -1,11 +1,14 @@
 //! Blocked intervals along a circle or a side, and the free gaps between them.
+//!
+//! On a circle the parameter is the diamond turn of the direction from its centre
+//! ([`crate::angle::diamond`]: increasing with the angle, a whole turn [`TURN`] = 4), not
+//! the angle itself: the kernel finds and orders its crossings without trigonometry.
 
 use super::VKey;
-use crate::angle::rem_tau;
-use std::f64::consts::TAU;
+use crate::angle::DIAMOND_TURN as TURN;
 
-/// An interval of blocked parameter (an angle on a circle, a distance along a side) with
-/// the vertex keys at its two ends.
+/// An interval of blocked parameter (a diamond turn on a circle, a distance along a side)
+/// with the vertex keys at its two ends.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Blocked {
     pub(super) lo: f64,
@@ -14,18 +17,9 @@ pub(super) struct Blocked {
     pub(super) hi_key: VKey,
 }
 
-/// A free CCW arc `(a0, a1, key at a0, key at a1)` of a circle; no keys on a full circle.
+/// A free CCW arc `(a0, a1, key at a0, key at a1)` of a circle, in diamond turns; no keys
+/// on a full circle.
 pub(super) type Gap = (f64, f64, Option<VKey>, Option<VKey>);
-
-/// `a` in `[0, 2π)`: [`rem_tau`], with the `TAU` it can round to taken as 0.
-pub(super) fn norm_angle(a: f64) -> f64 {
-    let r = rem_tau(a);
-    if r >= TAU {
-        0.0
-    } else {
-        r
-    }
-}
 
 /// Sort `iv` and merge overlapping intervals in place (an interval that extends the last
 /// one takes over its upper key); `iv` keeps the merged ones, in order.
@@ -78,24 +72,24 @@ fn sort_stably(iv: &mut [Blocked]) {
 /// without end keys.
 pub(super) fn circle_gaps(iv: &mut Vec<Blocked>, out: &mut Vec<Gap>) -> bool {
     out.clear();
-    if iv.iter().any(|b| b.hi - b.lo >= TAU) {
+    if iv.iter().any(|b| b.hi - b.lo >= TURN) {
         return false;
     }
     if iv.is_empty() {
-        out.push((0.0, TAU, None, None));
+        out.push((0.0, TURN, None, None));
         return true;
     }
     merge_sorted(iv);
     let m = iv;
-    // Wrap: intervals running past 2π swallow those at the start.
+    // Wrap: intervals running past a whole turn swallow those at the start.
     let mut first = 0;
     while m.len() - first > 1 {
         let last = m[m.len() - 1];
         let f = m[first];
-        if last.hi - TAU >= f.lo {
+        if last.hi - TURN >= f.lo {
             let l = m.last_mut().expect("non-empty");
-            if f.hi + TAU > l.hi {
-                l.hi = f.hi + TAU;
+            if f.hi + TURN > l.hi {
+                l.hi = f.hi + TURN;
                 l.hi_key = f.hi_key;
             }
             first += 1;
@@ -105,7 +99,7 @@ pub(super) fn circle_gaps(iv: &mut Vec<Blocked>, out: &mut Vec<Gap>) -> bool {
     }
     let m = &m[first..];
     let last = m[m.len() - 1];
-    if last.hi - TAU >= m[0].lo {
+    if last.hi - TURN >= m[0].lo {
         return false;
     }
     for k in 0..m.len() {
@@ -113,7 +107,7 @@ pub(super) fn circle_gaps(iv: &mut Vec<Blocked>, out: &mut Vec<Gap>) -> bool {
         let (g1, k1) = if k + 1 < m.len() {
             (m[k + 1].lo, m[k + 1].lo_key)
         } else {
-            (m[0].lo + TAU, m[0].lo_key)
+            (m[0].lo + TURN, m[0].lo_key)
         };
         if g1 > g0 {
             out.push((g0, g1, Some(k0), Some(k1)));
@@ -122,38 +116,16 @@ pub(super) fn circle_gaps(iv: &mut Vec<Blocked>, out: &mut Vec<Gap>) -> bool {
     true
 }
 
-/// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (angles may exceed 2π) share a stretch of
-/// positive length.
+/// Whether CCW arcs `[a0, a1]` and `[b0, b1]` (diamond turns, which may exceed a whole
+/// turn) share a stretch of positive length.
 pub(super) fn arcs_overlap(a0: f64, a1: f64, b0: f64, b1: f64) -> bool {
-    [-2.0 * TAU, -TAU, 0.0, TAU, 2.0 * TAU]
+    [-2.0 * TURN, -TURN, 0.0, TURN, 2.0 * TURN]
         .iter()
         .any(|&sh| a0.max(b0 + sh) < a1.min(b1 + sh))
 }
 
-/// Whether angle `t` lies in the CCW interval `[a0, a1]` (`a0 ≥ 0`, `a1 − a0 ≤ 2π`).
+/// Whether diamond turn `t` (in `[0, 4)`) lies in the CCW interval `[a0, a1]` (`a0 ≥ 0`,
+/// `a1 − a0 ≤ 4`).
 pub(super) fn angle_in(t: f64, a0: f64, a1: f64) -> bool {
-    let t = norm_angle(t);
-    (t >= a0 && t <= a1) || (t + TAU >= a0 && t + TAU <= a1)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `norm_angle` is `rem_euclid` (`rem_tau`, tested bit for bit in `angle.rs`) except
-    /// where that rounds up to `TAU`, which it takes as 0.
-    #[test]
-    fn norm_angle_stays_below_a_turn() {
-        for a in [-1e-300_f64, -1e-17] {
-            assert_eq!(a.rem_euclid(TAU), TAU, "{a:e}");
-            assert_eq!(norm_angle(a), 0.0, "{a:e}");
-        }
-        for a in [0.0, 1.0, -1.0, 7.0, -7.0, 100.0, TAU] {
-            assert_eq!(
-                norm_angle(a).to_bits(),
-                a.rem_euclid(TAU).to_bits(),
-                "{a:e}"
-            );
-        }
-    }
+    (t >= a0 && t <= a1) || (t + TURN >= a0 && t + TURN <= a1)
 }

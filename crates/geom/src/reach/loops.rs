@@ -3,12 +3,15 @@
 
 use super::intervals::angle_in;
 use super::{FreeBoundary, Piece, PieceGeom, VKey};
+use crate::angle::{diamond, diamond_span_angle, diamond_unit};
 use crate::scene::Side;
 use crate::tol::MIN_BUCKET;
 use crate::union_find::UnionFind;
 use nalgebra::{Point2, Vector2};
 use std::collections::BTreeMap;
-use std::f64::consts::PI;
+
+/// The diamond turn of `−x`, where a circle is leftmost.
+const WEST: f64 = 2.0;
 
 impl FreeBoundary {
     /// Where piece `p` starts (an arc is traversed clockwise, from `a1`).
@@ -27,10 +30,10 @@ impl FreeBoundary {
         }
     }
 
-    /// The point at angle `a` on the circle of `disc`.
+    /// The point at diamond turn `a` on the circle of `disc`.
     fn on_circle(&self, disc: u32, a: f64) -> Point2<f64> {
         let d = self.discs[disc as usize];
-        d.c + Vector2::new(a.cos(), a.sin()) * d.r
+        d.c + diamond_unit(a) * d.r
     }
 
     /// Link pieces into loops by their symbolic end vertices.
@@ -125,11 +128,12 @@ impl FreeBoundary {
             match self.pieces[k as usize].geom {
                 PieceGeom::Arc { disc, a0, a1 } => {
                     let d = self.discs[disc as usize];
-                    // Clockwise from a1 to a0.
-                    let (t1, t2) = (a1, a0);
+                    // Clockwise from a1 to a0: ½ ∮ x dy − y dx over the arc, the angle it
+                    // turns through negative.
+                    let (p1, p2) = (diamond_unit(a1), diamond_unit(a0));
                     a += 0.5
-                        * (d.r * d.r * (t2 - t1) + d.c.x * d.r * (t2.sin() - t1.sin())
-                            - d.c.y * d.r * (t2.cos() - t1.cos()));
+                        * (-d.r * d.r * diamond_span_angle(a0, a1) + d.c.x * d.r * (p2.y - p1.y)
+                            - d.c.y * d.r * (p2.x - p1.x));
                 }
                 PieceGeom::Side { p, q, .. } => a += 0.5 * (p.x * q.y - q.x * p.y),
             }
@@ -142,7 +146,7 @@ impl FreeBoundary {
         for &k in lp {
             let p = &self.pieces[k as usize];
             let westmost = match p.geom {
-                PieceGeom::Arc { disc, a0, a1 } if angle_in(PI, a0, a1) => {
+                PieceGeom::Arc { disc, a0, a1 } if angle_in(WEST, a0, a1) => {
                     let d = self.discs[disc as usize];
                     Some(Point2::new(d.c.x - d.r, d.c.y))
                 }
@@ -173,7 +177,7 @@ impl FreeBoundary {
                 let mut best: Option<f64> = None;
                 for sx in [dx, -dx] {
                     let x = d.c.x + sx;
-                    if x < p.x && angle_in(dy.atan2(sx), a0, a1) {
+                    if x < p.x && angle_in(diamond(Vector2::new(sx, dy)), a0, a1) {
                         best = Some(best.map_or(x, |b: f64| b.max(x)));
                     }
                 }

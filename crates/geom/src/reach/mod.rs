@@ -54,7 +54,8 @@ enum VKey {
 
 #[derive(Debug, Clone, Copy)]
 enum PieceGeom {
-    /// The arc of circle `disc` covering CCW angles `[a0, a1]`, traversed clockwise.
+    /// The arc of circle `disc` covering CCW diamond turns `[a0, a1]`
+    /// ([`crate::angle::diamond`]: `a0` in `[0, 4)`, `a1 − a0 ≤ 4`), traversed clockwise.
     Arc { disc: u32, a0: f64, a1: f64 },
     /// A stretch of `side` from `p` to `q` (counter-clockwise around the table).
     Side {

@@ -2,14 +2,14 @@
 //! intervals of each pair of overlapping discs and of the sides) and free stretches of the
 //! table's sides.
 
-use super::intervals::{arcs_overlap, circle_gaps, merge_sorted, norm_angle, Blocked, Gap};
+use super::intervals::{arcs_overlap, circle_gaps, merge_sorted, Blocked, Gap};
 use super::{Piece, PieceGeom, VKey};
-use crate::cspace::{lens_half_angle, CSpace, Disc};
+use crate::angle::diamond_interval;
+use crate::cspace::{CSpace, Disc};
 use crate::csr::Csr;
 use crate::grid::SpatialGrid;
 use crate::scene::Side;
-use nalgebra::Point2;
-use std::f64::consts::PI;
+use nalgebra::{Point2, Vector2};
 
 /// What the pieces are cut from: the C-space, its discs in a grid, which are kept.
 pub(super) struct Cutter<'a> {
@@ -168,27 +168,33 @@ impl<'a> Cutter<'a> {
                 if d >= di.r + dj.r {
                     return;
                 }
-                let theta = v.y.atan2(v.x);
                 let (a, b) = (i as u32, j as u32); // i < j
-                let ai = lens_half_angle(d, di.r, dj.r);
-                let aj = lens_half_angle(d, dj.r, di.r);
-                // Seen from the lower index, θ+α is left of lo → hi; seen from the higher, right.
-                let lo = norm_angle(theta - ai);
+                                                   // The chord's signed distance from i's centre along i → j, and its half
+                                                   // length: the crossings are i's centre + (s·v ± h·v⊥)/d. Scaled by d, the
+                                                   // directions from either centre need no division; i's arc inside j is more
+                                                   // than half of its circle where the chord lies behind i's centre (s < 0).
+                let s = 0.5 * (d * d + di.r * di.r - dj.r * dj.r) / d;
+                let h = (di.r * di.r - s * s).max(0.0).sqrt();
+                let perp = Vector2::new(-v.y, v.x);
+                let (left, right) = (v * s + perp * h, v * s - perp * h);
+                // Seen from the lower index, the left crossing ends its arc inside the
+                // other (counter-clockwise); seen from the higher, it starts it.
+                let (lo, hi) = diamond_interval(right, left, s < 0.0);
                 pairs.push((
                     a,
                     Blocked {
                         lo,
-                        hi: lo + 2.0 * ai,
+                        hi,
                         lo_key: VKey::CircleCircle(a, b, false),
                         hi_key: VKey::CircleCircle(a, b, true),
                     },
                 ));
-                let lo = norm_angle(theta + PI - aj);
+                let (lo, hi) = diamond_interval(left - v * d, right - v * d, s > d);
                 pairs.push((
                     b,
                     Blocked {
                         lo,
-                        hi: lo + 2.0 * aj,
+                        hi,
                         lo_key: VKey::CircleCircle(a, b, true),
                         hi_key: VKey::CircleCircle(a, b, false),
                     },
@@ -214,13 +220,18 @@ impl<'a> Cutter<'a> {
             if h <= -di.r {
                 return None;
             }
-            let beta = (h / di.r).clamp(-1.0, 1.0).acos();
-            // Whether the interval's low end (angle φ − β) is the high-coordinate crossing.
+            // The crossings with the side's line are the centre + n·h ± n⊥·w (n the
+            // outward normal); the arc beyond it runs counter-clockwise from − to +, and
+            // is more than half of the circle where the centre is beyond the line.
+            let n = side.outward_normal();
+            let w = (di.r * di.r - h * h).max(0.0).sqrt();
+            let along = Vector2::new(-n.y, n.x) * w;
+            let (lo, hi) = diamond_interval(n * h - along, n * h + along, h < 0.0);
+            // Whether the interval's low end is the high-coordinate crossing.
             let lo_high = matches!(side, Side::Top | Side::Left);
-            let lo = norm_angle(side.outward_angle() - beta);
             iv.push(Blocked {
                 lo,
-                hi: lo + 2.0 * beta,
+                hi,
                 lo_key: VKey::CircleSide(i as u32, side, lo_high),
                 hi_key: VKey::CircleSide(i as u32, side, !lo_high),
             });

@@ -9,12 +9,13 @@
 //! does not reach is left to [`super::reachable_by_crops`].
 
 use super::{FreeBoundary, PieceGeom};
+use crate::angle::diamond_unit;
 use crate::cspace::{CSpace, DiscIndex};
 use crate::removed::Removed;
 use crate::scene::{OpenSides, Side};
 use crate::tol::{STRAIGHT_TOUCH_MARGIN, ZERO_DIR};
 use crate::ObjIdx;
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 
 /// The crop's margin round the disc and the seed, in the disc's C-space radii: enough for
 /// the arcs of the neighbours that bound the hole between them.
@@ -226,11 +227,11 @@ impl FreeBoundary {
             })
     }
 
-    /// The point at the middle angle of the arc `[a0, a1]` of `disc`'s circle, at `scale`
-    /// times its radius from the centre.
+    /// The point of the arc `[a0, a1]` (diamond turns) of `disc`'s circle at its middle
+    /// diamond turn (inside the arc, if not at its middle angle), at `scale` times its
+    /// radius from the centre.
     fn arc_middle(&self, disc: u32, a0: f64, a1: f64, scale: f64) -> Point2<f64> {
         let d = self.discs[disc as usize];
-        let m = 0.5 * (a0 + a1);
-        d.c + Vector2::new(m.cos(), m.sin()) * d.r * scale
+        d.c + diamond_unit(0.5 * (a0 + a1)) * d.r * scale
     }
 }
