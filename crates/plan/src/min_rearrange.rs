@@ -28,7 +28,7 @@ use crate::greedy::greedy_set_after;
 use crate::plan::{Plan, PlanOptions, Repair};
 use crate::repair::{ChainRepair, Walked};
 use crate::{Planner, PlannerKind};
-use declutter_geom::internals::{reachability_with_touches, route_with_clearance, PairCache};
+use declutter_geom::internals::{reachability_with_touches, route_with_clearance};
 use declutter_geom::{reachability, CSpace, DelaunayGraph, ObjIdx, Reachability, Removed, Scene};
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -241,7 +241,6 @@ impl Planner for MinRearrange {
             reach,
             touches,
             graph,
-            pairs,
         } = Frontier::new(&cs, &points);
         let home = scene.home();
         // The graph, where it is at hand, lets a clearance rung that cannot reach its goal
@@ -279,14 +278,8 @@ impl Planner for MinRearrange {
             return Ok(plan);
         }
         Ok(
-            match ChainRepair::new(
-                &cs,
-                pairs,
-                &graph,
-                &points,
-                touches[plan.relocations[0].index()],
-            )
-            .run(&plan.relocations)
+            match ChainRepair::new(&cs, &graph, &points, touches[plan.relocations[0].index()])
+                .run(&plan.relocations)
             {
                 Walked::Frees => plan,
                 Walked::Unblocked(order) => Plan {
@@ -316,18 +309,17 @@ impl Planner for MinRearrange {
 
 /// Scenes of at least this many objects find the frontier and the Delaunay graph at once,
 /// on two threads of rayon's pool (the caller's: a sweep's, else the global one), the graph
-/// whether or not the target turns out reachable, and the frontier from the pairs a repair's
-/// replans reuse ([`PairCache`]: large scenes replan most). Below it the two run one after
-/// the other, the graph only where the target is not reachable, the pairs only at a first
-/// replan. The answer is the same either way (pure functions). Measured on this
-/// repository's 2-core VM (criterion medians, the book's Benchmarks chapter): at N = 10⁴
-/// 19.9 / 20.5 ms against 22.6 / 26.3 ms one after the other, at 10⁵ 284 / 314 ms against
-/// 357 / 398 ms; at N = 5,000 and below handing a job to another thread costs what it saves
-/// or more (5,000: 10.5 against 9.9 ms; 100: 310 against 170 µs).
+/// whether or not the target turns out reachable. Below it the two run one after the
+/// other, the graph only where the target is not reachable. The answer is the same either
+/// way (pure functions). Measured on this repository's 2-core VM (criterion medians, the
+/// book's Benchmarks chapter, before the frontier was walked): at N = 10⁴ 19.9 / 20.5 ms
+/// against 22.6 / 26.3 ms one after the other, at 10⁵ 284 / 314 ms against 357 / 398 ms;
+/// at N = 5,000 and below handing a job to another thread costs what it saves or more
+/// (5,000: 10.5 against 9.9 ms; 100: 310 against 170 µs).
 pub const PARALLEL_FROM: usize = 8192;
 
-/// The plan's first stage: the reachability with nothing removed, and what is found beside
-/// it from [`PARALLEL_FROM`] objects on.
+/// The plan's first stage: the reachability with nothing removed, and the Delaunay graph
+/// beside it from [`PARALLEL_FROM`] objects on.
 struct Frontier {
     reach: Reachability,
     /// Beside each reachable disc, a free point the gripper reaches
@@ -335,8 +327,6 @@ struct Frontier {
     touches: Vec<Option<Point2<f64>>>,
     /// The Delaunay graph of the centres (`None`: found when needed).
     graph: Option<DelaunayGraph>,
-    /// The pairs the reachability was found from (`None`: found at a first replan).
-    pairs: Option<PairCache>,
 }
 
 impl Frontier {
@@ -344,30 +334,19 @@ impl Frontier {
         Frontier::found(cs, points, cs.len() >= PARALLEL_FROM)
     }
 
-    /// The frontier, with the graph and the pairs found beside it when `beside` holds.
+    /// The frontier, with the graph found beside it when `beside` holds.
     fn found(cs: &CSpace, points: &[Point2<f64>], beside: bool) -> Frontier {
-        if !beside {
-            let (reach, touches) = reachability_with_touches(cs, &Removed::NONE, None);
-            return Frontier {
-                reach,
-                touches,
-                graph: None,
-                pairs: None,
-            };
-        }
-        let ((reach, touches, pairs), graph) = rayon::join(
-            || {
-                let pairs = PairCache::new(cs);
-                let (reach, touches) = reachability_with_touches(cs, &Removed::NONE, Some(&pairs));
-                (reach, touches, pairs)
-            },
-            || DelaunayGraph::new(points),
-        );
+        let frontier = || reachability_with_touches(cs, &Removed::NONE, None);
+        let ((reach, touches), graph) = if beside {
+            let (found, graph) = rayon::join(frontier, || DelaunayGraph::new(points));
+            (found, Some(graph))
+        } else {
+            (frontier(), None)
+        };
         Frontier {
             reach,
             touches,
-            graph: Some(graph),
-            pairs: Some(pairs),
+            graph,
         }
     }
 }
@@ -410,7 +389,6 @@ fn repaired(scene: &Scene, cs: &CSpace, chain: &[ObjIdx], opts: &PlanOptions) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use declutter_geom::internals::reachability_from;
     use declutter_geom::{generate, GenParams};
 
     /// The layered search is Dijkstra's with every hop costing one, bit for bit: random
@@ -467,11 +445,11 @@ mod tests {
             let points: Vec<Point2<f64>> = cs.discs().iter().map(|d| d.c).collect();
             let alone = Frontier::found(&cs, &points, false);
             let beside = Frontier::found(&cs, &points, true);
-            assert!(alone.graph.is_none() && alone.pairs.is_none());
+            assert!(alone.graph.is_none());
             assert_eq!(alone.reach, beside.reach, "N = {n}");
+            assert_eq!(alone.touches, beside.touches, "N = {n}");
             assert_eq!(beside.graph, Some(DelaunayGraph::new(&points)), "N = {n}");
-            let pairs = beside.pairs.expect("found beside");
-            assert_eq!(reachability_from(&cs, &Removed::NONE, &pairs), alone.reach);
+            assert_eq!(reachability(&cs, &Removed::NONE), alone.reach);
             assert!(
                 alone.reach.flags().iter().any(|&f| f),
                 "N = {n}: nothing reachable"

@@ -8,8 +8,8 @@
 //! crosses, then those overlapping it (nearest the hole first), the first that is reachable
 //! now and whose removal exposes the blocked object through the hole (each a proof on a
 //! small crop). Where none does, a new min-hop chain is planned from there — the frontier of
-//! the current state (one whole-table reachability from a [`PairCache`] found at the first
-//! replan, which also seeds the new chain), the
+//! the current state (one whole-table reachability, walked over the loops the gripper
+//! enters only, which also seeds the new chain), the
 //! relocated discs costing no hop and the disc the walk got stuck at barred — up to
 //! [`MAX_REPLANS`] times. So a repair costs a few small reachabilities per blocked step
 //! and, rarely, a replan or two, whatever the scene's size; every relocation it adds is
@@ -20,10 +20,9 @@
 
 use crate::min_rearrange::min_hop_path_through;
 use crate::replay::{Replay, Seed};
-use declutter_geom::internals::{reachability_with_touches, PairCache};
+use declutter_geom::internals::reachability_with_touches;
 use declutter_geom::{CSpace, DelaunayGraph, ObjIdx, Removed};
 use nalgebra::Point2;
-use std::cell::OnceCell;
 
 /// The most blockers tried to unblock one step (each a small crop reachability or two).
 const MAX_BLOCKERS: usize = 8;
@@ -52,10 +51,6 @@ pub(crate) enum Walked {
 /// The replay of one chain with the blockers it adds.
 pub(crate) struct ChainRepair<'a> {
     replay: Replay<'a>,
-    /// The C-space's pairs, for the replans' whole-table reachabilities: given (a large
-    /// scene's plan finds them first) or found at the first replan (most chains need none),
-    /// and kept for the next.
-    pairs: OnceCell<PairCache>,
     /// The Delaunay graph the chain was found in, and its points (the centres).
     graph: &'a DelaunayGraph,
     points: &'a [Point2<f64>],
@@ -65,20 +60,17 @@ pub(crate) struct ChainRepair<'a> {
 }
 
 impl<'a> ChainRepair<'a> {
-    /// A repair of a chain in `cs` (with its pairs, when found already), found in `graph`
-    /// over `points`, whose replay starts at `seed`: a free point beside the chain's first
+    /// A repair of a chain in `cs`, found in `graph` over `points`, whose replay starts at `seed`: a free point beside the chain's first
     /// disc that the whole-table reachability found reachable (`None`: the first step is
     /// decided on crops).
     pub(crate) fn new(
         cs: &'a CSpace,
-        pairs: Option<PairCache>,
         graph: &'a DelaunayGraph,
         points: &'a [Point2<f64>],
         seed: Option<Point2<f64>>,
     ) -> Self {
         ChainRepair {
             replay: Replay::seeded(cs, seed.map(Seed::at)),
-            pairs: pairs.map(OnceCell::from).unwrap_or_default(),
             graph,
             points,
             target: cs.target(),
@@ -120,14 +112,8 @@ impl<'a> ChainRepair<'a> {
     /// first disc (or the target, when it is reachable already: the chain is empty). `None`
     /// when no chain or seed is found.
     fn replan(&mut self, barred: &[bool]) -> Option<Vec<ObjIdx>> {
-        let (reach, touches) = reachability_with_touches(
-            self.replay.cspace(),
-            self.replay.removed(),
-            Some(
-                self.pairs
-                    .get_or_init(|| PairCache::new(self.replay.cspace())),
-            ),
-        );
+        let (reach, touches) =
+            reachability_with_touches(self.replay.cspace(), self.replay.removed(), None);
         if reach.is_reachable(self.target) {
             if let Some(seed) = touches[self.target.index()] {
                 self.replay.reseed(Seed::at(seed));

@@ -4,6 +4,7 @@
 use super::intervals::angle_in;
 use super::{FreeBoundary, Piece, PieceGeom, VKey};
 use crate::angle::{diamond, diamond_span_angle, diamond_unit};
+use crate::cspace::Disc;
 use crate::scene::Side;
 use crate::tol::MIN_BUCKET;
 use crate::union_find::UnionFind;
@@ -11,29 +12,17 @@ use nalgebra::{Point2, Vector2};
 use std::collections::BTreeMap;
 
 /// The diamond turn of `−x`, where a circle is leftmost.
-const WEST: f64 = 2.0;
+pub(super) const WEST: f64 = 2.0;
 
 impl FreeBoundary {
     /// Where piece `p` starts (an arc is traversed clockwise, from `a1`).
     pub(super) fn start_point(&self, p: &Piece) -> Point2<f64> {
-        match p.geom {
-            PieceGeom::Arc { disc, a1, .. } => self.on_circle(disc, a1),
-            PieceGeom::Side { p, .. } => p,
-        }
+        piece_start(&p.geom, &self.discs)
     }
 
     /// Where piece `p` ends (an arc at `a0`).
     pub(super) fn end_point(&self, p: &Piece) -> Point2<f64> {
-        match p.geom {
-            PieceGeom::Arc { disc, a0, .. } => self.on_circle(disc, a0),
-            PieceGeom::Side { q, .. } => q,
-        }
-    }
-
-    /// The point at diamond turn `a` on the circle of `disc`.
-    fn on_circle(&self, disc: u32, a: f64) -> Point2<f64> {
-        let d = self.discs[disc as usize];
-        d.c + diamond_unit(a) * d.r
+        piece_end(&p.geom, &self.discs)
     }
 
     /// Link pieces into loops by their symbolic end vertices.
@@ -123,76 +112,21 @@ impl FreeBoundary {
 
     /// The signed area enclosed by a loop: positive counter-clockwise.
     pub(super) fn signed_area(&self, lp: &[u32]) -> f64 {
-        let mut a = 0.0;
-        for &k in lp {
-            match self.pieces[k as usize].geom {
-                PieceGeom::Arc { disc, a0, a1 } => {
-                    let d = self.discs[disc as usize];
-                    // Clockwise from a1 to a0: ½ ∮ x dy − y dx over the arc, the angle it
-                    // turns through negative.
-                    let (p1, p2) = (diamond_unit(a1), diamond_unit(a0));
-                    a += 0.5
-                        * (-d.r * d.r * diamond_span_angle(a0, a1) + d.c.x * d.r * (p2.y - p1.y)
-                            - d.c.y * d.r * (p2.x - p1.x));
-                }
-                PieceGeom::Side { p, q, .. } => a += 0.5 * (p.x * q.y - q.x * p.y),
-            }
-        }
-        a
+        lp.iter()
+            .map(|&k| piece_area(&self.pieces[k as usize].geom, &self.discs))
+            .sum()
     }
 
     fn leftmost(&self, lp: &[u32]) -> Point2<f64> {
-        let mut best = Point2::new(f64::INFINITY, 0.0);
-        for &k in lp {
-            let p = &self.pieces[k as usize];
-            let westmost = match p.geom {
-                PieceGeom::Arc { disc, a0, a1 } if angle_in(WEST, a0, a1) => {
-                    let d = self.discs[disc as usize];
-                    Some(Point2::new(d.c.x - d.r, d.c.y))
-                }
-                _ => None,
-            };
-            for c in [self.start_point(p), self.end_point(p)]
-                .into_iter()
-                .chain(westmost)
-            {
-                if c.x < best.x {
-                    best = c;
-                }
-            }
-        }
-        best
+        leftmost_of(
+            lp.iter().map(|&k| &self.pieces[k as usize].geom),
+            &self.discs,
+        )
     }
 
     /// The x of the nearest crossing of piece `k` with the ray going left from `p`, if any.
     pub(super) fn ray_hit(&self, k: usize, p: &Point2<f64>) -> Option<f64> {
-        match self.pieces[k].geom {
-            PieceGeom::Arc { disc, a0, a1 } => {
-                let d = self.discs[disc as usize];
-                let dy = p.y - d.c.y;
-                if dy.abs() >= d.r {
-                    return None;
-                }
-                let dx = (d.r * d.r - dy * dy).sqrt();
-                let mut best: Option<f64> = None;
-                for sx in [dx, -dx] {
-                    let x = d.c.x + sx;
-                    if x < p.x && angle_in(diamond(Vector2::new(sx, dy)), a0, a1) {
-                        best = Some(best.map_or(x, |b: f64| b.max(x)));
-                    }
-                }
-                best
-            }
-            PieceGeom::Side {
-                side: Side::Left | Side::Right,
-                p: a,
-                q: b,
-            } => {
-                let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
-                (a.x < p.x && p.y >= lo && p.y <= hi).then_some(a.x)
-            }
-            PieceGeom::Side { .. } => None,
-        }
+        piece_ray_hit(&self.pieces[k].geom, &self.discs, p)
     }
 
     /// Join every clockwise (hole) loop to the loop its leftward ray hits first, then
@@ -243,6 +177,99 @@ impl FreeBoundary {
             }
         }
         best.map(|(_, k)| k)
+    }
+}
+
+/// Where a piece starts (an arc is traversed clockwise, from `a1`).
+fn piece_start(geom: &PieceGeom, discs: &[Disc]) -> Point2<f64> {
+    match *geom {
+        PieceGeom::Arc { disc, a1, .. } => on_circle(&discs[disc as usize], a1),
+        PieceGeom::Side { p, .. } => p,
+    }
+}
+
+/// Where a piece ends (an arc at `a0`).
+fn piece_end(geom: &PieceGeom, discs: &[Disc]) -> Point2<f64> {
+    match *geom {
+        PieceGeom::Arc { disc, a0, .. } => on_circle(&discs[disc as usize], a0),
+        PieceGeom::Side { q, .. } => q,
+    }
+}
+
+/// The point at diamond turn `a` on the circle of `d`.
+fn on_circle(d: &Disc, a: f64) -> Point2<f64> {
+    d.c + diamond_unit(a) * d.r
+}
+
+/// The leftmost point of a loop's pieces, taken in loop order (the first of equal ones):
+/// where the ray that joins a hole to its component starts.
+pub(super) fn leftmost_of<'p>(
+    pieces: impl Iterator<Item = &'p PieceGeom>,
+    discs: &[Disc],
+) -> Point2<f64> {
+    let mut best = Point2::new(f64::INFINITY, 0.0);
+    for geom in pieces {
+        let westmost = match *geom {
+            PieceGeom::Arc { disc, a0, a1 } if angle_in(WEST, a0, a1) => {
+                let d = discs[disc as usize];
+                Some(Point2::new(d.c.x - d.r, d.c.y))
+            }
+            _ => None,
+        };
+        for c in [piece_start(geom, discs), piece_end(geom, discs)]
+            .into_iter()
+            .chain(westmost)
+        {
+            if c.x < best.x {
+                best = c;
+            }
+        }
+    }
+    best
+}
+
+/// A piece's term of a loop's signed area (½ ∮ x dy − y dx along it).
+pub(super) fn piece_area(geom: &PieceGeom, discs: &[Disc]) -> f64 {
+    match *geom {
+        PieceGeom::Arc { disc, a0, a1 } => {
+            let d = discs[disc as usize];
+            // Clockwise from a1 to a0: the angle it turns through is negative.
+            let (p1, p2) = (diamond_unit(a1), diamond_unit(a0));
+            0.5 * (-d.r * d.r * diamond_span_angle(a0, a1) + d.c.x * d.r * (p2.y - p1.y)
+                - d.c.y * d.r * (p2.x - p1.x))
+        }
+        PieceGeom::Side { p, q, .. } => 0.5 * (p.x * q.y - q.x * p.y),
+    }
+}
+
+/// The x of the nearest crossing of a piece with the ray going left from `p`, if any.
+pub(super) fn piece_ray_hit(geom: &PieceGeom, discs: &[Disc], p: &Point2<f64>) -> Option<f64> {
+    match *geom {
+        PieceGeom::Arc { disc, a0, a1 } => {
+            let d = discs[disc as usize];
+            let dy = p.y - d.c.y;
+            if dy.abs() >= d.r {
+                return None;
+            }
+            let dx = (d.r * d.r - dy * dy).sqrt();
+            let mut best: Option<f64> = None;
+            for sx in [dx, -dx] {
+                let x = d.c.x + sx;
+                if x < p.x && angle_in(diamond(Vector2::new(sx, dy)), a0, a1) {
+                    best = Some(best.map_or(x, |b: f64| b.max(x)));
+                }
+            }
+            best
+        }
+        PieceGeom::Side {
+            side: Side::Left | Side::Right,
+            p: a,
+            q: b,
+        } => {
+            let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
+            (a.x < p.x && p.y >= lo && p.y <= hi).then_some(a.x)
+        }
+        PieceGeom::Side { .. } => None,
     }
 }
 

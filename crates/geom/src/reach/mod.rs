@@ -34,6 +34,7 @@ pub use bound::{CrossingGraph, Expansion};
 pub use local::{crop_verdict, reachable_by_crops, CropVerdict, CROPS_FROM, CROP_GROWTH};
 mod pieces;
 mod seeded;
+mod walk;
 
 pub use seeded::{reachability_with_touches, touch_from, touch_straight, touched_from_outside};
 
@@ -334,8 +335,25 @@ pub fn reachability_from(cs: &CSpace, removed: &Removed, pairs: &PairCache) -> R
     reachability_by(cs, removed, Some(pairs))
 }
 
-/// [`reachability`], from `pairs` when given.
+/// [`reachability`], from `pairs` when given; without them walked (`walk.rs`: only the
+/// loops of the components the gripper enters, the same answer), and cut whole where the
+/// walk gives up.
 fn reachability_by(cs: &CSpace, removed: &Removed, pairs: Option<&PairCache>) -> Reachability {
+    if pairs.is_none() {
+        if let Some(walked) = walk::walked_reachability(cs, removed) {
+            return walked;
+        }
+    }
+    cut_reachability(cs, removed, pairs)
+}
+
+/// [`reachability`] from the whole boundary (cut from `pairs` when given), on shrunk discs
+/// where circles meet within rounding of tangency.
+pub(super) fn cut_reachability(
+    cs: &CSpace,
+    removed: &Removed,
+    pairs: Option<&PairCache>,
+) -> Reachability {
     let fb = FreeBoundary::cut_by(cs, removed, pairs);
     if fb.has_one_outer_loop_per_component() {
         return fb.reachability();

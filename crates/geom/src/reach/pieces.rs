@@ -17,16 +17,72 @@ pub(super) struct Cutter<'a> {
     pub(super) discs: &'a [Disc],
     pub(super) kept: &'a [bool],
     pub(super) grid: SpatialGrid,
-    centres: Vec<Point2<f64>>,
-    radii: Vec<f64>,
+    pub(super) centres: Vec<Point2<f64>>,
+    pub(super) radii: Vec<f64>,
 }
 
-/// Buffers [`Cutter::circle_pieces`] reuses from circle to circle.
+/// Buffers [`Cutter::free_arcs`] reuses from circle to circle.
 #[derive(Default)]
-struct Scratch {
+pub(super) struct Scratch {
     iv: Vec<Blocked>,
     outside: Vec<Blocked>,
-    gaps: Vec<Gap>,
+    /// The free arcs [`Cutter::free_arcs`] found last.
+    pub(super) gaps: Vec<Gap>,
+}
+
+/// How two discs `a < b` meet: the blocked intervals of each circle inside the other.
+pub(super) enum Overlap {
+    /// Disjoint (or tangent): nothing blocked.
+    Apart,
+    /// `(disc, the disc it lies inside)`.
+    Inside(u32, u32),
+    /// The circles cross: `a`'s interval inside `b`, then `b`'s inside `a`.
+    Cross(Blocked, Blocked),
+}
+
+/// How kept discs `a < b` meet, computed from `a`'s side (the same bits wherever asked).
+pub(super) fn overlap(discs: &[Disc], a: u32, b: u32) -> Overlap {
+    let (di, dj) = (discs[a as usize], discs[b as usize]);
+    let v = dj.c - di.c;
+    let d = v.norm();
+    if d + di.r <= dj.r {
+        return Overlap::Inside(a, b);
+    }
+    if d + dj.r <= di.r {
+        return Overlap::Inside(b, a);
+    }
+    if d >= di.r + dj.r {
+        return Overlap::Apart;
+    }
+    // With S = d² + rᵢ² − rⱼ² and H = √(4d²rᵢ² − S²), the chord lies S/2d from a's
+    // centre along a → b and is H/d long: the crossings are a's centre + (S·v ± H·v⊥)/2d,
+    // and b's centre + ((S − 2d²)·v ± H·v⊥)/2d. Scaled by 2d, the directions need no
+    // division and one square root; a's arc inside b is more than half of its circle
+    // where the chord lies behind a's centre (S < 0), b's where it lies behind b's
+    // (S > 2d²).
+    let d2 = v.norm_squared();
+    let s = d2 + di.r * di.r - dj.r * dj.r;
+    let h = (4.0 * d2 * di.r * di.r - s * s).max(0.0).sqrt();
+    let perp = Vector2::new(-v.y, v.x) * h;
+    let (left, right) = (v * s + perp, v * s - perp);
+    // Seen from the lower index, the left crossing ends its arc inside the other
+    // (counter-clockwise); seen from the higher, it starts it.
+    let (lo, hi) = diamond_interval(right, left, s < 0.0);
+    let of_a = Blocked {
+        lo,
+        hi,
+        lo_key: VKey::CircleCircle(a, b, false),
+        hi_key: VKey::CircleCircle(a, b, true),
+    };
+    let back = v * (2.0 * d2);
+    let (lo, hi) = diamond_interval(left - back, right - back, s > 2.0 * d2);
+    let of_b = Blocked {
+        lo,
+        hi,
+        lo_key: VKey::CircleCircle(a, b, true),
+        hi_key: VKey::CircleCircle(a, b, false),
+    };
+    Overlap::Cross(of_a, of_b)
 }
 
 /// The circle–circle data of the overlapping pairs of kept discs, in the order the grid
@@ -153,52 +209,13 @@ impl<'a> Cutter<'a> {
             &self.radii,
             0.0,
             |i| kept[i],
-            |i, j| {
-                let (di, dj) = (discs[i], discs[j]);
-                let v = dj.c - di.c;
-                let d = v.norm();
-                if d + di.r <= dj.r {
-                    covered_by.push((i as u32, j as u32));
-                    return;
+            |i, j| match overlap(discs, i as u32, j as u32) {
+                Overlap::Apart => {}
+                Overlap::Inside(inner, by) => covered_by.push((inner, by)),
+                Overlap::Cross(of_i, of_j) => {
+                    pairs.push((i as u32, of_i));
+                    pairs.push((j as u32, of_j));
                 }
-                if d + dj.r <= di.r {
-                    covered_by.push((j as u32, i as u32));
-                    return;
-                }
-                if d >= di.r + dj.r {
-                    return;
-                }
-                let (a, b) = (i as u32, j as u32); // i < j
-                                                   // The chord's signed distance from i's centre along i → j, and its half
-                                                   // length: the crossings are i's centre + (s·v ± h·v⊥)/d. Scaled by d, the
-                                                   // directions from either centre need no division; i's arc inside j is more
-                                                   // than half of its circle where the chord lies behind i's centre (s < 0).
-                let s = 0.5 * (d * d + di.r * di.r - dj.r * dj.r) / d;
-                let h = (di.r * di.r - s * s).max(0.0).sqrt();
-                let perp = Vector2::new(-v.y, v.x);
-                let (left, right) = (v * s + perp * h, v * s - perp * h);
-                // Seen from the lower index, the left crossing ends its arc inside the
-                // other (counter-clockwise); seen from the higher, it starts it.
-                let (lo, hi) = diamond_interval(right, left, s < 0.0);
-                pairs.push((
-                    a,
-                    Blocked {
-                        lo,
-                        hi,
-                        lo_key: VKey::CircleCircle(a, b, false),
-                        hi_key: VKey::CircleCircle(a, b, true),
-                    },
-                ));
-                let (lo, hi) = diamond_interval(left - v * d, right - v * d, s > d);
-                pairs.push((
-                    b,
-                    Blocked {
-                        lo,
-                        hi,
-                        lo_key: VKey::CircleCircle(a, b, true),
-                        hi_key: VKey::CircleCircle(a, b, false),
-                    },
-                ));
             },
         );
         Pairs {
@@ -239,36 +256,12 @@ impl<'a> Cutter<'a> {
         Some(())
     }
 
-    /// The free arcs of disc `i` given its pairwise blocked intervals, and whether part of
-    /// it beyond an open side is free (so it is touchable from outside the table).
-    /// `scratch` holds the buffers reused from circle to circle.
+    /// The free arcs of disc `i` given its pairwise blocked intervals, as pieces, and
+    /// whether part of it beyond an open side is free (so it is touchable from outside the
+    /// table). `scratch` holds the buffers reused from circle to circle.
     fn circle_pieces(&self, i: usize, pairwise: &[Blocked], scratch: &mut Scratch, cut: &mut Cut) {
-        let Scratch { iv, outside, gaps } = scratch;
-        iv.clear();
-        iv.extend_from_slice(pairwise);
-        let n_cc = iv.len();
-        if self.side_blocked(i, iv).is_none() {
-            return;
-        }
-        let side_is = |b: &Blocked, open: bool| matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s) == open);
-        // The parts of the circle beyond an open side face the outside of the table,
-        // where nothing but other discs and the walls' ends (beyond the closed sides'
-        // lines, as in the free box) blocks the gripper: touchable if any is free.
-        if iv[n_cc..].iter().any(|b| side_is(b, true)) {
-            outside.clear();
-            outside.extend_from_slice(&iv[..n_cc]);
-            outside.extend(iv[n_cc..].iter().filter(|b| side_is(b, false)).copied());
-            if circle_gaps(outside, gaps) {
-                let mut beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
-                if beyond_open.any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi))) {
-                    cut.exterior[i] = true;
-                }
-            }
-        }
-        if !circle_gaps(iv, gaps) {
-            return;
-        }
-        for &(g0, g1, k0, k1) in gaps.iter() {
+        cut.exterior[i] = self.free_arcs(i, pairwise, scratch);
+        for &(g0, g1, k0, k1) in scratch.gaps.iter() {
             cut.pieces.push(Piece {
                 geom: PieceGeom::Arc {
                     disc: i as u32,
@@ -281,8 +274,79 @@ impl<'a> Cutter<'a> {
         }
     }
 
+    /// The free arcs of disc `i` (not inside another kept disc) given its pairwise blocked
+    /// intervals, into `scratch.gaps` (none when the whole circle is blocked or beyond a
+    /// side), and whether part of it beyond an open side is free.
+    pub(super) fn free_arcs(&self, i: usize, pairwise: &[Blocked], scratch: &mut Scratch) -> bool {
+        let Scratch { iv, outside, gaps } = scratch;
+        gaps.clear();
+        iv.clear();
+        iv.extend_from_slice(pairwise);
+        let n_cc = iv.len();
+        if self.side_blocked(i, iv).is_none() {
+            return false;
+        }
+        let side_is = |b: &Blocked, open: bool| matches!(b.lo_key, VKey::CircleSide(_, s, _) if self.cs.is_open(s) == open);
+        // The parts of the circle beyond an open side face the outside of the table,
+        // where nothing but other discs and the walls' ends (beyond the closed sides'
+        // lines, as in the free box) blocks the gripper: touchable if any is free.
+        let mut exterior = false;
+        if iv[n_cc..].iter().any(|b| side_is(b, true)) {
+            outside.clear();
+            outside.extend_from_slice(&iv[..n_cc]);
+            outside.extend(iv[n_cc..].iter().filter(|b| side_is(b, false)).copied());
+            if circle_gaps(outside, gaps) {
+                let mut beyond_open = iv[n_cc..].iter().filter(|b| side_is(b, true));
+                exterior =
+                    beyond_open.any(|b| gaps.iter().any(|g| arcs_overlap(g.0, g.1, b.lo, b.hi)));
+            }
+        }
+        if !circle_gaps(iv, gaps) {
+            gaps.clear();
+        }
+        exterior
+    }
+
+    /// Disc `i`'s pairwise blocked intervals into `out` (cleared first), in the order
+    /// [`Cutter::pairwise_blocked`] buckets them (its pairs with lower kept discs by their
+    /// index, then with higher ones in the grid's order), computed as it does; `false`
+    /// when `i` lies inside another kept disc (it has no free arc).
+    pub(super) fn disc_blocked(&self, i: usize, out: &mut Vec<Blocked>) -> bool {
+        out.clear();
+        let (c, r) = (self.centres[i], self.radii[i]);
+        let mut lower: Vec<(u32, Blocked)> = Vec::new();
+        let mut inside = false;
+        self.grid.for_each_in_box(
+            Point2::new(c.x - r, c.y - r),
+            Point2::new(c.x + r, c.y + r),
+            |j| {
+                if j == i || !self.kept[j] {
+                    return;
+                }
+                let d2 = (self.centres[j] - c).norm_squared();
+                let s = r + self.radii[j];
+                if d2 >= s * s {
+                    return;
+                }
+                let (a, b) = (i.min(j) as u32, i.max(j) as u32);
+                match overlap(self.discs, a, b) {
+                    Overlap::Apart => {}
+                    Overlap::Inside(inner, _) => inside |= inner as usize == i,
+                    Overlap::Cross(_, of_b) if j < i => lower.push((a, of_b)),
+                    Overlap::Cross(of_a, _) => out.push(of_a),
+                }
+            },
+        );
+        if inside {
+            return false;
+        }
+        lower.sort_by_key(|&(j, _)| j);
+        out.splice(0..0, lower.into_iter().map(|(_, b)| b));
+        true
+    }
+
     /// The stretches of `side` outside every kept disc, counter-clockwise round the table.
-    fn side_pieces(&self, side: Side, pieces: &mut Vec<Piece>) {
+    pub(super) fn side_pieces(&self, side: Side, pieces: &mut Vec<Piece>) {
         let bounds = self.cs.bounds();
         let (a, b) = bounds.segment(side);
         let len = (b - a).norm();

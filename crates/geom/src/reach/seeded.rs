@@ -10,7 +10,7 @@
 
 use super::{FreeBoundary, PieceGeom};
 use crate::angle::diamond_unit;
-use crate::cspace::{CSpace, DiscIndex};
+use crate::cspace::{CSpace, Disc, DiscIndex};
 use crate::removed::Removed;
 use crate::scene::{OpenSides, Side};
 use crate::tol::{STRAIGHT_TOUCH_MARGIN, ZERO_DIR};
@@ -22,7 +22,7 @@ use nalgebra::Point2;
 const SEED_MARGIN: f64 = 0.5;
 
 /// How far (relative to the radius) the point returned lies inside the circle.
-const ARC_NUDGE: f64 = 1e-9;
+pub(super) const ARC_NUDGE: f64 = 1e-9;
 
 /// A point just inside kept disc `i`'s circle, reachable on the table with the `removed`
 /// discs gone, found on a closed crop round the disc and `seed`, a free point reachable
@@ -165,15 +165,35 @@ pub fn touched_from_outside(cs: &CSpace, removed: &Removed, i: ObjIdx) -> bool {
 /// an open side, and for every disc where circles meet within rounding of tangency (there
 /// reachability decides on shrunk discs, whose arcs lie inside the real ones).
 ///
-/// `pairs`, when given, are those of `cs` ([`PairCache::new`](super::PairCache::new)).
+/// `pairs`, when given, are those of `cs` ([`PairCache::new`](super::PairCache::new)):
+/// the answer is then cut from them. Without them it is walked (`walk.rs`: only the loops
+/// of the components the gripper enters, the same answer bit for bit), and cut whole only
+/// where the walk gives up.
 pub fn reachability_with_touches(
+    cs: &CSpace,
+    removed: &Removed,
+    pairs: Option<&super::PairCache>,
+) -> (super::Reachability, Vec<Option<Point2<f64>>>) {
+    if pairs.is_none() {
+        if let Some(walked) = super::walk::walked_reachability_with_touches(cs, removed) {
+            return walked;
+        }
+    }
+    cut_reachability_with_touches(cs, removed, pairs)
+}
+
+/// [`reachability_with_touches`] from the whole boundary, cut from `pairs` when given.
+pub(super) fn cut_reachability_with_touches(
     cs: &CSpace,
     removed: &Removed,
     pairs: Option<&super::PairCache>,
 ) -> (super::Reachability, Vec<Option<Point2<f64>>>) {
     let fb = FreeBoundary::cut_by(cs, removed, pairs);
     if !fb.has_one_outer_loop_per_component() {
-        return (super::reachability(cs, removed), vec![None; cs.len()]);
+        return (
+            super::cut_reachability(cs, removed, pairs),
+            vec![None; cs.len()],
+        );
     }
     let entry = fb.entry_components();
     let mut touches = vec![None; cs.len()];
@@ -227,11 +247,15 @@ impl FreeBoundary {
             })
     }
 
-    /// The point of the arc `[a0, a1]` (diamond turns) of `disc`'s circle at its middle
-    /// diamond turn (inside the arc, if not at its middle angle), at `scale` times its
-    /// radius from the centre.
+    /// [`arc_point`] on `disc`'s circle.
     fn arc_middle(&self, disc: u32, a0: f64, a1: f64, scale: f64) -> Point2<f64> {
-        let d = self.discs[disc as usize];
-        d.c + diamond_unit(0.5 * (a0 + a1)) * d.r * scale
+        arc_point(&self.discs[disc as usize], a0, a1, scale)
     }
+}
+
+/// The point of the arc `[a0, a1]` (diamond turns) of `d`'s circle at its middle diamond
+/// turn (inside the arc, if not at its middle angle), at `scale` times its radius from the
+/// centre.
+pub(super) fn arc_point(d: &Disc, a0: f64, a1: f64, scale: f64) -> Point2<f64> {
+    d.c + diamond_unit(0.5 * (a0 + a1)) * d.r * scale
 }
