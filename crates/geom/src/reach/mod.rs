@@ -18,6 +18,11 @@
 //! which of their two intersections), not by coordinates, so the linking is exact whenever
 //! no two boundaries are within rounding of tangency; scenes whose gaps are ≥ 1 µm away from
 //! tangency are handled exactly.
+//!
+//! [`reachability`] and [`reachability_with_touches`] without a [`PairCache`] walk only the
+//! loops of the components the gripper enters (`walk.rs`), with the same answer; the whole
+//! boundary is cut (`pieces.rs`, linked in `loops.rs`) from a pair cache, for the crops
+//! (`seeded.rs`, `local.rs`), and where the walk gives up.
 
 use crate::cspace::{CSpace, Disc};
 use crate::removed::Removed;
