@@ -96,6 +96,15 @@ struct Walk<'a> {
     loops: Vec<Loop>,
 }
 
+/// Which sides' lines a test looks at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lines {
+    /// The open sides'.
+    Open,
+    /// Every side's.
+    Any,
+}
+
 /// Why the walk gave up: the boundary is not as a consistent one is (rounding near a
 /// tangency); the full kernel decides instead.
 struct GaveUp;
@@ -146,6 +155,17 @@ impl<'a> Walk<'a> {
 
     /// Steps 1 to 3 of the module doc.
     fn run(&mut self) -> Walked<()> {
+        self.walk_open_sides()?;
+        self.find_exteriors();
+        for m in self.floating_clusters()? {
+            let hole = self.hole_through_west(m)?;
+            self.decide(hole)?;
+        }
+        Ok(())
+    }
+
+    /// Step 1: the loop of every free stretch of an open side, an entry outer loop.
+    fn walk_open_sides(&mut self) -> Walked<()> {
         let cs = self.cutter.cs;
         for k in 0..self.sides.len() {
             let PieceGeom::Side { side, .. } = self.sides[k].geom else {
@@ -158,19 +178,33 @@ impl<'a> Walk<'a> {
                 }
             }
         }
-        let (discs, bounds) = (self.cutter.discs, cs.bounds());
-        let beyond = |i: usize, open_only: bool| {
-            Side::ALL.iter().any(|&s| {
-                (!open_only || cs.is_open(s)) && bounds.inside_distance(s, &discs[i].c) < discs[i].r
-            })
-        };
-        for i in 0..discs.len() {
-            if self.cutter.kept[i] && beyond(i, true) {
+        Ok(())
+    }
+
+    /// Step 3: the arcs (and with them the exterior flag) of every kept disc whose circle
+    /// reaches past an open side's line.
+    fn find_exteriors(&mut self) {
+        for i in 0..self.cutter.discs.len() {
+            if self.cutter.kept[i] && self.reaches_past(i, Lines::Open) {
                 self.arcs_of(i as u32);
             }
         }
+    }
+
+    /// Whether kept disc `i`'s circle reaches past the line of one of the `lines`.
+    fn reaches_past(&self, i: usize, lines: Lines) -> bool {
+        let (cs, d) = (self.cutter.cs, self.cutter.discs[i]);
+        let b = cs.bounds();
+        Side::ALL
+            .iter()
+            .any(|&s| (lines == Lines::Any || cs.is_open(s)) && b.inside_distance(s, &d.c) < d.r)
+    }
+
+    /// The leftmost disc of every cluster of overlapping kept discs that reaches past no
+    /// side's line (each bounds a hole), in the order of the clusters' roots.
+    fn floating_clusters(&self) -> Walked<Vec<u32>> {
+        let (discs, kept) = (self.cutter.discs, self.cutter.kept);
         let mut clusters = UnionFind::new(discs.len());
-        let kept = self.cutter.kept;
         self.cutter.grid.for_each_overlapping_pair_among(
             &self.cutter.centres,
             &self.cutter.radii,
@@ -178,32 +212,28 @@ impl<'a> Walk<'a> {
             |i| kept[i],
             |i, j| clusters.union(i as u32, j as u32),
         );
-        // Per cluster: whether it meets a side's line, and its leftmost disc (tied or not).
+        // Per cluster: whether it reaches past a side, and its leftmost disc (tied or not).
         let mut touches_side = vec![false; discs.len()];
         let mut leftmost: Vec<Option<(f64, u32, bool)>> = vec![None; discs.len()];
         for i in (0..discs.len()).filter(|&i| kept[i]) {
             let root = clusters.find(i as u32) as usize;
-            touches_side[root] |= beyond(i, false);
+            touches_side[root] |= self.reaches_past(i, Lines::Any);
             let west = discs[i].c.x - discs[i].r;
             leftmost[root] = Some(match leftmost[root] {
                 Some((x, m, tied)) if x <= west => (x, m, tied || x == west),
                 _ => (west, i as u32, false),
             });
         }
-        for root in 0..discs.len() {
-            let Some((_, m, tied)) = leftmost[root] else {
-                continue;
-            };
-            if touches_side[root] {
-                continue;
+        let mut floating = Vec::new();
+        for (root, left) in leftmost.into_iter().enumerate() {
+            match left {
+                Some(_) if touches_side[root] => {}
+                Some((_, _, true)) => return Err(GaveUp),
+                Some((_, m, false)) => floating.push(m),
+                None => {}
             }
-            if tied {
-                return Err(GaveUp);
-            }
-            let hole = self.hole_through_west(m)?;
-            self.decide(hole)?;
         }
-        Ok(())
+        Ok(floating)
     }
 
     /// The loop through the west point of disc `m`, the leftmost of a cluster that meets
