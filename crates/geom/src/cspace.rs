@@ -308,11 +308,23 @@ impl CSpace {
         except: Option<ObjIdx>,
         margin: f64,
     ) -> bool {
-        self.discs.iter().enumerate().all(|(j, d)| {
-            except.is_some_and(|e| e.index() == j)
-                || removed.contains_index(j)
-                || d.segment_gap(a, b) >= margin
-        })
+        (0..self.discs.len()).all(|j| self.keeps_off(j, a, b, removed, except, margin))
+    }
+
+    /// Whether segment `a → b` keeps `margin` off disc `j`, or `j` is removed or `except`:
+    /// the test of [`CSpace::segment_clear`] and [`DiscIndex::segment_clear`] for one disc.
+    fn keeps_off(
+        &self,
+        j: usize,
+        a: &Point2<f64>,
+        b: &Point2<f64>,
+        removed: &Removed,
+        except: Option<ObjIdx>,
+        margin: f64,
+    ) -> bool {
+        except.is_some_and(|e| e.index() == j)
+            || removed.contains_index(j)
+            || self.discs[j].segment_gap(a, b) >= margin
     }
 
     /// The discs bucketed for many segment queries (a whole path against a large scene).
@@ -364,9 +376,7 @@ impl DiscIndex<'_> {
         let hi = Point2::new(a.x.max(b.x), a.y.max(b.y)) + reach;
         let mut clear = true;
         self.grid.for_each_in_box(lo, hi, |j| {
-            if clear && except.is_none_or(|e| e.index() != j) && !removed.contains_index(j) {
-                clear = self.cs.discs[j].segment_gap(a, b) >= margin;
-            }
+            clear = clear && self.cs.keeps_off(j, a, b, removed, except, margin);
         });
         clear
     }

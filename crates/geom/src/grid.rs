@@ -179,23 +179,45 @@ impl SpatialGrid {
         among: impl Fn(usize) -> bool,
         mut f: impl FnMut(usize, usize),
     ) {
-        for (i, c) in centres.iter().enumerate() {
-            if !among(i) {
-                continue;
+        for i in 0..centres.len() {
+            if among(i) {
+                self.for_each_overlapping(
+                    i,
+                    centres,
+                    radii,
+                    grow,
+                    |j| j > i && among(j),
+                    |j| f(i, j),
+                );
             }
-            let r = radii[i] + 2.0 * grow;
-            let lo = Point2::new(c.x - r, c.y - r);
-            let hi = Point2::new(c.x + r, c.y + r);
-            self.for_each_in_box(lo, hi, |j| {
-                if j > i && among(j) {
-                    let d2 = (centres[j] - c).norm_squared();
-                    let s = radii[i] + radii[j] + 2.0 * grow;
-                    if d2 < s * s {
-                        f(i, j);
-                    }
-                }
-            });
         }
+    }
+
+    /// Call `f(j)` for every disc `j` for which `candidate` holds whose disc, with disc
+    /// `i`'s and each grown by `grow`, may overlap disc `i` (the test of
+    /// [`SpatialGrid::for_each_overlapping_pair`], from `i`'s side), in the grid's order.
+    pub(crate) fn for_each_overlapping(
+        &self,
+        i: usize,
+        centres: &[Point2<f64>],
+        radii: &[f64],
+        grow: f64,
+        candidate: impl Fn(usize) -> bool,
+        mut f: impl FnMut(usize),
+    ) {
+        let c = centres[i];
+        let r = radii[i] + 2.0 * grow;
+        let lo = Point2::new(c.x - r, c.y - r);
+        let hi = Point2::new(c.x + r, c.y + r);
+        self.for_each_in_box(lo, hi, |j| {
+            if candidate(j) {
+                let d2 = (centres[j] - c).norm_squared();
+                let s = radii[i] + radii[j] + 2.0 * grow;
+                if d2 < s * s {
+                    f(j);
+                }
+            }
+        });
     }
 }
 

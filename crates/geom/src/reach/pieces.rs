@@ -313,21 +313,15 @@ impl<'a> Cutter<'a> {
     /// when `i` lies inside another kept disc (it has no free arc).
     pub(super) fn disc_blocked(&self, i: usize, out: &mut Vec<Blocked>) -> bool {
         out.clear();
-        let (c, r) = (self.centres[i], self.radii[i]);
         let mut lower: Vec<(u32, Blocked)> = Vec::new();
         let mut inside = false;
-        self.grid.for_each_in_box(
-            Point2::new(c.x - r, c.y - r),
-            Point2::new(c.x + r, c.y + r),
+        self.grid.for_each_overlapping(
+            i,
+            &self.centres,
+            &self.radii,
+            0.0,
+            |j| j != i && self.kept[j],
             |j| {
-                if j == i || !self.kept[j] {
-                    return;
-                }
-                let d2 = (self.centres[j] - c).norm_squared();
-                let s = r + self.radii[j];
-                if d2 >= s * s {
-                    return;
-                }
                 let (a, b) = (i.min(j) as u32, i.max(j) as u32);
                 match overlap(self.discs, a, b) {
                     Overlap::Apart => {}

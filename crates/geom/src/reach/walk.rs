@@ -117,18 +117,20 @@ pub(super) fn walked_reachability_with_touches(
     cs: &CSpace,
     removed: &Removed,
 ) -> Option<(Reachability, Vec<Option<Point2<f64>>>)> {
-    let kept: Vec<bool> = (0..cs.len()).map(|i| !removed.contains_index(i)).collect();
-    let mut walk = Walk::new(cs, &kept);
-    walk.run().ok()?;
-    Some(walk.answer())
+    walked(cs, removed, |walk| walk.answer())
 }
 
 /// [`super::reachability`] found by the walk of the module doc, or `None` where it gives up.
 pub(super) fn walked_reachability(cs: &CSpace, removed: &Removed) -> Option<Reachability> {
+    walked(cs, removed, |walk| walk.flags())
+}
+
+/// `answer` of the walk of `cs` with the `removed` discs gone, `None` where it gives up.
+fn walked<T>(cs: &CSpace, removed: &Removed, answer: impl FnOnce(Walk) -> T) -> Option<T> {
     let kept: Vec<bool> = (0..cs.len()).map(|i| !removed.contains_index(i)).collect();
     let mut walk = Walk::new(cs, &kept);
     walk.run().ok()?;
-    Some(walk.flags())
+    Some(answer(walk))
 }
 
 impl<'a> Walk<'a> {
